@@ -7,6 +7,7 @@ use texmap::gpu::{BackendChoice, GpuContext};
 use texmap::reference::golden;
 use texmap::render::{GpuScene, RenderSettings, Renderer};
 use texmap::scene::{BuiltinParams, BuiltinScene, Scene};
+use texmap::shadow::MomentPrecision;
 use texmap::surface::SurfaceTechnique;
 
 /// Mean FLIP a golden render may differ by (software rasterisers on
@@ -183,10 +184,14 @@ fn vulkan_and_gl_agree() {
     }
     // Shadows too.
     let city = BuiltinScene::City.build(&small_params());
-    for name in ["basic", "pcf", "pssm+pcf"] {
+    for name in ["basic", "pcf", "pssm+pcf", "vsm", "evsm", "pssm+vsm"] {
         let shadow = texmap::shadow::ShadowTechnique::parse(name)
             .unwrap()
-            .map(texmap::shadow::ShadowSettings::new);
+            .map(|t| texmap::shadow::ShadowSettings {
+                // GL has no filterable 32-bit floats: compare like with like.
+                moment_precision: MomentPrecision::F16,
+                ..texmap::shadow::ShadowSettings::new(t)
+            });
         let draw = |ctx: &GpuContext| {
             let mut renderer = Renderer::new(ctx);
             let gpu = GpuScene::upload(ctx, &renderer, &city).unwrap();
@@ -205,18 +210,6 @@ fn vulkan_and_gl_agree() {
             "shadow {name}: Vulkan and GL differ by mean FLIP {f}"
         );
     }
-    // Moment maps are refused on GL (a known bug there), rather than drawn wrong.
-    let mut renderer = Renderer::new(&gl);
-    let gpu = GpuScene::upload(&gl, &renderer, &city).unwrap();
-    let mut s = RenderSettings::new(SIZE, SIZE, SurfaceTechnique::Flat, city.camera.unwrap());
-    s.lights = city.lights.clone();
-    s.shadow = texmap::shadow::ShadowTechnique::parse("vsm")
-        .unwrap()
-        .map(texmap::shadow::ShadowSettings::new);
-    assert!(matches!(
-        renderer.render(&gl, &gpu, &s),
-        Err(texmap::Error::Unsupported(_))
-    ));
     gl.check().unwrap();
 }
 

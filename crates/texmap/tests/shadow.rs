@@ -7,7 +7,7 @@ use texmap::eval::shadow::{evaluate, ShadowEval};
 use texmap::reference::golden;
 use texmap::render::{GpuScene, RenderSettings, Renderer};
 use texmap::scene::{BuiltinParams, BuiltinScene};
-use texmap::shadow::{ShadowFilter, ShadowSettings, ShadowTechnique, SplitScheme};
+use texmap::shadow::{MomentPrecision, ShadowFilter, ShadowSettings, ShadowTechnique, SplitScheme};
 use texmap::surface::SurfaceTechnique;
 
 const GOLDEN_FLIP: f32 = 0.02;
@@ -37,6 +37,7 @@ fn splits_pay_on_city() {
         budget: 2048,
         techniques: vec![ShadowTechnique::BASIC, pssm],
         repeats: 1,
+        ..Default::default()
     };
     let rows = evaluate(
         ctx,
@@ -207,6 +208,7 @@ fn evsm_bleeds_less_than_vsm_on_city() {
         budget: 2048,
         techniques: vec![technique("vsm"), technique("evsm")],
         repeats: 1,
+        ..Default::default()
     };
     let rows = evaluate(
         ctx,
@@ -231,5 +233,64 @@ fn evsm_bleeds_less_than_vsm_on_city() {
         "evsm bleeds {:.2}%, vsm {:.2}%",
         evsm.umbra_bleeding_pct,
         vsm.umbra_bleeding_pct
+    );
+}
+
+/// 16-bit moments (the fallback where 32-bit floats cannot be filtered, as
+/// on GL) score like 32-bit ones against the ray-traced reference: vsm
+/// splits each moment into two halves, evsm lowers its exponents.
+#[test]
+fn half_precision_moments_score_like_f32() {
+    let Some((ctx, _guard)) = common::gpu() else {
+        return;
+    };
+    if !ctx.features.float32_filterable {
+        println!("skipped: no FLOAT32_FILTERABLE to compare against");
+        return;
+    }
+    let scene = BuiltinScene::City.build(&BuiltinParams::default());
+    let rows = |precision| {
+        let settings = ShadowEval {
+            width: 640,
+            height: 360,
+            techniques: vec![technique("vsm"), technique("evsm")],
+            repeats: 1,
+            moment_precision: precision,
+            ..Default::default()
+        };
+        evaluate(
+            ctx,
+            &scene,
+            scene.camera.unwrap(),
+            scene.lights[0],
+            &settings,
+            |_| {},
+        )
+        .unwrap()
+    };
+    let (full, half) = (rows(MomentPrecision::F32), rows(MomentPrecision::F16));
+    for (f, h) in full.iter().zip(&half) {
+        println!(
+            "{}: misclassified f32 {:.2}% f16 {:.2}%, umbra bleeding f32 {:.2}% f16 {:.2}%",
+            f.technique,
+            f.misclassified_pct,
+            h.misclassified_pct,
+            f.umbra_bleeding_pct,
+            h.umbra_bleeding_pct
+        );
+        assert!(
+            (h.misclassified_pct - f.misclassified_pct).abs() <= 0.5,
+            "{}: f16 misclassifies {:.2}%, f32 {:.2}%",
+            f.technique,
+            h.misclassified_pct,
+            f.misclassified_pct
+        );
+    }
+    // Split halves keep vsm's bleeding where f32 has it.
+    assert!(
+        (half[0].umbra_bleeding_pct - full[0].umbra_bleeding_pct).abs() <= 1.0,
+        "vsm f16 bleeds {:.2}%, f32 {:.2}%",
+        half[0].umbra_bleeding_pct,
+        full[0].umbra_bleeding_pct
     );
 }

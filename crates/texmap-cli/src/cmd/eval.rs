@@ -35,6 +35,9 @@ pub struct ShadowEvalArgs {
     /// Timed frames per technique (the median is reported).
     #[arg(long, default_value_t = 3)]
     pub repeats: u32,
+    /// vsm/evsm moment storage: auto, f32 or f16.
+    #[arg(long, default_value = "auto")]
+    pub moments: String,
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
@@ -78,6 +81,7 @@ fn run_shadow(a: ShadowEvalArgs) -> Result<()> {
         height: a.size.1,
         budget: a.shadow_res,
         repeats: a.repeats,
+        moment_precision: a.moments.parse()?,
         ..ShadowEval::default()
     };
     let mut rows = Vec::new();

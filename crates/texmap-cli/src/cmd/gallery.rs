@@ -383,30 +383,34 @@ fn shadow_section(
             pcf7,
             ShadowTechnique::parse("vsm")?.expect("vsm casts shadows"),
         ],
-        repeats: 5,
         ..Default::default()
     };
-    let cost = texmap::eval::shadow::evaluate(
+    let rounds = 7;
+    let cost = texmap::eval::shadow::compare_cost(
         ctx,
         &city,
         city.camera.unwrap(),
         city.lights[0],
         &timing,
-        |_| {},
+        rounds,
     )?;
-    if let [pcf, vsm] = cost.as_slice() {
-        if let (Some(p), Some(v)) = (pcf.gpu_ms, vsm.gpu_ms) {
-            let verdict = if v < p {
-                format!("vsm is {:.0}% cheaper", 100.0 * (1.0 - v / p))
-            } else {
-                format!("vsm is {:.0}% more expensive", 100.0 * (v / p - 1.0))
-            };
-            let _ = writeln!(
-                md,
-                "\n**Cost at 1920x1080** (median of 5 frames, whole frame from timestamp queries, same run): `{}` {p:.1} ms, `{}` {v:.1} ms; {verdict}.",
-                pcf.technique, vsm.technique
-            );
-        }
+    if let Some([pcf, vsm]) = cost.as_deref() {
+        let ratio = vsm.ratio_to_first;
+        let verdict = if ratio < 1.0 {
+            format!("vsm is {:.0}% cheaper", 100.0 * (1.0 - ratio))
+        } else {
+            format!("vsm is {:.0}% more expensive", 100.0 * (ratio - 1.0))
+        };
+        let shadow = |r: &texmap::eval::shadow::CostRow| {
+            r.shadow_ms
+                .map(|ms| format!(" ({ms:.1} ms of it shadow maps)"))
+                .unwrap_or_default()
+        };
+        let _ = writeln!(
+            md,
+            "\n**Cost at 1920x1080** (whole frames from timestamp queries, {rounds} rounds alternating the two, medians): `{}` {:.1} ms{}, `{}` {:.1} ms{}; per-round ratio {ratio:.2}, {verdict}.",
+            pcf.technique, pcf.gpu_ms, shadow(pcf), vsm.technique, vsm.gpu_ms, shadow(vsm)
+        );
     }
     if let (Some(vsm), Some(evsm)) = (
         rows.iter().find(|r| r.technique.starts_with("vsm")),

@@ -95,6 +95,10 @@ pub struct ShadowArgs {
     /// VSM/EVSM light-bleeding reduction in [0, 1) (default 0.2).
     #[arg(long)]
     pub bleed: Option<f32>,
+    /// vsm/evsm moment storage: auto (32-bit floats where they can be
+    /// filtered), f32 or f16.
+    #[arg(long)]
+    pub moments: Option<String>,
     /// Number of pssm splits (1 to 8).
     #[arg(long)]
     pub splits: Option<u32>,
@@ -149,6 +153,15 @@ impl ShadowArgs {
             }
         }
         let mut s = ShadowSettings::new(t);
+        if let Some(m) = &self.moments {
+            if !matches!(
+                t.filter,
+                ShadowFilter::Vsm { .. } | ShadowFilter::Evsm { .. }
+            ) {
+                anyhow::bail!("invalid arguments: --moments needs vsm or evsm");
+            }
+            s.moment_precision = m.parse()?;
+        }
         s.resolution = self.shadow_res;
         s.stabilize = self.stabilize;
         s.debug_splits = self.debug_splits;

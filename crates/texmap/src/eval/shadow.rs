@@ -10,7 +10,7 @@ use crate::gpu::GpuContext;
 use crate::reference::raytrace::Bvh;
 use crate::render::{GpuScene, RenderSettings, Renderer};
 use crate::scene::{Camera, Light, Scene};
-use crate::shadow::{ShadowFilter, ShadowSettings, ShadowTechnique, SplitScheme};
+use crate::shadow::{MomentPrecision, ShadowFilter, ShadowSettings, ShadowTechnique, SplitScheme};
 use crate::surface::SurfaceTechnique;
 use crate::{Error, Result};
 use glam::{Vec2, Vec3, Vec4};
@@ -48,6 +48,8 @@ pub struct ShadowEval {
     pub techniques: Vec<ShadowTechnique>,
     /// Timed frames per technique; the median is reported.
     pub repeats: u32,
+    /// Moment storage of vsm and evsm.
+    pub moment_precision: MomentPrecision,
 }
 
 impl Default for ShadowEval {
@@ -58,6 +60,7 @@ impl Default for ShadowEval {
             budget: 2048,
             techniques: default_techniques(),
             repeats: 3,
+            moment_precision: MomentPrecision::Auto,
         }
     }
 }
@@ -178,7 +181,10 @@ pub fn evaluate(
     let mut rows = Vec::new();
     for t in &settings.techniques {
         progress(&label(t));
-        let sh = ShadowSettings::with_budget(*t, settings.budget);
+        let sh = ShadowSettings {
+            moment_precision: settings.moment_precision,
+            ..ShadowSettings::with_budget(*t, settings.budget)
+        };
         let mut s = RenderSettings::new(
             settings.width,
             settings.height,
@@ -272,4 +278,95 @@ fn score(
         umbra_bleeding_pct: pct(bleed, umbra_n),
         gpu_ms: None,
     }
+}
+
+/// One technique's frame cost from [`compare_cost`].
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct CostRow {
+    pub technique: String,
+    /// Median whole-frame GPU time (shadow passes, prefiltering, forward).
+    pub gpu_ms: f64,
+    /// Median GPU time of the shadow passes alone, where the adapter can
+    /// write timestamps between passes.
+    pub shadow_ms: Option<f64>,
+    /// Median over rounds of this technique's time divided by the first
+    /// technique's in the same round.
+    pub ratio_to_first: f64,
+}
+
+/// GPU cost of whole frames with each technique, measured side by side:
+/// every round renders one frame of each technique in turn, so slow drifts
+/// of a shared machine hit all of them alike. Returns `None` where the
+/// adapter has no timestamp queries.
+pub fn compare_cost(
+    ctx: &GpuContext,
+    scene: &Scene,
+    camera: Camera,
+    light: Light,
+    settings: &ShadowEval,
+    rounds: u32,
+) -> Result<Option<Vec<CostRow>>> {
+    if !ctx.features.timestamp_query {
+        return Ok(None);
+    }
+    let mut renderer = Renderer::new(ctx);
+    let gpu = GpuScene::upload(ctx, &renderer, scene)?;
+    let frames: Vec<RenderSettings> = settings
+        .techniques
+        .iter()
+        .map(|t| {
+            let mut s = RenderSettings::new(
+                settings.width,
+                settings.height,
+                SurfaceTechnique::Flat,
+                camera,
+            );
+            s.lights = vec![light];
+            s.timing = true;
+            s.shadow = Some(ShadowSettings {
+                moment_precision: settings.moment_precision,
+                ..ShadowSettings::with_budget(*t, settings.budget)
+            });
+            s
+        })
+        .collect();
+    // Warm-up: pipelines, shadow maps and moment targets.
+    for s in &frames {
+        renderer.render(ctx, &gpu, s)?;
+    }
+    let mut times = vec![Vec::new(); frames.len()];
+    let mut shadow_times = vec![Vec::new(); frames.len()];
+    let mut ratios = vec![Vec::new(); frames.len()];
+    for _ in 0..rounds.max(1) {
+        let mut round = Vec::new();
+        for (i, s) in frames.iter().enumerate() {
+            let out = renderer.render(ctx, &gpu, s)?;
+            match out.gpu_ms {
+                Some(ms) => round.push(ms),
+                None => return Ok(None),
+            }
+            shadow_times[i].extend(out.shadow_ms);
+        }
+        for (i, ms) in round.iter().enumerate() {
+            times[i].push(*ms);
+            ratios[i].push(ms / round[0].max(1e-9));
+        }
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v.get(v.len() / 2).copied()
+    };
+    Ok(Some(
+        settings
+            .techniques
+            .iter()
+            .enumerate()
+            .map(|(i, t)| CostRow {
+                technique: label(t),
+                gpu_ms: median(&mut times[i]).unwrap_or(0.0),
+                shadow_ms: median(&mut shadow_times[i]),
+                ratio_to_first: median(&mut ratios[i]).unwrap_or(1.0),
+            })
+            .collect(),
+    ))
 }

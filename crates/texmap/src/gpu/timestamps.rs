@@ -115,6 +115,27 @@ impl GpuTimer {
 
     /// Milliseconds of each measured pair, after the encoder was submitted.
     pub fn read_ms(&self, ctx: &GpuContext) -> Result<Vec<f64>> {
+        Ok(self
+            .read_ticks(ctx)?
+            .chunks_exact(2)
+            .map(|p| self.ticks_to_ms(p[1].saturating_sub(p[0])))
+            .collect())
+    }
+
+    /// Milliseconds between consecutive [`GpuTimer::mark`]s.
+    pub fn read_intervals_ms(&self, ctx: &GpuContext) -> Result<Vec<f64>> {
+        Ok(self
+            .read_ticks(ctx)?
+            .windows(2)
+            .map(|p| self.ticks_to_ms(p[1].saturating_sub(p[0])))
+            .collect())
+    }
+
+    fn ticks_to_ms(&self, ticks: u64) -> f64 {
+        ticks as f64 * self.period_ns as f64 / 1e6
+    }
+
+    fn read_ticks(&self, ctx: &GpuContext) -> Result<Vec<u64>> {
         let Some(resolve) = &self.resolve else {
             return Ok(Vec::new());
         };
@@ -141,9 +162,6 @@ impl GpuTimer {
             bytemuck::pod_collect_to_vec(&view)
         };
         staging.unmap();
-        Ok(ticks
-            .chunks_exact(2)
-            .map(|p| p[1].saturating_sub(p[0]) as f64 * self.period_ns as f64 / 1e6)
-            .collect())
+        Ok(ticks)
     }
 }

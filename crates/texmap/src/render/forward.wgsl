@@ -86,11 +86,11 @@ struct ShadowParams {
     normal_offset: f32,
     resolution: f32,
     // VSM / EVSM: light-bleeding reduction, minimum variance, EVSM
-    // exponents, and whether VSM depth is stored in [-1, 1].
+    // exponents, and whether VSM moments are split into two halves each.
     bleed: f32,
     min_variance: f32,
     exponents: vec2<f32>,
-    signed_depth: u32,
+    split_moments: u32,
     _pad0: f32,
 }
 
@@ -118,8 +118,10 @@ fn reduce_bleeding(p: f32) -> f32 {
 
 fn moment_visibility(m: vec4<f32>, depth: f32) -> f32 {
     if shadow.mode == 3u {
-        let t = select(depth, depth * 2.0 - 1.0, shadow.signed_depth != 0u);
-        return reduce_bleeding(chebyshev(m.x, m.y, t, shadow.min_variance));
+        if shadow.split_moments != 0u {
+            return reduce_bleeding(chebyshev(m.x + m.y, m.z + m.w, depth, shadow.min_variance));
+        }
+        return reduce_bleeding(chebyshev(m.x, m.y, depth, shadow.min_variance));
     }
     // EVSM (Lauritzen & McCool 2008): both warps, the smaller bound.
     let d = depth * 2.0 - 1.0;

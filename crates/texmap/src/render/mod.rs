@@ -242,6 +242,9 @@ pub struct RenderOutput {
     /// GPU time of the shadow and forward passes, when timing was asked for
     /// and the adapter has timestamp queries.
     pub gpu_ms: Option<f64>,
+    /// The part of `gpu_ms` spent on shadow maps (depth or moment passes,
+    /// prefiltering, mips), where timestamps can be written between passes.
+    pub shadow_ms: Option<f64>,
     /// Split placement and texel count when shadows were drawn.
     pub shadow: Option<crate::shadow::pass::ShadowFrameInfo>,
 }
@@ -468,6 +471,7 @@ impl Renderer {
         let whole_frame = ctx.features.timestamp_query_inside_encoders;
         let mut timer = (settings.timing && ctx.features.timestamp_query)
             .then(|| crate::gpu::timestamps::GpuTimer::new(ctx, 2));
+        // With marks: frame start, shadows done, frame end.
         let mut enc = ctx
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -506,6 +510,11 @@ impl Renderer {
             }
             _ => (self.shadow.disabled(ctx), None),
         };
+        if whole_frame {
+            if let Some(t) = timer.as_mut() {
+                t.mark(&mut enc);
+            }
+        }
         {
             let writes = timer
                 .as_mut()
@@ -546,8 +555,15 @@ impl Renderer {
         ctx.check()?;
         let mut out = targets.read(ctx)?;
         if let Some(t) = &timer {
-            let ms = t.read_ms(ctx)?;
+            let ms = if whole_frame {
+                t.read_intervals_ms(ctx)?
+            } else {
+                t.read_ms(ctx)?
+            };
             out.gpu_ms = (!ms.is_empty()).then(|| ms.iter().sum());
+            if whole_frame && shadow_info.is_some() {
+                out.shadow_ms = ms.first().copied();
+            }
         }
         out.shadow = shadow_info;
         Ok(out)
@@ -835,6 +851,7 @@ impl Targets {
             color,
             aux,
             gpu_ms: None,
+            shadow_ms: None,
             shadow: None,
         })
     }

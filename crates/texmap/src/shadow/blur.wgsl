@@ -1,60 +1,89 @@
-// Variance shadow maps: the separable Gaussian prefilter (two dispatches,
-// one per direction) and the mip chain (2x2 box downsampling). `FORMAT` is
-// the moment format, set by the loader.
+// Variance shadow maps: the Gaussian prefilter (one fullscreen pass) and
+// the mip chain, read through a bilinear sampler. The loader sets the 1D
+// taps: TAP_COUNT fetches on each side counting the centre, at TAP_OFFSETS
+// texels with TAP_WEIGHTS (see `linear_taps`); the 2D kernel is their outer
+// product, as bilinear weights are separable too.
 
-struct BlurParams {
-    direction: vec2<i32>,
-    radius: i32,
+const TAPS: i32 = TAP_COUNT;
+// 16-bit vsm: each moment is stored as a rounded half and its residual.
+const SPLIT: bool = SPLIT_VALUE;
+const OFFSETS = array<f32, 3>(TAP_OFFSETS);
+const WEIGHTS = array<f32, 3>(TAP_WEIGHTS);
+
+struct PassParams {
+    // One source texel, in UV.
+    step: vec2<f32>,
     layer: i32,
-    // Normalised weights for offsets 0..=4 (blur). The source view holds one
-    // mip level (the one below the destination when downsampling).
-    weights: vec4<f32>,
-    weight4: f32,
-    _pad0: f32,
-    _pad1: f32,
-    _pad2: f32,
+    _pad: i32,
 }
 
+// One mip level: the moments to blur, or the level below when downsampling.
 @group(0) @binding(0) var src: texture_2d_array<f32>;
-@group(0) @binding(1) var dst: texture_storage_2d<FORMAT, write>;
-@group(0) @binding(2) var<uniform> params: BlurParams;
+@group(0) @binding(1) var bilinear: sampler;
+@group(0) @binding(2) var<uniform> params: PassParams;
 
-fn blur_weight(i: i32) -> f32 {
-    if i >= 4 {
-        return params.weight4;
-    }
-    return params.weights[i];
+@vertex
+fn vs_fullscreen(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
+    let p = vec2(f32((i << 1u) & 2u), f32(i & 2u));
+    return vec4(p * 2.0 - 1.0, 0.0, 1.0);
 }
 
-@compute @workgroup_size(8, 8)
-fn cs_blur(@builtin(global_invocation_id) id: vec3<u32>) {
-    let size = vec2<i32>(textureDimensions(src).xy);
-    let p = vec2<i32>(id.xy);
-    if p.x >= size.x || p.y >= size.y {
-        return;
+// The moments at `uv`, recombined from their halves when split. Filtering
+// is linear, so the halves filter separately and sum exactly.
+fn fetch(uv: vec2<f32>) -> vec4<f32> {
+    let m = textureSampleLevel(src, bilinear, uv, params.layer, 0.0);
+    if SPLIT {
+        return vec4(m.x + m.y, m.z + m.w, 0.0, 0.0);
     }
-    var sum = vec4(0.0);
-    for (var i = -params.radius; i <= params.radius; i = i + 1) {
-        let q = clamp(p + params.direction * i, vec2(0), size - 1);
-        sum = sum + blur_weight(abs(i)) * textureLoad(src, q, params.layer, 0);
-    }
-    textureStore(dst, p, sum);
+    return m;
 }
 
-@compute @workgroup_size(8, 8)
-fn cs_downsample(@builtin(global_invocation_id) id: vec3<u32>) {
-    let out_size = vec2<i32>(textureDimensions(dst));
-    let p = vec2<i32>(id.xy);
-    if p.x >= out_size.x || p.y >= out_size.y {
-        return;
+// What a texel stores: with SPLIT, each moment as its value rounded to a
+// half float and the residual (itself a half), about 22 bits in all.
+fn store(m: vec4<f32>) -> vec4<f32> {
+    if SPLIT {
+        return split_moments(m.xy);
     }
-    let size = vec2<i32>(textureDimensions(src).xy);
+    return m;
+}
+
+// `x` rounded to the 11 significant bits of a half float, so that it and
+// the residual `x - round_half(x)` are both stored exactly enough in a
+// 16-bit channel (values below the smallest normal half round to 0).
+fn round_half(x: f32) -> f32 {
+    if abs(x) < 6.2e-5 {
+        return 0.0;
+    }
+    let unit = exp2(floor(log2(abs(x))) - 10.0);
+    return round(x / unit) * unit;
+}
+
+fn split_moments(m: vec2<f32>) -> vec4<f32> {
+    let high = vec2(round_half(m.x), round_half(m.y));
+    return vec4(high.x, m.x - high.x, high.y, m.y - high.y);
+}
+
+
+@fragment
+fn fs_blur(@builtin(position) pixel: vec4<f32>) -> @location(0) vec4<f32> {
+    let uv = pixel.xy / vec2<f32>(textureDimensions(src).xy);
     var sum = vec4(0.0);
-    for (var j = 0; j < 2; j = j + 1) {
-        for (var i = 0; i < 2; i = i + 1) {
-            let q = clamp(p * 2 + vec2(i, j), vec2(0), size - 1);
-            sum = sum + textureLoad(src, q, params.layer, 0);
+    for (var j = 1 - TAPS; j < TAPS; j = j + 1) {
+        let oy = sign(f32(j)) * OFFSETS[abs(j)];
+        for (var i = 1 - TAPS; i < TAPS; i = i + 1) {
+            let ox = sign(f32(i)) * OFFSETS[abs(i)];
+            let w = WEIGHTS[abs(i)] * WEIGHTS[abs(j)];
+            sum = sum + w * fetch(uv + params.step * vec2(ox, oy));
         }
     }
-    textureStore(dst, p, sum * 0.25);
+    return store(sum);
+}
+
+// A texel of the next level: one bilinear fetch at the corner its four
+// source texels share, their average.
+@fragment
+fn fs_downsample(@builtin(position) pixel: vec4<f32>) -> @location(0) vec4<f32> {
+    let size = vec2<f32>(textureDimensions(src).xy);
+    let corner = min(floor(pixel.xy) * 2.0 + 1.0, size - 0.5);
+    return store(fetch(corner / size));
 }

@@ -23,8 +23,8 @@ pub use focus::{
     perspective_light, point_light_faces, uniform_directional, LightFrustum,
 };
 pub use splits::{split_distances, SplitScheme};
-pub use technique::{ShadowBias, ShadowFilter, ShadowSettings, ShadowTechnique};
+pub use technique::{MomentPrecision, ShadowBias, ShadowFilter, ShadowSettings, ShadowTechnique};
 pub use vsm::{
     chebyshev_upper_bound, evsm_moments, evsm_visibility, evsm_warp, reduce_light_bleeding,
-    DEFAULT_BLEED_REDUCTION, DEFAULT_EVSM_EXPONENTS, DEFAULT_MIN_VARIANCE,
+    DEFAULT_BLEED_REDUCTION, DEFAULT_EVSM_EXPONENTS, DEFAULT_MIN_VARIANCE, HALF_EVSM_EXPONENTS,
 };

@@ -1,51 +1,72 @@
 //! Variance and exponential variance shadow maps on the GPU: the moment
-//! pass, the separable Gaussian prefilter (two compute passes) and the mip
-//! chain, so the forward shader can sample the moments with trilinear,
-//! anisotropic filtering and apply Chebyshev's bound.
+//! pass, the Gaussian prefilter (one fragment pass) and the mip
+//! chain, so the forward shader can sample the moments with trilinear
+//! filtering and apply Chebyshev's bound.
+//!
+//! The prefilter and the mips are fullscreen fragment passes that read
+//! through a bilinear sampler. Along each axis a (2r + 1)-tap Gaussian takes
+//! 2⌈r/2⌉ + 1 fetches, two neighbouring taps merged into one fetch between
+//! them, placed by their weights (the linear-sampling trick); the 2D kernel
+//! is the outer product, so the default 5×5 blur is 9 fetches in one pass.
+//! Any convex combination keeps E(x²) ≥ E(x)², so Chebyshev's bound stays
+//! valid. A mip texel is one fetch at the corner its four source texels
+//! share.
 
+use super::MomentPrecision;
 use crate::gpu::GpuContext;
+use crate::{Error, Result};
 use bytemuck::{Pod, Zeroable};
 
-/// The moment format: RG32Float (VSM) or RGBA32Float (EVSM) where 32-bit
-/// floats can be filtered (RGBA32Float for VSM on GL), else RGBA16Float
-/// with depth mapped to [-1, 1].
-pub fn moment_format(ctx: &GpuContext, evsm: bool) -> wgpu::TextureFormat {
-    // GLES has no two-channel float storage images.
-    let two_channel = ctx.summary.backend != "gl";
-    match (ctx.features.float32_filterable, evsm) {
-        (true, false) if two_channel => wgpu::TextureFormat::Rg32Float,
-        (true, false) => wgpu::TextureFormat::Rgba32Float,
-        (true, true) => wgpu::TextureFormat::Rgba32Float,
-        (false, _) => wgpu::TextureFormat::Rgba16Float,
-    }
+/// The moment format for `precision`: RG32Float (vsm) or RGBA32Float
+/// (evsm), else RGBA16Float (see [`MomentPrecision`]).
+pub fn moment_format(
+    ctx: &GpuContext,
+    evsm: bool,
+    precision: MomentPrecision,
+) -> Result<wgpu::TextureFormat> {
+    let f32_ok = ctx.features.float32_filterable;
+    let half = match precision {
+        MomentPrecision::Auto => !f32_ok,
+        MomentPrecision::F16 => true,
+        MomentPrecision::F32 if f32_ok => false,
+        MomentPrecision::F32 => {
+            return Err(Error::Unsupported(format!(
+                "32-bit moment maps on {} (no FLOAT32_FILTERABLE; use f16 or auto)",
+                ctx.summary.name
+            )))
+        }
+    };
+    Ok(match (half, evsm) {
+        (false, false) => wgpu::TextureFormat::Rg32Float,
+        (false, true) => wgpu::TextureFormat::Rgba32Float,
+        (true, _) => wgpu::TextureFormat::Rgba16Float,
+    })
 }
 
-fn wgsl_format(f: wgpu::TextureFormat) -> &'static str {
-    match f {
-        wgpu::TextureFormat::Rg32Float => "rg32float",
-        wgpu::TextureFormat::Rgba32Float => "rgba32float",
-        _ => "rgba16float",
-    }
+/// Whether vsm moments in `format` are stored split into two halves each.
+pub fn split_moments(format: wgpu::TextureFormat, evsm: bool) -> bool {
+    format == wgpu::TextureFormat::Rgba16Float && !evsm
 }
 
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
 struct MomentParams {
     exponents: [f32; 2],
-    signed_depth: u32,
+    split: u32,
     mode: u32,
 }
 
+/// Parameters of one blur or downsample pass, one 256-byte slot each.
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
-struct BlurParams {
-    direction: [i32; 2],
-    radius: i32,
+struct PassParams {
+    /// One texel of the source along the blur direction, in UV.
+    step: [f32; 2],
     layer: i32,
-    weights: [f32; 4],
-    weight4: f32,
-    _pad: [f32; 3],
+    _pad: i32,
 }
+
+const PARAM_STRIDE: u64 = 256;
 
 /// Normalised Gaussian weights for offsets 0..=radius (σ = radius / 2, the
 /// usual choice for a kernel of 2·radius + 1 taps).
@@ -60,20 +81,82 @@ pub fn gaussian_weights(radius: u32) -> [f32; 5] {
     w.map(|x| x / total)
 }
 
+/// The bilinear fetches of a radius-`radius` Gaussian on one side of the
+/// centre, as (offset in texels, weight); the first is the centre itself.
+/// Taps k and k + 1 merge into one fetch at (k·w_k + (k+1)·w_{k+1}) /
+/// (w_k + w_{k+1}) with weight w_k + w_{k+1}.
+pub fn linear_taps(radius: u32) -> Vec<(f32, f32)> {
+    let r = radius.min(4) as usize;
+    let w = gaussian_weights(radius);
+    let mut taps = vec![(0.0, w[0])];
+    let mut k = 1;
+    while k <= r {
+        if k < r {
+            let sum = w[k] + w[k + 1];
+            taps.push(((k as f32 * w[k] + (k + 1) as f32 * w[k + 1]) / sum, sum));
+            k += 2;
+        } else {
+            taps.push((k as f32, w[k]));
+            k += 1;
+        }
+    }
+    taps
+}
+
+/// The prefilter shader for a radius, its taps as constants; `split`: the
+/// moments are stored as two halves each (see [`split_moments`]).
+pub fn blur_source(radius: u32, split: bool) -> String {
+    let taps = linear_taps(radius);
+    let mut offsets = [0f32; 3];
+    let mut weights = [0f32; 3];
+    for (i, (o, w)) in taps.iter().enumerate() {
+        offsets[i] = *o;
+        weights[i] = *w;
+    }
+    let list = |v: [f32; 3]| v.map(|x| format!("{x:?}")).join(", ");
+    include_str!("blur.wgsl")
+        .replace("TAP_COUNT", &taps.len().to_string())
+        .replace("TAP_OFFSETS", &list(offsets))
+        .replace("TAP_WEIGHTS", &list(weights))
+        .replace("SPLIT_VALUE", if split { "true" } else { "false" })
+}
+
+/// Moment maps of one size, format and layer count, with the bind groups
+/// of every blur and downsample pass, made once.
+pub(crate) struct MomentTargets {
+    pub size: u32,
+    pub layers: u32,
+    pub format: wgpu::TextureFormat,
+    pub moments: wgpu::Texture,
+    /// The unfiltered moments the moment pass renders.
+    raw: wgpu::Texture,
+    /// Per layer: the blur bind group.
+    blur: Vec<wgpu::BindGroup>,
+    /// Per layer: downsample bind groups, mip 1 upwards.
+    mips: Vec<Vec<wgpu::BindGroup>>,
+    _params: wgpu::Buffer,
+}
+
 pub(crate) struct MomentPipelines {
     pub format: wgpu::TextureFormat,
+    /// Moments stored as two halves each ([`split_moments`]).
+    pub split: bool,
     raster: wgpu::RenderPipeline,
     params_bg: wgpu::BindGroup,
     params: wgpu::Buffer,
-    blur: wgpu::ComputePipeline,
-    downsample: wgpu::ComputePipeline,
-    compute_layout: wgpu::BindGroupLayout,
+    /// Blur pipelines by radius.
+    blur: std::collections::HashMap<u32, wgpu::RenderPipeline>,
+    filter_layout: wgpu::PipelineLayout,
+    filter_bind_layout: wgpu::BindGroupLayout,
+    downsample: wgpu::RenderPipeline,
+    sampler: wgpu::Sampler,
 }
 
 impl MomentPipelines {
     pub fn new(
         ctx: &GpuContext,
         format: wgpu::TextureFormat,
+        split: bool,
         view_layout: &wgpu::BindGroupLayout,
         object_layout: &wgpu::BindGroupLayout,
     ) -> Self {
@@ -145,14 +228,14 @@ impl MomentPipelines {
             multiview_mask: None,
             cache: None,
         });
-        let compute_layout = dev.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("moment blur layout"),
+        let filter_bind_layout = dev.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("moment filter layout"),
             entries: &[
                 wgpu::BindGroupLayoutEntry {
                     binding: 0,
-                    visibility: wgpu::ShaderStages::COMPUTE,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
                     ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
                         view_dimension: wgpu::TextureViewDimension::D2Array,
                         multisampled: false,
                     },
@@ -160,78 +243,145 @@ impl MomentPipelines {
                 },
                 wgpu::BindGroupLayoutEntry {
                     binding: 1,
-                    visibility: wgpu::ShaderStages::COMPUTE,
-                    ty: wgpu::BindingType::StorageTexture {
-                        access: wgpu::StorageTextureAccess::WriteOnly,
-                        format,
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                    },
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
                     count: None,
                 },
                 wgpu::BindGroupLayoutEntry {
                     binding: 2,
-                    visibility: wgpu::ShaderStages::COMPUTE,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
                     ty: wgpu::BindingType::Buffer {
                         ty: wgpu::BufferBindingType::Uniform,
                         has_dynamic_offset: false,
-                        min_binding_size: None,
+                        min_binding_size: wgpu::BufferSize::new(
+                            std::mem::size_of::<PassParams>() as u64
+                        ),
                     },
                     count: None,
                 },
             ],
         });
-        let blur_src = include_str!("blur.wgsl").replace("FORMAT", wgsl_format(format));
-        let blur_module = dev.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("moment blur shader"),
-            source: wgpu::ShaderSource::Wgsl(blur_src.into()),
-        });
-        let compute_pl = dev.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("moment blur layout"),
-            bind_group_layouts: &[Some(&compute_layout)],
+        let filter_layout = dev.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("moment filter layout"),
+            bind_group_layouts: &[Some(&filter_bind_layout)],
             immediate_size: 0,
         });
-        let compute = |entry: &str| {
-            dev.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some(entry),
-                layout: Some(&compute_pl),
-                module: &blur_module,
-                entry_point: Some(entry),
-                compilation_options: Default::default(),
-                cache: None,
-            })
-        };
+        let sampler = dev.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("moment filter sampler (bilinear)"),
+            address_mode_u: wgpu::AddressMode::ClampToEdge,
+            address_mode_v: wgpu::AddressMode::ClampToEdge,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        let downsample = filter_pipeline(ctx, &filter_layout, format, 0, split, "fs_downsample");
         MomentPipelines {
             format,
+            split,
             raster,
             params_bg,
             params,
-            blur: compute("cs_blur"),
-            downsample: compute("cs_downsample"),
-            compute_layout,
+            blur: Default::default(),
+            filter_layout,
+            filter_bind_layout,
+            downsample,
+            sampler,
+        }
+    }
+
+    fn blur_pipeline(&mut self, ctx: &GpuContext, radius: u32) -> &wgpu::RenderPipeline {
+        let (format, split, layout) = (self.format, self.split, &self.filter_layout);
+        self.blur
+            .entry(radius)
+            .or_insert_with(|| filter_pipeline(ctx, layout, format, radius, split, "fs_blur"))
+    }
+
+    /// Moment maps for `size`² × `layers`, with their pass bind groups.
+    pub fn targets(&self, ctx: &GpuContext, size: u32, layers: u32) -> MomentTargets {
+        let mips = 32 - size.leading_zeros();
+        let array =
+            |mips, label| super::pass::moment_array(ctx, size, layers, mips, self.format, label);
+        let (moments, raw) = (array(mips, "moment map"), array(1, "raw moments"));
+        let params = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("moment filter params"),
+            size: (layers * mips) as u64 * PARAM_STRIDE,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let mut slot = 0u64;
+        let mut bind = |src: &wgpu::TextureView, step: [f32; 2], layer: u32| {
+            let p = PassParams {
+                step,
+                layer: layer as i32,
+                _pad: 0,
+            };
+            let offset = slot * PARAM_STRIDE;
+            slot += 1;
+            ctx.queue
+                .write_buffer(&params, offset, bytemuck::bytes_of(&p));
+            ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("moment filter bind group"),
+                layout: &self.filter_bind_layout,
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: wgpu::BindingResource::TextureView(src),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: wgpu::BindingResource::Sampler(&self.sampler),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 2,
+                        resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                            buffer: &params,
+                            offset,
+                            size: wgpu::BufferSize::new(std::mem::size_of::<PassParams>() as u64),
+                        }),
+                    },
+                ],
+            })
+        };
+        let texel = 1.0 / size as f32;
+        let raw_view = array_view(&raw, 0);
+        let mut blur = Vec::new();
+        let mut mip_groups = Vec::new();
+        for layer in 0..layers {
+            blur.push(bind(&raw_view, [texel, texel], layer));
+            let chain = (1..mips)
+                .map(|mip| bind(&array_view(&moments, mip - 1), [0.0, 0.0], layer))
+                .collect();
+            mip_groups.push(chain);
+        }
+        MomentTargets {
+            size,
+            layers,
+            format: self.format,
+            moments,
+            raw,
+            blur,
+            mips: mip_groups,
+            _params: params,
         }
     }
 
     /// Renders moments of every layer, blurs them and builds their mips.
     #[allow(clippy::too_many_arguments)]
     pub fn record(
-        &self,
+        &mut self,
         ctx: &GpuContext,
         enc: &mut wgpu::CommandEncoder,
-        moments: &wgpu::Texture,
-        scratch: &wgpu::Texture,
+        targets: &MomentTargets,
         depth: &wgpu::Texture,
         view_bind_group: &wgpu::BindGroup,
         view_stride: u64,
         evsm: Option<(f32, f32)>,
-        layers: u32,
         blur_radius: u32,
         draw: &dyn Fn(&mut wgpu::RenderPass<'_>),
-        mut compute_timer: Option<wgpu::ComputePassTimestampWrites<'_>>,
     ) {
-        let signed = self.format == wgpu::TextureFormat::Rgba16Float && evsm.is_none();
         let p = MomentParams {
             exponents: evsm.map(|(a, b)| [a, b]).unwrap_or([0.0; 2]),
-            signed_depth: signed as u32,
+            split: self.split as u32,
             mode: if evsm.is_some() { 2 } else { 1 },
         };
         ctx.queue
@@ -248,29 +398,9 @@ impl MomentPipelines {
             b: far[2] as f64,
             a: far[3] as f64,
         };
-        let layers = layers.min(moments.depth_or_array_layers());
-        let size = moments.width();
-        let single = |t: &wgpu::Texture, layer: u32, mip: u32| {
-            t.create_view(&wgpu::TextureViewDescriptor {
-                dimension: Some(wgpu::TextureViewDimension::D2),
-                base_array_layer: layer,
-                array_layer_count: Some(1),
-                base_mip_level: mip,
-                mip_level_count: Some(1),
-                ..Default::default()
-            })
-        };
-        let array = |t: &wgpu::Texture, mip: u32| {
-            t.create_view(&wgpu::TextureViewDescriptor {
-                dimension: Some(wgpu::TextureViewDimension::D2Array),
-                base_mip_level: mip,
-                mip_level_count: Some(1),
-                ..Default::default()
-            })
-        };
-        for layer in 0..layers {
-            let color = single(moments, layer, 0);
-            let depth_view = single(depth, layer, 0);
+        for layer in 0..targets.layers {
+            let color = layer_view(&targets.raw, layer, 0);
+            let depth_view = layer_view(depth, layer, 0);
             let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("moment pass"),
                 color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -299,86 +429,133 @@ impl MomentPipelines {
             pass.set_bind_group(2, &self.params_bg, &[]);
             draw(&mut pass);
         }
-        let weights = gaussian_weights(blur_radius);
-        let mut dispatch = |enc: &mut wgpu::CommandEncoder,
-                            pipeline: &wgpu::ComputePipeline,
-                            src: wgpu::TextureView,
-                            dst: wgpu::TextureView,
-                            params: BlurParams,
-                            extent: u32| {
-            let buf = wgpu::util::DeviceExt::create_buffer_init(
-                &ctx.device,
-                &wgpu::util::BufferInitDescriptor {
-                    label: Some("blur params"),
-                    contents: bytemuck::bytes_of(&params),
-                    usage: wgpu::BufferUsages::UNIFORM,
-                },
+        let blur = self.blur_pipeline(ctx, blur_radius.min(4)).clone();
+        let run = |enc: &mut wgpu::CommandEncoder,
+                   pipeline: &wgpu::RenderPipeline,
+                   bind_group: &wgpu::BindGroup,
+                   target: wgpu::TextureView,
+                   label: &str| {
+            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some(label),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &target,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, bind_group, &[]);
+            pass.draw(0..3, 0..1);
+        };
+        for layer in 0..targets.layers {
+            let target = layer_view(&targets.moments, layer, 0);
+            run(
+                enc,
+                &blur,
+                &targets.blur[layer as usize],
+                target,
+                "moment blur",
             );
-            let bg = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("moment blur bind group"),
-                layout: &self.compute_layout,
-                entries: &[
-                    wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: wgpu::BindingResource::TextureView(&src),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 1,
-                        resource: wgpu::BindingResource::TextureView(&dst),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 2,
-                        resource: buf.as_entire_binding(),
-                    },
-                ],
-            });
-            let mut cp = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some("moment blur"),
-                timestamp_writes: compute_timer.take(),
-            });
-            cp.set_pipeline(pipeline);
-            cp.set_bind_group(0, &bg, &[]);
-            let groups = extent.div_ceil(8);
-            cp.dispatch_workgroups(groups, groups, 1);
-        };
-        let blur_params = |direction: [i32; 2], layer: u32| BlurParams {
-            direction,
-            radius: blur_radius.min(4) as i32,
-            layer: layer as i32,
-            weights: [weights[0], weights[1], weights[2], weights[3]],
-            weight4: weights[4],
-            _pad: [0.0; 3],
-        };
-        for layer in 0..layers {
-            if blur_radius > 0 {
-                dispatch(
-                    enc,
-                    &self.blur,
-                    array(moments, 0),
-                    single(scratch, layer, 0),
-                    blur_params([1, 0], layer),
-                    size,
-                );
-                dispatch(
-                    enc,
-                    &self.blur,
-                    array(scratch, 0),
-                    single(moments, layer, 0),
-                    blur_params([0, 1], layer),
-                    size,
-                );
+            for (i, bg) in targets.mips[layer as usize].iter().enumerate() {
+                let target = layer_view(&targets.moments, layer, i as u32 + 1);
+                run(enc, &self.downsample, bg, target, "moment mip");
             }
-            for mip in 1..moments.mip_level_count() {
-                let extent = (size >> mip).max(1);
-                dispatch(
-                    enc,
-                    &self.downsample,
-                    array(moments, mip - 1),
-                    single(moments, layer, mip),
-                    blur_params([0, 0], layer),
-                    extent,
-                );
+        }
+    }
+}
+
+/// A fullscreen pass of blur.wgsl writing `format`.
+fn filter_pipeline(
+    ctx: &GpuContext,
+    layout: &wgpu::PipelineLayout,
+    format: wgpu::TextureFormat,
+    radius: u32,
+    split: bool,
+    entry: &str,
+) -> wgpu::RenderPipeline {
+    let module = ctx
+        .device
+        .create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("moment filter shader"),
+            source: wgpu::ShaderSource::Wgsl(blur_source(radius, split).into()),
+        });
+    ctx.device
+        .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(entry),
+            layout: Some(layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_fullscreen"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: Default::default(),
+            depth_stencil: None,
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some(entry),
+                compilation_options: Default::default(),
+                targets: &[Some(format.into())],
+            }),
+            multiview_mask: None,
+            cache: None,
+        })
+}
+
+fn layer_view(t: &wgpu::Texture, layer: u32, mip: u32) -> wgpu::TextureView {
+    t.create_view(&wgpu::TextureViewDescriptor {
+        dimension: Some(wgpu::TextureViewDimension::D2),
+        base_array_layer: layer,
+        array_layer_count: Some(1),
+        base_mip_level: mip,
+        mip_level_count: Some(1),
+        ..Default::default()
+    })
+}
+
+fn array_view(t: &wgpu::Texture, mip: u32) -> wgpu::TextureView {
+    t.create_view(&wgpu::TextureViewDescriptor {
+        dimension: Some(wgpu::TextureViewDimension::D2Array),
+        base_mip_level: mip,
+        mip_level_count: Some(1),
+        ..Default::default()
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn linear_taps_reproduce_the_discrete_gaussian() {
+        for radius in 0..=4u32 {
+            let w = gaussian_weights(radius);
+            let taps = linear_taps(radius);
+            assert_eq!(taps.len(), radius as usize / 2 + radius as usize % 2 + 1);
+            // A bilinear fetch at offset o splits its weight between the
+            // texels floor(o) and floor(o) + 1; summing the fetches must give
+            // back the discrete weights.
+            let mut rebuilt = [0f32; 6];
+            for (o, wt) in &taps {
+                let k = o.floor() as usize;
+                let f = o - o.floor();
+                rebuilt[k] += wt * (1.0 - f);
+                rebuilt[k + 1] += wt * f;
             }
+            for k in 0..5 {
+                assert!((rebuilt[k] - w[k]).abs() < 1e-6, "radius {radius}, tap {k}");
+            }
+            let total: f32 = taps[0].1 + 2.0 * taps[1..].iter().map(|t| t.1).sum::<f32>();
+            assert!((total - 1.0).abs() < 1e-5);
         }
     }
 }

@@ -14,8 +14,8 @@ struct Object {
 struct MomentParams {
     // EVSM exponents (positive, negative); depth range mapping for VSM.
     exponents: vec2<f32>,
-    // 1: store depth mapped to [-1, 1] (16-bit formats), 0: [0, 1].
-    signed_depth: u32,
+    // 1: 16-bit vsm, each moment stored as a rounded half and its residual.
+    split: u32,
     mode: u32,
 }
 
@@ -36,6 +36,22 @@ fn vs_moments(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>) 
     return out;
 }
 
+// `x` rounded to the 11 significant bits of a half float, so that it and
+// the residual `x - round_half(x)` are both stored exactly enough in a
+// 16-bit channel (values below the smallest normal half round to 0).
+fn round_half(x: f32) -> f32 {
+    if abs(x) < 6.2e-5 {
+        return 0.0;
+    }
+    let unit = exp2(floor(log2(abs(x))) - 10.0);
+    return round(x / unit) * unit;
+}
+
+fn split_moments(m: vec2<f32>) -> vec4<f32> {
+    let high = vec2(round_half(m.x), round_half(m.y));
+    return vec4(high.x, m.x - high.x, high.y, m.y - high.y);
+}
+
 @fragment
 fn fs_moments(v: MomentVertex) -> @location(0) vec4<f32> {
     let depth = v.clip.z;
@@ -45,7 +61,10 @@ fn fs_moments(v: MomentVertex) -> @location(0) vec4<f32> {
         let neg = -exp(-moment.exponents.y * d);
         return vec4(pos, pos * pos, neg, neg * neg);
     }
-    let d = select(depth, depth * 2.0 - 1.0, moment.signed_depth != 0u);
-    return vec4(d, d * d, 0.0, 0.0);
+    let m = vec2(depth, depth * depth);
+    if moment.split != 0u {
+        return split_moments(m);
+    }
+    return vec4(m, 0.0, 0.0);
 }
 

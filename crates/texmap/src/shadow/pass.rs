@@ -37,7 +37,7 @@ pub struct ShadowUniform {
     bleed: f32,
     min_variance: f32,
     exponents: [f32; 2],
-    signed_depth: u32,
+    split_moments: u32,
     _pad: f32,
 }
 
@@ -76,8 +76,8 @@ pub struct ShadowPass {
     moment_sampler: wgpu::Sampler,
     object_layout: wgpu::BindGroupLayout,
     view_layout: wgpu::BindGroupLayout,
-    moment_pipelines: HashMap<wgpu::TextureFormat, super::moments::MomentPipelines>,
-    moment_maps: Option<(u32, u32, wgpu::TextureFormat, wgpu::Texture, wgpu::Texture)>,
+    moment_pipelines: HashMap<(wgpu::TextureFormat, bool), super::moments::MomentPipelines>,
+    moment_targets: Option<super::moments::MomentTargets>,
 }
 
 /// Layers to allocate for an array of `layers`: wgpu's GL backend guesses a
@@ -131,7 +131,7 @@ fn depth_array(ctx: &GpuContext, size: u32, layers: u32, label: &str) -> wgpu::T
     )
 }
 
-fn moment_array(
+pub(crate) fn moment_array(
     ctx: &GpuContext,
     size: u32,
     layers: u32,
@@ -145,7 +145,7 @@ fn moment_array(
         layers,
         mips,
         format,
-        wgpu::TextureUsages::STORAGE_BINDING,
+        wgpu::TextureUsages::empty(),
         label,
     )
 }
@@ -291,7 +291,7 @@ impl ShadowPass {
             object_layout: object_layout.clone(),
             view_layout,
             moment_pipelines: HashMap::new(),
-            moment_maps: None,
+            moment_targets: None,
             compare_linear: compare_sampler(
                 ctx,
                 wgpu::FilterMode::Linear,
@@ -339,27 +339,6 @@ impl ShadowPass {
                     cache: None,
                 })
         })
-    }
-
-    fn moment_textures(
-        &mut self,
-        ctx: &GpuContext,
-        size: u32,
-        layers: u32,
-        format: wgpu::TextureFormat,
-    ) -> (wgpu::Texture, wgpu::Texture) {
-        match &self.moment_maps {
-            Some((s, l, f, m, t)) if *s == size && *l == layers && *f == format => {
-                (m.clone(), t.clone())
-            }
-            _ => {
-                let mips = 32 - size.leading_zeros();
-                let m = moment_array(ctx, size, layers, mips, format, "moment map");
-                let t = moment_array(ctx, size, layers, 1, format, "moment blur scratch");
-                self.moment_maps = Some((size, layers, format, m.clone(), t.clone()));
-                (m, t)
-            }
-        }
     }
 
     fn map_texture(&mut self, ctx: &GpuContext, size: u32, layers: u32) -> wgpu::Texture {
@@ -473,23 +452,24 @@ impl ShadowPass {
             ShadowFilter::Vsm { blur, bleed } => (blur, bleed, None),
             ShadowFilter::Evsm { blur, bleed } => (blur, bleed, Some(())),
         };
-        if u.mode >= 3 && ctx.summary.backend == "gl" {
-            return Err(crate::Error::Unsupported(
-                "vsm and evsm on the GL backend (their prefiltered moments come out wrong there; use --backend vulkan)".into(),
-            ));
-        }
-        let moment_format =
-            (u.mode >= 3).then(|| super::moments::moment_format(ctx, evsm.is_some()));
+        let moment_format = match u.mode >= 3 {
+            true => Some(super::moments::moment_format(
+                ctx,
+                evsm.is_some(),
+                settings.moment_precision,
+            )?),
+            false => None,
+        };
         let exponents = match moment_format {
-            Some(wgpu::TextureFormat::Rgba16Float) => (5.0, 5.0),
+            Some(wgpu::TextureFormat::Rgba16Float) => super::HALF_EVSM_EXPONENTS,
             _ => super::DEFAULT_EVSM_EXPONENTS,
         };
+        let split = moment_format.is_some_and(|f| super::moments::split_moments(f, evsm.is_some()));
         u.kernel = kernel;
         u.bleed = bleed;
         u.min_variance = super::DEFAULT_MIN_VARIANCE;
         u.exponents = [exponents.0, exponents.1];
-        u.signed_depth =
-            (moment_format == Some(wgpu::TextureFormat::Rgba16Float) && evsm.is_none()) as u32;
+        u.split_moments = split as u32;
         u.layers = layers;
         u.debug_splits = settings.debug_splits as u32;
         u.normal_offset = settings.bias.normal_offset;
@@ -573,30 +553,37 @@ impl ShadowPass {
         let Some(format) = moment_format else {
             return Ok((self.bind_group(ctx, &map, &self.dummy_moments), info));
         };
-        let (moments, scratch) = self.moment_textures(ctx, res, layers, format);
-        if !self.moment_pipelines.contains_key(&format) {
-            let p = super::moments::MomentPipelines::new(
-                ctx,
-                format,
-                &self.view_layout,
-                &self.object_layout,
-            );
-            self.moment_pipelines.insert(format, p);
+        let pipelines = self
+            .moment_pipelines
+            .entry((format, split))
+            .or_insert_with(|| {
+                super::moments::MomentPipelines::new(
+                    ctx,
+                    format,
+                    split,
+                    &self.view_layout,
+                    &self.object_layout,
+                )
+            });
+        let fits = |t: &super::moments::MomentTargets| {
+            t.size == res && t.layers == layers && t.format == format
+        };
+        if !self.moment_targets.as_ref().is_some_and(fits) {
+            self.moment_targets = Some(pipelines.targets(ctx, res, layers));
         }
-        self.moment_pipelines[&format].record(
+        let targets = self.moment_targets.as_ref().expect("just made");
+        pipelines.record(
             ctx,
             enc,
-            &moments,
-            &scratch,
+            targets,
             &map,
             &self.view_bind_group,
             VIEW_STRIDE,
             evsm.map(|_| exponents),
-            layers,
             kernel / 2,
             draw,
-            None,
         );
+        let moments = targets.moments.clone();
         Ok((self.bind_group(ctx, &map, &moments), info))
     }
 }

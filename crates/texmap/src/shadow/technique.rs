@@ -5,7 +5,7 @@
 //! | `basic` | 1 depth pass, 1 tap | aliasing (jagged edges) where texels are large on screen | Williams 1978 |
 //! | `pcf` | 1 depth pass, k² bilinear compare taps | soft but uniform-width edges; kernel widens acne margins | Reeves et al. 1987 |
 //! | `pssm` | one depth pass per split, 1 tap (`+pcf`: k² taps) | seams at split borders | Zhang et al. 2006 |
-//! | `vsm` | moment pass + 2 blur passes + mips, 1 filtered tap | light bleeding where occluders overlap | Donnelly & Lauritzen 2006 |
+//! | `vsm` | moment pass, one prefilter pass (9 bilinear fetches for 5×5) and mips, 1 trilinear tap | light bleeding where occluders overlap | Donnelly & Lauritzen 2006 |
 //! | `evsm` | as `vsm` with 4 moments | far less bleeding; overflow limits the exponents | Lauritzen & McCool 2008 |
 
 use super::splits::SplitScheme;
@@ -155,6 +155,38 @@ pub struct ShadowSettings {
     pub stabilize: bool,
     /// Colour pixels by split (pssm debug view).
     pub debug_splits: bool,
+    /// Storage of vsm and evsm moments.
+    pub moment_precision: MomentPrecision,
+}
+
+/// How variance shadow maps store their moments.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum MomentPrecision {
+    /// 32-bit floats where the adapter can filter them, else 16-bit.
+    #[default]
+    Auto,
+    /// RG32Float (vsm) or RGBA32Float (evsm); needs FLOAT32_FILTERABLE.
+    F32,
+    /// RGBA16Float, half the memory of `F32` for evsm. vsm keeps each moment
+    /// as a sum of two halves (a rounded value and its residual), which
+    /// filters linearly and keeps about 22 bits; evsm uses all four channels
+    /// for its two warps, so its exponents drop from 40 to 5.
+    F16,
+}
+
+impl std::str::FromStr for MomentPrecision {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "auto" => Ok(MomentPrecision::Auto),
+            "f32" => Ok(MomentPrecision::F32),
+            "f16" => Ok(MomentPrecision::F16),
+            _ => Err(Error::param(
+                "moment precision",
+                format!("'{s}' is not auto, f32 or f16"),
+            )),
+        }
+    }
 }
 
 impl ShadowSettings {
@@ -165,6 +197,7 @@ impl ShadowSettings {
             bias: ShadowBias::default(),
             stabilize: false,
             debug_splits: false,
+            moment_precision: MomentPrecision::Auto,
         }
     }
 
@@ -193,6 +226,22 @@ impl ShadowSettings {
                 return Err(Error::param(
                     "pcf kernel",
                     format!("{kernel} is not 1, 3, 5 or 7"),
+                ));
+            }
+        }
+        if let ShadowFilter::Vsm { blur, bleed } | ShadowFilter::Evsm { blur, bleed } =
+            self.technique.filter
+        {
+            if !matches!(blur, 1 | 3 | 5 | 7 | 9) {
+                return Err(Error::param(
+                    "vsm blur",
+                    format!("{blur} is not 1, 3, 5, 7 or 9"),
+                ));
+            }
+            if !(0.0..1.0).contains(&bleed) {
+                return Err(Error::param(
+                    "bleed reduction",
+                    format!("{bleed} is not in [0, 1)"),
                 ));
             }
         }

@@ -23,8 +23,12 @@ pub const DEFAULT_BLEED_REDUCTION: f32 = 0.2;
 
 /// The default EVSM warp exponents (c⁺, c⁻) for 32-bit float moment textures:
 /// e^(2·40) ≈ 5.5e34 still fits f32 (max 3.4e38) for the second moment.
-/// 16-bit float targets need about (5, 5).
+/// 16-bit float targets use [`HALF_EVSM_EXPONENTS`].
 pub const DEFAULT_EVSM_EXPONENTS: (f32, f32) = (40.0, 5.0);
+
+/// EVSM exponents for 16-bit float moments: e^(2·5) ≈ 2.2e4 stays well
+/// inside half floats (max 65504) for the second moment.
+pub const HALF_EVSM_EXPONENTS: (f32, f32) = (5.0, 5.0);
 
 /// The largest exponent whose second moment e^(2c) stays finite in f32;
 /// [`evsm_warp`] clamps both exponents to [0, this].

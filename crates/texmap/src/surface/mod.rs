@@ -426,16 +426,35 @@ mod tests {
     }
 
     #[test]
-    fn shadow_depth_shader_validates_with_naga() {
-        let src = include_str!("../shadow/depth.wgsl");
-        let module = naga::front::wgsl::parse_str(src)
-            .unwrap_or_else(|e| panic!("{}", e.emit_to_string(src)));
-        naga::valid::Validator::new(
-            naga::valid::ValidationFlags::all(),
-            naga::valid::Capabilities::empty(),
-        )
-        .validate(&module)
-        .unwrap_or_else(|e| panic!("{}", e.emit_to_string(src)));
+    fn every_shadow_shader_validates_with_naga() {
+        let mut sources = vec![
+            (
+                "depth.wgsl".to_string(),
+                include_str!("../shadow/depth.wgsl").to_string(),
+            ),
+            (
+                "moments.wgsl".to_string(),
+                include_str!("../shadow/moments.wgsl").to_string(),
+            ),
+        ];
+        for radius in 0..=4 {
+            for split in [false, true] {
+                sources.push((
+                    format!("blur.wgsl, radius {radius}, split {split}"),
+                    crate::shadow::moments::blur_source(radius, split),
+                ));
+            }
+        }
+        for (name, src) in sources {
+            let module = naga::front::wgsl::parse_str(&src)
+                .unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(&src)));
+            naga::valid::Validator::new(
+                naga::valid::ValidationFlags::all(),
+                naga::valid::Capabilities::empty(),
+            )
+            .validate(&module)
+            .unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(&src)));
+        }
     }
 
     #[test]
