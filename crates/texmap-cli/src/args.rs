@@ -65,6 +65,67 @@ pub fn parse_camera(s: &str) -> Result<(Vec3, Vec3), String> {
     Ok((e, t))
 }
 
+/// Intensity of the point and spot lights the command line makes: the
+/// irradiance of the default sun (2.5) at a twelfth of their range.
+fn punctual_intensity(range: f32) -> f32 {
+    2.5 * (range / 12.0).powi(2)
+}
+
+fn parse_range(s: Option<&str>, whole: &str) -> Result<f32, String> {
+    match s {
+        None => Ok(100.0),
+        Some(r) => match r.trim().parse::<f32>() {
+            Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+            _ => Err(format!("'{whole}': the range must be a finite number > 0")),
+        },
+    }
+}
+
+/// `PX,PY,PZ[:RANGE]`: a white point light (range 100 by default).
+pub fn parse_point_light(s: &str) -> Result<texmap::scene::Light, String> {
+    let mut parts = s.split(':');
+    let position = parse_vec3(parts.next().unwrap_or(""))?;
+    let range = parse_range(parts.next(), s)?;
+    if parts.next().is_some() {
+        return Err(format!("'{s}' is not PX,PY,PZ[:RANGE]"));
+    }
+    Ok(texmap::scene::Light::Point {
+        position,
+        color: Vec3::splat(punctual_intensity(range)),
+        range,
+    })
+}
+
+/// `PX,PY,PZ:TX,TY,TZ:DEGREES[:RANGE]`: a white spot light at P aimed at T
+/// with a cone of half-angle DEGREES (0 < DEGREES ≤ 90).
+pub fn parse_spot_light(s: &str) -> Result<texmap::scene::Light, String> {
+    let form = || format!("'{s}' is not PX,PY,PZ:TX,TY,TZ:DEGREES[:RANGE]");
+    let parts: Vec<&str> = s.split(':').collect();
+    if !(3..=4).contains(&parts.len()) {
+        return Err(form());
+    }
+    let (position, target) = (parse_vec3(parts[0])?, parse_vec3(parts[1])?);
+    if (target - position).length_squared() < 1e-12 {
+        return Err(format!("'{s}': the spot's position and target must differ"));
+    }
+    let angle = match parts[2].trim().parse::<f32>() {
+        Ok(a) if a > 0.0 && a <= 90.0 => a,
+        _ => {
+            return Err(format!(
+                "'{s}': the cone half-angle must be in (0, 90] degrees"
+            ))
+        }
+    };
+    let range = parse_range(parts.get(3).copied(), s)?;
+    Ok(texmap::scene::Light::spot_at(
+        position,
+        target,
+        angle,
+        punctual_intensity(range),
+        range,
+    ))
+}
+
 /// A non-negative finite number.
 pub fn parse_scale(s: &str) -> Result<f32, String> {
     match s.parse::<f32>() {

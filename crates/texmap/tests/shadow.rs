@@ -6,7 +6,7 @@ mod common;
 use texmap::eval::shadow::{evaluate, ShadowEval};
 use texmap::reference::golden;
 use texmap::render::{GpuScene, RenderSettings, Renderer};
-use texmap::scene::{BuiltinParams, BuiltinScene};
+use texmap::scene::{BuiltinParams, BuiltinScene, Light};
 use texmap::shadow::{MomentPrecision, ShadowFilter, ShadowSettings, ShadowTechnique, SplitScheme};
 use texmap::surface::SurfaceTechnique;
 
@@ -293,4 +293,110 @@ fn half_precision_moments_score_like_f32() {
         half[0].umbra_bleeding_pct,
         full[0].umbra_bleeding_pct
     );
+}
+
+/// A point and a spot light above and behind the camera, so city's
+/// pillars throw long shadows down the street: the lights of the point- and
+/// spot-light tests.
+fn punctual_lights() -> [(&'static str, Light); 2] {
+    [
+        (
+            "point",
+            Light::Point {
+                position: glam::Vec3::new(10.0, 12.0, 5.0),
+                color: glam::Vec3::splat(250.0),
+                range: 120.0,
+            },
+        ),
+        (
+            "spot",
+            Light::spot_at(
+                glam::Vec3::new(10.0, 12.0, 5.0),
+                glam::Vec3::new(0.0, 0.0, -25.0),
+                35.0,
+                250.0,
+                120.0,
+            ),
+        ),
+    ]
+}
+
+/// basic, pcf and vsm (and evsm) take point and spot lights through
+/// perspective light frusta (six cube faces for a point light), and agree
+/// with the ray-traced shadows; pssm is left out for them.
+#[test]
+fn point_and_spot_shadows_match_ray_traced_ones() {
+    let Some((ctx, _guard)) = common::gpu() else {
+        return;
+    };
+    let scene = BuiltinScene::City.build(&BuiltinParams::default());
+    for (name, light) in punctual_lights() {
+        let settings = ShadowEval {
+            width: 640,
+            height: 360,
+            techniques: ["basic", "pcf", "vsm", "evsm", "pssm"]
+                .map(technique)
+                .to_vec(),
+            repeats: 1,
+            ..Default::default()
+        };
+        let rows = evaluate(ctx, &scene, scene.camera.unwrap(), light, &settings, |_| {}).unwrap();
+        assert_eq!(rows.len(), 4, "{name}: pssm should be skipped");
+        for r in &rows {
+            println!(
+                "{name} {}: {} texels in {} layers, misclassified {:.2}% of which the reference shadows {:.2}%",
+                r.technique, r.texels, r.layers, r.misclassified_pct, r.reference_shadowed_pct
+            );
+            assert_eq!(r.layers, if name == "point" { 6 } else { 1 });
+            assert!(
+                r.reference_shadowed_pct > 3.0,
+                "{name}: too little shadow in view to test ({:.2}%)",
+                r.reference_shadowed_pct
+            );
+            // Nearly every shadowed pixel is found. The excess shadow (about
+            // 3-4% of pixels here, at the tips of the pillars' shadows, the
+            // same at 1024² and 4096²) is an open bug, bounded here.
+            assert!(
+                r.false_lit_pct <= 0.5 && r.misclassified_pct <= 5.0,
+                "{name} {}: misclassified {:.2}%, false lit {:.2}% (reference shadows {:.2}%)",
+                r.technique,
+                r.misclassified_pct,
+                r.false_lit_pct,
+                r.reference_shadowed_pct
+            );
+        }
+    }
+}
+
+#[test]
+fn golden_point_and_spot_shadows_city() {
+    let Some((ctx, _guard)) = common::gpu() else {
+        return;
+    };
+    let scene = BuiltinScene::City.build(&BuiltinParams {
+        texture_size: 256,
+        ..BuiltinParams::default()
+    });
+    let mut renderer = Renderer::new(ctx);
+    let gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();
+    let mut failures = Vec::new();
+    for (light_name, light) in punctual_lights() {
+        for name in ["basic", "pcf", "vsm"] {
+            let mut s =
+                RenderSettings::new(256, 256, SurfaceTechnique::Flat, scene.camera.unwrap());
+            s.lights = vec![light];
+            s.ambient = scene.ambient;
+            s.msaa = 4;
+            let mut sh = ShadowSettings::new(technique(name));
+            sh.resolution = 1024;
+            s.shadow = Some(sh);
+            let img = renderer.render(ctx, &gpu, &s).unwrap().color;
+            let file = format!("shadow-city-{light_name}-{name}");
+            match golden::check(&golden::default_dir(), &file, &img, GOLDEN_FLIP) {
+                Ok(p) => println!("{file}: mean FLIP {:.4}", p.mean_flip),
+                Err(e) => failures.push(e),
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -23,6 +23,13 @@ pub struct ShadowEvalArgs {
     /// Direction the sun travels (default: the scene's sun).
     #[arg(long, value_parser = crate::args::parse_direction)]
     pub light: Option<Vec3>,
+    /// A point light instead, PX,PY,PZ[:RANGE]; pssm rows are left out.
+    #[arg(long, value_parser = crate::args::parse_point_light, conflicts_with_all = ["light", "spot_light"])]
+    pub point_light: Option<texmap::scene::Light>,
+    /// A spot light instead, PX,PY,PZ:TX,TY,TZ:DEGREES[:RANGE]; pssm rows
+    /// are left out.
+    #[arg(long, value_parser = crate::args::parse_spot_light, conflicts_with_all = ["light", "point_light"])]
+    pub spot_light: Option<texmap::scene::Light>,
     /// Camera as EX,EY,EZ:TX,TY,TZ (default: the scene's).
     #[arg(long, value_parser = crate::args::parse_camera)]
     pub camera: Option<(Vec3, Vec3)>,
@@ -38,6 +45,10 @@ pub struct ShadowEvalArgs {
     /// vsm/evsm moment storage: auto, f32 or f16.
     #[arg(long, default_value = "auto")]
     pub moments: String,
+    /// Write an error map per technique into DIR (red: reference lit, green:
+    /// technique lit; pure red is false shadow, pure green false light).
+    #[arg(long, value_name = "DIR")]
+    pub error_maps: Option<std::path::PathBuf>,
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
@@ -82,6 +93,7 @@ fn run_shadow(a: ShadowEvalArgs) -> Result<()> {
         budget: a.shadow_res,
         repeats: a.repeats,
         moment_precision: a.moments.parse()?,
+        error_maps: a.error_maps.clone(),
         ..ShadowEval::default()
     };
     let mut rows = Vec::new();
@@ -89,6 +101,9 @@ fn run_shadow(a: ShadowEvalArgs) -> Result<()> {
         let aspect = a.size.0 as f32 / a.size.1 as f32;
         let camera = crate::args::pick_camera(&scene, a.camera.or(cam), aspect);
         let light = match a.light.or(sun) {
+            _ if a.point_light.or(a.spot_light).is_some() => {
+                a.point_light.or(a.spot_light).expect("just checked")
+            }
             Some(d) => texmap::scene::Light::sun(d, 2.5),
             None => scene
                 .lights

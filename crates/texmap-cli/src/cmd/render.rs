@@ -27,6 +27,13 @@ pub struct RenderArgs {
     /// Direction a directional light travels, DX,DY,DZ (replaces the scene's lights).
     #[arg(long, value_parser = parse_direction)]
     pub light: Option<Vec3>,
+    /// A point light instead, PX,PY,PZ[:RANGE] (range 100 by default).
+    #[arg(long, value_parser = crate::args::parse_point_light, conflicts_with_all = ["light", "spot_light"])]
+    pub point_light: Option<Light>,
+    /// A spot light instead, PX,PY,PZ:TX,TY,TZ:DEGREES[:RANGE] (position,
+    /// target, cone half-angle).
+    #[arg(long, value_parser = crate::args::parse_spot_light, conflicts_with_all = ["light", "point_light"])]
+    pub spot_light: Option<Light>,
     /// Height scale in world units (overrides the materials').
     #[arg(long, value_parser = parse_scale)]
     pub scale: Option<f32>,
@@ -69,6 +76,9 @@ pub fn run(a: RenderArgs) -> Result<()> {
     let mut settings = RenderSettings::new(w, h, technique, camera);
     settings.lights = match a.light {
         Some(d) => vec![Light::sun(d, 2.5)],
+        None if a.point_light.or(a.spot_light).is_some() => {
+            vec![a.point_light.or(a.spot_light).expect("just checked")]
+        }
         None if scene.lights.is_empty() => vec![Light::sun(Vec3::new(0.4, -0.6, -0.7), 2.5)],
         None => scene.lights.clone(),
     };

@@ -28,6 +28,8 @@ pub struct ShadowRow {
     /// Hard visibility (thresholded at 0.5) against the reference, over
     /// pixels whose surface faces the light.
     pub misclassified_pct: f64,
+    /// Pixels the reference has in shadow, of the same pixels.
+    pub reference_shadowed_pct: f64,
     pub false_lit_pct: f64,
     pub false_shadow_pct: f64,
     /// Pixels deep in the reference umbra (their 5×5 neighbourhood all
@@ -50,6 +52,11 @@ pub struct ShadowEval {
     pub repeats: u32,
     /// Moment storage of vsm and evsm.
     pub moment_precision: MomentPrecision,
+    /// Where to write one error map per technique: red is the reference
+    /// (255 lit, 0 shadowed, 80 not scored), green the technique's
+    /// visibility. Yellow and black agree; pure red is false shadow, pure
+    /// green false light.
+    pub error_maps: Option<std::path::PathBuf>,
 }
 
 impl Default for ShadowEval {
@@ -61,6 +68,7 @@ impl Default for ShadowEval {
             techniques: default_techniques(),
             repeats: 3,
             moment_precision: MomentPrecision::Auto,
+            error_maps: None,
         }
     }
 }
@@ -100,8 +108,9 @@ fn label(t: &ShadowTechnique) -> String {
     }
 }
 
-/// The reference per pixel: `None` where the camera ray misses or the
-/// surface faces away from the light, else whether the light reaches it.
+/// The reference per pixel: `None` where the camera ray misses, the surface
+/// faces away from the light or lies outside a point or spot light's range
+/// or cone, else whether the light reaches it.
 pub fn reference_visibility(
     scene: &Scene,
     camera: &Camera,
@@ -112,10 +121,6 @@ pub fn reference_visibility(
     let bvh = Bvh::build(scene);
     let aspect = width as f32 / height as f32;
     let clip_to_world = camera.world_to_clip(aspect).inverse();
-    let to_light = match light {
-        Light::Directional { direction, .. } => -direction.normalize(),
-        Light::Point { .. } => Vec3::ZERO,
-    };
     (0..width * height)
         .into_par_iter()
         .map(|i| {
@@ -137,11 +142,11 @@ pub fn reference_visibility(
             if n.dot(dir) > 0.0 {
                 n = -n;
             }
-            let facing = match light {
-                Light::Directional { .. } => n.dot(to_light) > 1e-3,
-                Light::Point { position, .. } => n.dot(*position - p) > 0.0,
+            let facing = match light.position() {
+                None => n.dot(-light_travel(light)) > 1e-3,
+                Some(position) => n.dot((position - p).normalize_or_zero()) > 1e-3,
             };
-            if !facing {
+            if !facing || !light.reaches(p) {
                 return None;
             }
             Some(bvh.point_lit(p, n, light))
@@ -150,6 +155,24 @@ pub fn reference_visibility(
 }
 
 /// Renders every technique and scores it against the reference.
+/// The settings of `t` within the texel budget: a point light's six cube
+/// faces share it as splits do.
+fn budgeted(t: &ShadowTechnique, settings: &ShadowEval, light: &Light) -> ShadowSettings {
+    let mut s = ShadowSettings::with_budget(*t, settings.budget);
+    if matches!(light, Light::Point { .. }) {
+        s.resolution = ((settings.budget as f32) / 6f32.sqrt()).floor().max(1.0) as u32;
+    }
+    s.moment_precision = settings.moment_precision;
+    s
+}
+
+fn light_travel(light: &Light) -> Vec3 {
+    match *light {
+        Light::Directional { direction, .. } => direction.normalize_or(Vec3::NEG_Y),
+        _ => Vec3::ZERO,
+    }
+}
+
 pub fn evaluate(
     ctx: &GpuContext,
     scene: &Scene,
@@ -158,11 +181,6 @@ pub fn evaluate(
     settings: &ShadowEval,
     mut progress: impl FnMut(&str),
 ) -> Result<Vec<ShadowRow>> {
-    if !matches!(light, Light::Directional { .. }) {
-        return Err(Error::Unsupported(
-            "eval shadow takes a directional light".into(),
-        ));
-    }
     if settings.budget == 0 || settings.budget > ctx.max_texture_dim() {
         return Err(Error::param(
             "shadow resolution",
@@ -173,6 +191,9 @@ pub fn evaluate(
             ),
         ));
     }
+    if let Some(dir) = &settings.error_maps {
+        crate::image_io::ensure_dir(dir)?;
+    }
     progress("ray tracing the reference");
     let reference = reference_visibility(scene, &camera, &light, settings.width, settings.height);
     let umbra = deep_umbra(&reference, settings.width, settings.height);
@@ -180,11 +201,15 @@ pub fn evaluate(
     let gpu = GpuScene::upload(ctx, &renderer, scene)?;
     let mut rows = Vec::new();
     for t in &settings.techniques {
+        if t.splits.is_some() && light.position().is_some() {
+            progress(&format!(
+                "{}: skipped (splits need a directional light)",
+                label(t)
+            ));
+            continue;
+        }
         progress(&label(t));
-        let sh = ShadowSettings {
-            moment_precision: settings.moment_precision,
-            ..ShadowSettings::with_budget(*t, settings.budget)
-        };
+        let sh = budgeted(t, settings, &light);
         let mut s = RenderSettings::new(
             settings.width,
             settings.height,
@@ -208,14 +233,37 @@ pub fn evaluate(
         times.sort_by(f64::total_cmp);
         out.gpu_ms = times.get(times.len() / 2).copied();
         let aux = out.aux.expect("aux requested");
+        if let Some(dir) = &settings.error_maps {
+            let (w, h) = (settings.width, settings.height);
+            let img = image::RgbaImage::from_fn(w, h, |x, y| {
+                let i = (y * w + x) as usize;
+                let v = if aux.covered(i) {
+                    aux.surface[i][3]
+                } else {
+                    0.0
+                };
+                let r = match reference[i] {
+                    Some(true) => 255,
+                    Some(false) => 0,
+                    None => 80,
+                };
+                image::Rgba([r, (v * 255.0) as u8, 0, 255])
+            });
+            let file = dir.join(format!(
+                "{}-{}.png",
+                scene.name,
+                label(t).replace([' ', '+'], "-")
+            ));
+            crate::image_io::save_png_atomic(&file, &img)?;
+        }
         let mut row = score(&reference, &umbra, |i| {
             aux.covered(i).then(|| aux.surface[i][3])
         });
         row.scene = scene.name.clone();
         row.technique = label(t);
-        row.texels = sh.texels();
+        row.texels = out.shadow.as_ref().map_or(sh.texels(), |i| i.texels);
         row.resolution = sh.resolution;
-        row.layers = t.layers();
+        row.layers = (row.texels / (sh.resolution as u64).pow(2)) as u32;
         row.gpu_ms = out.gpu_ms;
         rows.push(row);
     }
@@ -247,12 +295,14 @@ fn score(
     visibility: impl Fn(usize) -> Option<f32>,
 ) -> ShadowRow {
     let (mut n, mut false_lit, mut false_shadow) = (0usize, 0usize, 0usize);
+    let mut shadowed = 0usize;
     let (mut umbra_n, mut bleed) = (0usize, 0usize);
     for (i, r) in reference.iter().enumerate() {
         let (Some(lit), Some(v)) = (*r, visibility(i)) else {
             continue;
         };
         n += 1;
+        shadowed += !lit as usize;
         match (lit, v >= 0.5) {
             (true, false) => false_shadow += 1,
             (false, true) => false_lit += 1,
@@ -273,6 +323,7 @@ fn score(
         resolution: 0,
         layers: 0,
         misclassified_pct: pct(false_lit + false_shadow, n),
+        reference_shadowed_pct: pct(shadowed, n),
         false_lit_pct: pct(false_lit, n),
         false_shadow_pct: pct(false_shadow, n),
         umbra_bleeding_pct: pct(bleed, umbra_n),
@@ -323,10 +374,7 @@ pub fn compare_cost(
             );
             s.lights = vec![light];
             s.timing = true;
-            s.shadow = Some(ShadowSettings {
-                moment_precision: settings.moment_precision,
-                ..ShadowSettings::with_budget(*t, settings.budget)
-            });
+            s.shadow = Some(budgeted(t, settings, &light));
             s
         })
         .collect();

@@ -433,12 +433,12 @@ impl Bvh {
         let n = normal.normalize_or_zero();
         let (to_light, dist) = match *light {
             Light::Directional { direction, .. } => (-direction.normalize_or_zero(), f32::INFINITY),
-            Light::Point { position, .. } => {
+            Light::Point { position, .. } | Light::Spot { position, .. } => {
                 let d = position - point;
                 (d.normalize_or_zero(), d.length())
             }
         };
-        if n.dot(to_light) <= 0.0 {
+        if n.dot(to_light) <= 0.0 || !light.reaches(point) {
             return false;
         }
         let eps = self.shadow_epsilon();
@@ -455,8 +455,9 @@ impl Bvh {
     /// `1e-4` of the scene's diagonal) toward the light — for a directional
     /// light along `−direction` without limit, for a point light up to its
     /// position — finds no triangle (either face). Points whose normal faces
-    /// away from the light (N·L ≤ 0, also a zero normal) count as not lit,
-    /// whatever the geometry. Light colour and range are ignored. Exact up to
+    /// away from the light (N·L ≤ 0, also a zero normal), and points outside
+    /// a point or spot light's range or a spot's outer cone, count as not
+    /// lit, whatever the geometry. Light colour is ignored. Exact up to
     /// floating point and the ε offset; computed in parallel.
     ///
     /// Panics when `points` and `normals` differ in length.

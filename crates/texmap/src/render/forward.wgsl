@@ -5,10 +5,15 @@
 const MAX_LIGHTS: u32 = 4u;
 
 struct GpuLight {
-    // xyz: travel direction (directional) or position (point); w: 0 or 1.
+    // xyz: travel direction (directional) or position (point, spot); w: 0
+    // directional, 1 point, 2 spot.
     vector: vec4<f32>,
-    // rgb: colour * intensity; a: range (point lights).
+    // rgb: colour * intensity; a: range (point and spot lights).
     color: vec4<f32>,
+    // Spot lights: the direction it shines, cos(outer angle).
+    cone: vec4<f32>,
+    // Spot lights: x = 1 / (cos inner - cos outer).
+    cone_scale: vec4<f32>,
 }
 
 // Parameters of the height-field techniques (see `surface::SurfaceParams`).
@@ -91,7 +96,10 @@ struct ShadowParams {
     min_variance: f32,
     exponents: vec2<f32>,
     split_moments: u32,
-    _pad0: f32,
+    // Perspective lights: far plane, and position with kind in w (1 spot,
+    // 2 point; 0 directional).
+    light_far: f32,
+    light: vec4<f32>,
 }
 
 @group(3) @binding(0) var<uniform> shadow: ShadowParams;
@@ -149,9 +157,23 @@ fn shadow_visibility(p: vec3<f32>, n: vec3<f32>, view_depth: f32) -> f32 {
     if shadow.mode == 0u {
         return 1.0;
     }
-    let layer = shadow_layer(view_depth);
-    let texel = shadow.texel_world[layer / 4u][layer % 4u];
-    let q = shadow.world_to_clip[layer] * vec4(p + n * (shadow.normal_offset * texel), 1.0);
+    let kind = u32(shadow.light.w);
+    var layer = 0u;
+    var texel = 0.0;
+    if kind == 0u {
+        layer = shadow_layer(view_depth);
+        texel = shadow.texel_world[layer / 4u][layer % 4u];
+    } else {
+        // Perspective maps store texel width at distance 1; point lights
+        // pick the cube face of the direction (`focus::cube_face`).
+        let d = p - shadow.light.xyz;
+        if kind == 2u {
+            layer = cube_face(d);
+        }
+        texel = shadow.texel_world[layer / 4u][layer % 4u] * length(d);
+    }
+    let offset_p = p + n * (shadow.normal_offset * texel);
+    let q = shadow.world_to_clip[layer] * vec4(offset_p, 1.0);
     let ndc = q.xyz / q.w;
     let uv = vec2(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
     // Gradients for the moment map's trilinear filtering, taken while
@@ -161,8 +183,11 @@ fn shadow_visibility(p: vec3<f32>, n: vec3<f32>, view_depth: f32) -> f32 {
     if any(uv < vec2(0.0)) || any(uv > vec2(1.0)) || ndc.z > 1.0 {
         return 1.0;
     }
-    let depth = ndc.z;
+    var depth = ndc.z;
     if shadow.mode >= 3u {
+        if kind != 0u {
+            depth = distance(offset_p, shadow.light.xyz) / shadow.light_far;
+        }
         let m = textureSampleGrad(shadow_moments, moment_sampler, uv, layer, duvdx, duvdy);
         return moment_visibility(m, depth);
     }
@@ -186,6 +211,17 @@ fn shadow_visibility(p: vec3<f32>, n: vec3<f32>, view_depth: f32) -> f32 {
         }
     }
     return sum / weight;
+}
+
+fn cube_face(d: vec3<f32>) -> u32 {
+    let a = abs(d);
+    if a.x >= a.y && a.x >= a.z {
+        return select(1u, 0u, d.x > 0.0);
+    }
+    if a.y >= a.z {
+        return select(3u, 2u, d.y > 0.0);
+    }
+    return select(5u, 4u, d.z > 0.0);
 }
 
 fn split_tint(view_depth: f32) -> vec3<f32> {
@@ -351,6 +387,13 @@ fn light_contribution(l: GpuLight, p: vec3<f32>, n: vec3<f32>, to_eye: vec3<f32>
         let window = clamp(1.0 - ratio * ratio * ratio * ratio, 0.0, 1.0);
         radiance = radiance * window * window / dist2;
     }
+    if l.vector.w == 2.0 {
+        // glTF's KHR_lights_punctual cone: linear in the cosine from the
+        // outer to the inner angle, squared.
+        let cd = dot(l.cone.xyz, -to_light);
+        let a = clamp((cd - l.cone.w) * l.cone_scale.x, 0.0, 1.0);
+        radiance = radiance * a * a;
+    }
     let n_dot_l = dot(n, to_light);
     if n_dot_l <= 0.0 {
         return vec3(0.0);
@@ -425,7 +468,7 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
     }
     // The first light is the shadow-mapped one (when it is directional).
     var light0 = surf.self_shadow;
-    if frame.light_count > 0u && frame.lights[0].vector.w == 0.0 {
+    if frame.light_count > 0u {
         light0 = light0 * shadow_visibility(seen, s.normal, view_depth);
     }
     var color = frame.ambient.rgb * albedo;

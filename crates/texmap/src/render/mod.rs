@@ -41,6 +41,10 @@ struct GpuVertex {
 struct GpuLight {
     vector: [f32; 4],
     color: [f32; 4],
+    /// Spot lights: the unit direction it shines and cos(outer angle).
+    cone: [f32; 4],
+    /// Spot lights: 1 / (cos inner − cos outer).
+    cone_scale: [f32; 4],
 }
 
 #[repr(C)]
@@ -222,7 +226,19 @@ impl RenderSettings {
             ));
         }
         for l in &self.lights {
-            if let Light::Directional { direction, .. } = l {
+            if let Some(p) = l.position() {
+                let range = match l {
+                    Light::Point { range, .. } | Light::Spot { range, .. } => *range,
+                    Light::Directional { .. } => 1.0,
+                };
+                if !(p.is_finite() && range.is_finite() && range > 0.0) {
+                    return Err(Error::param(
+                        "light",
+                        "position must be finite and range finite and > 0",
+                    ));
+                }
+            }
+            if let Light::Spot { direction, .. } | Light::Directional { direction, .. } = l {
                 if !direction.is_finite() || direction.length_squared() < 1e-12 {
                     return Err(Error::param(
                         "light",
@@ -482,12 +498,8 @@ impl Renderer {
                 t.mark(&mut enc);
             }
         }
-        let sun = match settings.lights.first() {
-            Some(Light::Directional { direction, .. }) => Some(*direction),
-            _ => None,
-        };
-        let (shadow_bg, shadow_info) = match (settings.shadow, sun) {
-            (Some(sh), Some(direction)) => {
+        let (shadow_bg, shadow_info) = match (settings.shadow, settings.lights.first()) {
+            (Some(sh), Some(light)) => {
                 scene.set_shadow_offsets(ctx, settings.technique, settings.height_scale);
                 let writes = timer
                     .as_mut()
@@ -502,7 +514,7 @@ impl Renderer {
                     &settings.camera,
                     settings.width as f32 / settings.height as f32,
                     &scene.bounds,
-                    direction,
+                    light,
                     writes,
                     &draw,
                 )?;
@@ -671,6 +683,7 @@ fn frame_uniform(s: &RenderSettings) -> FrameUniform {
             Light::Directional { direction, color } => GpuLight {
                 vector: [direction.x, direction.y, direction.z, 0.0],
                 color: [color.x, color.y, color.z, 0.0],
+                ..GpuLight::zeroed()
             },
             Light::Point {
                 position,
@@ -679,7 +692,25 @@ fn frame_uniform(s: &RenderSettings) -> FrameUniform {
             } => GpuLight {
                 vector: [position.x, position.y, position.z, 1.0],
                 color: [color.x, color.y, color.z, range],
+                ..GpuLight::zeroed()
             },
+            Light::Spot {
+                position,
+                direction,
+                color,
+                range,
+                inner_angle,
+                outer_angle,
+            } => {
+                let d = direction.normalize_or(Vec3::NEG_Y);
+                let (cos_inner, cos_outer) = (inner_angle.cos(), outer_angle.cos());
+                GpuLight {
+                    vector: [position.x, position.y, position.z, 2.0],
+                    color: [color.x, color.y, color.z, range],
+                    cone: [d.x, d.y, d.z, cos_outer],
+                    cone_scale: [1.0 / (cos_inner - cos_outer).max(1e-3), 0.0, 0.0, 0.0],
+                }
+            }
         };
     }
     FrameUniform {

@@ -32,8 +32,9 @@
 //!   +Y up, `yfov`, `znear`, `zfar` (1000 when infinite). Its aspect ratio is
 //!   ignored (the viewport decides).
 //! - **Lights** (`KHR_lights_punctual`): directional lights travel along the
-//!   node's world -Z; point and spot lights become [`Light::Point`] at the
-//!   node's world origin (cone ignored) with `range` defaulting to 100. The
+//!   node's world -Z; point and spot lights stand at the node's world origin
+//!   with `range` defaulting to 100, spots shining down the node's -Z with
+//!   their cone angles (defaults 0 and π/4; 0 ≤ inner < outer ≤ π/2). The
 //!   colour is `color * scale(intensity)`, where `scale(i) = i` for
 //!   `i <= 20` and `i / 683` above: values above 20 are taken to be physical
 //!   photometric units (lux / candela, as Blender exports them with
@@ -492,16 +493,47 @@ fn make_light(
                 .normalize_or(Vec3::NEG_Z),
             color,
         }),
-        Checked::Valid(Type::Point | Type::Spot) => Ok(Light::Point {
+        Checked::Valid(Type::Point) => Ok(Light::Point {
             position: world.transform_point3(Vec3::ZERO),
             color,
-            range: l
-                .range
-                .filter(|r| r.is_finite() && *r > 0.0)
-                .unwrap_or(DEFAULT_LIGHT_RANGE),
+            range: light_range(l.range),
         }),
+        Checked::Valid(Type::Spot) => {
+            // glTF's defaults: inner 0, outer π/4; inner < outer ≤ π/2.
+            let (inner, outer) = l
+                .spot
+                .as_ref()
+                .map(|s| (s.inner_cone_angle, s.outer_cone_angle))
+                .unwrap_or((0.0, std::f32::consts::FRAC_PI_4));
+            if !(inner.is_finite()
+                && outer.is_finite()
+                && 0.0 <= inner
+                && inner < outer
+                && outer <= std::f32::consts::FRAC_PI_2)
+            {
+                return Err(format!(
+                    "spot cone angles {inner}, {outer} are not 0 <= inner < outer <= pi/2"
+                ));
+            }
+            Ok(Light::Spot {
+                position: world.transform_point3(Vec3::ZERO),
+                direction: world
+                    .transform_vector3(Vec3::NEG_Z)
+                    .normalize_or(Vec3::NEG_Z),
+                color,
+                range: light_range(l.range),
+                inner_angle: inner,
+                outer_angle: outer,
+            })
+        }
         Checked::Invalid => Err("invalid light type".into()),
     }
+}
+
+fn light_range(range: Option<f32>) -> f32 {
+    range
+        .filter(|r| r.is_finite() && *r > 0.0)
+        .unwrap_or(DEFAULT_LIGHT_RANGE)
 }
 
 // ---------------------------------------------------------------------------
@@ -1436,11 +1468,21 @@ mod tests {
             other => panic!("{other:?}"),
         }
         match scene.lights[1] {
-            Light::Point {
-                position, range, ..
+            Light::Spot {
+                position,
+                direction,
+                range,
+                inner_angle,
+                outer_angle,
+                ..
             } => {
                 assert!((position - Vec3::new(1.0, 0.0, 5.0)).length() < 1e-5);
+                assert!((direction - Vec3::NEG_Z).length() < 1e-5);
                 assert_eq!(range, 7.0);
+                assert_eq!(
+                    (inner_angle, outer_angle),
+                    (0.0, std::f32::consts::FRAC_PI_4)
+                );
             }
             other => panic!("{other:?}"),
         }

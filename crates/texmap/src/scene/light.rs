@@ -1,4 +1,4 @@
-//! Directional and point lights.
+//! Directional, point and spot lights.
 
 use glam::Vec3;
 
@@ -14,9 +14,73 @@ pub enum Light {
         color: Vec3,
         range: f32,
     },
+    /// A point light limited to a cone around `direction` (the way it
+    /// shines), fading from full at `inner_angle` to zero at `outer_angle`
+    /// (half-angles in radians, as in glTF's KHR_lights_punctual).
+    Spot {
+        position: Vec3,
+        direction: Vec3,
+        color: Vec3,
+        range: f32,
+        inner_angle: f32,
+        outer_angle: f32,
+    },
 }
 
 impl Light {
+    /// A white spot light at `position` aimed at `target`, with a cone of
+    /// half-angle `outer_deg` degrees (full intensity inside 80% of it).
+    pub fn spot_at(
+        position: Vec3,
+        target: Vec3,
+        outer_deg: f32,
+        intensity: f32,
+        range: f32,
+    ) -> Self {
+        let outer = outer_deg.to_radians();
+        Light::Spot {
+            position,
+            direction: (target - position).normalize_or(Vec3::NEG_Y),
+            color: Vec3::splat(intensity),
+            range,
+            inner_angle: outer * 0.8,
+            outer_angle: outer,
+        }
+    }
+
+    /// Where a point or spot light stands; `None` for a directional light.
+    pub fn position(&self) -> Option<Vec3> {
+        match *self {
+            Light::Directional { .. } => None,
+            Light::Point { position, .. } | Light::Spot { position, .. } => Some(position),
+        }
+    }
+
+    /// Whether light from a point or spot light reaches `p` at all (inside
+    /// its range and, for a spot, its outer cone). Always true for a
+    /// directional light.
+    pub fn reaches(&self, p: Vec3) -> bool {
+        match *self {
+            Light::Directional { .. } => true,
+            Light::Point {
+                position, range, ..
+            } => (p - position).length() < range,
+            Light::Spot {
+                position,
+                direction,
+                range,
+                outer_angle,
+                ..
+            } => {
+                let d = p - position;
+                let len = d.length();
+                len < range
+                    && len > 0.0
+                    && d.dot(direction.normalize_or(Vec3::NEG_Y)) / len > outer_angle.cos()
+            }
+        }
+    }
+
     /// A white directional light; `direction` need not be normalised.
     pub fn sun(direction: Vec3, intensity: f32) -> Self {
         Light::Directional {

@@ -274,6 +274,54 @@ pub fn point_light_faces(
     })
 }
 
+/// The cube face (index into [`point_light_faces`]) that holds direction
+/// `d` from a point light: its major axis, +X, −X, +Y, −Y, +Z, −Z; ties go
+/// to the earlier axis. `shadow_visibility` in forward.wgsl mirrors it.
+pub fn cube_face(d: Vec3) -> usize {
+    let a = d.abs();
+    if a.x >= a.y && a.x >= a.z {
+        if d.x > 0.0 {
+            0
+        } else {
+            1
+        }
+    } else if a.y >= a.z {
+        if d.y > 0.0 {
+            2
+        } else {
+            3
+        }
+    } else if d.z > 0.0 {
+        4
+    } else {
+        5
+    }
+}
+
+/// The depth range of a perspective shadow map from `position`: out to the
+/// farthest corner of `bounds` or `range`, whichever is nearer, and in to a
+/// thousandth of that (Depth32Float keeps ample precision at that ratio).
+pub fn perspective_range(position: Vec3, range: f32, bounds: &Aabb) -> (f32, f32) {
+    let mut far = if bounds.is_empty() {
+        range
+    } else {
+        bounds
+            .corners()
+            .iter()
+            .map(|c| (*c - position).length())
+            .fold(0.0, f32::max)
+    };
+    if range.is_finite() && range > 0.0 {
+        far = far.min(range);
+    }
+    let far = if far.is_finite() && far > 0.0 {
+        far
+    } else {
+        1.0
+    };
+    (far * 1e-3, far)
+}
+
 /// The camera's world_to_view, or a look along its forward direction from a
 /// finite eye with a safe up when the camera cannot give a finite one (eye
 /// equal to target, non-finite fields).
@@ -877,5 +925,32 @@ mod tests {
         assert!(point_light_faces(Vec3::INFINITY, f32::NAN, 0.0, 0)
             .iter()
             .all(|f| f.is_finite()));
+    }
+
+    #[test]
+    fn the_cube_face_chosen_holds_the_direction() {
+        let light = Vec3::new(1.0, 2.0, -3.0);
+        let faces = point_light_faces(light, 0.01, 100.0, 512);
+        let mut state = 12345u32;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 17;
+            state ^= state << 5;
+            state as f32 / u32::MAX as f32 * 2.0 - 1.0
+        };
+        for _ in 0..2000 {
+            let d = Vec3::new(next(), next(), next()) * 50.0;
+            if d.length() < 0.1 {
+                continue;
+            }
+            let ndc = faces[cube_face(d)].world_to_clip_point(light + d);
+            assert!(
+                ndc.x.abs() <= 1.0 + 1e-4
+                    && ndc.y.abs() <= 1.0 + 1e-4
+                    && (0.0..=1.0).contains(&ndc.z),
+                "{d} -> face {} at {ndc}",
+                cube_face(d)
+            );
+        }
     }
 }

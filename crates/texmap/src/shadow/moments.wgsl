@@ -3,6 +3,8 @@
 
 struct LightView {
     world_to_clip: mat4x4<f32>,
+    // Perspective lights: position and 1 / far (w = 0: directional).
+    light: vec4<f32>,
 }
 
 struct Object {
@@ -25,6 +27,7 @@ struct MomentParams {
 
 struct MomentVertex {
     @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
 }
 
 @vertex
@@ -32,7 +35,8 @@ fn vs_moments(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>) 
     let world = (object.model_to_world * vec4(position, 1.0)).xyz;
     let n = normalize((object.normal_to_world * vec4(normal, 0.0)).xyz + vec3(1e-12));
     var out: MomentVertex;
-    out.clip = light.world_to_clip * vec4(world + n * object.shadow_offset.x, 1.0);
+    out.world = world + n * object.shadow_offset.x;
+    out.clip = light.world_to_clip * vec4(out.world, 1.0);
     return out;
 }
 
@@ -54,7 +58,12 @@ fn split_moments(m: vec2<f32>) -> vec4<f32> {
 
 @fragment
 fn fs_moments(v: MomentVertex) -> @location(0) vec4<f32> {
-    let depth = v.clip.z;
+    // Directional lights: the map's depth. Perspective lights: distance to
+    // the light over far, linear in the distance as Chebyshev's bound wants.
+    var depth = v.clip.z;
+    if light.light.w > 0.0 {
+        depth = distance(v.world, light.light.xyz) * light.light.w;
+    }
     if moment.mode == 2u {
         let d = depth * 2.0 - 1.0;
         let pos = exp(moment.exponents.x * d);

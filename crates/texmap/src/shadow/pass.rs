@@ -9,13 +9,19 @@
 
 use super::{focus, split_distances, ShadowFilter, ShadowSettings};
 use crate::gpu::GpuContext;
-use crate::scene::{Aabb, Camera};
+use crate::scene::{Aabb, Camera, Light};
 use crate::Result;
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 use std::collections::HashMap;
 
 pub const MAX_LAYERS: usize = 8;
+/// A spot's shadow frustum is this much wider than its cone.
+const SPOT_FOV_MARGIN: f32 = 1.05;
+/// The widest spot frustum (170°): wider cones lose their rim.
+const SPOT_MAX_FOV: f32 = 2.967;
+/// Bytes of one light view: world_to_clip and (position, 1 / far).
+const VIEW_SIZE: u64 = 80;
 const VIEW_STRIDE: u64 = 256;
 pub const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
@@ -38,7 +44,9 @@ pub struct ShadowUniform {
     min_variance: f32,
     exponents: [f32; 2],
     split_moments: u32,
-    _pad: f32,
+    light_far: f32,
+    /// Perspective lights: position, and 1 spot / 2 point in w (0: directional).
+    light: [f32; 4],
 }
 
 impl ShadowUniform {
@@ -218,11 +226,11 @@ impl ShadowPass {
             label: Some("light view layout"),
             entries: &[wgpu::BindGroupLayoutEntry {
                 binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
                 ty: wgpu::BindingType::Buffer {
                     ty: wgpu::BufferBindingType::Uniform,
                     has_dynamic_offset: true,
-                    min_binding_size: wgpu::BufferSize::new(64),
+                    min_binding_size: wgpu::BufferSize::new(VIEW_SIZE),
                 },
                 count: None,
             }],
@@ -256,7 +264,7 @@ impl ShadowPass {
                 resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
                     buffer: &views,
                     offset: 0,
-                    size: wgpu::BufferSize::new(64),
+                    size: wgpu::BufferSize::new(VIEW_SIZE),
                 }),
             }],
         });
@@ -412,33 +420,64 @@ impl ShadowPass {
         camera: &Camera,
         aspect: f32,
         bounds: &Aabb,
-        light_direction: Vec3,
+        light: &Light,
         timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
         draw: &dyn Fn(&mut wgpu::RenderPass<'_>),
     ) -> Result<(wgpu::BindGroup, ShadowFrameInfo)> {
         settings.validate(ctx.max_texture_dim())?;
         let t = settings.technique;
-        let layers = t.layers();
         let res = settings.resolution;
         let (near, far) = view_range(camera, bounds);
         let cuts: Vec<f32> = match t.splits {
             Some((n, scheme)) => split_distances(near, far, n, scheme)?,
             None => vec![near, far],
         };
-        let frusta: Vec<focus::LightFrustum> = (0..layers as usize)
-            .map(|i| {
-                focus::focus_split(
-                    camera,
-                    aspect,
-                    cuts[i],
-                    cuts[i + 1],
-                    bounds,
-                    light_direction,
-                    res,
-                    settings.stabilize,
-                )
-            })
-            .collect();
+        if t.splits.is_some() && !matches!(light, Light::Directional { .. }) {
+            return Err(crate::Error::Unsupported(
+                "pssm with a point or spot light (splits follow a directional light; use basic, pcf, vsm or evsm)".into(),
+            ));
+        }
+        // (position, 1 / far, kind) of a perspective light; kind 0 is directional.
+        let mut perspective = (Vec3::ZERO, 0.0, 0u32);
+        let frusta: Vec<focus::LightFrustum> = match *light {
+            Light::Directional { direction, .. } => (0..t.layers() as usize)
+                .map(|i| {
+                    focus::focus_split(
+                        camera,
+                        aspect,
+                        cuts[i],
+                        cuts[i + 1],
+                        bounds,
+                        direction,
+                        res,
+                        settings.stabilize,
+                    )
+                })
+                .collect(),
+            Light::Spot {
+                position,
+                direction,
+                range,
+                outer_angle,
+                ..
+            } => {
+                let (near, far) = focus::perspective_range(position, range, bounds);
+                perspective = (position, far, 1);
+                // A little wider than the cone, so filters at its rim stay inside.
+                let fov = (2.0 * outer_angle * SPOT_FOV_MARGIN).min(SPOT_MAX_FOV);
+                vec![focus::perspective_light(
+                    position, direction, fov, near, far, res,
+                )]
+            }
+            Light::Point {
+                position, range, ..
+            } => {
+                let (near, far) = focus::perspective_range(position, range, bounds);
+                perspective = (position, far, 2);
+                focus::point_light_faces(position, near, far, res).to_vec()
+            }
+        };
+        let layers = frusta.len() as u32;
         let mut u = ShadowUniform::none();
         u.mode = match t.filter {
             ShadowFilter::Hard => 1,
@@ -471,6 +510,13 @@ impl ShadowPass {
         u.exponents = [exponents.0, exponents.1];
         u.split_moments = split as u32;
         u.layers = layers;
+        u.light = [
+            perspective.0.x,
+            perspective.0.y,
+            perspective.0.z,
+            perspective.2 as f32,
+        ];
+        u.light_far = perspective.1;
         u.debug_splits = settings.debug_splits as u32;
         u.normal_offset = settings.bias.normal_offset;
         u.resolution = res as f32;
@@ -486,6 +532,15 @@ impl ShadowPass {
             let off = i * VIEW_STRIDE as usize;
             view_bytes[off..off + 64]
                 .copy_from_slice(bytemuck::cast_slice(&f.world_to_clip.to_cols_array()));
+            // The moment pass stores distance / far for perspective lights.
+            let p = perspective.0;
+            let inv_far = if perspective.2 == 0 {
+                0.0
+            } else {
+                1.0 / perspective.1
+            };
+            view_bytes[off + 64..off + 80]
+                .copy_from_slice(bytemuck::cast_slice(&[p.x, p.y, p.z, inv_far]));
         }
         ctx.queue
             .write_buffer(&self.uniform, 0, bytemuck::bytes_of(&u));
@@ -548,7 +603,7 @@ impl ShadowPass {
         writes.take();
         let info = ShadowFrameInfo {
             split_far: cuts[1..].to_vec(),
-            texels: settings.texels(),
+            texels: res as u64 * res as u64 * layers as u64,
         };
         let Some(format) = moment_format else {
             return Ok((self.bind_group(ctx, &map, &self.dummy_moments), info));
