@@ -460,6 +460,42 @@ fn render_bad_input() {
         ),
         ("empty out path", vec!["--out", ""], 2, &["--out"]),
         (
+            "spot light aimed at itself",
+            vec!["--spot-light", "1,2,3:1,2,3:30"],
+            2,
+            &["--spot-light", "position and target must differ"],
+        ),
+        (
+            "spot cone too wide",
+            vec!["--spot-light", "0,5,0:0,0,0:120"],
+            2,
+            &["--spot-light", "(0, 90] degrees"],
+        ),
+        (
+            "point light with a zero range",
+            vec!["--point-light", "0,5,0:0"],
+            2,
+            &["--point-light", "range must be"],
+        ),
+        (
+            "point light and sun together",
+            vec!["--point-light", "0,5,0", "--light", "0,-1,0"],
+            2,
+            &["--point-light", "cannot be used with"],
+        ),
+        (
+            "pssm with a point light",
+            vec!["--point-light", "0,5,0", "--shadow", "pssm"],
+            1,
+            &["unsupported", "pssm with a point or spot light"],
+        ),
+        (
+            "bad moment precision",
+            vec!["--shadow", "vsm", "--moments", "f8"],
+            1,
+            &["'f8' is not auto, f32 or f16"],
+        ),
+        (
             "out path is a directory",
             vec!["--out", "sub"],
             1,

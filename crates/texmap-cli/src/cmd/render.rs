@@ -62,6 +62,11 @@ pub fn run(a: RenderArgs) -> Result<()> {
         bail!("invalid msaa: {} is not 1 or 4", a.msaa);
     }
     check_output(&a.out)?;
+    if shadow.is_some_and(|s| s.technique.splits.is_some())
+        && a.point_light.or(a.spot_light).is_some()
+    {
+        bail!("unsupported: pssm with a point or spot light (splits follow a directional light; use basic, pcf, vsm or evsm)");
+    }
     let mut params = BuiltinParams::default();
     if let Some((e, az)) = a.sun {
         params.sun_elevation_deg = e;
