@@ -74,7 +74,7 @@ impl Default for ShadowEval {
 }
 
 /// basic, pcf 3/5/7, pssm (3 practical splits, λ = 0.5), pssm+pcf, vsm,
-/// evsm and pssm+vsm (5×5 blur).
+/// evsm, pssm+vsm and pssm+evsm (5×5 blur).
 pub fn default_techniques() -> Vec<ShadowTechnique> {
     let pssm = Some((3, SplitScheme::Practical { lambda: 0.5 }));
     let mut v = vec![ShadowTechnique::BASIC];
@@ -92,7 +92,7 @@ pub fn default_techniques() -> Vec<ShadowTechnique> {
         filter: ShadowFilter::Pcf { kernel: 5 },
         splits: pssm,
     });
-    for name in ["vsm", "evsm", "pssm+vsm"] {
+    for name in ["vsm", "evsm", "pssm+vsm", "pssm+evsm"] {
         v.push(ShadowTechnique::parse(name).unwrap().unwrap());
     }
     v
