@@ -16,6 +16,10 @@ use crate::{Error, Result};
 use glam::{Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
+/// The least cosine between the GPU's and the reference's normals at a
+/// pixel for both to be taken as seeing the same surface.
+const SAME_SURFACE_COS: f32 = 0.8;
+
 /// One technique's row.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct ShadowRow {
@@ -26,7 +30,8 @@ pub struct ShadowRow {
     pub resolution: u32,
     pub layers: u32,
     /// Hard visibility (thresholded at 0.5) against the reference, over
-    /// pixels whose surface faces the light.
+    /// pixels whose surface faces the light (and is the surface the GPU
+    /// drew there).
     pub misclassified_pct: f64,
     /// Pixels the reference has in shadow, of the same pixels.
     pub reference_shadowed_pct: f64,
@@ -110,14 +115,15 @@ fn label(t: &ShadowTechnique) -> String {
 
 /// The reference per pixel: `None` where the camera ray misses, the surface
 /// faces away from the light or lies outside a point or spot light's range
-/// or cone, else whether the light reaches it.
+/// or cone, else whether the light reaches it, with the unit normal of the
+/// triangle hit (facing the camera).
 pub fn reference_visibility(
     scene: &Scene,
     camera: &Camera,
     light: &Light,
     width: u32,
     height: u32,
-) -> Vec<Option<bool>> {
+) -> Vec<Option<(bool, Vec3)>> {
     let bvh = Bvh::build(scene);
     let aspect = width as f32 / height as f32;
     let clip_to_world = camera.world_to_clip(aspect).inverse();
@@ -142,6 +148,9 @@ pub fn reference_visibility(
             if n.dot(dir) > 0.0 {
                 n = -n;
             }
+            // Back onto the triangle's plane: the ray parameter's rounding
+            // grows with the ray's length, the plane's with |p| only.
+            let p = p - n * (p - a).dot(n);
             let facing = match light.position() {
                 None => n.dot(-light_travel(light)) > 1e-3,
                 Some(position) => n.dot((position - p).normalize_or_zero()) > 1e-3,
@@ -149,7 +158,7 @@ pub fn reference_visibility(
             if !facing || !light.reaches(p) {
                 return None;
             }
-            Some(bvh.point_lit(p, n, light))
+            Some((bvh.point_lit(p, n, light), n))
         })
         .collect()
 }
@@ -196,7 +205,9 @@ pub fn evaluate(
     }
     progress("ray tracing the reference");
     let reference = reference_visibility(scene, &camera, &light, settings.width, settings.height);
-    let umbra = deep_umbra(&reference, settings.width, settings.height);
+    let reference_lit: Vec<Option<bool>> =
+        reference.iter().map(|r| r.map(|(lit, _)| lit)).collect();
+    let umbra = deep_umbra(&reference_lit, settings.width, settings.height);
     let mut renderer = Renderer::new(ctx);
     let gpu = GpuScene::upload(ctx, &renderer, scene)?;
     let mut rows = Vec::new();
@@ -242,7 +253,7 @@ pub fn evaluate(
                 } else {
                     0.0
                 };
-                let r = match reference[i] {
+                let r = match reference_lit[i] {
                     Some(true) => 255,
                     Some(false) => 0,
                     None => 80,
@@ -256,8 +267,14 @@ pub fn evaluate(
             ));
             crate::image_io::save_png_atomic(&file, &img)?;
         }
-        let mut row = score(&reference, &umbra, |i| {
-            aux.covered(i).then(|| aux.surface[i][3])
+        // Pixels where the GPU and the reference see different surfaces (at
+        // silhouettes, where rasterisation and the pixel-centre ray part
+        // ways) are not scored: their normals disagree.
+        let mut row = score(&reference_lit, &umbra, |i| {
+            let (_, normal) = reference[i]?;
+            let gpu_normal = Vec3::from_slice(&aux.normals[i][..3]);
+            (aux.covered(i) && gpu_normal.dot(normal) >= SAME_SURFACE_COS)
+                .then(|| aux.surface[i][3])
         });
         row.scene = scene.name.clone();
         row.technique = label(t);

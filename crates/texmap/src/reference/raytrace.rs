@@ -418,13 +418,19 @@ impl Bvh {
         best
     }
 
-    /// The ray offset used by [`Bvh::light_visibility`]: `1e-4` of the
-    /// scene's bounding-box diagonal.
-    pub fn shadow_epsilon(&self) -> f32 {
-        if self.bounds.is_empty() {
-            return 0.0;
-        }
-        1e-4 * self.bounds.extent().length()
+    /// The ray offset used by [`Bvh::light_visibility`] at `point`: `1e-5`
+    /// of the point's largest coordinate plus `1e-8` of the scene's
+    /// bounding-box diagonal. It follows f32's precision where the point is
+    /// (a few hundred ulps) rather than the scene's size: a fixed share of a
+    /// 4 km scene's diagonal lifts shadow rays by half a metre and shortens
+    /// every shadow.
+    pub fn shadow_epsilon(&self, point: Vec3) -> f32 {
+        let diagonal = if self.bounds.is_empty() {
+            0.0
+        } else {
+            self.bounds.extent().length()
+        };
+        1e-5 * point.abs().max_element() + 1e-8 * diagonal
     }
 
     /// Whether `light` reaches `point` on a surface with (outward) `normal`.
@@ -441,7 +447,7 @@ impl Bvh {
         if n.dot(to_light) <= 0.0 || !light.reaches(point) {
             return false;
         }
-        let eps = self.shadow_epsilon();
+        let eps = self.shadow_epsilon(point);
         let origin = point + n * eps + to_light * (0.1 * eps);
         // A point light: stop just short of the light (occluders behind it
         // do not count).
@@ -451,8 +457,8 @@ impl Bvh {
 
     /// For each receiver `points[i]` with outward surface normal
     /// `normals[i]`, whether `light` reaches it: a shadow ray from
-    /// `point + normal·ε + to_light·0.1ε` (ε = [`Bvh::shadow_epsilon`],
-    /// `1e-4` of the scene's diagonal) toward the light — for a directional
+    /// `point + normal·ε + to_light·0.1ε` (ε = [`Bvh::shadow_epsilon`]
+    /// at the point) toward the light — for a directional
     /// light along `−direction` without limit, for a point light up to its
     /// position — finds no triangle (either face). Points whose normal faces
     /// away from the light (N·L ≤ 0, also a zero normal), and points outside
