@@ -299,30 +299,8 @@ fn half_precision_moments_score_like_f32() {
     );
 }
 
-/// A point and a spot light above and behind the camera, so city's
-/// pillars throw long shadows down the street: the lights of the point- and
-/// spot-light tests.
 fn punctual_lights() -> [(&'static str, Light); 2] {
-    [
-        (
-            "point",
-            Light::Point {
-                position: glam::Vec3::new(10.0, 12.0, 5.0),
-                color: glam::Vec3::splat(250.0),
-                range: 120.0,
-            },
-        ),
-        (
-            "spot",
-            Light::spot_at(
-                glam::Vec3::new(10.0, 12.0, 5.0),
-                glam::Vec3::new(0.0, 0.0, -25.0),
-                35.0,
-                250.0,
-                120.0,
-            ),
-        ),
-    ]
+    texmap::scene::builtin::city_punctual_lights()
 }
 
 /// basic, pcf and vsm (and evsm) take point and spot lights through

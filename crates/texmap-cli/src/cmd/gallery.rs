@@ -358,8 +358,36 @@ fn shadow_section(
         }
         html.push_str("</tr>");
     }
-    html.push_str("</table>");
+    // Point and spot lights: the techniques that take them.
     let city = BuiltinScene::City.build(&params);
+    let city_gpu = GpuScene::upload(ctx, renderer, &city)?;
+    for (light_name, light) in texmap::scene::builtin::city_punctual_lights() {
+        let _ = write!(
+            html,
+            "<tr><th>city<br><small>{light_name} light</small></th>"
+        );
+        for name in SHADOWS {
+            let Some(t) = ShadowTechnique::parse(name)? else {
+                html.push_str("<td></td>");
+                continue;
+            };
+            if t.splits.is_some() {
+                html.push_str("<td><small>needs a directional light</small></td>");
+                continue;
+            }
+            let mut s = RenderSettings::new(w, h, SurfaceTechnique::Flat, city.camera.unwrap());
+            s.lights = vec![light];
+            s.ambient = city.ambient;
+            s.msaa = 4;
+            s.shadow = Some(ShadowSettings::new(t));
+            let img = renderer.render(ctx, &city_gpu, &s)?.color;
+            let file = format!("shadow-city-{light_name}-{}.png", name.replace('+', "-"));
+            crate::args::save_png(&out.join(&file), &img)?;
+            let _ = write!(html, "<td><a href=\"{file}\"><img src=\"{file}\"></a></td>");
+        }
+        html.push_str("<td></td></tr>");
+    }
+    html.push_str("</table>");
     let settings = texmap::eval::shadow::ShadowEval::default();
     let rows = texmap::eval::shadow::evaluate(
         ctx,
@@ -371,6 +399,23 @@ fn shadow_section(
     )?;
     let mut md = String::from("\n## Shadow techniques against ray-traced shadows\n\n`texmap eval shadow --scene city` (sun at 30°, camera near the ground, 960x540). Every technique has the same texel budget; the reference casts a ray per pixel through a BVH of the scene's triangles. Misclassified: hard visibility (thresholded at 0.5) against the reference, over pixels facing the sun.\n\n");
     md.push_str(&super::eval::shadow_table(&rows));
+    md.push_str("\nThe same under a point light (six cube faces sharing the budget) and a spot light above and behind the camera (`--point-light 10,12,5:120`, `--spot-light 10,12,5:0,0,-25:35:120`); pssm needs a directional light.\n\n");
+    let mut punctual = Vec::new();
+    for (light_name, light) in texmap::scene::builtin::city_punctual_lights() {
+        let mut r = texmap::eval::shadow::evaluate(
+            ctx,
+            &city,
+            city.camera.unwrap(),
+            light,
+            &settings,
+            |_| {},
+        )?;
+        for row in &mut r {
+            row.scene = format!("city, {light_name} light");
+        }
+        punctual.extend(r);
+    }
+    md.push_str(&super::eval::shadow_table(&punctual));
     // Cost at 1920x1080, side by side in one run.
     let pcf7 = ShadowTechnique {
         filter: texmap::shadow::ShadowFilter::Pcf { kernel: 7 },

@@ -406,6 +406,27 @@ fn funnel_deg(d: f32) -> f32 {
     FUNNEL_NEAR_DEG + (FUNNEL_FAR_DEG - FUNNEL_NEAR_DEG) * f
 }
 
+/// A point and a spot light above and behind `city`'s camera, so the
+/// pillars throw long shadows down the street (the point- and spot-light
+/// shadow tests, the gallery and the README use them).
+pub fn city_punctual_lights() -> [(&'static str, Light); 2] {
+    let position = Vec3::new(10.0, 12.0, 5.0);
+    [
+        (
+            "point",
+            Light::Point {
+                position,
+                color: Vec3::splat(250.0),
+                range: 120.0,
+            },
+        ),
+        (
+            "spot",
+            Light::spot_at(position, Vec3::new(0.0, 0.0, -25.0), 35.0, 250.0, 120.0),
+        ),
+    ]
+}
+
 /// Places the city's buildings and pillars.
 ///
 /// Distances from the camera are log-spaced from 1 m to 1 km, thinned out
