@@ -490,6 +490,24 @@ fn render_bad_input() {
             &["unsupported", "pssm with a point or spot light"],
         ),
         (
+            "bad vsm anisotropy",
+            vec!["--shadow", "vsm", "--vsm-anisotropy", "3"],
+            1,
+            &["3 is not 1, 2, 4, 8 or 16"],
+        ),
+        (
+            "split blend too wide",
+            vec!["--shadow", "pssm", "--split-blend", "0.7"],
+            1,
+            &["0.7 is not in [0, 0.5]"],
+        ),
+        (
+            "bad vsm blur",
+            vec!["--shadow", "vsm", "--vsm-blur", "4"],
+            1,
+            &["4 is not 1, 3, 5, 7 or 9"],
+        ),
+        (
             "bad moment precision",
             vec!["--shadow", "vsm", "--moments", "f8"],
             1,

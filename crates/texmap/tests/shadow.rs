@@ -379,3 +379,41 @@ fn golden_point_and_spot_shadows_city() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// Blending across split borders changes some pixels (those in the blend
+/// bands), far from all.
+#[test]
+fn split_blending_changes_some_pixels_not_all() {
+    let Some((ctx, _guard)) = common::gpu() else {
+        return;
+    };
+    let scene = BuiltinScene::City.build(&BuiltinParams::default());
+    let mut renderer = Renderer::new(ctx);
+    let gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();
+    let draw = |renderer: &mut Renderer, blend: f32| {
+        let mut s = RenderSettings::new(320, 180, SurfaceTechnique::Flat, scene.camera.unwrap());
+        s.lights = scene.lights.clone();
+        s.aux = true;
+        let mut sh = ShadowSettings::new(technique("pssm+pcf"));
+        sh.split_blend = blend;
+        s.shadow = Some(sh);
+        renderer.render(ctx, &gpu, &s).unwrap()
+    };
+    let sharp = draw(&mut renderer, 0.0);
+    let blended = draw(&mut renderer, 0.2);
+    let cuts = sharp.shadow.as_ref().unwrap().split_far.clone();
+    let (a, b) = (sharp.aux.unwrap(), blended.aux.unwrap());
+    let mut changed = 0;
+    for i in 0..a.surface.len() {
+        if (a.surface[i][3] - b.surface[i][3]).abs() > 1e-4 {
+            changed += 1;
+        }
+    }
+    let pixels = a.surface.len();
+    println!("split ends {cuts:?}: blending changed {changed} of {pixels} pixels");
+    assert!(changed > 0, "blending changed nothing");
+    assert!(
+        changed * 4 < pixels,
+        "blending changed {changed} of {pixels} pixels"
+    );
+}

@@ -92,6 +92,9 @@ pub struct ShadowArgs {
     /// VSM/EVSM Gaussian prefilter size: 1, 3, 5, 7 or 9 (default 5).
     #[arg(long)]
     pub vsm_blur: Option<u32>,
+    /// VSM/EVSM anisotropic filtering: 1 (trilinear, default), 2, 4, 8 or 16.
+    #[arg(long)]
+    pub vsm_anisotropy: Option<u16>,
     /// VSM/EVSM light-bleeding reduction in [0, 1) (default 0.2).
     #[arg(long)]
     pub bleed: Option<f32>,
@@ -105,6 +108,10 @@ pub struct ShadowArgs {
     /// pssm split scheme: uniform, log, practical or practical:LAMBDA.
     #[arg(long)]
     pub split_scheme: Option<String>,
+    /// pssm: fade each split into the next over this share of its depth
+    /// range (0 to 0.5; default 0, a sharp switch).
+    #[arg(long)]
+    pub split_blend: Option<f32>,
     /// Snap split frusta to texels so shadows do not swim.
     #[arg(long)]
     pub stabilize: bool,
@@ -163,8 +170,25 @@ impl ShadowArgs {
             s.moment_precision = m.parse()?;
         }
         s.resolution = self.shadow_res;
+        if let Some(a) = self.vsm_anisotropy {
+            if !matches!(
+                t.filter,
+                ShadowFilter::Vsm { .. } | ShadowFilter::Evsm { .. }
+            ) {
+                anyhow::bail!("invalid arguments: --vsm-anisotropy needs vsm or evsm");
+            }
+            s.vsm_anisotropy = a;
+        }
+        if let Some(b) = self.split_blend {
+            if t.splits.is_none() {
+                anyhow::bail!("invalid arguments: --split-blend needs a pssm technique");
+            }
+            s.split_blend = b;
+        }
         s.stabilize = self.stabilize;
         s.debug_splits = self.debug_splits;
+        // The adapter's size limit is checked when rendering.
+        s.validate(u32::MAX)?;
         Ok(Some(s))
     }
 }

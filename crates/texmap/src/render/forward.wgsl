@@ -100,6 +100,11 @@ struct ShadowParams {
     // 2 point; 0 directional).
     light_far: f32,
     light: vec4<f32>,
+    // Share of each split's depth range over which it fades into the next.
+    split_blend: f32,
+    _pad1: f32,
+    _pad2: f32,
+    _pad3: f32,
 }
 
 @group(3) @binding(0) var<uniform> shadow: ShadowParams;
@@ -151,52 +156,50 @@ fn shadow_layer(view_depth: f32) -> u32 {
     return layer;
 }
 
-// Visibility of the shadow-mapped light at `p` (1 = lit). The receiver is
-// moved along its normal by `normal_offset` texels first (normal-offset bias).
-fn shadow_visibility(p: vec3<f32>, n: vec3<f32>, view_depth: f32) -> f32 {
-    if shadow.mode == 0u {
-        return 1.0;
-    }
-    let kind = u32(shadow.light.w);
-    var layer = 0u;
-    var texel = 0.0;
-    if kind == 0u {
-        layer = shadow_layer(view_depth);
-        texel = shadow.texel_world[layer / 4u][layer % 4u];
-    } else {
-        // Perspective maps store texel width at distance 1; point lights
-        // pick the cube face of the direction (`focus::cube_face`).
-        let d = p - shadow.light.xyz;
-        if kind == 2u {
-            layer = cube_face(d);
-        }
-        texel = shadow.texel_world[layer / 4u][layer % 4u] * length(d);
+// Where a receiver falls in one layer of the shadow map.
+struct ShadowCoord {
+    uv: vec2<f32>,
+    // The depth to compare: the map's for depth maps and directional moment
+    // maps, distance / far for moment maps of perspective lights.
+    depth: f32,
+    inside: bool,
+}
+
+fn shadow_coord(p: vec3<f32>, n: vec3<f32>, layer: u32, kind: u32) -> ShadowCoord {
+    var texel = shadow.texel_world[layer / 4u][layer % 4u];
+    if kind != 0u {
+        // Perspective maps store texel width at distance 1.
+        texel = texel * distance(p, shadow.light.xyz);
     }
     let offset_p = p + n * (shadow.normal_offset * texel);
     let q = shadow.world_to_clip[layer] * vec4(offset_p, 1.0);
     let ndc = q.xyz / q.w;
-    let uv = vec2(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
-    // Gradients for the moment map's trilinear filtering, taken while
-    // control flow is still uniform.
-    let duvdx = dpdx(uv);
-    let duvdy = dpdy(uv);
-    if any(uv < vec2(0.0)) || any(uv > vec2(1.0)) || ndc.z > 1.0 {
+    var c: ShadowCoord;
+    c.uv = vec2(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
+    c.inside = all(c.uv >= vec2(0.0)) && all(c.uv <= vec2(1.0)) && ndc.z <= 1.0;
+    c.depth = ndc.z;
+    if shadow.mode >= 3u && kind != 0u {
+        c.depth = distance(offset_p, shadow.light.xyz) / shadow.light_far;
+    }
+    return c;
+}
+
+// Visibility from one layer; `duvdx`, `duvdy` are the gradients of `c.uv`
+// for the moment map's trilinear filtering.
+fn layer_visibility(c: ShadowCoord, layer: u32, duvdx: vec2<f32>, duvdy: vec2<f32>) -> f32 {
+    if !c.inside {
         return 1.0;
     }
-    var depth = ndc.z;
     if shadow.mode >= 3u {
-        if kind != 0u {
-            depth = distance(offset_p, shadow.light.xyz) / shadow.light_far;
-        }
-        let m = textureSampleGrad(shadow_moments, moment_sampler, uv, layer, duvdx, duvdy);
-        return moment_visibility(m, depth);
+        let m = textureSampleGrad(shadow_moments, moment_sampler, c.uv, layer, duvdx, duvdy);
+        return moment_visibility(m, c.depth);
     }
     if shadow.mode == 1u {
         // One nearest texel: the bilinear comparison at a texel centre weighs
         // that texel alone (GL allows one sampler per texture and no depth
         // textureLoad, so there is no separate nearest sampler).
-        let centre = (floor(uv * shadow.resolution) + 0.5) / shadow.resolution;
-        return textureSampleCompareLevel(shadow_map, shadow_bilinear, centre, layer, depth);
+        let centre = (floor(c.uv * shadow.resolution) + 0.5) / shadow.resolution;
+        return textureSampleCompareLevel(shadow_map, shadow_bilinear, centre, layer, c.depth);
     }
     // PCF: kernel x kernel bilinear comparison taps with tent weights.
     let r = i32(shadow.kernel / 2u);
@@ -206,11 +209,51 @@ fn shadow_visibility(p: vec3<f32>, n: vec3<f32>, view_depth: f32) -> f32 {
     for (var j = -r; j <= r; j = j + 1) {
         for (var i = -r; i <= r; i = i + 1) {
             let w = f32(r + 1 - abs(i)) * f32(r + 1 - abs(j));
-            sum = sum + w * textureSampleCompareLevel(shadow_map, shadow_bilinear, uv + vec2(f32(i), f32(j)) * step, layer, depth);
+            sum = sum + w * textureSampleCompareLevel(shadow_map, shadow_bilinear, c.uv + vec2(f32(i), f32(j)) * step, layer, c.depth);
             weight = weight + w;
         }
     }
     return sum / weight;
+}
+
+// Visibility of the shadow-mapped light at `p` (1 = lit). The receiver is
+// moved along its normal by `normal_offset` texels first (normal-offset
+// bias). Splits pick their layer by view depth and, with `split_blend`,
+// fade into the next split over the last part of their depth range; point
+// lights pick the cube face of the direction (`focus::cube_face`).
+fn shadow_visibility(p: vec3<f32>, n: vec3<f32>, view_depth: f32) -> f32 {
+    if shadow.mode == 0u {
+        return 1.0;
+    }
+    let kind = u32(shadow.light.w);
+    var layer = 0u;
+    if kind == 0u {
+        layer = shadow_layer(view_depth);
+    } else if kind == 2u {
+        layer = cube_face(p - shadow.light.xyz);
+    }
+    let c = shadow_coord(p, n, layer, kind);
+    // Gradients taken while control flow is still uniform.
+    let duvdx = dpdx(c.uv);
+    let duvdy = dpdy(c.uv);
+    var v = layer_visibility(c, layer, duvdx, duvdy);
+    if shadow.split_blend > 0.0 && shadow.layers > 1u {
+        let next = min(layer + 1u, shadow.layers - 1u);
+        let c2 = shadow_coord(p, n, next, kind);
+        let d2x = dpdx(c2.uv);
+        let d2y = dpdy(c2.uv);
+        let far = shadow.split_far[layer / 4u][layer % 4u];
+        var near = 0.0;
+        if layer > 0u {
+            near = shadow.split_far[(layer - 1u) / 4u][(layer - 1u) % 4u];
+        }
+        let band = max((far - near) * shadow.split_blend, 1e-6);
+        let w = clamp((view_depth - (far - band)) / band, 0.0, 1.0);
+        if next != layer && w > 0.0 {
+            v = mix(v, layer_visibility(c2, next, d2x, d2y), w);
+        }
+    }
+    return v;
 }
 
 fn cube_face(d: vec3<f32>) -> u32 {

@@ -47,6 +47,8 @@ pub struct ShadowUniform {
     light_far: f32,
     /// Perspective lights: position, and 1 spot / 2 point in w (0: directional).
     light: [f32; 4],
+    split_blend: f32,
+    _pad: [f32; 3],
 }
 
 impl ShadowUniform {
@@ -81,7 +83,8 @@ pub struct ShadowPass {
     dummy: wgpu::Texture,
     dummy_moments: wgpu::Texture,
     compare_linear: wgpu::Sampler,
-    moment_sampler: wgpu::Sampler,
+    /// Trilinear moment samplers by anisotropy clamp.
+    moment_samplers: HashMap<u16, wgpu::Sampler>,
     object_layout: wgpu::BindGroupLayout,
     view_layout: wgpu::BindGroupLayout,
     moment_pipelines: HashMap<(wgpu::TextureFormat, bool), super::moments::MomentPipelines>,
@@ -156,6 +159,21 @@ pub(crate) fn moment_array(
         wgpu::TextureUsages::empty(),
         label,
     )
+}
+
+/// The sampler of moment maps: trilinear, with anisotropic filtering up to
+/// `anisotropy` taps (1: none).
+fn moment_sampler(ctx: &GpuContext, anisotropy: u16) -> wgpu::Sampler {
+    ctx.device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some("moment sampler"),
+        address_mode_u: wgpu::AddressMode::ClampToEdge,
+        address_mode_v: wgpu::AddressMode::ClampToEdge,
+        mag_filter: wgpu::FilterMode::Linear,
+        min_filter: wgpu::FilterMode::Linear,
+        mipmap_filter: wgpu::MipmapFilterMode::Linear,
+        anisotropy_clamp: anisotropy,
+        ..Default::default()
+    })
 }
 
 fn compare_sampler(ctx: &GpuContext, filter: wgpu::FilterMode, label: &str) -> wgpu::Sampler {
@@ -286,16 +304,7 @@ impl ShadowPass {
                 wgpu::TextureFormat::Rgba16Float,
                 "no moment map",
             ),
-            moment_sampler: ctx.device.create_sampler(&wgpu::SamplerDescriptor {
-                label: Some("moment sampler (trilinear, anisotropic)"),
-                address_mode_u: wgpu::AddressMode::ClampToEdge,
-                address_mode_v: wgpu::AddressMode::ClampToEdge,
-                mag_filter: wgpu::FilterMode::Linear,
-                min_filter: wgpu::FilterMode::Linear,
-                mipmap_filter: wgpu::MipmapFilterMode::Linear,
-                anisotropy_clamp: 1,
-                ..Default::default()
-            }),
+            moment_samplers: HashMap::from([(1, moment_sampler(ctx, 1))]),
             object_layout: object_layout.clone(),
             view_layout,
             moment_pipelines: HashMap::new(),
@@ -364,7 +373,7 @@ impl ShadowPass {
     pub fn disabled(&self, ctx: &GpuContext) -> wgpu::BindGroup {
         ctx.queue
             .write_buffer(&self.uniform, 0, bytemuck::bytes_of(&ShadowUniform::none()));
-        self.bind_group(ctx, &self.dummy, &self.dummy_moments)
+        self.bind_group(ctx, &self.dummy, &self.dummy_moments, 1)
     }
 
     fn bind_group(
@@ -372,6 +381,7 @@ impl ShadowPass {
         ctx: &GpuContext,
         map: &wgpu::Texture,
         moments: &wgpu::Texture,
+        anisotropy: u16,
     ) -> wgpu::BindGroup {
         let view = map.create_view(&wgpu::TextureViewDescriptor {
             dimension: Some(wgpu::TextureViewDimension::D2Array),
@@ -403,7 +413,7 @@ impl ShadowPass {
                 },
                 wgpu::BindGroupEntry {
                     binding: 4,
-                    resource: wgpu::BindingResource::Sampler(&self.moment_sampler),
+                    resource: wgpu::BindingResource::Sampler(&self.moment_samplers[&anisotropy]),
                 },
             ],
         })
@@ -517,6 +527,7 @@ impl ShadowPass {
             perspective.2 as f32,
         ];
         u.light_far = perspective.1;
+        u.split_blend = settings.split_blend;
         u.debug_splits = settings.debug_splits as u32;
         u.normal_offset = settings.bias.normal_offset;
         u.resolution = res as f32;
@@ -606,7 +617,7 @@ impl ShadowPass {
             texels: res as u64 * res as u64 * layers as u64,
         };
         let Some(format) = moment_format else {
-            return Ok((self.bind_group(ctx, &map, &self.dummy_moments), info));
+            return Ok((self.bind_group(ctx, &map, &self.dummy_moments, 1), info));
         };
         let pipelines = self
             .moment_pipelines
@@ -639,7 +650,11 @@ impl ShadowPass {
             draw,
         );
         let moments = targets.moments.clone();
-        Ok((self.bind_group(ctx, &map, &moments), info))
+        let anisotropy = settings.vsm_anisotropy;
+        self.moment_samplers
+            .entry(anisotropy)
+            .or_insert_with(|| moment_sampler(ctx, anisotropy));
+        Ok((self.bind_group(ctx, &map, &moments, anisotropy), info))
     }
 }
 

@@ -157,6 +157,14 @@ pub struct ShadowSettings {
     pub debug_splits: bool,
     /// Storage of vsm and evsm moments.
     pub moment_precision: MomentPrecision,
+    /// pssm: the share of each split's depth range, at its far end, over
+    /// which it fades into the next split, hiding the seam; 0 (the
+    /// default) switches sharply. In [0, 0.5].
+    pub split_blend: f32,
+    /// vsm/evsm: anisotropic filtering of the moment map, up to this many
+    /// taps (1, 2, 4, 8 or 16; default 1, trilinear only). Sharper shadows
+    /// at grazing angles, for up to that many trilinear fetches per lookup.
+    pub vsm_anisotropy: u16,
 }
 
 /// How variance shadow maps store their moments.
@@ -198,6 +206,8 @@ impl ShadowSettings {
             stabilize: false,
             debug_splits: false,
             moment_precision: MomentPrecision::Auto,
+            split_blend: 0.0,
+            vsm_anisotropy: 1,
         }
     }
 
@@ -244,6 +254,18 @@ impl ShadowSettings {
                     format!("{bleed} is not in [0, 1)"),
                 ));
             }
+        }
+        if !matches!(self.vsm_anisotropy, 1 | 2 | 4 | 8 | 16) {
+            return Err(Error::param(
+                "vsm anisotropy",
+                format!("{} is not 1, 2, 4, 8 or 16", self.vsm_anisotropy),
+            ));
+        }
+        if !(0.0..=0.5).contains(&self.split_blend) {
+            return Err(Error::param(
+                "split blend",
+                format!("{} is not in [0, 0.5]", self.split_blend),
+            ));
         }
         if let Some((n, scheme)) = self.technique.splits {
             super::splits::split_distances(1.0, 2.0, n, scheme)?;
