@@ -457,14 +457,38 @@ fn shadow_section(
             pcf.technique, pcf.gpu_ms, shadow(pcf), vsm.technique, vsm.gpu_ms, shadow(vsm)
         );
     }
-    if let (Some(vsm), Some(evsm)) = (
-        rows.iter().find(|r| r.technique.starts_with("vsm")),
-        rows.iter().find(|r| r.technique.starts_with("evsm")),
-    ) {
+    let plates = texmap::scene::builtin::stacked_plates();
+    let bleed = texmap::eval::shadow::ShadowEval {
+        width: 640,
+        height: 360,
+        techniques: vec![
+            ShadowTechnique::parse("vsm")?.expect("vsm casts shadows"),
+            ShadowTechnique::parse("evsm")?.expect("evsm casts shadows"),
+        ],
+        repeats: 1,
+        ..Default::default()
+    };
+    let bleeding = texmap::eval::shadow::evaluate(
+        ctx,
+        &plates,
+        plates.camera.unwrap(),
+        plates.lights[0],
+        &bleed,
+        |_| {},
+    )?;
+    if let [vsm, evsm] = bleeding.as_slice() {
         let _ = writeln!(
             md,
-            "\n**Light bleeding:** umbra bleeding {:.2}% with vsm, {:.2}% with evsm.",
-            vsm.umbra_bleeding_pct, evsm.umbra_bleeding_pct
+            "\n**Light bleeding where occluders overlap** (`scene::builtin::stacked_plates`: a high plate over half of a low plate near the ground): umbra bleeding {:.2}% with vsm, {:.2}% with evsm. On city: {}.",
+            vsm.umbra_bleeding_pct,
+            evsm.umbra_bleeding_pct,
+            match (
+                rows.iter().find(|r| r.technique.starts_with("vsm")),
+                rows.iter().find(|r| r.technique.starts_with("evsm")),
+            ) {
+                (Some(v), Some(e)) => format!("{:.2}% and {:.2}%", v.umbra_bleeding_pct, e.umbra_bleeding_pct),
+                _ => "-".into(),
+            }
         );
     }
     if let (Some(basic), Some(pssm)) = (

@@ -97,7 +97,7 @@ struct ShadowParams {
     exponents: vec2<f32>,
     split_moments: u32,
     // Perspective lights: far plane, and position with kind in w (1 spot,
-    // 2 point; 0 directional).
+    // 2 point); directional lights: the unit direction toward the light, 0.
     light_far: f32,
     light: vec4<f32>,
     // Share of each split's depth range over which it fades into the next.
@@ -167,11 +167,17 @@ struct ShadowCoord {
 
 fn shadow_coord(p: vec3<f32>, n: vec3<f32>, layer: u32, kind: u32) -> ShadowCoord {
     var texel = shadow.texel_world[layer / 4u][layer % 4u];
+    var to_light = shadow.light.xyz;
     if kind != 0u {
         // Perspective maps store texel width at distance 1.
         texel = texel * distance(p, shadow.light.xyz);
+        to_light = normalize(shadow.light.xyz - p);
     }
-    let offset_p = p + n * (shadow.normal_offset * texel);
+    // Normal-offset bias (Holbert 2011), scaled by 1 - N.L: none on
+    // surfaces facing the light, where there is no acne to fight, full at
+    // grazing, where acne starts; less light leaks under occluders.
+    let cos_l = clamp(dot(n, to_light), 0.0, 1.0);
+    let offset_p = p + n * (shadow.normal_offset * texel * (1.0 - cos_l));
     let q = shadow.world_to_clip[layer] * vec4(offset_p, 1.0);
     let ndc = q.xyz / q.w;
     var c: ShadowCoord;

@@ -145,6 +145,8 @@ pub struct GpuScene {
     pub ambient: Vec3,
     /// World bounds of all instances (shadow maps are fitted to them).
     pub bounds: crate::scene::Aabb,
+    /// World bounds of each instance (splits focus on those they hold).
+    pub instance_bounds: Vec<crate::scene::Aabb>,
 }
 
 /// What to draw and how.
@@ -514,6 +516,7 @@ impl Renderer {
                     &settings.camera,
                     settings.width as f32 / settings.height as f32,
                     &scene.bounds,
+                    &scene.instance_bounds,
                     light,
                     writes,
                     &draw,
@@ -1018,6 +1021,7 @@ impl GpuScene {
             camera: scene.camera,
             ambient: scene.ambient,
             bounds: scene.bounds(),
+            instance_bounds: scene.instance_bounds(),
         })
     }
 }

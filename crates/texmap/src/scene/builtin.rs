@@ -406,6 +406,37 @@ fn funnel_deg(d: f32) -> f32 {
     FUNNEL_NEAR_DEG + (FUNNEL_FAR_DEG - FUNNEL_NEAR_DEG) * f
 }
 
+/// Two overlapping occluders over a ground, the case where VSM bleeds
+/// light (Donnelly & Lauritzen 2006; Lauritzen & McCool 2008): a high plate
+/// covers half of a low plate just above the ground, so under the low
+/// plate, next to the high plate's edge, the filtered moments mix two
+/// occluder depths and Chebyshev's bound lets light through. The camera
+/// looks in under the low plate. `eval shadow`'s light-bleeding test
+/// scene (not a `--scene` name).
+pub fn stacked_plates() -> Scene {
+    use super::procedural::box_mesh;
+    let place = |size: Vec3, at: Vec3| Instance {
+        mesh: Arc::new(box_mesh(size)),
+        material: 0,
+        model_to_world: Mat4::from_translation(at),
+    };
+    Scene {
+        name: "stacked-plates".into(),
+        instances: vec![
+            place(Vec3::new(20.0, 0.1, 20.0), Vec3::new(0.0, -0.05, 0.0)),
+            place(Vec3::new(4.0, 0.05, 4.0), Vec3::new(0.0, 0.5, 0.0)),
+            place(Vec3::new(4.0, 0.05, 4.0), Vec3::new(2.0, 6.0, 0.0)),
+        ],
+        materials: vec![Material::default()],
+        camera: Some(Camera::look_at(
+            Vec3::new(-6.0, 0.3, 1.5),
+            Vec3::new(0.0, 0.1, 0.0),
+        )),
+        lights: vec![Light::sun(Vec3::new(0.05, -1.0, 0.03), 2.5)],
+        ambient: Vec3::splat(0.1),
+    }
+}
+
 /// A point and a spot light above and behind `city`'s camera, so the
 /// pillars throw long shadows down the street (the point- and spot-light
 /// shadow tests, the gallery and the README use them).

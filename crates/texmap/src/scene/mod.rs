@@ -100,6 +100,20 @@ impl Scene {
         b
     }
 
+    /// World-space bounds of each instance, in instance order.
+    pub fn instance_bounds(&self) -> Vec<Aabb> {
+        self.instances
+            .iter()
+            .map(|inst| {
+                let mut b = Aabb::EMPTY;
+                for p in &inst.mesh.positions {
+                    b.grow(inst.model_to_world.transform_point3(Vec3::from(*p)));
+                }
+                b
+            })
+            .collect()
+    }
+
     /// A camera that frames the whole scene from the front (+Z), used when the
     /// scene has none and the user gives none.
     pub fn framing_camera(&self, aspect: f32) -> Camera {

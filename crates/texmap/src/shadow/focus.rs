@@ -176,13 +176,67 @@ pub fn focus_split(
     resolution: u32,
     stabilize: bool,
 ) -> LightFrustum {
+    focus_split_on(
+        camera,
+        aspect,
+        (split_near, split_far),
+        scene_bounds,
+        std::slice::from_ref(scene_bounds),
+        direction,
+        resolution,
+        stabilize,
+    )
+}
+
+/// [`focus_split`] with the receivers narrowed to the objects in the slice:
+/// B_i is the union, over `objects` (world boxes, one per instance), of each
+/// object's part inside the slice's world box, taken to light space and
+/// clipped to the slice's light-space box. Every receiver point in the slice
+/// lies in some object's box and in both slice boxes, so B_i still holds
+/// them all; the empty sky above a street no longer widens the map. No
+/// object in the slice falls back to the slice ∩ scene.
+#[allow(clippy::too_many_arguments)]
+pub fn focus_split_on(
+    camera: &Camera,
+    aspect: f32,
+    (split_near, split_far): (f32, f32),
+    scene_bounds: &Aabb,
+    objects: &[Aabb],
+    direction: Vec3,
+    resolution: u32,
+    stabilize: bool,
+) -> LightFrustum {
     let world_to_light = directional_world_to_light(direction);
     let scene_ls = padded(light_space_aabb(&world_to_light, &scene_bounds.corners()));
     let (near, far) = sane_slice(split_near, split_far);
     let (clamped_near, clamped_far) = clamp_slice_to_scene(camera, near, far, scene_bounds);
     let slice = frustum_corners_world(camera, aspect, clamped_near, clamped_far);
     let slice_ls = padded(light_space_aabb(&world_to_light, &slice));
-    let receivers_ls = valid_or_tiny(intersection(&slice_ls, &scene_ls), slice_ls.center());
+    let mut slice_world = Aabb::EMPTY;
+    for c in slice.iter().filter(|c| c.is_finite()) {
+        slice_world.grow(*c);
+    }
+    let slice_world = padded(slice_world);
+    let mut in_slice = Aabb::EMPTY;
+    for object in objects {
+        let part = intersection(object, &slice_world);
+        if !is_valid(&part) {
+            continue;
+        }
+        let part_ls = intersection(
+            &padded(light_space_aabb(&world_to_light, &part.corners())),
+            &slice_ls,
+        );
+        if is_valid(&part_ls) {
+            in_slice.grow(part_ls.min);
+            in_slice.grow(part_ls.max);
+        }
+    }
+    let receivers_ls = if is_valid(&in_slice) {
+        in_slice
+    } else {
+        valid_or_tiny(intersection(&slice_ls, &scene_ls), slice_ls.center())
+    };
     let stable_side = stabilize.then(|| {
         let side = stable_slice_side(camera, aspect, near, far, padding(&slice_ls));
         if is_valid(&scene_ls) {

@@ -19,8 +19,8 @@ pub mod vsm;
 mod proptests;
 
 pub use focus::{
-    directional_world_to_light, focus_directional, focus_split, frustum_corners_world,
-    perspective_light, point_light_faces, uniform_directional, LightFrustum,
+    directional_world_to_light, focus_directional, focus_split, focus_split_on,
+    frustum_corners_world, perspective_light, point_light_faces, uniform_directional, LightFrustum,
 };
 pub use splits::{split_distances, SplitScheme};
 pub use technique::{MomentPrecision, ShadowBias, ShadowFilter, ShadowSettings, ShadowTechnique};

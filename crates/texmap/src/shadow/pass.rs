@@ -45,7 +45,8 @@ pub struct ShadowUniform {
     exponents: [f32; 2],
     split_moments: u32,
     light_far: f32,
-    /// Perspective lights: position, and 1 spot / 2 point in w (0: directional).
+    /// Perspective lights: position, and 1 spot / 2 point in w; directional
+    /// lights: the unit direction toward the light, and 0.
     light: [f32; 4],
     split_blend: f32,
     _pad: [f32; 3],
@@ -430,6 +431,7 @@ impl ShadowPass {
         camera: &Camera,
         aspect: f32,
         bounds: &Aabb,
+        objects: &[Aabb],
         light: &Light,
         timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
         draw: &dyn Fn(&mut wgpu::RenderPass<'_>),
@@ -452,12 +454,12 @@ impl ShadowPass {
         let frusta: Vec<focus::LightFrustum> = match *light {
             Light::Directional { direction, .. } => (0..t.layers() as usize)
                 .map(|i| {
-                    focus::focus_split(
+                    focus::focus_split_on(
                         camera,
                         aspect,
-                        cuts[i],
-                        cuts[i + 1],
+                        (cuts[i], cuts[i + 1]),
                         bounds,
+                        objects,
                         direction,
                         res,
                         settings.stabilize,
@@ -520,12 +522,12 @@ impl ShadowPass {
         u.exponents = [exponents.0, exponents.1];
         u.split_moments = split as u32;
         u.layers = layers;
-        u.light = [
-            perspective.0.x,
-            perspective.0.y,
-            perspective.0.z,
-            perspective.2 as f32,
-        ];
+        // Perspective lights: their position; directional: the way to the light.
+        let towards = match *light {
+            Light::Directional { direction, .. } => -direction.normalize_or(Vec3::NEG_Y),
+            _ => perspective.0,
+        };
+        u.light = [towards.x, towards.y, towards.z, perspective.2 as f32];
         u.light_far = perspective.1;
         u.split_blend = settings.split_blend;
         u.debug_splits = settings.debug_splits as u32;

@@ -123,14 +123,15 @@ impl ShadowTechnique {
 /// The defaults give neither acne nor visible peter-panning on the built-in
 /// scenes (checked in the gallery's city and wall renders): a slope-scaled
 /// depth bias of 1.5 and a constant of 2 (in the depth format's units, applied
-/// by the rasteriser in the shadow pass), plus a normal offset of 1.5 texels
-/// (the receiver is moved along its geometric normal by 1.5 shadow-map texel
-/// widths before the lookup).
+/// by the rasteriser in the shadow pass), plus a normal offset of up to 1.5
+/// texels (Holbert 2011: the receiver is moved along its normal before the
+/// lookup, here by 1.5 shadow-map texel widths times 1 − N·L, so surfaces
+/// facing the light are not moved and leak no light under occluders).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ShadowBias {
     pub constant: i32,
     pub slope: f32,
-    /// In shadow-map texels.
+    /// In shadow-map texels, at grazing light (scaled by 1 − N·L).
     pub normal_offset: f32,
 }
 
