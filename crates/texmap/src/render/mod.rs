@@ -296,7 +296,6 @@ struct PipelineKey {
 
 /// Draws [`GpuScene`]s. Holds layouts, the sampler and the pipeline cache.
 pub struct Renderer {
-    frame_layout: wgpu::BindGroupLayout,
     object_layout: wgpu::BindGroupLayout,
     material_layout: wgpu::BindGroupLayout,
     pipeline_layout: wgpu::PipelineLayout,
@@ -304,6 +303,11 @@ pub struct Renderer {
     modules: HashMap<ShaderVariant, wgpu::ShaderModule>,
     pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
     shadow: crate::shadow::pass::ShadowPass,
+    /// The frame uniform and its bind group, rewritten each frame.
+    frame: (wgpu::Buffer, wgpu::BindGroup),
+    /// Render targets of the last frame's (width, height, samples, aux),
+    /// reused while those stay the same.
+    targets: Option<((u32, u32, u32, bool), Targets)>,
 }
 
 fn uniform_entry(binding: u32, dynamic: bool, size: u64) -> wgpu::BindGroupLayoutEntry {
@@ -387,8 +391,23 @@ impl Renderer {
             mipmap_filter: wgpu::MipmapFilterMode::Linear,
             ..Default::default()
         });
+        let frame_buf = dev.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("frame uniform"),
+            size: std::mem::size_of::<FrameUniform>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let frame_bg = dev.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("frame bind group"),
+            layout: &frame_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: frame_buf.as_entire_binding(),
+            }],
+        });
         Renderer {
-            frame_layout,
+            frame: (frame_buf, frame_bg),
+            targets: None,
             object_layout,
             material_layout,
             pipeline_layout,
@@ -457,23 +476,17 @@ impl Renderer {
                 },
             )?;
         }
-        let targets = Targets::new(ctx, settings.width, settings.height, samples, settings.aux);
-        let frame = frame_uniform(settings);
-        let frame_buf = ctx
-            .device
-            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("frame uniform"),
-                contents: bytemuck::bytes_of(&frame),
-                usage: wgpu::BufferUsages::UNIFORM,
-            });
-        let frame_bg = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("frame bind group"),
-            layout: &self.frame_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: frame_buf.as_entire_binding(),
-            }],
-        });
+        let key = (settings.width, settings.height, samples, settings.aux);
+        let targets = match self.targets.take() {
+            Some((k, t)) if k == key => t,
+            _ => Targets::new(ctx, settings.width, settings.height, samples, settings.aux),
+        };
+        ctx.queue.write_buffer(
+            &self.frame.0,
+            0,
+            bytemuck::bytes_of(&frame_uniform(settings)),
+        );
+        let frame_bg = self.frame.1.clone();
         for m in &scene.materials {
             let mut u = m.base;
             if let Some(s) = settings.height_scale {
@@ -568,7 +581,9 @@ impl Renderer {
         }
         ctx.queue.submit([enc.finish()]);
         ctx.check()?;
-        let mut out = targets.read(ctx)?;
+        let read = targets.read(ctx);
+        self.targets = Some((key, targets));
+        let mut out = read?;
         if let Some(t) = &timer {
             let ms = if whole_frame {
                 t.read_intervals_ms(ctx)?
