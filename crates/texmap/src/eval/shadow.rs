@@ -175,6 +175,25 @@ fn budgeted(t: &ShadowTechnique, settings: &ShadowEval, light: &Light) -> Shadow
     s
 }
 
+/// A timed frame of `t` within the budget, the scene's surfaces flat.
+fn timed_frame(
+    t: &ShadowTechnique,
+    settings: &ShadowEval,
+    camera: Camera,
+    light: Light,
+) -> RenderSettings {
+    let mut s = RenderSettings::new(
+        settings.width,
+        settings.height,
+        SurfaceTechnique::Flat,
+        camera,
+    );
+    s.lights = vec![light];
+    s.timing = true;
+    s.shadow = Some(budgeted(t, settings, &light));
+    s
+}
+
 fn light_travel(light: &Light) -> Vec3 {
     match *light {
         Light::Directional { direction, .. } => direction.normalize_or(Vec3::NEG_Y),
@@ -221,15 +240,8 @@ pub fn evaluate(
         }
         progress(&label(t));
         let sh = budgeted(t, settings, &light);
-        let mut s = RenderSettings::new(
-            settings.width,
-            settings.height,
-            SurfaceTechnique::Flat,
-            camera,
-        );
-        s.lights = vec![light];
+        let mut s = timed_frame(t, settings, camera, light);
         s.aux = true;
-        s.timing = true;
         s.shadow = Some(sh);
         // A first frame builds pipelines and resources; then the median of
         // `repeats` timed frames (the machines these run on are shared).
@@ -382,18 +394,7 @@ pub fn compare_cost(
     let frames: Vec<RenderSettings> = settings
         .techniques
         .iter()
-        .map(|t| {
-            let mut s = RenderSettings::new(
-                settings.width,
-                settings.height,
-                SurfaceTechnique::Flat,
-                camera,
-            );
-            s.lights = vec![light];
-            s.timing = true;
-            s.shadow = Some(budgeted(t, settings, &light));
-            s
-        })
+        .map(|t| timed_frame(t, settings, camera, light))
         .collect();
     // Warm-up: pipelines, shadow maps and moment targets.
     for s in &frames {

@@ -103,6 +103,15 @@ pub fn linear_taps(radius: u32) -> Vec<(f32, f32)> {
     taps
 }
 
+fn moments_common() -> String {
+    include_str!("split.wgsl").to_string()
+}
+
+/// The moment pass shader.
+pub fn moment_pass_source() -> String {
+    moments_common() + include_str!("moments.wgsl")
+}
+
 /// The prefilter shader for a radius, its taps as constants; `split`: the
 /// moments are stored as two halves each (see [`split_moments`]).
 pub fn blur_source(radius: u32, split: bool) -> String {
@@ -114,11 +123,12 @@ pub fn blur_source(radius: u32, split: bool) -> String {
         weights[i] = *w;
     }
     let list = |v: [f32; 3]| v.map(|x| format!("{x:?}")).join(", ");
-    include_str!("blur.wgsl")
-        .replace("TAP_COUNT", &taps.len().to_string())
-        .replace("TAP_OFFSETS", &list(offsets))
-        .replace("TAP_WEIGHTS", &list(weights))
-        .replace("SPLIT_VALUE", if split { "true" } else { "false" })
+    moments_common()
+        + &include_str!("blur.wgsl")
+            .replace("TAP_COUNT", &taps.len().to_string())
+            .replace("TAP_OFFSETS", &list(offsets))
+            .replace("TAP_WEIGHTS", &list(weights))
+            .replace("SPLIT_VALUE", if split { "true" } else { "false" })
 }
 
 /// Moment maps of one size, format and layer count, with the bind groups
@@ -190,7 +200,7 @@ impl MomentPipelines {
         });
         let raster_module = dev.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("moment pass shader"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("moments.wgsl").into()),
+            source: wgpu::ShaderSource::Wgsl(moment_pass_source().into()),
         });
         let raster_layout = dev.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("moment pass layout"),

@@ -434,7 +434,7 @@ mod tests {
             ),
             (
                 "moments.wgsl".to_string(),
-                include_str!("../shadow/moments.wgsl").to_string(),
+                crate::shadow::moments::moment_pass_source(),
             ),
         ];
         for radius in 0..=4 {
