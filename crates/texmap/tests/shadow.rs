@@ -417,3 +417,33 @@ fn split_blending_changes_some_pixels_not_all() {
         "blending changed {changed} of {pixels} pixels"
     );
 }
+
+/// Anisotropic moment sampling renders (a valid sampler) and stays close to
+/// trilinear sampling.
+#[test]
+fn anisotropic_vsm_sampling_renders_close_to_trilinear() {
+    let Some((ctx, _guard)) = common::gpu() else {
+        return;
+    };
+    let scene = BuiltinScene::City.build(&BuiltinParams {
+        texture_size: 256,
+        ..BuiltinParams::default()
+    });
+    let mut renderer = Renderer::new(ctx);
+    let gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();
+    let mut draw = |anisotropy: u16| {
+        let mut s = RenderSettings::new(256, 256, SurfaceTechnique::Flat, scene.camera.unwrap());
+        s.lights = scene.lights.clone();
+        let mut sh = ShadowSettings::new(technique("vsm"));
+        sh.resolution = 1024;
+        sh.vsm_anisotropy = anisotropy;
+        s.shadow = Some(sh);
+        renderer.render(ctx, &gpu, &s).unwrap().color
+    };
+    let (trilinear, anisotropic) = (draw(1), draw(16));
+    let f = texmap::reference::flip(&trilinear, &anisotropic)
+        .unwrap()
+        .mean;
+    println!("FLIP(trilinear, anisotropic 16) = {f:.4}");
+    assert!(f < 0.05, "anisotropic sampling differs by mean FLIP {f}");
+}

@@ -147,6 +147,10 @@ pub struct GpuScene {
     pub bounds: crate::scene::Aabb,
     /// World bounds of each instance (splits focus on those they hold).
     pub instance_bounds: Vec<crate::scene::Aabb>,
+    /// What the object uniforms' shadow offsets were last written for
+    /// (technique displaces, height-scale override), so they are uploaded
+    /// only when that changes.
+    shadow_offsets_for: std::sync::Mutex<Option<(bool, Option<u32>)>>,
 }
 
 /// What to draw and how.
@@ -919,6 +923,17 @@ impl GpuScene {
         technique: SurfaceTechnique,
         height_scale: Option<f32>,
     ) {
+        let key = (technique.displaces(), height_scale.map(f32::to_bits));
+        {
+            let mut last = self
+                .shadow_offsets_for
+                .lock()
+                .unwrap_or_else(|e| e.into_inner());
+            if *last == Some(key) {
+                return;
+            }
+            *last = Some(key);
+        }
         let mut bytes = vec![0u8; self.object_uniforms.len().max(1) * OBJECT_STRIDE as usize];
         for (i, (inst, u)) in self.instances.iter().zip(&self.object_uniforms).enumerate() {
             let m = &self.materials[inst.material].base;
@@ -1037,6 +1052,7 @@ impl GpuScene {
             ambient: scene.ambient,
             bounds: scene.bounds(),
             instance_bounds: scene.instance_bounds(),
+            shadow_offsets_for: std::sync::Mutex::new(None),
         })
     }
 }

@@ -90,6 +90,8 @@ pub struct ShadowPass {
     view_layout: wgpu::BindGroupLayout,
     moment_pipelines: HashMap<(wgpu::TextureFormat, bool), super::moments::MomentPipelines>,
     moment_targets: Option<super::moments::MomentTargets>,
+    /// The last lookup bind group, by (depth map, moment map, anisotropy).
+    lookup: Option<((wgpu::Texture, wgpu::Texture, u16), wgpu::BindGroup)>,
 }
 
 /// Layers to allocate for an array of `layers`: wgpu's GL backend guesses a
@@ -310,6 +312,7 @@ impl ShadowPass {
             view_layout,
             moment_pipelines: HashMap::new(),
             moment_targets: None,
+            lookup: None,
             compare_linear: compare_sampler(
                 ctx,
                 wgpu::FilterMode::Linear,
@@ -371,13 +374,33 @@ impl ShadowPass {
     }
 
     /// The lookup bind group with no shadows.
-    pub fn disabled(&self, ctx: &GpuContext) -> wgpu::BindGroup {
+    pub fn disabled(&mut self, ctx: &GpuContext) -> wgpu::BindGroup {
         ctx.queue
             .write_buffer(&self.uniform, 0, bytemuck::bytes_of(&ShadowUniform::none()));
-        self.bind_group(ctx, &self.dummy, &self.dummy_moments, 1)
+        let (map, moments) = (self.dummy.clone(), self.dummy_moments.clone());
+        self.bind_group(ctx, &map, &moments, 1)
     }
 
+    /// The lookup bind group for these maps, made again only when they change.
     fn bind_group(
+        &mut self,
+        ctx: &GpuContext,
+        map: &wgpu::Texture,
+        moments: &wgpu::Texture,
+        anisotropy: u16,
+    ) -> wgpu::BindGroup {
+        let key = (map.clone(), moments.clone(), anisotropy);
+        if let Some((k, bg)) = &self.lookup {
+            if *k == key {
+                return bg.clone();
+            }
+        }
+        let bg = self.make_bind_group(ctx, map, moments, anisotropy);
+        self.lookup = Some((key, bg.clone()));
+        bg
+    }
+
+    fn make_bind_group(
         &self,
         ctx: &GpuContext,
         map: &wgpu::Texture,
@@ -619,7 +642,8 @@ impl ShadowPass {
             texels: res as u64 * res as u64 * layers as u64,
         };
         let Some(format) = moment_format else {
-            return Ok((self.bind_group(ctx, &map, &self.dummy_moments, 1), info));
+            let dummy = self.dummy_moments.clone();
+            return Ok((self.bind_group(ctx, &map, &dummy, 1), info));
         };
         let pipelines = self
             .moment_pipelines
