@@ -1098,6 +1098,49 @@ fn info_json_is_one_object() {
     assert!(techniques.as_array().is_some_and(|t| !t.is_empty()), "{v}");
 }
 
+#[test]
+fn eval_shadow_sun_sweep_tags_rows_with_their_azimuth() {
+    if !have_gpu("eval shadow --sun-azimuths") {
+        return;
+    }
+    let d = TempDir::new("sun-sweep");
+    let o = texmap(
+        &d.0,
+        &[
+            "eval",
+            "shadow",
+            "--scene",
+            "city",
+            "--sun-azimuths",
+            "2",
+            "--size",
+            "96x54",
+            "--shadow-res",
+            "256",
+            "--repeats",
+            "1",
+            "--json",
+        ],
+    );
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
+    let rows = v["results"].as_array().expect("results");
+    let azimuths: Vec<f64> = rows
+        .iter()
+        .filter_map(|r| r["sun_azimuth_deg"].as_f64())
+        .collect();
+    assert_eq!(azimuths.len(), rows.len(), "{v}");
+    assert!(
+        azimuths.contains(&0.0) && azimuths.contains(&180.0),
+        "{azimuths:?}"
+    );
+    let bad = texmap(
+        &d.0,
+        &["eval", "shadow", "--sun-azimuths", "3", "--light", "0,-1,0"],
+    );
+    assert_error("sweep with a fixed light", &bad, 2, &["--sun-azimuths"]);
+}
+
 /// The built-in scenes as the README lists them ("Built-in scenes
 /// (`--scene`): `wall`, `shapes`, …; or any …").
 fn readme_scenes() -> Vec<String> {

@@ -3,7 +3,7 @@
 
 mod common;
 
-use texmap::eval::shadow::{evaluate, ShadowEval};
+use texmap::eval::shadow::{evaluate, mean_misclassified, sun_sweep, ShadowEval};
 use texmap::reference::golden;
 use texmap::render::{GpuScene, RenderSettings, Renderer};
 use texmap::scene::{BuiltinParams, BuiltinScene, Light};
@@ -17,12 +17,12 @@ fn technique(name: &str) -> ShadowTechnique {
 }
 
 /// Splits pay: with the same texel budget, 3 practical splits (λ = 0.5)
-/// misclassify far fewer pixels than one map. The target is a third
-/// or less. Against the exact reference (shadow rays offset by f32's
-/// precision at the point), with receivers focused per split and the
-/// normal offset scaled by 1 − N·L, this view gives 2.42% against 5.68%,
-/// 0.43: the target is not met, and this test holds 0.5 against
-/// regressions.
+/// misclassify at most a third as many pixels as one map, the issue's
+/// target, on city's ground-level view with the sun at 30°: in the scene's
+/// view (sun azimuth 40°) and on average over eight sun azimuths, so that
+/// the claim does not rest on how one shadow edge near the camera falls on
+/// the texel grid. Measured: 1.31% against 4.18% (0.313), and a mean of
+/// 3.33% against 10.66% (0.312).
 #[test]
 fn splits_pay_on_city() {
     let Some((ctx, _guard)) = common::gpu() else {
@@ -44,15 +44,8 @@ fn splits_pay_on_city() {
         repeats: 1,
         ..Default::default()
     };
-    let rows = evaluate(
-        ctx,
-        &scene,
-        scene.camera.unwrap(),
-        scene.lights[0],
-        &settings,
-        |_| {},
-    )
-    .unwrap();
+    let camera = scene.camera.unwrap();
+    let rows = evaluate(ctx, &scene, camera, scene.lights[0], &settings, |_| {}).unwrap();
     for r in &rows {
         println!(
             "{}: {} texels, misclassified {:.2}%",
@@ -70,10 +63,24 @@ fn splits_pay_on_city() {
         basic.misclassified_pct
     );
     assert!(
-        split.misclassified_pct * 2.0 <= basic.misclassified_pct,
-        "pssm {:.2}% is not half of basic's {:.2}%",
+        split.misclassified_pct * 3.0 <= basic.misclassified_pct,
+        "pssm {:.2}% is more than a third of basic's {:.2}%",
         split.misclassified_pct,
         basic.misclassified_pct
+    );
+    let sweep = sun_sweep(ctx, &scene, camera, 30.0, 8, &settings, |_| {}).unwrap();
+    let (b, p) = (
+        mean_misclassified(&sweep, "basic").unwrap(),
+        mean_misclassified(&sweep, "pssm").unwrap(),
+    );
+    println!(
+        "over 8 sun azimuths: basic {b:.2}%, pssm {p:.2}% ({:.3})",
+        p / b
+    );
+    assert_eq!(sweep.len(), 16);
+    assert!(
+        p * 3.0 <= b,
+        "mean pssm {p:.2}% is more than a third of basic's {b:.2}%"
     );
 }
 

@@ -49,6 +49,12 @@ pub struct ShadowEvalArgs {
     /// technique lit; pure red is false shadow, pure green false light).
     #[arg(long, value_name = "DIR")]
     pub error_maps: Option<std::path::PathBuf>,
+    /// Score each technique under the scene's sun turned to N azimuths
+    /// evenly spaced from 0° at the sun's elevation; rows carry
+    /// `sun_azimuth_deg`, and the table ends with each technique's mean.
+    #[arg(long, value_name = "N", conflicts_with_all = ["light", "point_light", "spot_light"],
+          value_parser = clap::value_parser!(u32).range(1..=360))]
+    pub sun_azimuths: Option<u32>,
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
@@ -112,22 +118,43 @@ fn run_shadow(a: ShadowEvalArgs) -> Result<()> {
                 .find(|l| matches!(l, texmap::scene::Light::Directional { .. }))
                 .unwrap_or(texmap::scene::Light::sun(Vec3::new(0.4, -0.6, -0.7), 2.5)),
         };
-        rows.extend(evaluate(&ctx, &scene, camera, light, &settings, |m| {
-            eprintln!("{}: {m}", scene.name)
-        })?);
+        let progress = |m: &str| eprintln!("{}: {m}", scene.name);
+        match (a.sun_azimuths, light) {
+            (Some(count), texmap::scene::Light::Directional { direction, .. }) => {
+                let elevation = texmap::eval::shadow::sun_elevation_deg(direction)
+                    .filter(|e| *e > 0.0)
+                    .with_context(|| format!("{}: the sun is not above the horizon", scene.name))?;
+                rows.extend(texmap::eval::shadow::sun_sweep(
+                    &ctx, &scene, camera, elevation, count, &settings, progress,
+                )?);
+            }
+            _ => rows.extend(evaluate(&ctx, &scene, camera, light, &settings, progress)?),
+        }
     }
     if a.json {
         super::print_json(&ctx.summary, serde_json::to_value(&rows)?);
     } else {
         print!("{}", shadow_table(&rows));
+        if a.sun_azimuths.is_some() {
+            print!("\n{}", mean_table(&rows));
+        }
     }
     Ok(())
 }
 
-/// The rows as a Markdown table.
+/// The rows as a Markdown table (with a sun azimuth column for a sweep).
 pub fn shadow_table(rows: &[texmap::eval::shadow::ShadowRow]) -> String {
-    let mut t = String::from("| scene | technique | texels | misclassified % | false lit % | false shadow % | umbra bleeding % | GPU ms |\n|---|---|---|---|---|---|---|---|\n");
+    let sweep = rows.iter().any(|r| r.sun_azimuth_deg.is_some());
+    let (head, rule) = if sweep {
+        ("| sun azimuth ", "|---")
+    } else {
+        ("", "")
+    };
+    let mut t = format!("{head}| scene | technique | texels | misclassified % | false lit % | false shadow % | umbra bleeding % | GPU ms |\n{rule}|---|---|---|---|---|---|---|---|\n");
     for r in rows {
+        if sweep {
+            t.push_str(&format!("| {}° ", r.sun_azimuth_deg.unwrap_or(f32::NAN)));
+        }
         t.push_str(&format!(
             "| {} | {} | {} ({}x {}²) | {:.2} | {:.2} | {:.2} | {:.2} | {} |\n",
             r.scene,
@@ -142,6 +169,40 @@ pub fn shadow_table(rows: &[texmap::eval::shadow::ShadowRow]) -> String {
             r.gpu_ms
                 .map(|v| format!("{v:.2}"))
                 .unwrap_or_else(|| "-".into()),
+        ));
+    }
+    t
+}
+
+/// Each scene and technique's mean misclassification over a sun sweep, and
+/// its ratio to basic's.
+pub fn mean_table(rows: &[texmap::eval::shadow::ShadowRow]) -> String {
+    use texmap::eval::shadow::mean_misclassified;
+    let mut t = String::from(
+        "| scene | technique | suns | mean misclassified % | to basic |\n|---|---|---|---|---|\n",
+    );
+    let mut seen = Vec::new();
+    for r in rows {
+        if seen.contains(&(&r.scene, &r.technique)) {
+            continue;
+        }
+        seen.push((&r.scene, &r.technique));
+        let of_scene: Vec<_> = rows
+            .iter()
+            .filter(|x| x.scene == r.scene)
+            .cloned()
+            .collect();
+        let suns = of_scene
+            .iter()
+            .filter(|x| x.technique == r.technique)
+            .count();
+        let mean = mean_misclassified(&of_scene, &r.technique).unwrap_or(f64::NAN);
+        let ratio = mean_misclassified(&of_scene, "basic")
+            .map(|b| format!("{:.3}", mean / b.max(1e-9)))
+            .unwrap_or_else(|| "-".into());
+        t.push_str(&format!(
+            "| {} | {} | {suns} | {mean:.2} | {ratio} |\n",
+            r.scene, r.technique
         ));
     }
     t

@@ -399,6 +399,30 @@ fn shadow_section(
     )?;
     let mut md = String::from("\n## Shadow techniques against ray-traced shadows\n\n`texmap eval shadow --scene city` (sun at 30°, camera near the ground, 960x540). Every technique has the same texel budget; the reference casts a ray per pixel through a BVH of the scene's triangles. Misclassified: hard visibility (thresholded at 0.5) against the reference, over pixels facing the sun.\n\n");
     md.push_str(&super::eval::shadow_table(&rows));
+    let elevation = match city.lights[0] {
+        texmap::scene::Light::Directional { direction, .. } => {
+            texmap::eval::shadow::sun_elevation_deg(direction).unwrap_or(30.0)
+        }
+        _ => 30.0,
+    };
+    let sweep_settings = texmap::eval::shadow::ShadowEval {
+        repeats: 1,
+        ..settings.clone()
+    };
+    let sweep = texmap::eval::shadow::sun_sweep(
+        ctx,
+        &city,
+        city.camera.unwrap(),
+        elevation,
+        8,
+        &sweep_settings,
+        |_| {},
+    )?;
+    let _ = write!(
+        md,
+        "\nThe same view with the sun at {elevation:.0}° turned to eight azimuths (`texmap eval shadow --scene city --sun-azimuths 8`), each technique's mean; one view's score can hinge on where a single shadow edge near the camera falls on the texel grid, the mean does not.\n\n{}",
+        super::eval::mean_table(&sweep)
+    );
     md.push_str("\nThe same under a point light (six cube faces sharing the budget) and a spot light above and behind the camera (`--point-light 10,12,5:120`, `--spot-light 10,12,5:0,0,-25:35:120`); pssm needs a directional light.\n\n");
     let mut punctual = Vec::new();
     for (light_name, light) in texmap::scene::builtin::city_punctual_lights() {
@@ -495,12 +519,17 @@ fn shadow_section(
         rows.iter().find(|r| r.technique == "basic"),
         rows.iter().find(|r| r.technique == "pssm"),
     ) {
+        let mean =
+            |t: &str| texmap::eval::shadow::mean_misclassified(&sweep, t).unwrap_or(f64::NAN);
         let _ = writeln!(
             md,
-            "\n**Splits pay:** pssm misclassifies {:.2}% against basic's {:.2}% with the same budget ({:.2}x; the target is at most 1/3).",
+            "\n**Splits pay:** pssm misclassifies {:.2}% against basic's {:.2}% with the same budget ({:.3}x), and {:.2}% against {:.2}% on average over eight sun azimuths ({:.3}x); the target is at most 1/3.",
             pssm.misclassified_pct,
             basic.misclassified_pct,
-            pssm.misclassified_pct / basic.misclassified_pct.max(1e-9)
+            pssm.misclassified_pct / basic.misclassified_pct.max(1e-9),
+            mean("pssm"),
+            mean("basic"),
+            mean("pssm") / mean("basic").max(1e-9)
         );
     }
     Ok((html, md))

@@ -158,8 +158,9 @@ pub fn focus_directional(
 
 /// The shadow map of one parallel split (Zhang et al. 2006): the camera's
 /// frustum slice between view depths `split_near` and `split_far`,
-/// intersected with `scene_bounds` in light space, B_i = slice ∩ scene (the
-/// slice's depth range is first clamped to the scene's). Casters are the
+/// intersected with `scene_bounds`, B_i = the light-space box of the convex
+/// body slice ∩ scene (the slice's depth range is first clamped to the
+/// scene's), as [`focus_split_on`] with the scene as the one object. Casters are the
 /// whole scene: the near plane is the scene's nearest light-space depth. An
 /// empty intersection (or scene) gives a tiny valid box. `stabilize` sizes
 /// the x, y extent from the slice's bounding sphere (constant while the
@@ -189,12 +190,19 @@ pub fn focus_split(
 }
 
 /// [`focus_split`] with the receivers narrowed to the objects in the slice:
-/// B_i is the union, over `objects` (world boxes, one per instance), of each
-/// object's part inside the slice's world box, taken to light space and
-/// clipped to the slice's light-space box. Every receiver point in the slice
-/// lies in some object's box and in both slice boxes, so B_i still holds
-/// them all; the empty sky above a street no longer widens the map. No
-/// object in the slice falls back to the slice ∩ scene.
+/// B_i is the union, over `objects` (world boxes, one per instance), of the
+/// light-space box of each object's focus body, the convex part of the
+/// object's box inside the slice ([`super::body::slice_box_body`], Wimmer et
+/// al. 2004). Every receiver point in the slice lies in some object's box
+/// and so in its body; the empty sky above a street and the empty corners of
+/// the slice's wedge no longer widen the map. No object in the slice falls
+/// back to the slice ∩ scene.
+///
+/// Unless `stabilize` is set, the light's up axis is the view direction
+/// projected onto the map's plane (as Wimmer et al. 2004 set up light
+/// space): the slice's wedge then lies along the map's y axis, and its box
+/// wastes the least area. Stabilised maps keep [`directional_world_to_light`],
+/// which depends on the light alone, so their texel grid stays put.
 #[allow(clippy::too_many_arguments)]
 pub fn focus_split_on(
     camera: &Camera,
@@ -206,27 +214,20 @@ pub fn focus_split_on(
     resolution: u32,
     stabilize: bool,
 ) -> LightFrustum {
-    let world_to_light = directional_world_to_light(direction);
+    let world_to_light = if stabilize {
+        directional_world_to_light(direction)
+    } else {
+        view_aligned_world_to_light(direction, camera)
+    };
     let scene_ls = padded(light_space_aabb(&world_to_light, &scene_bounds.corners()));
     let (near, far) = sane_slice(split_near, split_far);
     let (clamped_near, clamped_far) = clamp_slice_to_scene(camera, near, far, scene_bounds);
     let slice = frustum_corners_world(camera, aspect, clamped_near, clamped_far);
     let slice_ls = padded(light_space_aabb(&world_to_light, &slice));
-    let mut slice_world = Aabb::EMPTY;
-    for c in slice.iter().filter(|c| c.is_finite()) {
-        slice_world.grow(*c);
-    }
-    let slice_world = padded(slice_world);
     let mut in_slice = Aabb::EMPTY;
-    for object in objects {
-        let part = intersection(object, &slice_world);
-        if !is_valid(&part) {
-            continue;
-        }
-        let part_ls = intersection(
-            &padded(light_space_aabb(&world_to_light, &part.corners())),
-            &slice_ls,
-        );
+    for object in objects.iter().filter(|o| is_valid(o)) {
+        let body = super::body::slice_box_body(&slice, &padded(*object));
+        let part_ls = intersection(&padded(light_space_aabb(&world_to_light, &body)), &slice_ls);
         if is_valid(&part_ls) {
             in_slice.grow(part_ls.min);
             in_slice.grow(part_ls.max);
@@ -253,6 +254,20 @@ pub fn focus_split_on(
         stable_side,
     );
     finite_or_fallback(fitted, resolution)
+}
+
+/// The world_to_light rotation of a directional light along `direction`
+/// whose up axis is the camera's view direction projected onto the map's
+/// plane; [`directional_world_to_light`] where the view is within about a
+/// degree of the light's direction (the projection vanishes).
+pub fn view_aligned_world_to_light(direction: Vec3, camera: &Camera) -> Mat4 {
+    let forward = light_direction(direction);
+    let view = unit_direction(camera.target - camera.eye, Vec3::NEG_Z);
+    let up = view - forward * view.dot(forward);
+    if up.length() < 0.02 {
+        return directional_world_to_light(direction);
+    }
+    Mat4::look_to_rh(Vec3::ZERO, forward, up.normalize())
 }
 
 /// The basic single shadow map of a directional light: focused on the whole
@@ -405,17 +420,38 @@ fn fit_orthographic(
     let res = resolution.max(2) as f32;
     let (min, max) = match stable_side {
         Some(side) => snap_to_texels(receivers, side, res),
-        None => (receivers.min.truncate(), receivers.max.truncate()),
+        None => with_edge_margin(receivers.min.truncate(), receivers.max.truncate(), res),
     };
     let nearest = if is_valid(casters) {
         receivers.max.z.max(casters.max.z)
     } else {
         receivers.max.z
     };
-    let light_to_clip =
-        Mat4::orthographic_rh(min.x, max.x, min.y, max.y, -nearest, -receivers.min.z);
+    // Depth headroom behind the farthest receiver: the rasteriser's slope
+    // bias pushes it back, and past the far plane it would be clipped from
+    // the map (16-bit moment maps then light the receivers nearest it).
+    let far = -receivers.min.z + DEPTH_HEADROOM * (nearest - receivers.min.z);
+    let light_to_clip = Mat4::orthographic_rh(min.x, max.x, min.y, max.y, -nearest, far);
     let texel_world_size = ((max - min) / res).max_element();
     LightFrustum::new(world_to_light, light_to_clip, texel_world_size)
+}
+
+/// The share of an orthographic map's depth range added behind its
+/// farthest receiver.
+pub const DEPTH_HEADROOM: f32 = 0.01;
+
+/// Texels left free around the receivers on each side of a fitted map, so
+/// that a receiver moved by the normal offset (up to 1.5 texels by
+/// default, [`super::ShadowBias`]) still lands on the map; lookups off the
+/// map count as lit.
+pub const EDGE_MARGIN_TEXELS: f32 = 2.0;
+
+/// `min..max` grown so that [`EDGE_MARGIN_TEXELS`] of the map's own texels
+/// lie outside it on every side.
+fn with_edge_margin(min: Vec2, max: Vec2, res: f32) -> (Vec2, Vec2) {
+    let free = (res - 2.0 * EDGE_MARGIN_TEXELS).max(1.0);
+    let margin = (max - min) / free * EDGE_MARGIN_TEXELS;
+    (min - margin, max + margin)
 }
 
 /// An x, y box of `side` (at least the receivers' extent, grown by one texel
@@ -724,17 +760,31 @@ mod tests {
 
     #[test]
     fn uniform_map_is_tight_around_a_fully_visible_scene() {
+        let res = 1024.0;
         let frustum = uniform_directional(&overview_camera(), 1.0, &slab(), Vec3::NEG_Y, 1024);
         let clip = slab().corners().map(|c| frustum.world_to_clip_point(c));
         for (c, corner) in clip.iter().zip(slab().corners()) {
-            let want_z = if corner.y > 1.0 { 0.0 } else { 1.0 };
+            // The farthest receiver lies DEPTH_HEADROOM of the range short of 1.
+            let want_z = if corner.y > 1.0 {
+                0.0
+            } else {
+                1.0 / (1.0 + DEPTH_HEADROOM)
+            };
             assert!((c.z - want_z).abs() < EPS, "{corner}: {c}");
+        }
+        // The scene fills the map but for the edge margin on every side.
+        let edge = 1.0 - 2.0 * EDGE_MARGIN_TEXELS / res;
+        for axis in 0..2 {
+            let lo = clip.iter().map(|c| c[axis]).fold(f32::MAX, f32::min);
+            let hi = clip.iter().map(|c| c[axis]).fold(f32::MIN, f32::max);
             assert!(
-                (c.x.abs() - 1.0).abs() < EPS && (c.y.abs() - 1.0).abs() < EPS,
-                "{c}"
+                (lo + edge).abs() < EPS && (hi - edge).abs() < EPS,
+                "axis {axis}: {lo}..{hi}"
             );
         }
-        assert!((frustum.texel_world_size - 10.0 / 1024.0).abs() < 1e-4);
+        let extent = light_space_aabb(&frustum.world_to_light, &slab().corners()).extent();
+        let texel = extent.x.max(extent.y) / (res - 2.0 * EDGE_MARGIN_TEXELS);
+        assert!((frustum.texel_world_size - texel).abs() < 1e-4);
     }
 
     #[test]
@@ -759,7 +809,8 @@ mod tests {
                 .abs()
                 < EPS
         );
-        assert!((frustum.world_to_clip_point(Vec3::ZERO).z - 1.0).abs() < EPS);
+        let far_z = 1.0 / (1.0 + DEPTH_HEADROOM);
+        assert!((frustum.world_to_clip_point(Vec3::ZERO).z - far_z).abs() < EPS);
         assert!(ground.iter().all(|&p| in_clip(&frustum, p)));
         let frustum = focus_directional(Vec3::NEG_Y, &ground, &below, 512, false);
         let z = frustum.world_to_clip_point(Vec3::ZERO).z;

@@ -3,11 +3,14 @@
 //!
 //! * [`splits`]: where parallel-split / cascaded maps cut the view frustum
 //!   (Zhang et al. 2006).
+//! * [`body`]: the focus body, the part of a frustum slice an object fills
+//!   (Wimmer et al. 2004).
 //! * [`focus`]: the world_to_light / light_to_clip matrices of directional,
 //!   split, spot and point-light maps, fitted to what the camera sees.
 //! * [`vsm`]: variance and exponential variance shadow map filtering
 //!   (Donnelly & Lauritzen 2006; Lauritzen & McCool 2008).
 
+pub mod body;
 pub mod focus;
 pub mod moments;
 pub mod pass;
@@ -20,7 +23,8 @@ mod proptests;
 
 pub use focus::{
     directional_world_to_light, focus_directional, focus_split, focus_split_on,
-    frustum_corners_world, perspective_light, point_light_faces, uniform_directional, LightFrustum,
+    frustum_corners_world, perspective_light, point_light_faces, uniform_directional,
+    view_aligned_world_to_light, LightFrustum,
 };
 pub use splits::{split_distances, SplitScheme};
 pub use technique::{MomentPrecision, ShadowBias, ShadowFilter, ShadowSettings, ShadowTechnique};

@@ -121,12 +121,22 @@ impl ShadowTechnique {
 /// Bias against shadow acne, with its defaults.
 ///
 /// The defaults give neither acne nor visible peter-panning on the built-in
-/// scenes (checked in the gallery's city and wall renders): a slope-scaled
-/// depth bias of 1.5 and a constant of 2 (in the depth format's units, applied
-/// by the rasteriser in the shadow pass), plus a normal offset of up to 1.5
-/// texels (Holbert 2011: the receiver is moved along its normal before the
-/// lookup, here by 1.5 shadow-map texel widths times 1 − N·L, so surfaces
-/// facing the light are not moved and leak no light under occluders).
+/// scenes (checked by the wall acne test and scored against the ray-traced
+/// reference on city): a slope-scaled depth bias of 1.5 and a constant of 2
+/// (in the depth format's units, applied by the rasteriser in the shadow
+/// pass), plus a normal offset (Holbert 2011: the receiver is moved along
+/// its normal before the lookup, by `normal_offset` shadow-map texel widths
+/// times 1 − N·L, so surfaces facing the light are not moved and leak no
+/// light under occluders).
+///
+/// The normal offset is 0.5 texels for single-tap and moment lookups and 1.5
+/// for PCF, whose taps reach up to 3 texels from the receiver and need the
+/// receiver lifted further. The values were chosen against the reference
+/// (`texmap eval shadow` on city, the scene's view and eight sun azimuths at
+/// 30° elevation): going from 1.5 to 0.5 cut the summed misclassification of
+/// basic from 102.5 to 85.3 and of pssm from 35.6 to 26.6 (and of vsm, evsm
+/// and their pssm combinations alike), while PCF at 0.5 has acne on the wall
+/// at grazing light.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ShadowBias {
     pub constant: i32,
@@ -136,11 +146,26 @@ pub struct ShadowBias {
 }
 
 impl Default for ShadowBias {
+    /// The bias of single-tap lookups (`basic`, `pssm`).
     fn default() -> Self {
         ShadowBias {
             constant: 2,
             slope: 1.5,
-            normal_offset: 1.5,
+            normal_offset: 0.5,
+        }
+    }
+}
+
+impl ShadowBias {
+    /// The default bias of a filter (see the type's docs).
+    pub fn for_filter(filter: ShadowFilter) -> Self {
+        let normal_offset = match filter {
+            ShadowFilter::Pcf { .. } => 1.5,
+            _ => 0.5,
+        };
+        ShadowBias {
+            normal_offset,
+            ..ShadowBias::default()
         }
     }
 }
@@ -203,7 +228,7 @@ impl ShadowSettings {
         ShadowSettings {
             technique,
             resolution: 2048,
-            bias: ShadowBias::default(),
+            bias: ShadowBias::for_filter(technique.filter),
             stabilize: false,
             debug_splits: false,
             moment_precision: MomentPrecision::Auto,
