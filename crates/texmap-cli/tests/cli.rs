@@ -490,6 +490,18 @@ fn render_bad_input() {
             &["unsupported", "pssm with a point or spot light"],
         ),
         (
+            "lispsm with a spot light",
+            vec!["--spot-light", "0,5,0:0,0,-5:30", "--shadow", "lispsm"],
+            1,
+            &["unsupported", "lispsm with a point or spot light"],
+        ),
+        (
+            "stabilised lispsm",
+            vec!["--shadow", "pssm+lispsm", "--stabilize"],
+            1,
+            &["stabilize", "pssm+lispsm warps its maps"],
+        ),
+        (
             "bad vsm anisotropy",
             vec!["--shadow", "vsm", "--vsm-anisotropy", "3"],
             1,

@@ -24,6 +24,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ShadowTechnique {
                 filter: ShadowFilter::Pcf { kernel: 7 },
                 splits: None,
+                ..ShadowTechnique::BASIC
             },
             ShadowTechnique::parse("vsm")?.expect("vsm casts shadows"),
         ];

@@ -184,7 +184,9 @@ fn vulkan_and_gl_agree() {
     }
     // Shadows too.
     let city = BuiltinScene::City.build(&small_params());
-    for name in ["basic", "pcf", "pssm+pcf", "vsm", "evsm", "pssm+vsm"] {
+    for name in [
+        "basic", "pcf", "pssm+pcf", "vsm", "evsm", "pssm+vsm", "lispsm",
+    ] {
         let shadow = texmap::shadow::ShadowTechnique::parse(name)
             .unwrap()
             .map(|t| texmap::shadow::ShadowSettings {

@@ -35,6 +35,7 @@ fn splits_pay_on_city() {
     let pssm = ShadowTechnique {
         filter: ShadowFilter::Hard,
         splits: Some((3, SplitScheme::Practical { lambda: 0.5 })),
+        ..ShadowTechnique::BASIC
     };
     let settings = ShadowEval {
         width: 960,
@@ -96,7 +97,15 @@ fn default_bias_gives_no_acne_on_the_wall() {
     });
     let mut renderer = Renderer::new(ctx);
     let gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();
-    for name in ["basic", "pcf", "pssm", "vsm", "evsm"] {
+    for name in [
+        "basic",
+        "pcf",
+        "pssm",
+        "vsm",
+        "evsm",
+        "lispsm",
+        "pssm+lispsm",
+    ] {
         let mut s = RenderSettings::new(256, 256, SurfaceTechnique::Flat, scene.camera.unwrap());
         s.lights = scene.lights.clone();
         s.aux = true;
@@ -133,6 +142,8 @@ fn golden(kind: BuiltinScene, surface: SurfaceTechnique) {
         "evsm",
         "pssm+vsm",
         "pssm+evsm",
+        "lispsm",
+        "pssm+lispsm",
     ] {
         let mut s = RenderSettings::new(256, 256, surface, scene.camera.unwrap());
         s.lights = scene.lights.clone();

@@ -307,6 +307,8 @@ const SHADOWS: &[&str] = &[
     "pssm+pcf",
     "pssm+vsm",
     "pssm+evsm",
+    "lispsm",
+    "pssm+lispsm",
 ];
 
 /// Renders `city` and `wall` with every shadow technique and runs
@@ -371,7 +373,7 @@ fn shadow_section(
                 html.push_str("<td></td>");
                 continue;
             };
-            if t.splits.is_some() {
+            if t.needs_directional_light() {
                 html.push_str("<td><small>needs a directional light</small></td>");
                 continue;
             }
@@ -444,6 +446,7 @@ fn shadow_section(
     let pcf7 = ShadowTechnique {
         filter: texmap::shadow::ShadowFilter::Pcf { kernel: 7 },
         splits: None,
+        ..ShadowTechnique::BASIC
     };
     let timing = texmap::eval::shadow::ShadowEval {
         width: 1920,

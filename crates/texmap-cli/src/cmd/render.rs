@@ -15,7 +15,7 @@ pub struct RenderArgs {
     /// Surface technique (flat, bump, normal, parallax, parallax-limited, steep, relief, pom).
     #[arg(long, default_value = "normal")]
     pub surface: String,
-    /// Shadow technique (none, basic, pcf, vsm, evsm, pssm, pssm+pcf, pssm+vsm, pssm+evsm).
+    /// Shadow technique (none, basic, pcf, vsm, evsm, pssm, lispsm, and pssm+ / lispsm+ / pssm+lispsm+ before pcf, vsm or evsm).
     #[arg(long, default_value = "none")]
     pub shadow: String,
     /// Image size, WxH.
@@ -62,10 +62,13 @@ pub fn run(a: RenderArgs) -> Result<()> {
         bail!("invalid msaa: {} is not 1 or 4", a.msaa);
     }
     check_output(&a.out)?;
-    if shadow.is_some_and(|s| s.technique.splits.is_some())
-        && a.point_light.or(a.spot_light).is_some()
+    if let Some(t) = shadow
+        .map(|s| s.technique)
+        .filter(|t| t.needs_directional_light())
     {
-        bail!("unsupported: pssm with a point or spot light (splits follow a directional light; use basic, pcf, vsm or evsm)");
+        if a.point_light.or(a.spot_light).is_some() {
+            bail!("unsupported: {} with a point or spot light (splits and warps follow a directional light; use basic, pcf, vsm or evsm)", t.name());
+        }
     }
     let mut params = BuiltinParams::default();
     if let Some((e, az)) = a.sun {

@@ -82,7 +82,7 @@ impl Default for ShadowEval {
 }
 
 /// basic, pcf 3/5/7, pssm (3 practical splits, λ = 0.5), pssm+pcf, vsm,
-/// evsm, pssm+vsm and pssm+evsm (5×5 blur).
+/// evsm, pssm+vsm and pssm+evsm (5×5 blur), lispsm and pssm+lispsm.
 pub fn default_techniques() -> Vec<ShadowTechnique> {
     let pssm = Some((3, SplitScheme::Practical { lambda: 0.5 }));
     let mut v = vec![ShadowTechnique::BASIC];
@@ -90,17 +90,27 @@ pub fn default_techniques() -> Vec<ShadowTechnique> {
         v.push(ShadowTechnique {
             filter: ShadowFilter::Pcf { kernel },
             splits: None,
+            ..ShadowTechnique::BASIC
         });
     }
     v.push(ShadowTechnique {
         filter: ShadowFilter::Hard,
         splits: pssm,
+        ..ShadowTechnique::BASIC
     });
     v.push(ShadowTechnique {
         filter: ShadowFilter::Pcf { kernel: 5 },
         splits: pssm,
+        ..ShadowTechnique::BASIC
     });
-    for name in ["vsm", "evsm", "pssm+vsm", "pssm+evsm"] {
+    for name in [
+        "vsm",
+        "evsm",
+        "pssm+vsm",
+        "pssm+evsm",
+        "lispsm",
+        "pssm+lispsm",
+    ] {
         v.push(ShadowTechnique::parse(name).unwrap().unwrap());
     }
     v
@@ -234,9 +244,9 @@ pub fn evaluate(
     let gpu = GpuScene::upload(ctx, &renderer, scene)?;
     let mut rows = Vec::new();
     for t in &settings.techniques {
-        if t.splits.is_some() && light.position().is_some() {
+        if t.needs_directional_light() && light.position().is_some() {
             progress(&format!(
-                "{}: skipped (splits need a directional light)",
+                "{}: skipped (splits and warps need a directional light)",
                 label(t)
             ));
             continue;

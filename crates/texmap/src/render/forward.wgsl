@@ -165,13 +165,28 @@ struct ShadowCoord {
     inside: bool,
 }
 
+// The world-space width of the larger side of the texel of directional
+// map `m` at `p`: from the rows of the projection's Jacobian, exact for
+// orthographic and warped (lispsm) maps alike.
+fn directional_texel(m: mat4x4<f32>, p: vec3<f32>) -> f32 {
+    let q = m * vec4(p, 1.0);
+    let row_x = vec3(m[0].x, m[1].x, m[2].x);
+    let row_y = vec3(m[0].y, m[1].y, m[2].y);
+    let row_w = vec3(m[0].w, m[1].w, m[2].w);
+    let gx = length(row_x - (q.x / q.w) * row_w) / abs(q.w);
+    let gy = length(row_y - (q.y / q.w) * row_w) / abs(q.w);
+    return 2.0 / (shadow.resolution * max(min(gx, gy), 1e-20));
+}
+
 fn shadow_coord(p: vec3<f32>, n: vec3<f32>, layer: u32, kind: u32) -> ShadowCoord {
-    var texel = shadow.texel_world[layer / 4u][layer % 4u];
+    var texel: f32;
     var to_light = shadow.light.xyz;
     if kind != 0u {
         // Perspective maps store texel width at distance 1.
-        texel = texel * distance(p, shadow.light.xyz);
+        texel = shadow.texel_world[layer / 4u][layer % 4u] * distance(p, shadow.light.xyz);
         to_light = normalize(shadow.light.xyz - p);
+    } else {
+        texel = directional_texel(shadow.world_to_clip[layer], p);
     }
     // Normal-offset bias (Holbert 2011), scaled by 1 - N.L: none on
     // surfaces facing the light, where there is no acne to fight, full at

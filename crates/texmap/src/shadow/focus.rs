@@ -18,6 +18,7 @@
 //! that are inside in exact arithmetic still project inside after f32
 //! rounding. Every function returns finite matrices, whatever its input.
 
+use super::technique::ShadowWarp;
 use crate::scene::{Aabb, Camera};
 use glam::{Mat4, Vec2, Vec3};
 use std::f32::consts::{FRAC_PI_2, PI};
@@ -61,6 +62,8 @@ pub struct LightFrustum {
     pub world_to_clip: Mat4,
     /// The world-space width of one shadow-map texel at the map's resolution,
     /// the scale of a normal-offset bias. Orthographic maps: constant.
+    /// Warped (lispsm) maps: the widest texel, at the far end (the lookup
+    /// takes each receiver's own from the projection's Jacobian).
     /// Perspective maps: the width at distance 1 from the light; multiply by
     /// the receiver's view depth from the light.
     pub texel_world_size: f32,
@@ -186,6 +189,7 @@ pub fn focus_split(
         direction,
         resolution,
         stabilize,
+        ShadowWarp::None,
     )
 }
 
@@ -203,6 +207,11 @@ pub fn focus_split(
 /// space): the slice's wedge then lies along the map's y axis, and its box
 /// wastes the least area. Stabilised maps keep [`directional_world_to_light`],
 /// which depends on the light alone, so their texel grid stays put.
+///
+/// With [`ShadowWarp::Lispsm`] (and no `stabilize`) the map is warped
+/// around the same bodies ([`super::lispsm::fit`], the bodies' view depths
+/// as z_n..z_f); where the view looks too nearly along the light it is the
+/// orthographic fit.
 #[allow(clippy::too_many_arguments)]
 pub fn focus_split_on(
     camera: &Camera,
@@ -213,6 +222,7 @@ pub fn focus_split_on(
     direction: Vec3,
     resolution: u32,
     stabilize: bool,
+    warp: ShadowWarp,
 ) -> LightFrustum {
     let world_to_light = if stabilize {
         directional_world_to_light(direction)
@@ -225,12 +235,26 @@ pub fn focus_split_on(
     let slice = frustum_corners_world(camera, aspect, clamped_near, clamped_far);
     let slice_ls = padded(light_space_aabb(&world_to_light, &slice));
     let mut in_slice = Aabb::EMPTY;
+    let mut body_points = Vec::new();
     for object in objects.iter().filter(|o| is_valid(o)) {
         let body = super::body::slice_box_body(&slice, &padded(*object));
         let part_ls = intersection(&padded(light_space_aabb(&world_to_light, &body)), &slice_ls);
         if is_valid(&part_ls) {
             in_slice.grow(part_ls.min);
             in_slice.grow(part_ls.max);
+            body_points.extend(body);
+        }
+    }
+    if warp == ShadowWarp::Lispsm && !stabilize {
+        if let Some(f) = warped_fit(
+            camera,
+            world_to_light,
+            direction,
+            &body_points,
+            &scene_ls,
+            resolution,
+        ) {
+            return f;
         }
     }
     let receivers_ls = if is_valid(&in_slice) {
@@ -254,6 +278,38 @@ pub fn focus_split_on(
         stable_side,
     );
     finite_or_fallback(fitted, resolution)
+}
+
+/// The LiSPSM map around the world-space `body` points, or `None` where the
+/// warp degenerates.
+fn warped_fit(
+    camera: &Camera,
+    world_to_light: Mat4,
+    direction: Vec3,
+    body: &[Vec3],
+    scene_ls: &Aabb,
+    resolution: u32,
+) -> Option<LightFrustum> {
+    let world_to_view = camera_world_to_view(camera);
+    let depths = body.iter().map(|p| -world_to_view.transform_point3(*p).z);
+    let (z_n, z_f) = depths.fold((f32::INFINITY, 0f32), |(lo, hi), d| (lo.min(d), hi.max(d)));
+    let z_n = z_n.max(MIN_DEPTH).max(camera.near.min(z_f * 0.5));
+    let view = unit_direction(camera.target - camera.eye, Vec3::NEG_Z);
+    let sin_gamma = view.cross(light_direction(direction)).length();
+    let body_ls: Vec<Vec3> = body
+        .iter()
+        .map(|p| world_to_light.transform_point3(*p))
+        .collect();
+    let eye = world_to_light.transform_point3(finite_or_zero(camera.eye));
+    super::lispsm::fit(
+        world_to_light,
+        &body_ls,
+        scene_ls.max.z,
+        eye,
+        (z_n, z_f),
+        sin_gamma,
+        resolution,
+    )
 }
 
 /// The world_to_light rotation of a directional light along `direction`

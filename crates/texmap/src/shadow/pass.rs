@@ -467,10 +467,11 @@ impl ShadowPass {
             Some((n, scheme)) => split_distances(near, far, n, scheme)?,
             None => vec![near, far],
         };
-        if t.splits.is_some() && !matches!(light, Light::Directional { .. }) {
-            return Err(crate::Error::Unsupported(
-                "pssm with a point or spot light (splits follow a directional light; use basic, pcf, vsm or evsm)".into(),
-            ));
+        if t.needs_directional_light() && !matches!(light, Light::Directional { .. }) {
+            return Err(crate::Error::Unsupported(format!(
+                "{} with a point or spot light (splits and warps follow a directional light; use basic, pcf, vsm or evsm)",
+                t.name()
+            )));
         }
         // (position, 1 / far, kind) of a perspective light; kind 0 is directional.
         let mut perspective = (Vec3::ZERO, 0.0, 0u32);
@@ -486,6 +487,7 @@ impl ShadowPass {
                         direction,
                         res,
                         settings.stabilize,
+                        t.warp,
                     )
                 })
                 .collect(),

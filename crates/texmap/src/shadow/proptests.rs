@@ -4,10 +4,11 @@
 //! inside both the scene bounds and the split slice lands inside its map.
 
 use super::focus::{
-    focus_directional, focus_split, perspective_light, point_light_faces, uniform_directional,
-    LightFrustum,
+    focus_directional, focus_split, focus_split_on, perspective_light, point_light_faces,
+    uniform_directional, LightFrustum,
 };
 use super::splits::{split_distances, SplitScheme};
+use super::technique::ShadowWarp;
 use crate::scene::{Aabb, Camera};
 use glam::Vec3;
 use proptest::prelude::*;
@@ -259,6 +260,36 @@ proptest! {
         for pair in splits.windows(2) {
             let frustum = focus_split(
                 &camera, aspect, pair[0], pair[1], &bounds, direction, resolution, stabilize,
+            );
+            check_finite(&frustum)?;
+            check_receivers(&frustum, &camera, aspect, pair[0], pair[1], &bounds, &samples)?;
+        }
+    }
+
+    #[test]
+    fn lispsm_maps_hold_their_receivers(
+        (camera, aspect) in camera(),
+        light in light(),
+        scene in scene(),
+        count in 1u32..=4,
+        resolution in prop::sample::select(vec![1u32, 64, 1024, 4096]),
+        samples in prop::collection::vec(unit_cube(), SAMPLES),
+    ) {
+        let bounds = scene_bounds(scene, &camera, aspect);
+        let direction = light_direction(light, &camera);
+        let splits =
+            split_distances(camera.near, camera.far, count, SplitScheme::default()).unwrap();
+        for pair in splits.windows(2) {
+            let frustum = focus_split_on(
+                &camera,
+                aspect,
+                (pair[0], pair[1]),
+                &bounds,
+                std::slice::from_ref(&bounds),
+                direction,
+                resolution,
+                false,
+                ShadowWarp::Lispsm,
             );
             check_finite(&frustum)?;
             check_receivers(&frustum, &camera, aspect, pair[0], pair[1], &bounds, &samples)?;

@@ -7,6 +7,7 @@
 //! | `pssm` | one depth pass per split, 1 tap (`+pcf`: k² taps) | seams at split borders | Zhang et al. 2006 |
 //! | `vsm` | moment pass, one prefilter pass (9 bilinear fetches for 5×5) and mips, 1 trilinear tap | light bleeding where occluders overlap | Donnelly & Lauritzen 2006 |
 //! | `evsm` | as `vsm` with 4 moments | far less bleeding; overflow limits the exponents | Lauritzen & McCool 2008 |
+//! | `lispsm` | as `basic`; the fit warps the map with a perspective in light space | texel density varies across the map; degenerates to `basic` when the view looks along the light | Wimmer et al. 2004 |
 
 use super::splits::SplitScheme;
 use crate::{Error, Result};
@@ -28,60 +29,87 @@ pub enum ShadowFilter {
     Evsm { blur: u32, bleed: f32 },
 }
 
-/// A shadow technique: a filter, optionally on parallel splits.
+/// How a directional light's map is projected before it is fitted.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ShadowWarp {
+    /// An orthographic map along the light.
+    #[default]
+    None,
+    /// Light-space perspective shadow maps (Wimmer et al. 2004): a
+    /// perspective along the view direction projected onto the map, with
+    /// its near plane at n_opt ([`super::lispsm`]).
+    Lispsm,
+}
+
+/// A shadow technique: a filter, optionally on parallel splits, optionally
+/// warped.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ShadowTechnique {
     pub filter: ShadowFilter,
     /// Parallel-split shadow maps (Zhang et al. 2006): the number of splits
     /// and the scheme that places them. `None` is a single map.
     pub splits: Option<(u32, SplitScheme)>,
+    /// The projection of each (split's) map.
+    pub warp: ShadowWarp,
 }
 
 /// Names the contract plans that are not implemented yet.
-pub const PLANNED: &[&str] = &["psm", "lispsm"];
+pub const PLANNED: &[&str] = &["psm"];
 
 impl ShadowTechnique {
     pub const BASIC: ShadowTechnique = ShadowTechnique {
         filter: ShadowFilter::Hard,
         splits: None,
+        warp: ShadowWarp::None,
     };
 
-    /// Parses `none`, `basic`, `pcf`, `pssm` and `pssm+pcf`; `None` means no
+    /// A filter on one orthographic map.
+    pub const fn single(filter: ShadowFilter) -> ShadowTechnique {
+        ShadowTechnique {
+            filter,
+            splits: None,
+            warp: ShadowWarp::None,
+        }
+    }
+
+    /// Whether the technique follows a directional light only (splits and
+    /// warps are built from the sun's direction and the view).
+    pub fn needs_directional_light(&self) -> bool {
+        self.splits.is_some() || self.warp != ShadowWarp::None
+    }
+
+    /// Parses `none`, or `[pssm+][lispsm+]filter` where the filter is
+    /// `basic` (left out after a prefix), `pcf`, `vsm` or `evsm`: `pssm`,
+    /// `pssm+pcf`, `lispsm`, `pssm+lispsm`, `lispsm+vsm`, … `None` means no
     /// shadows.
     pub fn parse(s: &str) -> Result<Option<ShadowTechnique>> {
         let parts: Vec<&str> = s.split('+').map(str::trim).collect();
-        let known = "none, basic, pcf, vsm, evsm, pssm, pssm+pcf, pssm+vsm, pssm+evsm";
-        let vsm = ShadowFilter::Vsm {
-            blur: 5,
-            bleed: super::vsm::DEFAULT_BLEED_REDUCTION,
-        };
-        let evsm = ShadowFilter::Evsm {
-            blur: 5,
-            bleed: super::vsm::DEFAULT_BLEED_REDUCTION,
-        };
+        let known = "none, basic, pcf, vsm, evsm, pssm, lispsm, pssm+lispsm, and [pssm+][lispsm+] before pcf, vsm or evsm";
+        if parts == ["none"] {
+            return Ok(None);
+        }
+        let mut rest = parts.as_slice();
         let mut t = ShadowTechnique::BASIC;
-        match parts.as_slice() {
-            ["none"] => return Ok(None),
-            ["basic"] => {}
-            ["pcf"] => t.filter = ShadowFilter::Pcf { kernel: 5 },
-            ["pssm"] | ["pssm", "basic"] => t.splits = Some((3, SplitScheme::default())),
-            ["pssm", "pcf"] => {
-                t.splits = Some((3, SplitScheme::default()));
-                t.filter = ShadowFilter::Pcf { kernel: 5 };
-            }
-            ["vsm"] => t.filter = vsm,
-            ["evsm"] => t.filter = evsm,
-            ["pssm", "vsm"] => {
-                t.splits = Some((3, SplitScheme::default()));
-                t.filter = vsm;
-            }
-            ["pssm", "evsm"] => {
-                t.splits = Some((3, SplitScheme::default()));
-                t.filter = evsm;
-            }
-            _ if parts
-                .iter()
-                .all(|p| PLANNED.contains(p) || ["pssm", "pcf", "basic"].contains(p)) =>
+        if let ["pssm", tail @ ..] = rest {
+            t.splits = Some((3, SplitScheme::default()));
+            rest = tail;
+        }
+        if let ["lispsm", tail @ ..] = rest {
+            t.warp = ShadowWarp::Lispsm;
+            rest = tail;
+        }
+        let prefixed = t.splits.is_some() || t.warp != ShadowWarp::None;
+        let bleed = super::vsm::DEFAULT_BLEED_REDUCTION;
+        t.filter = match rest {
+            [] if prefixed => ShadowFilter::Hard,
+            ["basic"] => ShadowFilter::Hard,
+            ["pcf"] => ShadowFilter::Pcf { kernel: 5 },
+            ["vsm"] => ShadowFilter::Vsm { blur: 5, bleed },
+            ["evsm"] => ShadowFilter::Evsm { blur: 5, bleed },
+            _ if parts.iter().any(|p| PLANNED.contains(p))
+                && parts.iter().all(|p| {
+                    PLANNED.contains(p) || ["pssm", "pcf", "basic", "vsm", "evsm"].contains(p)
+                }) =>
             {
                 return Err(Error::Unsupported(format!(
                     "shadow technique '{s}' is not implemented yet (available: {known})"
@@ -90,10 +118,10 @@ impl ShadowTechnique {
             _ => {
                 return Err(Error::param(
                     "shadow technique",
-                    format!("'{s}' is not one of {known}, or a planned psm, lispsm, vsm, evsm"),
+                    format!("'{s}' is not one of {known}, or a planned psm"),
                 ))
             }
-        }
+        };
         Ok(Some(t))
     }
 
@@ -105,11 +133,17 @@ impl ShadowTechnique {
             ShadowFilter::Vsm { .. } => "vsm",
             ShadowFilter::Evsm { .. } => "evsm",
         };
-        match (self.splits, self.filter) {
-            (None, _) => f.to_string(),
-            (Some(_), ShadowFilter::Hard) => "pssm".to_string(),
-            (Some(_), _) => format!("pssm+{f}"),
+        let mut parts = Vec::new();
+        if self.splits.is_some() {
+            parts.push("pssm");
         }
+        if self.warp == ShadowWarp::Lispsm {
+            parts.push("lispsm");
+        }
+        if parts.is_empty() || self.filter != ShadowFilter::Hard {
+            parts.push(f);
+        }
+        parts.join("+")
     }
 
     /// Number of layers of the shadow map array.
@@ -296,6 +330,15 @@ impl ShadowSettings {
         if let Some((n, scheme)) = self.technique.splits {
             super::splits::split_distances(1.0, 2.0, n, scheme)?;
         }
+        if self.stabilize && self.technique.warp != ShadowWarp::None {
+            return Err(Error::param(
+                "stabilize",
+                format!(
+                    "{} warps its maps with the view, so there is no fixed texel grid to snap to",
+                    self.technique.name()
+                ),
+            ));
+        }
         if !(self.bias.slope.is_finite() && self.bias.normal_offset.is_finite()) {
             return Err(Error::param("shadow bias", "must be finite"));
         }
@@ -319,17 +362,39 @@ mod tests {
             "evsm",
             "pssm+vsm",
             "pssm+evsm",
+            "lispsm",
+            "pssm+lispsm",
+            "lispsm+pcf",
+            "pssm+lispsm+vsm",
         ] {
             assert_eq!(ShadowTechnique::parse(n).unwrap().unwrap().name(), n);
         }
-        assert!(matches!(
-            ShadowTechnique::parse("pssm+lispsm"),
-            Err(Error::Unsupported(_))
-        ));
-        assert!(matches!(
-            ShadowTechnique::parse("lispsm"),
-            Err(Error::Unsupported(_))
-        ));
+        assert_eq!(
+            ShadowTechnique::parse("pssm+basic")
+                .unwrap()
+                .unwrap()
+                .name(),
+            "pssm"
+        );
+        for planned in ["psm", "pssm+psm", "psm+pcf"] {
+            assert!(
+                matches!(ShadowTechnique::parse(planned), Err(Error::Unsupported(_))),
+                "{planned}"
+            );
+        }
+        for bad in [
+            "lispsm+pssm",
+            "pcf+pssm",
+            "pssm+pssm",
+            "lispsm+lispsm",
+            "pcf+vsm",
+            "",
+        ] {
+            assert!(
+                matches!(ShadowTechnique::parse(bad), Err(Error::InvalidParam { .. })),
+                "{bad}"
+            );
+        }
         assert!(matches!(
             ShadowTechnique::parse("blur"),
             Err(Error::InvalidParam { .. })
