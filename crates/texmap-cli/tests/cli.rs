@@ -1153,6 +1153,62 @@ fn eval_shadow_sun_sweep_tags_rows_with_their_azimuth() {
     assert_error("sweep with a fixed light", &bad, 2, &["--sun-azimuths"]);
 }
 
+/// `eval aliasing` needs no GPU: its rows carry the contract's fields, the
+/// curve runs from near to far, and bad input is one line.
+#[test]
+fn eval_aliasing_rows_carry_technique_errors_and_curve() {
+    let d = TempDir::new("aliasing");
+    let o = texmap(&d.0, &["eval", "aliasing", "--depths", "8", "--json"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
+    assert!(v["adapter"].is_string(), "{v}");
+    let rows = v["results"].as_array().expect("results");
+    let names: Vec<&str> = rows
+        .iter()
+        .filter_map(|r| r["technique"].as_str())
+        .collect();
+    assert_eq!(names, ["basic", "pssm", "lispsm", "pssm+lispsm"]);
+    for r in rows {
+        let (max, mean) = (
+            r["max_error"].as_f64().unwrap(),
+            r["mean_error"].as_f64().unwrap(),
+        );
+        assert!(mean > 0.0 && mean <= max, "{r}");
+        let curve = r["curve"].as_array().unwrap();
+        assert!(curve.len() >= 2 && curve.len() <= 8, "{r}");
+        let depths: Vec<f64> = curve.iter().map(|p| p[0].as_f64().unwrap()).collect();
+        assert!(depths.windows(2).all(|w| w[0] < w[1]), "{depths:?}");
+    }
+    for (what, args, code, needle) in [
+        (
+            "no shadow",
+            vec!["eval", "aliasing", "--techniques", "basic,none"],
+            1,
+            "none",
+        ),
+        (
+            "one depth",
+            vec!["eval", "aliasing", "--depths", "1"],
+            2,
+            "--depths",
+        ),
+        (
+            "zero budget",
+            vec!["eval", "aliasing", "--shadow-res", "0"],
+            1,
+            "shadow resolution",
+        ),
+        (
+            "unknown scene",
+            vec!["eval", "aliasing", "--scene", "moon"],
+            1,
+            "moon",
+        ),
+    ] {
+        assert_error(what, &texmap(&d.0, &args), code, &[needle]);
+    }
+}
+
 /// The built-in scenes as the README lists them ("Built-in scenes
 /// (`--scene`): `wall`, `shapes`, …; or any …").
 fn readme_scenes() -> Vec<String> {
@@ -1208,14 +1264,22 @@ fn gallery_writes_every_scene_and_technique() {
             want.push(file);
         }
     }
-    // Beside them only other images the index shows (shadow renders), and
-    // no temporary file.
+    // Beside them only other images the index shows (shadow renders and
+    // the aliasing chart), and no temporary file.
+    let chart = std::fs::read_to_string(g.join("aliasing.svg")).expect("aliasing chart");
+    assert!(
+        chart.starts_with("<svg") && chart.contains("<polyline"),
+        "{chart}"
+    );
     for e in std::fs::read_dir(&g).unwrap() {
         let name = e.unwrap().file_name().to_string_lossy().into_owned();
         if want.contains(&name) {
             continue;
         }
-        assert!(name.ends_with(".png"), "unexpected {name}");
+        assert!(
+            name.ends_with(".png") || name.ends_with(".svg"),
+            "unexpected {name}"
+        );
         assert!(
             html.contains(&format!("src=\"{name}\"")),
             "{name} not in index.html"

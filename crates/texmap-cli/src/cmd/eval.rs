@@ -12,6 +12,37 @@ pub enum EvalCommand {
     Surface(SurfaceArgs),
     /// Shadow-map techniques against ray-traced shadows.
     Shadow(ShadowEvalArgs),
+    /// Shadow-map texels against screen pixels, by view depth (no GPU needed).
+    Aliasing(AliasingArgs),
+}
+
+#[derive(clap::Args, Debug)]
+pub struct AliasingArgs {
+    /// A built-in scene or a .gltf/.glb file.
+    #[arg(long, default_value = "city")]
+    pub scene: String,
+    /// Direction the sun travels (default: the scene's sun).
+    #[arg(long, value_parser = crate::args::parse_direction)]
+    pub light: Option<Vec3>,
+    /// Camera as EX,EY,EZ:TX,TY,TZ (default: the scene's).
+    #[arg(long, value_parser = crate::args::parse_camera)]
+    pub camera: Option<(Vec3, Vec3)>,
+    /// Texel budget: the side of the single map; splits share the same total.
+    #[arg(long, default_value_t = 2048)]
+    pub shadow_res: u32,
+    /// Image size, WxH (the pixel size follows the height).
+    #[arg(long, default_value = "960x540", value_parser = crate::args::parse_size)]
+    pub size: (u32, u32),
+    /// Shadow techniques, comma-separated (default: basic, pssm, lispsm,
+    /// pssm+lispsm).
+    #[arg(long)]
+    pub techniques: Option<String>,
+    /// View depths sampled, spaced logarithmically.
+    #[arg(long, default_value_t = 32, value_parser = clap::value_parser!(u32).range(2..=1024))]
+    pub depths: u32,
+    /// Print one JSON object on stdout (rows carry the whole curve).
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(clap::Args, Debug)]
@@ -387,7 +418,89 @@ pub fn run(c: EvalCommand) -> Result<()> {
         EvalCommand::Tangents(a) => run_tangents(a),
         EvalCommand::Surface(a) => run_surface(a),
         EvalCommand::Shadow(a) => run_shadow(a),
+        EvalCommand::Aliasing(a) => run_aliasing(a),
     }
+}
+
+fn run_aliasing(a: AliasingArgs) -> Result<()> {
+    use texmap::eval::aliasing::{evaluate, AliasingEval};
+    let mut settings = AliasingEval {
+        width: a.size.0,
+        height: a.size.1,
+        budget: a.shadow_res,
+        depths: a.depths,
+        ..AliasingEval::default()
+    };
+    if a.shadow_res == 0 || a.shadow_res > 16384 {
+        anyhow::bail!(
+            "invalid shadow resolution: {} must be in 1..=16384",
+            a.shadow_res
+        );
+    }
+    if let Some(list) = &a.techniques {
+        settings.techniques = list
+            .split(',')
+            .map(|n| {
+                texmap::shadow::ShadowTechnique::parse(n)?.ok_or_else(|| {
+                    texmap::Error::param("shadow technique", "'none' casts no shadows to measure")
+                })
+            })
+            .collect::<std::result::Result<_, _>>()?;
+    }
+    let scene = crate::args::load_scene(&a.scene, &texmap::scene::BuiltinParams::default())?;
+    let aspect = a.size.0 as f32 / a.size.1 as f32;
+    let camera = crate::args::pick_camera(&scene, a.camera, aspect);
+    let light = match a.light {
+        Some(d) => texmap::scene::Light::sun(d, 2.5),
+        None => scene
+            .lights
+            .iter()
+            .copied()
+            .find(|l| matches!(l, texmap::scene::Light::Directional { .. }))
+            .unwrap_or(texmap::scene::Light::sun(Vec3::new(0.4, -0.6, -0.7), 2.5)),
+    };
+    eprintln!(
+        "{}: aliasing of {} techniques",
+        scene.name,
+        settings.techniques.len()
+    );
+    let rows = evaluate(&scene, camera, light, &settings)?;
+    if a.json {
+        let cpu = texmap::gpu::AdapterSummary {
+            name: "none".into(),
+            backend: "cpu".into(),
+            device_type: "Cpu".into(),
+            driver: "no GPU used: the renderer's matrices, evaluated on the CPU".into(),
+            driver_info: String::new(),
+        };
+        super::print_json(&cpu, serde_json::to_value(&rows)?);
+    } else {
+        print!("{}", aliasing_table(&rows));
+    }
+    Ok(())
+}
+
+/// The rows as a Markdown table, with the error at a few view depths.
+pub fn aliasing_table(rows: &[texmap::eval::aliasing::AliasingRow]) -> String {
+    let mut t = String::from(
+        "| scene | technique | texels | max error | mean error | error near → far |\n|---|---|---|---|---|---|\n",
+    );
+    for r in rows {
+        let picks: Vec<String> = (0..5)
+            .filter_map(|k| r.curve.get(k * (r.curve.len().saturating_sub(1)) / 4))
+            .map(|[z, e]| format!("{e:.2} at {z:.1} m"))
+            .collect();
+        t.push_str(&format!(
+            "| {} | {} | {} | {:.2} | {:.2} | {} |\n",
+            r.scene,
+            r.technique,
+            r.texels,
+            r.max_error,
+            r.mean_error,
+            picks.join(", ")
+        ));
+    }
+    t
 }
 
 fn run_tangents(a: TangentArgs) -> Result<()> {

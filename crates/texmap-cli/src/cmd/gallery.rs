@@ -297,19 +297,7 @@ fn surface_report(rows: &[texmap::eval::surface::SurfaceRow]) -> String {
 }
 
 /// Shadow names shown in the gallery, plus the split debug view.
-const SHADOWS: &[&str] = &[
-    "none",
-    "basic",
-    "pcf",
-    "vsm",
-    "evsm",
-    "pssm",
-    "pssm+pcf",
-    "pssm+vsm",
-    "pssm+evsm",
-    "lispsm",
-    "pssm+lispsm",
-];
+const SHADOWS: &[&str] = texmap::shadow::technique::NAMES;
 
 /// Renders `city` and `wall` with every shadow technique and runs
 /// `eval shadow` on city; returns the HTML table and the report section.
@@ -424,6 +412,33 @@ fn shadow_section(
         md,
         "\nThe same view with the sun at {elevation:.0}° turned to eight azimuths (`texmap eval shadow --scene city --sun-azimuths 8`), each technique's mean; one view's score can hinge on where a single shadow edge near the camera falls on the texel grid, the mean does not.\n\n{}",
         super::eval::mean_table(&sweep)
+    );
+    // Perspective aliasing of the parameterisations, as a chart.
+    let aliasing = texmap::eval::aliasing::evaluate(
+        &city,
+        city.camera.unwrap(),
+        city.lights[0],
+        &texmap::eval::aliasing::AliasingEval::default(),
+    )?;
+    let series: Vec<super::chart::Series> = aliasing
+        .iter()
+        .map(|r| super::chart::Series {
+            name: r.technique.clone(),
+            points: r.curve.clone(),
+        })
+        .collect();
+    let svg = super::chart::log_log(
+        "Shadow-map texels per screen pixel on city (eval aliasing)",
+        "view depth (m)",
+        "texel width / pixel width",
+        &series,
+    );
+    write_atomic(&out.join("aliasing.svg"), svg.as_bytes())?;
+    html.push_str("<h2>Perspective aliasing</h2><img src=\"aliasing.svg\">");
+    let _ = write!(
+        md,
+        "\n### Perspective aliasing\n\n`texmap eval aliasing --scene city`: a shadow-map texel's width over a screen pixel's at each view depth (the worst over a 65×65 lattice across the image at that depth), the same texel budget for each; 1 is a texel per pixel.\n\n![aliasing](aliasing.svg)\n\n{}",
+        super::eval::aliasing_table(&aliasing)
     );
     md.push_str("\nThe same under a point light (six cube faces sharing the budget) and a spot light above and behind the camera (`--point-light 10,12,5:120`, `--spot-light 10,12,5:0,0,-25:35:120`); pssm needs a directional light.\n\n");
     let mut punctual = Vec::new();

@@ -27,7 +27,8 @@ pub fn run(a: InfoArgs) -> Result<()> {
         super::print_json(
             &ctx.summary,
             serde_json::json!([{ "features": ctx.features, "limits": limits,
-                "techniques": texmap::surface::SurfaceTechnique::ALL.iter().map(|t| t.name()).collect::<Vec<_>>() }]),
+                "techniques": texmap::surface::SurfaceTechnique::ALL.iter().map(|t| t.name()).collect::<Vec<_>>(),
+                "shadow_techniques": texmap::shadow::technique::NAMES }]),
         );
         return Ok(());
     }

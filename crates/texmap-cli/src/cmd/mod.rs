@@ -1,4 +1,5 @@
 pub mod bake;
+pub mod chart;
 pub mod eval;
 pub mod gallery;
 pub mod info;
@@ -15,7 +16,13 @@ pub struct GpuArgs {
 /// Prints `{"adapter": …, "results": […]}` on stdout.
 pub fn print_json(adapter: &texmap::gpu::AdapterSummary, results: serde_json::Value) {
     let doc = serde_json::json!({ "adapter": adapter.to_string(), "adapter_info": adapter, "results": results });
-    println!("{}", serde_json::to_string_pretty(&doc).unwrap());
+    // A closed stdout (`| head`) is not an error worth a panic.
+    use std::io::Write;
+    let _ = writeln!(
+        std::io::stdout().lock(),
+        "{}",
+        serde_json::to_string_pretty(&doc).unwrap()
+    );
 }
 
 /// Parameters of the height-field techniques; unset flags keep the preset's

@@ -1,5 +1,6 @@
 //! Evaluations that score techniques against ground truth.
 
+pub mod aliasing;
 pub mod shadow;
 pub mod surface;
 pub mod tangents;

@@ -462,58 +462,11 @@ impl ShadowPass {
         settings.validate(ctx.max_texture_dim())?;
         let t = settings.technique;
         let res = settings.resolution;
-        let (near, far) = view_range(camera, bounds);
-        let cuts: Vec<f32> = match t.splits {
-            Some((n, scheme)) => split_distances(near, far, n, scheme)?,
-            None => vec![near, far],
-        };
-        if t.needs_directional_light() && !matches!(light, Light::Directional { .. }) {
-            return Err(crate::Error::Unsupported(format!(
-                "{} with a point or spot light (splits and warps follow a directional light; use basic, pcf, vsm or evsm)",
-                t.name()
-            )));
-        }
-        // (position, 1 / far, kind) of a perspective light; kind 0 is directional.
-        let mut perspective = (Vec3::ZERO, 0.0, 0u32);
-        let frusta: Vec<focus::LightFrustum> = match *light {
-            Light::Directional { direction, .. } => (0..t.layers() as usize)
-                .map(|i| {
-                    focus::focus_split_on(
-                        camera,
-                        aspect,
-                        (cuts[i], cuts[i + 1]),
-                        bounds,
-                        objects,
-                        direction,
-                        res,
-                        settings.stabilize,
-                        t.warp,
-                    )
-                })
-                .collect(),
-            Light::Spot {
-                position,
-                direction,
-                range,
-                outer_angle,
-                ..
-            } => {
-                let (near, far) = focus::perspective_range(position, range, bounds);
-                perspective = (position, far, 1);
-                // A little wider than the cone, so filters at its rim stay inside.
-                let fov = (2.0 * outer_angle * SPOT_FOV_MARGIN).min(SPOT_MAX_FOV);
-                vec![focus::perspective_light(
-                    position, direction, fov, near, far, res,
-                )]
-            }
-            Light::Point {
-                position, range, ..
-            } => {
-                let (near, far) = focus::perspective_range(position, range, bounds);
-                perspective = (position, far, 2);
-                focus::point_light_faces(position, near, far, res).to_vec()
-            }
-        };
+        let MapPlan {
+            cuts,
+            frusta,
+            perspective,
+        } = plan_maps(settings, camera, aspect, bounds, objects, light)?;
         let layers = frusta.len() as u32;
         let mut u = ShadowUniform::none();
         u.mode = match t.filter {
@@ -684,6 +637,92 @@ impl ShadowPass {
             .or_insert_with(|| moment_sampler(ctx, anisotropy));
         Ok((self.bind_group(ctx, &map, &moments, anisotropy), info))
     }
+}
+
+/// Where a frame's shadow maps look: the split depths and one light frustum
+/// per layer, as [`ShadowPass::prepare`] draws them. Pure CPU work, so
+/// evaluations can study the maps' parameterisation without a GPU.
+#[derive(Clone, Debug)]
+pub struct MapPlan {
+    /// View depths C_0..C_m of the splits ([near, far] for one map).
+    pub cuts: Vec<f32>,
+    pub frusta: Vec<focus::LightFrustum>,
+    /// (position, far, kind) of a perspective light; kind 0 is directional,
+    /// 1 spot, 2 point.
+    pub perspective: (Vec3, f32, u32),
+}
+
+/// The [`MapPlan`] of `settings` for `camera` (image aspect `aspect`) over a
+/// scene with bounds `bounds` and per-object boxes `objects`, lit by
+/// `light`. Errors where the technique needs a directional light and
+/// `light` is not one.
+pub fn plan_maps(
+    settings: &ShadowSettings,
+    camera: &Camera,
+    aspect: f32,
+    bounds: &Aabb,
+    objects: &[Aabb],
+    light: &Light,
+) -> Result<MapPlan> {
+    let t = settings.technique;
+    let res = settings.resolution;
+    let (near, far) = view_range(camera, bounds);
+    let cuts: Vec<f32> = match t.splits {
+        Some((n, scheme)) => split_distances(near, far, n, scheme)?,
+        None => vec![near, far],
+    };
+    if t.needs_directional_light() && !matches!(light, Light::Directional { .. }) {
+        return Err(crate::Error::Unsupported(format!(
+            "{} with a point or spot light (splits and warps follow a directional light; use basic, pcf, vsm or evsm)",
+            t.name()
+        )));
+    }
+    // (position, far, kind) of a perspective light; kind 0 is directional.
+    let mut perspective = (Vec3::ZERO, 0.0, 0u32);
+    let frusta: Vec<focus::LightFrustum> = match *light {
+        Light::Directional { direction, .. } => (0..t.layers() as usize)
+            .map(|i| {
+                focus::focus_split_on(
+                    camera,
+                    aspect,
+                    (cuts[i], cuts[i + 1]),
+                    bounds,
+                    objects,
+                    direction,
+                    res,
+                    settings.stabilize,
+                    t.warp,
+                )
+            })
+            .collect(),
+        Light::Spot {
+            position,
+            direction,
+            range,
+            outer_angle,
+            ..
+        } => {
+            let (near, far) = focus::perspective_range(position, range, bounds);
+            perspective = (position, far, 1);
+            // A little wider than the cone, so filters at its rim stay inside.
+            let fov = (2.0 * outer_angle * SPOT_FOV_MARGIN).min(SPOT_MAX_FOV);
+            vec![focus::perspective_light(
+                position, direction, fov, near, far, res,
+            )]
+        }
+        Light::Point {
+            position, range, ..
+        } => {
+            let (near, far) = focus::perspective_range(position, range, bounds);
+            perspective = (position, far, 2);
+            focus::point_light_faces(position, near, far, res).to_vec()
+        }
+    };
+    Ok(MapPlan {
+        cuts,
+        frusta,
+        perspective,
+    })
 }
 
 /// The camera's depth range clamped to the scene: splits are placed over the

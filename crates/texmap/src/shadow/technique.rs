@@ -53,6 +53,23 @@ pub struct ShadowTechnique {
     pub warp: ShadowWarp,
 }
 
+/// Every implemented technique's name with its default filter settings, in
+/// the order galleries and reports list them (more combinations parse:
+/// `lispsm+pcf`, `pssm+lispsm+vsm`, …).
+pub const NAMES: &[&str] = &[
+    "none",
+    "basic",
+    "pcf",
+    "vsm",
+    "evsm",
+    "pssm",
+    "pssm+pcf",
+    "pssm+vsm",
+    "pssm+evsm",
+    "lispsm",
+    "pssm+lispsm",
+];
+
 /// Names the contract plans that are not implemented yet.
 pub const PLANNED: &[&str] = &["psm"];
 
@@ -349,6 +366,16 @@ impl ShadowSettings {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_listed_name_parses_back_to_itself() {
+        for n in NAMES {
+            match ShadowTechnique::parse(n).unwrap() {
+                None => assert_eq!(*n, "none"),
+                Some(t) => assert_eq!(t.name(), *n),
+            }
+        }
+    }
 
     #[test]
     fn names_parse_and_round_trip() {

@@ -1,0 +1,149 @@
+//! Small SVG line charts for reports (no dependencies, text a browser or a
+//! Markdown viewer shows as is).
+
+use std::fmt::Write;
+
+/// One named line of (x, y) points.
+pub struct Series {
+    pub name: String,
+    pub points: Vec<[f32; 2]>,
+}
+
+const W: f32 = 640.0;
+const H: f32 = 400.0;
+const LEFT: f32 = 64.0;
+const RIGHT: f32 = 150.0;
+const TOP: f32 = 36.0;
+const BOTTOM: f32 = 48.0;
+const COLOURS: [&str; 8] = [
+    "#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf",
+];
+
+/// A chart with logarithmic x and y axes (decades marked) of every series'
+/// positive points; non-positive or non-finite points are left out.
+pub fn log_log(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> String {
+    let pts = || {
+        series
+            .iter()
+            .flat_map(|s| s.points.iter())
+            .filter(|p| p[0] > 0.0 && p[1] > 0.0 && p[0].is_finite() && p[1].is_finite())
+    };
+    let range = |i: usize| {
+        let (lo, hi) = pts().fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p[i].log10()), hi.max(p[i].log10()))
+        });
+        if lo.is_finite() {
+            (lo.floor(), hi.ceil().max(lo.floor() + 1.0))
+        } else {
+            (0.0, 1.0)
+        }
+    };
+    let ((x0, x1), (y0, y1)) = (range(0), range(1));
+    let px = |x: f32| LEFT + (x.log10() - x0) / (x1 - x0) * (W - LEFT - RIGHT);
+    let py = |y: f32| H - BOTTOM - (y.log10() - y0) / (y1 - y0) * (H - TOP - BOTTOM);
+    let mut svg = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{W}\" height=\"{H}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{}\" y=\"20\" text-anchor=\"middle\" font-size=\"14\">{}</text>\n",
+        (LEFT + W - RIGHT) / 2.0,
+        escape(title)
+    );
+    for d in x0 as i32..=x1 as i32 {
+        let x = px(10f32.powi(d));
+        let _ = writeln!(
+            svg,
+            "<line x1=\"{x:.1}\" y1=\"{TOP}\" x2=\"{x:.1}\" y2=\"{}\" stroke=\"#ddd\"/><text x=\"{x:.1}\" y=\"{}\" text-anchor=\"middle\">{}</text>",
+            H - BOTTOM,
+            H - BOTTOM + 16.0,
+            decade(d)
+        );
+    }
+    for d in y0 as i32..=y1 as i32 {
+        let y = py(10f32.powi(d));
+        let _ = writeln!(
+            svg,
+            "<line x1=\"{LEFT}\" y1=\"{y:.1}\" x2=\"{}\" y2=\"{y:.1}\" stroke=\"#ddd\"/><text x=\"{}\" y=\"{:.1}\" text-anchor=\"end\">{}</text>",
+            W - RIGHT,
+            LEFT - 6.0,
+            y + 4.0,
+            decade(d)
+        );
+    }
+    let _ = writeln!(
+        svg,
+        "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n<text x=\"16\" y=\"{}\" text-anchor=\"middle\" transform=\"rotate(-90 16 {})\">{}</text>",
+        (LEFT + W - RIGHT) / 2.0,
+        H - 10.0,
+        escape(x_label),
+        (TOP + H - BOTTOM) / 2.0,
+        (TOP + H - BOTTOM) / 2.0,
+        escape(y_label)
+    );
+    for (i, s) in series.iter().enumerate() {
+        let colour = COLOURS[i % COLOURS.len()];
+        let line: Vec<String> = s
+            .points
+            .iter()
+            .filter(|p| p[0] > 0.0 && p[1] > 0.0 && p[0].is_finite() && p[1].is_finite())
+            .map(|p| format!("{:.1},{:.1}", px(p[0]), py(p[1])))
+            .collect();
+        let _ = writeln!(
+            svg,
+            "<polyline fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\" points=\"{}\"/>\n<text x=\"{}\" y=\"{}\" fill=\"{colour}\">{}</text>",
+            line.join(" "),
+            W - RIGHT + 10.0,
+            TOP + 16.0 * (i as f32 + 1.0),
+            escape(&s.name)
+        );
+    }
+    svg.push_str("</svg>\n");
+    svg
+}
+
+fn decade(d: i32) -> String {
+    match d {
+        0 => "1".into(),
+        1 => "10".into(),
+        -1 => "0.1".into(),
+        _ => format!("1e{d}"),
+    }
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn chart_has_a_line_per_series_and_skips_bad_points() {
+        let svg = log_log(
+            "t <1>",
+            "x",
+            "y",
+            &[
+                Series {
+                    name: "a".into(),
+                    points: vec![[1.0, 10.0], [10.0, 1.0], [0.0, 5.0], [f32::NAN, 1.0]],
+                },
+                Series {
+                    name: "b & c".into(),
+                    points: vec![[2.0, 3.0]],
+                },
+            ],
+        );
+        assert_eq!(svg.matches("<polyline").count(), 2);
+        assert!(svg.contains("t &lt;1&gt;") && svg.contains("b &amp; c"));
+        let first = svg
+            .split("points=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap();
+        assert_eq!(first.split(' ').count(), 2, "{first}");
+        assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    }
+}
