@@ -113,6 +113,16 @@ pub fn default_shadow_scenes() -> Result<Vec<ShadowCase>> {
     Ok(v)
 }
 
+/// The scene's first directional light, or a default sun where it has none.
+fn scene_sun(scene: &texmap::scene::Scene) -> texmap::scene::Light {
+    scene
+        .lights
+        .iter()
+        .copied()
+        .find(|l| matches!(l, texmap::scene::Light::Directional { .. }))
+        .unwrap_or(texmap::scene::Light::sun(Vec3::new(0.4, -0.6, -0.7), 2.5))
+}
+
 fn run_shadow(a: ShadowEvalArgs) -> Result<()> {
     use texmap::eval::shadow::{evaluate, ShadowEval};
     let scenes = match &a.scene {
@@ -142,12 +152,7 @@ fn run_shadow(a: ShadowEvalArgs) -> Result<()> {
                 a.point_light.or(a.spot_light).expect("just checked")
             }
             Some(d) => texmap::scene::Light::sun(d, 2.5),
-            None => scene
-                .lights
-                .iter()
-                .copied()
-                .find(|l| matches!(l, texmap::scene::Light::Directional { .. }))
-                .unwrap_or(texmap::scene::Light::sun(Vec3::new(0.4, -0.6, -0.7), 2.5)),
+            None => scene_sun(&scene),
         };
         let progress = |m: &str| eprintln!("{}: {m}", scene.name);
         match (a.sun_azimuths, light) {
@@ -450,15 +455,9 @@ fn run_aliasing(a: AliasingArgs) -> Result<()> {
     let scene = crate::args::load_scene(&a.scene, &texmap::scene::BuiltinParams::default())?;
     let aspect = a.size.0 as f32 / a.size.1 as f32;
     let camera = crate::args::pick_camera(&scene, a.camera, aspect);
-    let light = match a.light {
-        Some(d) => texmap::scene::Light::sun(d, 2.5),
-        None => scene
-            .lights
-            .iter()
-            .copied()
-            .find(|l| matches!(l, texmap::scene::Light::Directional { .. }))
-            .unwrap_or(texmap::scene::Light::sun(Vec3::new(0.4, -0.6, -0.7), 2.5)),
-    };
+    let light = a
+        .light
+        .map_or_else(|| scene_sun(&scene), |d| texmap::scene::Light::sun(d, 2.5));
     eprintln!(
         "{}: aliasing of {} techniques",
         scene.name,
