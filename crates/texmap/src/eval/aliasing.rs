@@ -117,10 +117,7 @@ pub fn evaluate(
     let tan_x = tan_y * aspect;
     let mut rows = Vec::new();
     for t in &settings.techniques {
-        let mut sh = ShadowSettings::with_budget(*t, settings.budget);
-        if matches!(light, Light::Point { .. }) {
-            sh.resolution = ((settings.budget as f32) / 6f32.sqrt()).floor().max(1.0) as u32;
-        }
+        let sh = ShadowSettings::with_light_budget(*t, settings.budget, &light);
         sh.validate(u32::MAX)?;
         let plan = plan_maps(&sh, &camera, aspect, &bounds, &objects, &light)?;
         let (near, far) = (plan.cuts[0], *plan.cuts.last().expect("two cuts"));

@@ -180,10 +180,7 @@ pub fn reference_visibility(
 /// The settings of `t` within the texel budget: a point light's six cube
 /// faces share it as splits do.
 fn budgeted(t: &ShadowTechnique, settings: &ShadowEval, light: &Light) -> ShadowSettings {
-    let mut s = ShadowSettings::with_budget(*t, settings.budget);
-    if matches!(light, Light::Point { .. }) {
-        s.resolution = ((settings.budget as f32) / 6f32.sqrt()).floor().max(1.0) as u32;
-    }
+    let mut s = ShadowSettings::with_light_budget(*t, settings.budget, light);
     s.moment_precision = settings.moment_precision;
     s
 }

@@ -234,18 +234,31 @@ pub fn focus_split_on(
     let (clamped_near, clamped_far) = clamp_slice_to_scene(camera, near, far, scene_bounds);
     let slice = frustum_corners_world(camera, aspect, clamped_near, clamped_far);
     let slice_ls = padded(light_space_aabb(&world_to_light, &slice));
+    let mut slice_world = Aabb::EMPTY;
+    for c in slice.iter().filter(|c| c.is_finite()) {
+        slice_world.grow(*c);
+    }
+    let slice_world = padded(slice_world);
+    let warped = warp == ShadowWarp::Lispsm && !stabilize;
     let mut in_slice = Aabb::EMPTY;
     let mut body_points = Vec::new();
-    for object in objects.iter().filter(|o| is_valid(o)) {
+    // Objects whose box misses the slice's box are skipped before the
+    // body's plane solves.
+    for object in objects
+        .iter()
+        .filter(|o| is_valid(o) && is_valid(&intersection(o, &slice_world)))
+    {
         let body = super::body::slice_box_body(&slice, &padded(*object));
         let part_ls = intersection(&padded(light_space_aabb(&world_to_light, &body)), &slice_ls);
         if is_valid(&part_ls) {
             in_slice.grow(part_ls.min);
             in_slice.grow(part_ls.max);
-            body_points.extend(body);
+            if warped {
+                body_points.extend(body);
+            }
         }
     }
-    if warp == ShadowWarp::Lispsm && !stabilize {
+    if warped {
         if let Some(f) = warped_fit(
             camera,
             world_to_light,

@@ -297,6 +297,20 @@ impl ShadowSettings {
         s
     }
 
+    /// [`ShadowSettings::with_budget`] under `light`: a point light's six
+    /// cube faces share the budget as splits do.
+    pub fn with_light_budget(
+        technique: ShadowTechnique,
+        budget: u32,
+        light: &crate::scene::Light,
+    ) -> Self {
+        let mut s = ShadowSettings::with_budget(technique, budget);
+        if matches!(light, crate::scene::Light::Point { .. }) {
+            s.resolution = ((budget as f32) / 6f32.sqrt()).floor().max(1.0) as u32;
+        }
+        s
+    }
+
     pub fn texels(&self) -> u64 {
         self.resolution as u64 * self.resolution as u64 * self.technique.layers() as u64
     }
