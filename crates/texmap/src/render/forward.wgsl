@@ -573,8 +573,9 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> ColorOut {
 // Auxiliary outputs for evaluation (no MSAA).
 struct AuxOut {
     @location(0) color: vec4<f32>,
-    // uv.xy, height reads, visibility of the first light (self-shadow x shadow map)
-    @location(1) surface: vec4<f32>,
+    // uv.xy, height reads, visibility of the first light (self-shadow x
+    // shadow map), as f32 bits
+    @location(1) surface: vec4<u32>,
     // shading normal (world), vertex normal's view-space z
     @location(2) normals: vec4<f32>,
     //#DEPTH_FIELD
@@ -585,7 +586,7 @@ fn fs_aux(in: VertexOut, @builtin(front_facing) front: bool) -> AuxOut {
     let sh = shade(in, front);
     var out: AuxOut;
     out.color = vec4(sh.color, 1.0);
-    out.surface = vec4(sh.surface.uv, height_reads, sh.surface.self_shadow);
+    out.surface = bitcast<vec4<u32>>(vec4(sh.surface.uv, height_reads, sh.surface.self_shadow));
     let facing = select(-1.0, 1.0, front);
     let vn = (frame.world_to_view * vec4(normalize(in.normal) * facing, 0.0)).xyz;
     out.normals = vec4(sh.surface.normal, vn.z);

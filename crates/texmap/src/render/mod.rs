@@ -22,7 +22,10 @@ use wgpu::util::DeviceExt;
 /// Colour target format: 8-bit sRGB, so shading happens in linear space.
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
-const SURFACE_AUX_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+/// The surface evaluation target holds f32 values as raw bits: 32-bit
+/// integer targets are renderable on every backend (GL's llvmpipe cannot
+/// render to Rgba32Float), and the bits read back are the shader's floats.
+const SURFACE_AUX_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
 const NORMALS_AUX_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 const MAX_LIGHTS: usize = 4;
 const OBJECT_STRIDE: u64 = 256;
