@@ -20,6 +20,7 @@ pub mod image_io;
 pub mod reference;
 pub mod render;
 pub mod scene;
+pub mod shader;
 pub mod shadow;
 pub mod surface;
 

@@ -134,9 +134,9 @@ fn bump_and_normal_add_detail_and_agree_with_each_other() {
         return;
     };
     let scene = BuiltinScene::Wall.build(&small_params());
-    let flat = render(ctx, &scene, SurfaceTechnique::Flat);
-    let bump = render(ctx, &scene, SurfaceTechnique::Bump);
-    let normal = render(ctx, &scene, SurfaceTechnique::Normal);
+    let flat = render(ctx, &scene, SurfaceTechnique::FLAT);
+    let bump = render(ctx, &scene, SurfaceTechnique::BUMP);
+    let normal = render(ctx, &scene, SurfaceTechnique::NORMAL);
     let flip = |a, b| texmap::reference::flip(a, b).unwrap().mean;
     let (bf, nf, bn) = (
         flip(&bump, &flat),
@@ -198,7 +198,7 @@ fn vulkan_and_gl_agree() {
             let mut renderer = Renderer::new(ctx);
             let gpu = GpuScene::upload(ctx, &renderer, &city).unwrap();
             let mut s =
-                RenderSettings::new(SIZE, SIZE, SurfaceTechnique::Flat, city.camera.unwrap());
+                RenderSettings::new(SIZE, SIZE, SurfaceTechnique::FLAT, city.camera.unwrap());
             s.lights = city.lights.clone();
             s.shadow = shadow;
             renderer.render(ctx, &gpu, &s).unwrap().color
@@ -247,16 +247,16 @@ fn bad_settings_are_refused() {
     let camera = scene.camera.unwrap();
     let too_big = ctx.max_texture_dim() + 1;
     for (w, h) in [(0, 16), (16, 0), (too_big, 16)] {
-        let s = RenderSettings::new(w, h, SurfaceTechnique::Flat, camera);
+        let s = RenderSettings::new(w, h, SurfaceTechnique::FLAT, camera);
         assert!(renderer.render(ctx, &gpu, &s).is_err(), "{w}x{h} accepted");
     }
-    let mut s = RenderSettings::new(16, 16, SurfaceTechnique::Flat, camera);
+    let mut s = RenderSettings::new(16, 16, SurfaceTechnique::FLAT, camera);
     s.height_scale = Some(-1.0);
     assert!(
         renderer.render(ctx, &gpu, &s).is_err(),
         "negative scale accepted"
     );
-    let mut s = RenderSettings::new(16, 16, SurfaceTechnique::Flat, camera);
+    let mut s = RenderSettings::new(16, 16, SurfaceTechnique::FLAT, camera);
     s.camera.far = s.camera.near;
     assert!(
         renderer.render(ctx, &gpu, &s).is_err(),

@@ -106,7 +106,7 @@ fn default_bias_gives_no_acne_on_the_wall() {
         "lispsm",
         "pssm+lispsm",
     ] {
-        let mut s = RenderSettings::new(256, 256, SurfaceTechnique::Flat, scene.camera.unwrap());
+        let mut s = RenderSettings::new(256, 256, SurfaceTechnique::FLAT, scene.camera.unwrap());
         s.lights = scene.lights.clone();
         s.aux = true;
         s.shadow = Some(ShadowSettings::new(technique(name)));
@@ -164,12 +164,12 @@ fn golden(kind: BuiltinScene, surface: SurfaceTechnique) {
 
 #[test]
 fn golden_shadows_city() {
-    golden(BuiltinScene::City, SurfaceTechnique::Flat);
+    golden(BuiltinScene::City, SurfaceTechnique::FLAT);
 }
 
 #[test]
 fn golden_shadows_wall() {
-    golden(BuiltinScene::Wall, SurfaceTechnique::Relief);
+    golden(BuiltinScene::Wall, SurfaceTechnique::RELIEF);
 }
 
 /// Shadows actually darken something on city, and the debug view colours
@@ -187,7 +187,7 @@ fn shadows_darken_and_debug_view_colours_splits() {
             .map(|p| p[0] as f64 + p[1] as f64 + p[2] as f64)
             .sum::<f64>()
     };
-    let mut s = RenderSettings::new(200, 120, SurfaceTechnique::Flat, scene.camera.unwrap());
+    let mut s = RenderSettings::new(200, 120, SurfaceTechnique::FLAT, scene.camera.unwrap());
     s.lights = scene.lights.clone();
     let lit = renderer.render(ctx, &gpu, &s).unwrap().color;
     s.shadow = Some(ShadowSettings::new(technique("pssm")));
@@ -380,7 +380,7 @@ fn golden_point_and_spot_shadows_city() {
     for (light_name, light) in punctual_lights() {
         for name in ["basic", "pcf", "vsm"] {
             let mut s =
-                RenderSettings::new(256, 256, SurfaceTechnique::Flat, scene.camera.unwrap());
+                RenderSettings::new(256, 256, SurfaceTechnique::FLAT, scene.camera.unwrap());
             s.lights = vec![light];
             s.ambient = scene.ambient;
             s.msaa = 4;
@@ -409,7 +409,7 @@ fn split_blending_changes_some_pixels_not_all() {
     let mut renderer = Renderer::new(ctx);
     let gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();
     let draw = |renderer: &mut Renderer, blend: f32| {
-        let mut s = RenderSettings::new(320, 180, SurfaceTechnique::Flat, scene.camera.unwrap());
+        let mut s = RenderSettings::new(320, 180, SurfaceTechnique::FLAT, scene.camera.unwrap());
         s.lights = scene.lights.clone();
         s.aux = true;
         let mut sh = ShadowSettings::new(technique("pssm+pcf"));
@@ -450,7 +450,7 @@ fn anisotropic_vsm_sampling_renders_close_to_trilinear() {
     let mut renderer = Renderer::new(ctx);
     let gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();
     let mut draw = |anisotropy: u16| {
-        let mut s = RenderSettings::new(256, 256, SurfaceTechnique::Flat, scene.camera.unwrap());
+        let mut s = RenderSettings::new(256, 256, SurfaceTechnique::FLAT, scene.camera.unwrap());
         s.lights = scene.lights.clone();
         let mut sh = ShadowSettings::new(technique("vsm"));
         sh.resolution = 1024;

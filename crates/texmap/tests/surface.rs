@@ -12,15 +12,15 @@ use texmap::scene::{BuiltinParams, BuiltinScene, HeightConvention};
 use texmap::surface::{Preset, SurfaceTechnique};
 
 fn relief() -> Candidate {
-    Candidate::new(SurfaceTechnique::Relief, Some(Preset::Policarpo2005))
+    Candidate::new(SurfaceTechnique::RELIEF, Some(Preset::Policarpo2005))
 }
 
 fn pom() -> Candidate {
-    Candidate::new(SurfaceTechnique::Pom, Some(Preset::Tatarchuk2006))
+    Candidate::new(SurfaceTechnique::POM, Some(Preset::Tatarchuk2006))
 }
 
 fn limited() -> Candidate {
-    Candidate::new(SurfaceTechnique::ParallaxLimited, None)
+    Candidate::new(SurfaceTechnique::PARALLAX_LIMITED, None)
 }
 
 fn run(
@@ -116,7 +116,7 @@ fn relief_and_pom_reach_one_texel_at_60_degrees_on_the_rock_depth_map() {
 
 #[test]
 fn offset_limiting_bounds_the_offset_at_85_degrees() {
-    let plain = Candidate::new(SurfaceTechnique::Parallax, None);
+    let plain = Candidate::new(SurfaceTechnique::PARALLAX, None);
     let Some(rows) = run(&shapes(), &[85.0], vec![limited(), plain]) else {
         return;
     };
@@ -164,7 +164,7 @@ fn penumbra_fraction(softness: f32) -> Option<f64> {
     });
     let mut renderer = Renderer::new(ctx);
     let gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();
-    let mut s = RenderSettings::new(256, 256, SurfaceTechnique::Pom, scene.camera.unwrap());
+    let mut s = RenderSettings::new(256, 256, SurfaceTechnique::POM, scene.camera.unwrap());
     s.lights = scene.lights.clone();
     s.surface = Preset::Tatarchuk2006.params();
     s.surface.shadow_softness = softness;
@@ -228,7 +228,7 @@ fn displaced_depth_lets_geometry_pierce_the_relief() {
     let mut renderer = Renderer::new(ctx);
     let gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();
     let mut red = |write_depth: bool| {
-        let mut s = RenderSettings::new(200, 200, SurfaceTechnique::Relief, scene.camera.unwrap());
+        let mut s = RenderSettings::new(200, 200, SurfaceTechnique::RELIEF, scene.camera.unwrap());
         s.lights = scene.lights.clone();
         s.ambient = glam::Vec3::splat(0.3);
         s.surface.write_depth = write_depth;

@@ -78,9 +78,9 @@ pub fn run(a: GalleryArgs) -> Result<()> {
         }
         let find = |t: SurfaceTechnique| images.iter().find(|(x, _)| *x == t).map(|(_, i)| i);
         if let (Some(b), Some(n), Some(f)) = (
-            find(SurfaceTechnique::Bump),
-            find(SurfaceTechnique::Normal),
-            find(SurfaceTechnique::Flat),
+            find(SurfaceTechnique::BUMP),
+            find(SurfaceTechnique::NORMAL),
+            find(SurfaceTechnique::FLAT),
         ) {
             let bn = texmap::reference::flip(b, n)?.mean;
             let bf = texmap::reference::flip(b, f)?.mean;
@@ -315,8 +315,8 @@ fn shadow_section(
     }
     html.push_str("<th>pssm splits</th></tr>");
     for (kind, surface) in [
-        (BuiltinScene::City, SurfaceTechnique::Flat),
-        (BuiltinScene::Wall, SurfaceTechnique::Relief),
+        (BuiltinScene::City, SurfaceTechnique::FLAT),
+        (BuiltinScene::Wall, SurfaceTechnique::RELIEF),
     ] {
         let scene = kind.build(&params);
         let gpu = GpuScene::upload(ctx, renderer, &scene)?;
@@ -365,7 +365,7 @@ fn shadow_section(
                 html.push_str("<td><small>needs a directional light</small></td>");
                 continue;
             }
-            let mut s = RenderSettings::new(w, h, SurfaceTechnique::Flat, city.camera.unwrap());
+            let mut s = RenderSettings::new(w, h, SurfaceTechnique::FLAT, city.camera.unwrap());
             s.lights = vec![light];
             s.ambient = city.ambient;
             s.msaa = 4;

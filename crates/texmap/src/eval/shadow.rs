@@ -195,7 +195,7 @@ fn timed_frame(
     let mut s = RenderSettings::new(
         settings.width,
         settings.height,
-        SurfaceTechnique::Flat,
+        SurfaceTechnique::FLAT,
         camera,
     );
     s.lights = vec![light];

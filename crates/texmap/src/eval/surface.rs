@@ -55,12 +55,12 @@ impl Candidate {
         }
     }
 
-    /// Every technique with its defaults, plus `relief` and `pom` with each
-    /// published preset.
+    /// Every technique with its defaults, and each technique that a preset
+    /// sets ([`SurfaceTechnique::takes_presets`]) with each published preset.
     pub fn defaults() -> Vec<Candidate> {
         let mut out = Vec::new();
         for &t in SurfaceTechnique::ALL {
-            if matches!(t, SurfaceTechnique::Relief | SurfaceTechnique::Pom) {
+            if t.takes_presets() {
                 for &p in Preset::ALL {
                     out.push(Candidate::new(t, Some(p)));
                 }
@@ -329,7 +329,7 @@ fn render_aux(
 ) -> Result<(AuxImages, Option<f64>)> {
     let technique = candidate
         .map(|c| c.technique)
-        .unwrap_or(SurfaceTechnique::Flat);
+        .unwrap_or(SurfaceTechnique::FLAT);
     let mut s = RenderSettings::new(size, size, technique, camera);
     if let Some(c) = candidate {
         s.surface = c.params;

@@ -104,7 +104,7 @@ pub fn evaluate(ctx: &GpuContext, scene: &Scene, settings: &TangentEval) -> Resu
     let mut rs = RenderSettings::new(
         settings.size,
         settings.size,
-        SurfaceTechnique::Normal,
+        SurfaceTechnique::NORMAL,
         camera,
     );
     rs.lights = vec![Light::sun(settings.light_direction, 0.75)];

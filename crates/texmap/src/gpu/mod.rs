@@ -8,6 +8,7 @@
 
 pub mod readback;
 pub mod timestamps;
+pub mod vertex;
 
 use crate::{Error, Result};
 use std::sync::{Arc, Mutex};
@@ -133,11 +134,19 @@ impl GpuContext {
             })
             .await
             .map_err(|e| format!("{backends:?}: {e}"))?;
+        Ok(Self::adopt(adapter, device, queue))
+    }
+
+    /// Wraps a device the caller opened (a window's, say), detecting its
+    /// features and capturing its validation errors as [`GpuContext::new`]
+    /// does. This replaces the device's uncaptured-error handler.
+    pub fn adopt(adapter: wgpu::Adapter, device: wgpu::Device, queue: wgpu::Queue) -> Self {
         let info = adapter.get_info();
+        let enabled = device.features();
         let features = GpuFeatures {
-            float32_filterable: required_features.contains(wgpu::Features::FLOAT32_FILTERABLE),
-            timestamp_query: required_features.contains(wgpu::Features::TIMESTAMP_QUERY),
-            timestamp_query_inside_encoders: required_features
+            float32_filterable: enabled.contains(wgpu::Features::FLOAT32_FILTERABLE),
+            timestamp_query: enabled.contains(wgpu::Features::TIMESTAMP_QUERY),
+            timestamp_query_inside_encoders: enabled
                 .contains(wgpu::Features::TIMESTAMP_QUERY_INSIDE_ENCODERS),
             software: info.device_type == wgpu::DeviceType::Cpu
                 || info.name.contains("llvmpipe")
@@ -163,21 +172,28 @@ impl GpuContext {
                     .push(format!("device lost ({reason:?}): {}", one_line(&msg)));
             }
         });
-        Ok(GpuContext {
+        GpuContext {
             adapter,
             device,
             queue,
             features,
             summary,
             errors,
-        })
+        }
     }
 
     /// Waits for submitted work and fails on any GPU error recorded since the
     /// last check.
     pub fn check(&self) -> Result<()> {
         let _ = self.device.poll(wgpu::PollType::wait_indefinitely());
-        let mut errs = self.errors.lock().unwrap();
+        self.take_errors()
+    }
+
+    /// Fails on any GPU error recorded since the last check, without waiting
+    /// for the GPU: a frame loop calls this each frame, and sees errors of
+    /// work that has finished by then.
+    pub fn take_errors(&self) -> Result<()> {
+        let mut errs = self.errors.lock().unwrap_or_else(|e| e.into_inner());
         if errs.is_empty() {
             return Ok(());
         }
@@ -190,7 +206,6 @@ impl GpuContext {
             first
         }))
     }
-
     pub fn limits(&self) -> wgpu::Limits {
         self.device.limits()
     }

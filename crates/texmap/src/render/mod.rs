@@ -7,10 +7,11 @@
 
 mod textures;
 
+use crate::gpu::vertex::GpuVertex;
 use crate::gpu::{readback, GpuContext};
 use crate::scene::{Camera, Light, Scene};
 use crate::surface::{
-    shader_source, FragmentOutputs, ShaderVariant, SurfaceParams, SurfaceTechnique,
+    compose_variant, FragmentOutputs, ShaderVariant, SurfaceParams, SurfaceTechnique,
 };
 use crate::{Error, Result};
 use bytemuck::{Pod, Zeroable};
@@ -30,14 +31,9 @@ const NORMALS_AUX_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float
 const MAX_LIGHTS: usize = 4;
 const OBJECT_STRIDE: u64 = 256;
 
-#[repr(C)]
-#[derive(Clone, Copy, Pod, Zeroable)]
-struct GpuVertex {
-    position: [f32; 3],
-    normal: [f32; 3],
-    uv: [f32; 2],
-    tangent: [f32; 4],
-}
+/// The first material binding of a technique's baked maps (see
+/// [`crate::surface::Needs::baked_maps`]).
+pub const FIRST_BAKED_BINDING: u32 = 5;
 
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
@@ -123,10 +119,48 @@ struct GpuMesh {
 }
 
 struct GpuMaterial {
+    name: String,
     uniform: wgpu::Buffer,
     base: MaterialUniform,
+    /// The bind group of techniques that read no baked map.
     bind_group: wgpu::BindGroup,
+    /// Base colour, normal and height views (bindings 1 to 3).
+    views: [wgpu::TextureView; 3],
+    baked: HashMap<String, wgpu::TextureView>,
+    /// Bind groups with the baked maps of a technique, by technique name.
+    with_baked: std::sync::Mutex<HashMap<&'static str, wgpu::BindGroup>>,
     double_sided: bool,
+}
+
+impl GpuMaterial {
+    /// Whether this material has what `technique` requires, as one line
+    /// naming the material, the map and the technique.
+    fn check_needs(&self, technique: SurfaceTechnique) -> Result<()> {
+        use crate::surface::MapUse;
+        let needs = &technique.descriptor().needs;
+        let missing = |what: &str| {
+            Err(Error::param(
+                "material",
+                format!(
+                    "'{}' has no {what}, which surface technique '{}' needs",
+                    self.name,
+                    technique.name()
+                ),
+            ))
+        };
+        if needs.height_map == MapUse::Required && self.base.has_height == 0 {
+            return missing("height map");
+        }
+        if needs.normal_map == MapUse::Required && self.base.has_normal == 0 {
+            return missing("normal map");
+        }
+        for map in needs.baked_maps {
+            if !self.baked.contains_key(map.name) {
+                return missing(&format!("baked '{}' map", map.name));
+            }
+        }
+        Ok(())
+    }
 }
 
 struct GpuInstance {
@@ -299,22 +333,164 @@ struct PipelineKey {
     outputs: FragmentOutputs,
     samples: u32,
     double_sided: bool,
+    format: wgpu::TextureFormat,
+}
+
+fn pipeline_key(
+    s: &RenderSettings,
+    format: wgpu::TextureFormat,
+    double_sided: bool,
+) -> PipelineKey {
+    PipelineKey {
+        variant: ShaderVariant {
+            technique: s.technique,
+            write_depth: s.surface.write_depth && s.technique.displaces(),
+        },
+        outputs: if s.aux {
+            FragmentOutputs::Aux
+        } else {
+            FragmentOutputs::Color
+        },
+        samples: if s.aux { 1 } else { s.msaa },
+        double_sided,
+        format,
+    }
+}
+
+/// What the renderer's own attachments are made for.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+struct AttachmentKey {
+    width: u32,
+    height: u32,
+    samples: u32,
+    aux: bool,
+    format: wgpu::TextureFormat,
+}
+
+fn attachment_key(s: &RenderSettings, format: wgpu::TextureFormat) -> AttachmentKey {
+    AttachmentKey {
+        width: s.width,
+        height: s.height,
+        samples: if s.aux { 1 } else { s.msaa },
+        aux: s.aux,
+        format,
+    }
+}
+
+/// A frame [`Renderer::encode`] recorded.
+pub struct EncodedFrame {
+    timer: Option<crate::gpu::timestamps::GpuTimer>,
+    whole_frame: bool,
+    /// Split placement and texel count when shadows were drawn.
+    pub shadow: Option<crate::shadow::pass::ShadowFrameInfo>,
 }
 
 /// Draws [`GpuScene`]s. Holds layouts, the sampler and the pipeline cache.
 pub struct Renderer {
     object_layout: wgpu::BindGroupLayout,
-    material_layout: wgpu::BindGroupLayout,
-    pipeline_layout: wgpu::PipelineLayout,
-    sampler: wgpu::Sampler,
+    materials: MaterialLayouts,
     modules: HashMap<ShaderVariant, wgpu::ShaderModule>,
     pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
     shadow: crate::shadow::pass::ShadowPass,
     /// The frame uniform and its bind group, rewritten each frame.
     frame: (wgpu::Buffer, wgpu::BindGroup),
-    /// Render targets of the last frame's (width, height, samples, aux),
-    /// reused while those stay the same.
-    targets: Option<((u32, u32, u32, bool), Targets)>,
+    /// Depth, MSAA and evaluation attachments, reused while their key
+    /// stays the same.
+    targets: Option<(AttachmentKey, Targets)>,
+    /// [`Renderer::render`]'s colour texture.
+    readback: Option<wgpu::Texture>,
+}
+
+/// Material bind group layouts (group 2: uniform, base colour, normal and
+/// height maps, sampler, then a technique's baked maps) and the forward
+/// pipeline layouts around them, by the number of baked maps.
+struct MaterialLayouts {
+    sampler: wgpu::Sampler,
+    /// Groups 0, 1 and 3: frame, object, shadow lookup.
+    frame: wgpu::BindGroupLayout,
+    object: wgpu::BindGroupLayout,
+    shadow: wgpu::BindGroupLayout,
+    by_baked: std::sync::Mutex<HashMap<usize, (wgpu::BindGroupLayout, wgpu::PipelineLayout)>>,
+}
+
+impl MaterialLayouts {
+    fn get(&self, ctx: &GpuContext, baked: usize) -> (wgpu::BindGroupLayout, wgpu::PipelineLayout) {
+        let mut map = self.by_baked.lock().unwrap_or_else(|e| e.into_inner());
+        map.entry(baked)
+            .or_insert_with(|| {
+                let mut entries = vec![
+                    uniform_entry(0, false, std::mem::size_of::<MaterialUniform>() as u64),
+                    texture_entry(1),
+                    texture_entry(2),
+                    texture_entry(3),
+                    wgpu::BindGroupLayoutEntry {
+                        binding: 4,
+                        visibility: wgpu::ShaderStages::FRAGMENT,
+                        ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                        count: None,
+                    },
+                ];
+                entries.extend((0..baked as u32).map(|i| texture_entry(FIRST_BAKED_BINDING + i)));
+                let layout =
+                    ctx.device
+                        .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                            label: Some(&format!("material layout ({baked} baked maps)")),
+                            entries: &entries,
+                        });
+                let pipeline = ctx
+                    .device
+                    .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                        label: Some(&format!("forward layout ({baked} baked maps)")),
+                        bind_group_layouts: &[
+                            Some(&self.frame),
+                            Some(&self.object),
+                            Some(&layout),
+                            Some(&self.shadow),
+                        ],
+                        immediate_size: 0,
+                    });
+                (layout, pipeline)
+            })
+            .clone()
+    }
+}
+
+/// A material's bind group with `baked` views at [`FIRST_BAKED_BINDING`]….
+fn material_bind_group(
+    ctx: &GpuContext,
+    layouts: &MaterialLayouts,
+    name: &str,
+    uniform: &wgpu::Buffer,
+    views: &[wgpu::TextureView; 3],
+    baked: &[&wgpu::TextureView],
+) -> wgpu::BindGroup {
+    let (layout, _) = layouts.get(ctx, baked.len());
+    let mut entries = vec![
+        wgpu::BindGroupEntry {
+            binding: 0,
+            resource: uniform.as_entire_binding(),
+        },
+        wgpu::BindGroupEntry {
+            binding: 4,
+            resource: wgpu::BindingResource::Sampler(&layouts.sampler),
+        },
+    ];
+    for (i, v) in views.iter().chain(baked.iter().copied()).enumerate() {
+        let binding = if i < 3 {
+            1 + i as u32
+        } else {
+            FIRST_BAKED_BINDING + (i - 3) as u32
+        };
+        entries.push(wgpu::BindGroupEntry {
+            binding,
+            resource: wgpu::BindingResource::TextureView(v),
+        });
+    }
+    ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(&format!("material '{name}' ({} baked maps)", baked.len())),
+        layout: &layout,
+        entries: &entries,
+    })
 }
 
 fn uniform_entry(binding: u32, dynamic: bool, size: u64) -> wgpu::BindGroupLayoutEntry {
@@ -362,32 +538,7 @@ impl Renderer {
                 std::mem::size_of::<ObjectUniform>() as u64,
             )],
         });
-        let material_layout = dev.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("material layout"),
-            entries: &[
-                uniform_entry(0, false, std::mem::size_of::<MaterialUniform>() as u64),
-                texture_entry(1),
-                texture_entry(2),
-                texture_entry(3),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 4,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
-            ],
-        });
         let shadow = crate::shadow::pass::ShadowPass::new(ctx, &object_layout);
-        let pipeline_layout = dev.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("forward layout"),
-            bind_group_layouts: &[
-                Some(&frame_layout),
-                Some(&object_layout),
-                Some(&material_layout),
-                Some(&shadow.layout),
-            ],
-            immediate_size: 0,
-        });
         let sampler = dev.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("material sampler"),
             address_mode_u: wgpu::AddressMode::Repeat,
@@ -412,13 +563,19 @@ impl Renderer {
                 resource: frame_buf.as_entire_binding(),
             }],
         });
+        let materials = MaterialLayouts {
+            sampler,
+            frame: frame_layout,
+            object: object_layout.clone(),
+            shadow: shadow.layout.clone(),
+            by_baked: Default::default(),
+        };
         Renderer {
             frame: (frame_buf, frame_bg),
             targets: None,
+            readback: None,
             object_layout,
-            material_layout,
-            pipeline_layout,
-            sampler,
+            materials,
             modules: HashMap::new(),
             pipelines: HashMap::new(),
             shadow,
@@ -429,32 +586,31 @@ impl Renderer {
     fn pipeline(&mut self, ctx: &GpuContext, key: PipelineKey) -> Result<&wgpu::RenderPipeline> {
         if !self.pipelines.contains_key(&key) {
             if !self.modules.contains_key(&key.variant) {
-                let src = shader_source(key.variant);
-                let module = ctx
-                    .device
-                    .create_shader_module(wgpu::ShaderModuleDescriptor {
-                        label: Some(&format!("forward shader ({:?})", key.variant)),
-                        source: wgpu::ShaderSource::Wgsl(src.into()),
-                    });
+                let module = compose_variant(key.variant)?.create(&ctx.device);
                 ctx.check()?;
                 self.modules.insert(key.variant, module);
             }
             let module = &self.modules[&key.variant];
-            let pipeline = create_pipeline(ctx, &self.pipeline_layout, module, key);
+            let baked = key.variant.technique.descriptor().needs.baked_maps.len();
+            let (_, layout) = self.materials.get(ctx, baked);
+            let pipeline = create_pipeline(ctx, &layout, module, key);
             ctx.check()?;
             self.pipelines.insert(key, pipeline);
         }
         Ok(&self.pipelines[&key])
     }
 
-    /// Renders `scene` and reads the image (and the evaluation targets when
-    /// `settings.aux` is set) back.
-    pub fn render(
+    /// Builds the pipelines `settings` needs for a colour target of
+    /// `format`, writes the frame's uniforms, and makes the depth, MSAA and
+    /// evaluation attachments of its size. Call before [`Renderer::encode`]
+    /// with the same settings.
+    pub fn prepare(
         &mut self,
         ctx: &GpuContext,
         scene: &GpuScene,
         settings: &RenderSettings,
-    ) -> Result<RenderOutput> {
+        format: wgpu::TextureFormat,
+    ) -> Result<()> {
         settings.validate(ctx)?;
         if settings.lights.len() > MAX_LIGHTS {
             log::warn!(
@@ -462,93 +618,62 @@ impl Renderer {
                 settings.lights.len()
             );
         }
-        let samples = if settings.aux { 1 } else { settings.msaa };
-        let outputs = if settings.aux {
-            FragmentOutputs::Aux
-        } else {
-            FragmentOutputs::Color
-        };
-        let variant = ShaderVariant {
-            technique: settings.technique,
-            write_depth: settings.surface.write_depth && settings.technique.displaces(),
-        };
+        scene.check_needs(settings.technique)?;
         for double_sided in [false, true] {
-            self.pipeline(
-                ctx,
-                PipelineKey {
-                    variant,
-                    outputs,
-                    samples,
-                    double_sided,
-                },
-            )?;
+            let key = pipeline_key(settings, format, double_sided);
+            self.pipeline(ctx, key)?;
         }
-        let key = (settings.width, settings.height, samples, settings.aux);
-        let targets = match self.targets.take() {
-            Some((k, t)) if k == key => t,
-            _ => Targets::new(ctx, settings.width, settings.height, samples, settings.aux),
-        };
+        let key = attachment_key(settings, format);
+        if self.targets.as_ref().map(|t| t.0) != Some(key) {
+            self.targets = Some((key, Targets::new(ctx, &key)));
+        }
         ctx.queue.write_buffer(
             &self.frame.0,
             0,
             bytemuck::bytes_of(&frame_uniform(settings)),
         );
-        let frame_bg = self.frame.1.clone();
-        for m in &scene.materials {
-            let mut u = m.base;
-            if let Some(s) = settings.height_scale {
-                u.height_scale = s;
-            }
-            u.normal_y_sign = if settings.flip_normal_y { -1.0 } else { 1.0 };
-            ctx.queue
-                .write_buffer(&m.uniform, 0, bytemuck::bytes_of(&u));
+        scene.write_material_uniforms(ctx, settings);
+        Ok(())
+    }
+
+    /// Records the shadow passes and the forward pass of a prepared frame
+    /// into `enc`, drawing into `target`, a view of a `format` texture of
+    /// the settings' size (`format` as given to [`Renderer::prepare`]).
+    /// Nothing is submitted or read back; with `settings.timing`, pass the
+    /// result to [`Renderer::frame_times`] after submitting.
+    pub fn encode(
+        &mut self,
+        ctx: &GpuContext,
+        enc: &mut wgpu::CommandEncoder,
+        scene: &GpuScene,
+        settings: &RenderSettings,
+        target: &wgpu::TextureView,
+        format: wgpu::TextureFormat,
+    ) -> Result<EncodedFrame> {
+        let key = attachment_key(settings, format);
+        let prepared = self.targets.as_ref().is_some_and(|t| t.0 == key)
+            && [false, true].iter().all(|&d| {
+                self.pipelines
+                    .contains_key(&pipeline_key(settings, format, d))
+            });
+        if !prepared {
+            return Err(Error::param(
+                "frame",
+                "Renderer::encode needs Renderer::prepare with the same settings and format first",
+            ));
         }
-        // With timestamps inside encoders, one pair spans the whole frame
-        // (shadow passes, blurs and the forward pass); else the render passes
-        // are timed and summed.
+        // With timestamps inside encoders, one pair of marks spans the
+        // whole frame and one more splits off the shadow maps; else the
+        // render passes are timed and summed.
         let whole_frame = ctx.features.timestamp_query_inside_encoders;
         let mut timer = (settings.timing && ctx.features.timestamp_query)
             .then(|| crate::gpu::timestamps::GpuTimer::new(ctx, 2));
-        // With marks: frame start, shadows done, frame end.
-        let mut enc = ctx
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("forward frame"),
-            });
         if whole_frame {
-            if let Some(t) = timer.as_mut() {
-                t.mark(&mut enc);
-            }
+            timer.as_mut().map(|t| t.mark(enc));
         }
-        let (shadow_bg, shadow_info) = match (settings.shadow, settings.lights.first()) {
-            (Some(sh), Some(light)) => {
-                scene.set_shadow_offsets(ctx, settings.technique, settings.height_scale);
-                let writes = timer
-                    .as_mut()
-                    .filter(|_| !whole_frame)
-                    .and_then(|t| t.pass_writes())
-                    .map(|(_, w)| w);
-                let draw = |pass: &mut wgpu::RenderPass<'_>| scene.draw_geometry(pass);
-                let (bg, info) = self.shadow.prepare(
-                    ctx,
-                    &mut enc,
-                    &sh,
-                    &settings.camera,
-                    settings.width as f32 / settings.height as f32,
-                    &scene.bounds,
-                    &scene.instance_bounds,
-                    light,
-                    writes,
-                    &draw,
-                )?;
-                (bg, Some(info))
-            }
-            _ => (self.shadow.disabled(ctx), None),
-        };
+        let (shadow_bg, shadow) = self.encode_shadows(ctx, enc, scene, settings, &mut timer)?;
         if whole_frame {
-            if let Some(t) = timer.as_mut() {
-                t.mark(&mut enc);
-            }
+            timer.as_mut().map(|t| t.mark(enc));
         }
         {
             let writes = timer
@@ -556,65 +681,132 @@ impl Renderer {
                 .filter(|_| !whole_frame)
                 .and_then(|t| t.pass_writes())
                 .map(|(_, w)| w);
-            let mut pass = targets.begin_pass(&mut enc, settings.clear, writes);
-            pass.set_bind_group(0, &frame_bg, &[]);
+            let targets = &self.targets.as_ref().expect("checked above").1;
+            let mut pass = targets.begin_pass(enc, target, settings.clear, writes);
+            pass.set_bind_group(0, &self.frame.1, &[]);
             pass.set_bind_group(3, &shadow_bg, &[]);
             for (i, inst) in scene.instances.iter().enumerate() {
                 let mat = &scene.materials[inst.material];
-                let key = PipelineKey {
-                    variant,
-                    outputs,
-                    samples,
-                    double_sided: mat.double_sided,
-                };
+                let key = pipeline_key(settings, format, mat.double_sided);
                 pass.set_pipeline(&self.pipelines[&key]);
-                pass.set_bind_group(
-                    1,
-                    &scene.objects_bind_group,
-                    &[(i as u64 * OBJECT_STRIDE) as u32],
+                let bg = scene.material_bind_group(
+                    ctx,
+                    &self.materials,
+                    inst.material,
+                    settings.technique,
                 );
-                pass.set_bind_group(2, &mat.bind_group, &[]);
-                let mesh = &scene.meshes[inst.mesh];
-                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+                scene.draw_instance(&mut pass, i, Some(&bg));
             }
         }
         if let Some(t) = timer.as_mut() {
             if whole_frame {
-                t.mark(&mut enc);
+                t.mark(enc);
             }
-            t.resolve(&mut enc);
+            t.resolve(enc);
         }
+        Ok(EncodedFrame {
+            timer,
+            whole_frame,
+            shadow,
+        })
+    }
+
+    /// The shadow maps' passes for the first light, and the lookup bind
+    /// group (a disabled one without shadows).
+    fn encode_shadows(
+        &mut self,
+        ctx: &GpuContext,
+        enc: &mut wgpu::CommandEncoder,
+        scene: &GpuScene,
+        settings: &RenderSettings,
+        timer: &mut Option<crate::gpu::timestamps::GpuTimer>,
+    ) -> Result<(
+        wgpu::BindGroup,
+        Option<crate::shadow::pass::ShadowFrameInfo>,
+    )> {
+        let (Some(sh), Some(light)) = (settings.shadow, settings.lights.first()) else {
+            return Ok((self.shadow.disabled(ctx), None));
+        };
+        scene.set_shadow_offsets(ctx, settings.technique, settings.height_scale);
+        let writes = timer
+            .as_mut()
+            .filter(|_| !ctx.features.timestamp_query_inside_encoders)
+            .and_then(|t| t.pass_writes())
+            .map(|(_, w)| w);
+        let draw = |pass: &mut wgpu::RenderPass<'_>| scene.draw_geometry(pass);
+        let view = crate::shadow::pass::ShadowView {
+            camera: &settings.camera,
+            aspect: settings.width as f32 / settings.height as f32,
+            bounds: &scene.bounds,
+            objects: &scene.instance_bounds,
+            light,
+        };
+        let (bg, info) = self.shadow.prepare(ctx, enc, &sh, &view, writes, &draw)?;
+        Ok((bg, Some(info)))
+    }
+
+    /// GPU time of an encoded frame once its commands were submitted (waits
+    /// for them): (whole frame, shadow maps), in ms, where timestamps allow.
+    pub fn frame_times(
+        &self,
+        ctx: &GpuContext,
+        frame: &EncodedFrame,
+    ) -> Result<(Option<f64>, Option<f64>)> {
+        let Some(t) = &frame.timer else {
+            return Ok((None, None));
+        };
+        let ms = if frame.whole_frame {
+            t.read_intervals_ms(ctx)?
+        } else {
+            t.read_ms(ctx)?
+        };
+        let total = (!ms.is_empty()).then(|| ms.iter().sum());
+        let shadow = if frame.whole_frame && frame.shadow.is_some() {
+            ms.first().copied()
+        } else {
+            None
+        };
+        Ok((total, shadow))
+    }
+
+    /// Renders `scene` into a texture of its own and reads the image (and
+    /// the evaluation targets when `settings.aux` is set) back: prepare,
+    /// encode, submit, check, read.
+    pub fn render(
+        &mut self,
+        ctx: &GpuContext,
+        scene: &GpuScene,
+        settings: &RenderSettings,
+    ) -> Result<RenderOutput> {
+        self.prepare(ctx, scene, settings, COLOR_FORMAT)?;
+        let color = self.readback_target(ctx, settings.width, settings.height);
+        let view = color.create_view(&Default::default());
+        let mut enc = ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("forward frame"),
+            });
+        let frame = self.encode(ctx, &mut enc, scene, settings, &view, COLOR_FORMAT)?;
         ctx.queue.submit([enc.finish()]);
         ctx.check()?;
-        let read = targets.read(ctx);
-        self.targets = Some((key, targets));
-        let mut out = read?;
-        if let Some(t) = &timer {
-            let ms = if whole_frame {
-                t.read_intervals_ms(ctx)?
-            } else {
-                t.read_ms(ctx)?
-            };
-            out.gpu_ms = (!ms.is_empty()).then(|| ms.iter().sum());
-            if whole_frame && shadow_info.is_some() {
-                out.shadow_ms = ms.first().copied();
-            }
-        }
-        out.shadow = shadow_info;
+        let targets = &self.targets.as_ref().expect("prepared").1;
+        let mut out = targets.read(ctx, &color)?;
+        (out.gpu_ms, out.shadow_ms) = self.frame_times(ctx, &frame)?;
+        out.shadow = frame.shadow;
         Ok(out)
     }
 
-    /// Layouts, for [`GpuScene::upload`].
-    fn layouts(
-        &self,
-    ) -> (
-        &wgpu::BindGroupLayout,
-        &wgpu::BindGroupLayout,
-        &wgpu::Sampler,
-    ) {
-        (&self.object_layout, &self.material_layout, &self.sampler)
+    /// The colour texture [`Renderer::render`] draws into and reads back,
+    /// kept while the size stays the same.
+    fn readback_target(&mut self, ctx: &GpuContext, w: u32, h: u32) -> wgpu::Texture {
+        match &self.readback {
+            Some(t) if t.width() == w && t.height() == h => t.clone(),
+            _ => {
+                let t = target(ctx, "colour target", w, h, 1, COLOR_FORMAT, true);
+                self.readback = Some(t.clone());
+                t
+            }
+        }
     }
 }
 
@@ -624,10 +816,8 @@ fn create_pipeline(
     module: &wgpu::ShaderModule,
     key: PipelineKey,
 ) -> wgpu::RenderPipeline {
-    let attributes =
-        wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2, 3 => Float32x4];
     let color = Some(wgpu::ColorTargetState {
-        format: COLOR_FORMAT,
+        format: key.format,
         blend: None,
         write_mask: wgpu::ColorWrites::ALL,
     });
@@ -644,8 +834,9 @@ fn create_pipeline(
     ctx.device
         .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(&format!(
-                "forward pipeline ({:?}, {entry}, x{}, {})",
+                "forward pipeline ({:?}, {:?}, {entry}, x{}, {})",
                 key.variant,
+                key.format,
                 key.samples,
                 if key.double_sided {
                     "double-sided"
@@ -658,11 +849,7 @@ fn create_pipeline(
                 module,
                 entry_point: Some("vs_main"),
                 compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: std::mem::size_of::<GpuVertex>() as u64,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &attributes,
-                })],
+                buffers: &[Some(GpuVertex::LAYOUT)],
             },
             primitive: wgpu::PrimitiveState {
                 topology: wgpu::PrimitiveTopology::TriangleList,
@@ -750,9 +937,9 @@ fn frame_uniform(s: &RenderSettings) -> FrameUniform {
     }
 }
 
-/// The offscreen targets of one frame.
+/// The attachments the renderer owns: MSAA colour, depth and the
+/// evaluation targets. The colour target is the caller's.
 struct Targets {
-    color: wgpu::Texture,
     msaa_color: Option<wgpu::Texture>,
     depth: wgpu::Texture,
     aux: Option<(wgpu::Texture, wgpu::Texture)>,
@@ -788,28 +975,18 @@ fn target(
 }
 
 impl Targets {
-    fn new(ctx: &GpuContext, w: u32, h: u32, samples: u32, aux: bool) -> Self {
-        let color = target(ctx, "colour target", w, h, 1, COLOR_FORMAT, true);
-        let msaa_color = (samples > 1).then(|| {
-            target(
-                ctx,
-                "msaa colour target",
-                w,
-                h,
-                samples,
-                COLOR_FORMAT,
-                false,
-            )
-        });
+    fn new(ctx: &GpuContext, k: &AttachmentKey) -> Self {
+        let (w, h, samples) = (k.width, k.height, k.samples);
+        let msaa_color = (samples > 1)
+            .then(|| target(ctx, "msaa colour target", w, h, samples, k.format, false));
         let depth = target(ctx, "depth target", w, h, samples, DEPTH_FORMAT, false);
-        let aux = aux.then(|| {
+        let aux = k.aux.then(|| {
             (
                 target(ctx, "surface aux target", w, h, 1, SURFACE_AUX_FORMAT, true),
                 target(ctx, "normals aux target", w, h, 1, NORMALS_AUX_FORMAT, true),
             )
         });
         Targets {
-            color,
             msaa_color,
             depth,
             aux,
@@ -819,11 +996,11 @@ impl Targets {
     fn begin_pass<'e>(
         &self,
         enc: &'e mut wgpu::CommandEncoder,
+        color_view: &wgpu::TextureView,
         clear: [f64; 4],
         timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) -> wgpu::RenderPass<'e> {
         let view = |t: &wgpu::Texture| t.create_view(&Default::default());
-        let color_view = view(&self.color);
         let msaa_view = self.msaa_color.as_ref().map(view);
         let clear_color = wgpu::Color {
             r: clear[0],
@@ -839,11 +1016,11 @@ impl Targets {
             Some(ms) => wgpu::RenderPassColorAttachment {
                 view: ms,
                 depth_slice: None,
-                resolve_target: Some(&color_view),
+                resolve_target: Some(color_view),
                 ops: ops(clear_color),
             },
             None => wgpu::RenderPassColorAttachment {
-                view: &color_view,
+                view: color_view,
                 depth_slice: None,
                 resolve_target: None,
                 ops: ops(clear_color),
@@ -879,9 +1056,10 @@ impl Targets {
         })
     }
 
-    fn read(&self, ctx: &GpuContext) -> Result<RenderOutput> {
-        let (w, h) = (self.color.width(), self.color.height());
-        let bytes = readback::read_texture(ctx, &self.color, 4)?;
+    /// Reads `color` (Rgba8) and the evaluation targets back.
+    fn read(&self, ctx: &GpuContext, color: &wgpu::Texture) -> Result<RenderOutput> {
+        let (w, h) = (color.width(), color.height());
+        let bytes = readback::read_texture(ctx, color, 4)?;
         let color = image::RgbaImage::from_raw(w, h, bytes)
             .ok_or_else(|| Error::Gpu("colour readback has the wrong size".into()))?;
         let aux = match &self.aux {
@@ -958,22 +1136,84 @@ impl GpuScene {
     /// Draws every instance's geometry (no material), for depth-only passes
     /// whose bind group 1 is the object layout.
     pub(crate) fn draw_geometry(&self, pass: &mut wgpu::RenderPass<'_>) {
-        for (i, inst) in self.instances.iter().enumerate() {
-            let mesh = &self.meshes[inst.mesh];
-            pass.set_bind_group(
-                1,
-                &self.objects_bind_group,
-                &[(i as u64 * OBJECT_STRIDE) as u32],
-            );
-            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-            pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+        for i in 0..self.instances.len() {
+            self.draw_instance(pass, i, None);
         }
+    }
+
+    /// Draws instance `i` with its object uniform (group 1) and, when
+    /// given, a material bind group (group 2).
+    fn draw_instance(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        i: usize,
+        material: Option<&wgpu::BindGroup>,
+    ) {
+        let mesh = &self.meshes[self.instances[i].mesh];
+        pass.set_bind_group(
+            1,
+            &self.objects_bind_group,
+            &[(i as u64 * OBJECT_STRIDE) as u32],
+        );
+        if let Some(bg) = material {
+            pass.set_bind_group(2, bg, &[]);
+        }
+        pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+        pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+    }
+
+    /// Fails, in one line, when a drawn material lacks a map `technique`
+    /// requires.
+    fn check_needs(&self, technique: SurfaceTechnique) -> Result<()> {
+        for inst in &self.instances {
+            self.materials[inst.material].check_needs(technique)?;
+        }
+        Ok(())
+    }
+
+    /// Writes each material's uniform with the frame's overrides.
+    fn write_material_uniforms(&self, ctx: &GpuContext, settings: &RenderSettings) {
+        for m in &self.materials {
+            let mut u = m.base;
+            if let Some(s) = settings.height_scale {
+                u.height_scale = s;
+            }
+            u.normal_y_sign = if settings.flip_normal_y { -1.0 } else { 1.0 };
+            ctx.queue
+                .write_buffer(&m.uniform, 0, bytemuck::bytes_of(&u));
+        }
+    }
+
+    /// Material `index`'s bind group for `technique`: the plain one, or one
+    /// with the technique's baked maps at bindings
+    /// [`FIRST_BAKED_BINDING`]… (made once per technique).
+    fn material_bind_group(
+        &self,
+        ctx: &GpuContext,
+        layouts: &MaterialLayouts,
+        index: usize,
+        technique: SurfaceTechnique,
+    ) -> wgpu::BindGroup {
+        let m = &self.materials[index];
+        let maps = technique.descriptor().needs.baked_maps;
+        if maps.is_empty() {
+            return m.bind_group.clone();
+        }
+        let mut groups = m.with_baked.lock().unwrap_or_else(|e| e.into_inner());
+        groups
+            .entry(technique.name())
+            .or_insert_with(|| {
+                let baked: Vec<&wgpu::TextureView> =
+                    maps.iter().map(|b| &m.baked[b.name]).collect();
+                material_bind_group(ctx, layouts, &m.name, &m.uniform, &m.views, &baked)
+            })
+            .clone()
     }
 
     /// Uploads every mesh (once per shared mesh), material and texture.
     pub fn upload(ctx: &GpuContext, renderer: &Renderer, scene: &Scene) -> Result<Self> {
-        let (object_layout, material_layout, sampler) = renderer.layouts();
+        let object_layout = &renderer.object_layout;
         let dev = &ctx.device;
         let mut mesh_index: HashMap<*const crate::scene::Mesh, usize> = HashMap::new();
         let mut meshes = Vec::new();
@@ -1040,7 +1280,7 @@ impl GpuScene {
         let materials = scene
             .materials
             .iter()
-            .map(|m| upload_material(ctx, material_layout, sampler, &mut cache, m))
+            .map(|m| upload_material(ctx, &renderer.materials, &mut cache, m))
             .collect::<Result<Vec<_>>>()?;
         ctx.check()?;
         Ok(GpuScene {
@@ -1107,8 +1347,7 @@ fn upload_mesh(ctx: &GpuContext, mesh: &crate::scene::Mesh) -> Result<GpuMesh> {
 
 fn upload_material(
     ctx: &GpuContext,
-    layout: &wgpu::BindGroupLayout,
-    sampler: &wgpu::Sampler,
+    layouts: &MaterialLayouts,
     cache: &mut textures::TextureCache,
     m: &crate::scene::Material,
 ) -> Result<GpuMaterial> {
@@ -1128,6 +1367,16 @@ fn upload_material(
         max,
     )?;
     let height = cache.height(ctx, m.height_map.as_ref(), max)?;
+    let baked = m
+        .baked
+        .iter()
+        .map(|(name, img)| {
+            Ok((
+                name.clone(),
+                cache.rgba(ctx, Some(img), false, [0; 4], max)?,
+            ))
+        })
+        .collect::<Result<HashMap<_, _>>>()?;
     if !(m.height_scale.is_finite() && m.height_scale >= 0.0) {
         return Err(Error::param(
             "height scale",
@@ -1137,12 +1386,35 @@ fn upload_material(
             ),
         ));
     }
+    let uniform = material_uniform(m);
+    let buf = ctx
+        .device
+        .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(&format!("material '{}' uniform", m.name)),
+            contents: bytemuck::bytes_of(&uniform),
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        });
+    let views = [base, normal, height];
+    let bind_group = material_bind_group(ctx, layouts, &m.name, &buf, &views, &[]);
+    Ok(GpuMaterial {
+        name: m.name.clone(),
+        uniform: buf,
+        base: uniform,
+        bind_group,
+        views,
+        baked,
+        with_baked: Default::default(),
+        double_sided: m.double_sided,
+    })
+}
+
+fn material_uniform(m: &crate::scene::Material) -> MaterialUniform {
     let (hw, hh) = m
         .height_map
         .as_ref()
         .map(|h| (h.width, h.height))
         .unwrap_or((1, 1));
-    let uniform = MaterialUniform {
+    MaterialUniform {
         base_color: m.base_color.to_array(),
         height_texel: [1.0 / hw as f32, 1.0 / hh as f32],
         height_scale: m.height_scale,
@@ -1155,44 +1427,5 @@ fn upload_material(
         has_normal: m.normal_texture.is_some() as u32,
         has_height: m.height_map.is_some() as u32,
         height_is_depth: (m.height_convention == crate::scene::HeightConvention::Depth) as u32,
-    };
-    let buf = ctx
-        .device
-        .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("material uniform"),
-            contents: bytemuck::bytes_of(&uniform),
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-        });
-    let bind_group = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some(&format!("material '{}'", m.name)),
-        layout,
-        entries: &[
-            wgpu::BindGroupEntry {
-                binding: 0,
-                resource: buf.as_entire_binding(),
-            },
-            wgpu::BindGroupEntry {
-                binding: 1,
-                resource: wgpu::BindingResource::TextureView(&base),
-            },
-            wgpu::BindGroupEntry {
-                binding: 2,
-                resource: wgpu::BindingResource::TextureView(&normal),
-            },
-            wgpu::BindGroupEntry {
-                binding: 3,
-                resource: wgpu::BindingResource::TextureView(&height),
-            },
-            wgpu::BindGroupEntry {
-                binding: 4,
-                resource: wgpu::BindingResource::Sampler(sampler),
-            },
-        ],
-    });
-    Ok(GpuMaterial {
-        uniform: buf,
-        base: uniform,
-        bind_group,
-        double_sided: m.double_sided,
-    })
+    }
 }

@@ -1,4 +1,4 @@
-//! Materials: base colour, normal map and height map.
+//! Materials: base colour, normal map, height map and baked maps.
 
 use glam::Vec4;
 use std::sync::Arc;
@@ -107,6 +107,10 @@ pub struct Material {
     /// UV repeat applied to every texture lookup.
     pub uv_scale: f32,
     pub double_sided: bool,
+    /// Maps baked from the height field for the techniques that read them
+    /// (horizon, basis, cone maps), by the name the technique's descriptor
+    /// gives ([`crate::surface::BakedMap`]); linear RGBA.
+    pub baked: std::collections::BTreeMap<String, Arc<RgbaImage>>,
 }
 
 impl Default for Material {
@@ -124,6 +128,7 @@ impl Default for Material {
             shininess: 32.0,
             uv_scale: 1.0,
             double_sided: false,
+            baked: Default::default(),
         }
     }
 }

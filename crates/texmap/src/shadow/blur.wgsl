@@ -1,14 +1,11 @@
 // Variance shadow maps: the Gaussian prefilter (one fullscreen pass) and
-// the mip chain, read through a bilinear sampler. The loader sets the 1D
-// taps: TAP_COUNT fetches on each side counting the centre, at TAP_OFFSETS
-// texels with TAP_WEIGHTS (see `linear_taps`); the 2D kernel is their outer
-// product, as bilinear weights are separable too.
+// the mip chain, read through a bilinear sampler. The loader appends the 1D
+// taps as constants: TAPS fetches on each side counting the centre, at
+// OFFSETS texels with WEIGHTS (see `linear_taps`), and SPLIT, whether each
+// moment is stored as a rounded half and its residual; the 2D kernel is
+// the taps' outer product, as bilinear weights are separable too.
 
-const TAPS: i32 = TAP_COUNT;
-// 16-bit vsm: each moment is stored as a rounded half and its residual.
-const SPLIT: bool = SPLIT_VALUE;
-const OFFSETS = array<f32, 3>(TAP_OFFSETS);
-const WEIGHTS = array<f32, 3>(TAP_WEIGHTS);
+#import texmap::split_moments::split_moments
 
 struct PassParams {
     // One source texel, in UV.

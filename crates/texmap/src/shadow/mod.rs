@@ -21,6 +21,20 @@ pub mod splits;
 pub mod technique;
 pub mod vsm;
 
+/// The lookup's filter ids (`ShadowParams.mode`) and light kinds
+/// (`ShadowParams.light.w`), shared with `shader/shared.wgsl`'s `SHADOW_*`
+/// constants (a test checks they agree).
+pub mod modes {
+    pub const NONE: u32 = 0;
+    pub const HARD: u32 = 1;
+    pub const PCF: u32 = 2;
+    pub const VSM: u32 = 3;
+    pub const EVSM: u32 = 4;
+    pub const LIGHT_DIRECTIONAL: u32 = 0;
+    pub const LIGHT_SPOT: u32 = 1;
+    pub const LIGHT_POINT: u32 = 2;
+}
+
 #[cfg(test)]
 mod proptests;
 
@@ -37,3 +51,48 @@ pub use vsm::{
     chebyshev_upper_bound, evsm_moments, evsm_visibility, evsm_warp, reduce_light_bleeding,
     DEFAULT_BLEED_REDUCTION, DEFAULT_EVSM_EXPONENTS, DEFAULT_MIN_VARIANCE, HALF_EVSM_EXPONENTS,
 };
+
+#[cfg(test)]
+mod shader_tests {
+    use crate::shader::Composed;
+
+    fn every_shadow_shader() -> Vec<Composed> {
+        let mut v = vec![
+            super::pass::depth_shader().unwrap(),
+            super::moments::moment_pass_shader().unwrap(),
+        ];
+        for radius in 0..=4 {
+            for split in [false, true] {
+                v.push(super::moments::blur_shader(radius, split).unwrap());
+            }
+        }
+        v
+    }
+
+    #[test]
+    fn every_shadow_shader_validates_with_naga() {
+        for s in every_shadow_shader() {
+            s.validate().unwrap();
+        }
+    }
+
+    #[test]
+    fn mode_constants_agree_with_wgsl() {
+        use super::modes::*;
+        let pairs = [
+            ("SHADOW_NONE", NONE),
+            ("SHADOW_HARD", HARD),
+            ("SHADOW_PCF", PCF),
+            ("SHADOW_VSM", VSM),
+            ("SHADOW_EVSM", EVSM),
+            ("SHADOW_LIGHT_DIRECTIONAL", LIGHT_DIRECTIONAL),
+            ("SHADOW_LIGHT_SPOT", LIGHT_SPOT),
+            ("SHADOW_LIGHT_POINT", LIGHT_POINT),
+        ];
+        let names: Vec<&str> = pairs.iter().map(|p| p.0).collect();
+        let wgsl = crate::shader::shared_u32_constants("texmap::shared", &names).unwrap();
+        for ((name, v), w) in pairs.iter().zip(wgsl) {
+            assert_eq!(w, Some(*v), "{name}");
+        }
+    }
+}

@@ -14,6 +14,7 @@
 
 use super::MomentPrecision;
 use crate::gpu::GpuContext;
+use crate::shader::{self, Composed};
 use crate::{Error, Result};
 use bytemuck::{Pod, Zeroable};
 
@@ -103,18 +104,14 @@ pub fn linear_taps(radius: u32) -> Vec<(f32, f32)> {
     taps
 }
 
-fn moments_common() -> String {
-    include_str!("split.wgsl").to_string()
-}
-
 /// The moment pass shader.
-pub fn moment_pass_source() -> String {
-    moments_common() + include_str!("moments.wgsl")
+pub fn moment_pass_shader() -> Result<Composed> {
+    shader::compose("shadow/moments.wgsl", include_str!("moments.wgsl"), &[])
 }
 
 /// The prefilter shader for a radius, its taps as constants; `split`: the
-/// moments are stored as two halves each (see [`split_moments`]).
-pub fn blur_source(radius: u32, split: bool) -> String {
+/// moments are stored as two halves each (see `split.wgsl`).
+pub fn blur_shader(radius: u32, split: bool) -> Result<Composed> {
     let taps = linear_taps(radius);
     let mut offsets = [0f32; 3];
     let mut weights = [0f32; 3];
@@ -123,12 +120,14 @@ pub fn blur_source(radius: u32, split: bool) -> String {
         weights[i] = *w;
     }
     let list = |v: [f32; 3]| v.map(|x| format!("{x:?}")).join(", ");
-    moments_common()
-        + &include_str!("blur.wgsl")
-            .replace("TAP_COUNT", &taps.len().to_string())
-            .replace("TAP_OFFSETS", &list(offsets))
-            .replace("TAP_WEIGHTS", &list(weights))
-            .replace("SPLIT_VALUE", if split { "true" } else { "false" })
+    let constants = format!(
+        "\nconst TAPS: i32 = {};\nconst SPLIT: bool = {split};\nconst OFFSETS = array<f32, 3>({});\nconst WEIGHTS = array<f32, 3>({});\n",
+        taps.len(),
+        list(offsets),
+        list(weights)
+    );
+    let source = include_str!("blur.wgsl").to_string() + &constants;
+    shader::compose("shadow/blur.wgsl", &source, &[])
 }
 
 /// Moment maps of one size, format and layer count, with the bind groups
@@ -198,10 +197,7 @@ impl MomentPipelines {
                 resource: params.as_entire_binding(),
             }],
         });
-        let raster_module = dev.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("moment pass shader"),
-            source: wgpu::ShaderSource::Wgsl(moment_pass_source().into()),
-        });
+        let raster_module = shader::builtin(moment_pass_shader()).create(dev);
         let raster_layout = dev.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("moment pass layout"),
             bind_group_layouts: &[Some(view_layout), Some(object_layout), Some(&params_layout)],
@@ -214,11 +210,7 @@ impl MomentPipelines {
                 module: &raster_module,
                 entry_point: Some("vs_moments"),
                 compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: 48,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
-                })],
+                buffers: &[Some(crate::gpu::vertex::GpuVertex::LAYOUT)],
             },
             primitive: Default::default(),
             depth_stencil: Some(wgpu::DepthStencilState {
@@ -392,7 +384,11 @@ impl MomentPipelines {
         let p = MomentParams {
             exponents: evsm.map(|(a, b)| [a, b]).unwrap_or([0.0; 2]),
             split: self.split as u32,
-            mode: if evsm.is_some() { 2 } else { 1 },
+            mode: if evsm.is_some() {
+                super::modes::EVSM
+            } else {
+                super::modes::VSM
+            },
         };
         ctx.queue
             .write_buffer(&self.params, 0, bytemuck::bytes_of(&p));
@@ -491,12 +487,7 @@ fn filter_pipeline(
     split: bool,
     entry: &str,
 ) -> wgpu::RenderPipeline {
-    let module = ctx
-        .device
-        .create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("moment filter shader"),
-            source: wgpu::ShaderSource::Wgsl(blur_source(radius, split).into()),
-        });
+    let module = shader::builtin(blur_shader(radius, split)).create(&ctx.device);
     ctx.device
         .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(entry),
@@ -567,5 +558,18 @@ mod tests {
             let total: f32 = taps[0].1 + 2.0 * taps[1..].iter().map(|t| t.1).sum::<f32>();
             assert!((total - 1.0).abs() < 1e-5);
         }
+    }
+}
+
+#[cfg(test)]
+mod layout_tests {
+    use super::*;
+
+    #[test]
+    fn moment_params_match_wgsl() {
+        let s = moment_pass_shader().unwrap();
+        crate::shader::assert_layout!(s, "MomentParams", MomentParams, [exponents, split, mode]);
+        let b = blur_shader(2, false).unwrap();
+        crate::shader::assert_layout!(b, "PassParams", PassParams, [step, layer]);
     }
 }

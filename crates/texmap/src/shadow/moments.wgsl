@@ -1,17 +1,8 @@
 // Variance shadow maps (Donnelly & Lauritzen 2006) and exponential VSM
-// (Lauritzen & McCool 2008): the moment pass (`mode` 1: VSM, 2: EVSM).
+// (Lauritzen & McCool 2008): the moment pass (`mode`: SHADOW_VSM or SHADOW_EVSM).
 
-struct LightView {
-    world_to_clip: mat4x4<f32>,
-    // Perspective lights: position and 1 / far (w = 0: directional).
-    light: vec4<f32>,
-}
-
-struct Object {
-    model_to_world: mat4x4<f32>,
-    normal_to_world: mat4x4<f32>,
-    shadow_offset: vec4<f32>,
-}
+#import texmap::shared::{Object, LightView, VertexIn, caster_position, SHADOW_EVSM}
+#import texmap::split_moments::split_moments
 
 struct MomentParams {
     // EVSM exponents (positive, negative); depth range mapping for VSM.
@@ -31,11 +22,9 @@ struct MomentVertex {
 }
 
 @vertex
-fn vs_moments(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>) -> MomentVertex {
-    let world = (object.model_to_world * vec4(position, 1.0)).xyz;
-    let n = normalize((object.normal_to_world * vec4(normal, 0.0)).xyz + vec3(1e-12));
+fn vs_moments(v: VertexIn) -> MomentVertex {
     var out: MomentVertex;
-    out.world = world + n * object.shadow_offset.x;
+    out.world = caster_position(object, v);
     out.clip = light.world_to_clip * vec4(out.world, 1.0);
     return out;
 }
@@ -49,7 +38,7 @@ fn fs_moments(v: MomentVertex) -> @location(0) vec4<f32> {
     if light.light.w > 0.0 {
         depth = distance(v.world, light.light.xyz) * light.light.w;
     }
-    if moment.mode == 2u {
+    if moment.mode == SHADOW_EVSM {
         let d = depth * 2.0 - 1.0;
         let pos = exp(moment.exponents.x * d);
         let neg = -exp(-moment.exponents.y * d);

@@ -7,7 +7,7 @@
 //! forward shader (`shadow_visibility` in `forward.wgsl`) picks a layer by
 //! view depth, applies the normal offset and filters.
 
-use super::{focus, split_distances, ShadowFilter, ShadowSettings};
+use super::{focus, modes, split_distances, ShadowFilter, ShadowSettings};
 use crate::gpu::GpuContext;
 use crate::scene::{Aabb, Camera, Light};
 use crate::Result;
@@ -20,20 +20,33 @@ pub const MAX_LAYERS: usize = 8;
 const SPOT_FOV_MARGIN: f32 = 1.05;
 /// The widest spot frustum (170°): wider cones lose their rim.
 const SPOT_MAX_FOV: f32 = 2.967;
-/// Bytes of one light view: world_to_clip and (position, 1 / far).
-const VIEW_SIZE: u64 = 80;
+/// One light view of the depth and moment passes (`LightView` in
+/// shared.wgsl).
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+pub(crate) struct LightViewUniform {
+    world_to_clip: [[f32; 4]; 4],
+    /// Perspective lights: position and 1 / far (w = 0: directional).
+    light: [f32; 4],
+}
+const VIEW_SIZE: u64 = std::mem::size_of::<LightViewUniform>() as u64;
 const VIEW_STRIDE: u64 = 256;
 pub const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
+/// The depth pass shader.
+pub fn depth_shader() -> Result<crate::shader::Composed> {
+    crate::shader::compose("shadow/depth.wgsl", include_str!("depth.wgsl"), &[])
+}
+
 /// The lookup uniform (group 3, binding 0); layout matches `ShadowParams`
-/// in forward.wgsl.
+/// in lookup.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
 pub struct ShadowUniform {
     world_to_clip: [[[f32; 4]; 4]; MAX_LAYERS],
     split_far: [[f32; 4]; 2],
     texel_world: [[f32; 4]; 2],
-    /// 0 none, 1 hard, 2 pcf.
+    /// The filter, one of [`super::modes`].
     mode: u32,
     layers: u32,
     kernel: u32,
@@ -261,10 +274,7 @@ impl ShadowPass {
             bind_group_layouts: &[Some(&view_layout), Some(object_layout)],
             immediate_size: 0,
         });
-        let module = dev.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("shadow depth shader"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("depth.wgsl").into()),
-        });
+        let module = crate::shader::builtin(depth_shader()).create(dev);
         let uniform = dev.create_buffer(&wgpu::BufferDescriptor {
             label: Some("shadow lookup uniform"),
             size: std::mem::size_of::<ShadowUniform>() as u64,
@@ -333,11 +343,7 @@ impl ShadowPass {
                         module,
                         entry_point: Some("vs_depth"),
                         compilation_options: Default::default(),
-                        buffers: &[Some(wgpu::VertexBufferLayout {
-                            array_stride: 48,
-                            step_mode: wgpu::VertexStepMode::Vertex,
-                            attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
-                        })],
+                        buffers: &[Some(crate::gpu::vertex::GpuVertex::LAYOUT)],
                     },
                     primitive: wgpu::PrimitiveState {
                         cull_mode: None,
@@ -443,63 +449,69 @@ impl ShadowPass {
         })
     }
 
-    /// Fits the light frusta, records the depth passes into `enc` (drawing
-    /// with `draw`) and returns the lookup bind group.
-    #[allow(clippy::too_many_arguments)]
+    /// Fits the light frusta, records the depth (or moment) passes into
+    /// `enc` (drawing with `draw`) and returns the lookup bind group.
     pub fn prepare(
         &mut self,
         ctx: &GpuContext,
         enc: &mut wgpu::CommandEncoder,
         settings: &ShadowSettings,
-        camera: &Camera,
-        aspect: f32,
-        bounds: &Aabb,
-        objects: &[Aabb],
-        light: &Light,
+        view: &ShadowView<'_>,
         timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
         draw: &dyn Fn(&mut wgpu::RenderPass<'_>),
     ) -> Result<(wgpu::BindGroup, ShadowFrameInfo)> {
         settings.validate(ctx.max_texture_dim())?;
-        let t = settings.technique;
         let res = settings.resolution;
-        let MapPlan {
-            cuts,
-            frusta,
-            perspective,
-        } = plan_maps(settings, camera, aspect, bounds, objects, light)?;
-        let layers = frusta.len() as u32;
+        let plan = plan_maps(
+            settings,
+            view.camera,
+            view.aspect,
+            view.bounds,
+            view.objects,
+            view.light,
+        )?;
+        let layers = plan.frusta.len() as u32;
+        let filter = FilterSetup::new(ctx, settings)?;
+        self.write_uniforms(ctx, settings, &plan, &filter, view.light);
+        let map = self.map_texture(ctx, res, layers);
+        // Moment techniques rasterise their own depth in the moment pass.
+        if filter.moment_format.is_none() {
+            self.encode_depth_layers(ctx, enc, settings, &map, layers, timestamp_writes, draw);
+        }
+        let info = ShadowFrameInfo {
+            split_far: plan.cuts[1..].to_vec(),
+            texels: res as u64 * res as u64 * layers as u64,
+        };
+        let Some(format) = filter.moment_format else {
+            let dummy = self.dummy_moments.clone();
+            return Ok((self.bind_group(ctx, &map, &dummy, 1), info));
+        };
+        let moments = self.encode_moments(ctx, enc, settings, &filter, format, &map, layers, draw);
+        let anisotropy = settings.vsm_anisotropy;
+        self.moment_samplers
+            .entry(anisotropy)
+            .or_insert_with(|| moment_sampler(ctx, anisotropy));
+        Ok((self.bind_group(ctx, &map, &moments, anisotropy), info))
+    }
+
+    /// Fills the lookup uniform and the light views of `plan`.
+    fn write_uniforms(
+        &self,
+        ctx: &GpuContext,
+        settings: &ShadowSettings,
+        plan: &MapPlan,
+        filter: &FilterSetup,
+        light: &Light,
+    ) {
+        let perspective = plan.perspective;
         let mut u = ShadowUniform::none();
-        u.mode = match t.filter {
-            ShadowFilter::Hard => 1,
-            ShadowFilter::Pcf { .. } => 2,
-            ShadowFilter::Vsm { .. } => 3,
-            ShadowFilter::Evsm { .. } => 4,
-        };
-        let (kernel, bleed, evsm) = match t.filter {
-            ShadowFilter::Pcf { kernel } => (kernel, 0.0, None),
-            ShadowFilter::Hard => (1, 0.0, None),
-            ShadowFilter::Vsm { blur, bleed } => (blur, bleed, None),
-            ShadowFilter::Evsm { blur, bleed } => (blur, bleed, Some(())),
-        };
-        let moment_format = match u.mode >= 3 {
-            true => Some(super::moments::moment_format(
-                ctx,
-                evsm.is_some(),
-                settings.moment_precision,
-            )?),
-            false => None,
-        };
-        let exponents = match moment_format {
-            Some(wgpu::TextureFormat::Rgba16Float) => super::HALF_EVSM_EXPONENTS,
-            _ => super::DEFAULT_EVSM_EXPONENTS,
-        };
-        let split = moment_format.is_some_and(|f| super::moments::split_moments(f, evsm.is_some()));
-        u.kernel = kernel;
-        u.bleed = bleed;
+        u.mode = filter.mode;
+        u.kernel = filter.kernel;
+        u.bleed = filter.bleed;
         u.min_variance = super::DEFAULT_MIN_VARIANCE;
-        u.exponents = [exponents.0, exponents.1];
-        u.split_moments = split as u32;
-        u.layers = layers;
+        u.exponents = [filter.exponents.0, filter.exponents.1];
+        u.split_moments = filter.split as u32;
+        u.layers = plan.frusta.len() as u32;
         // Perspective lights: their position; directional: the way to the light.
         let towards = match *light {
             Light::Directional { direction, .. } => -direction.normalize_or(Vec3::NEG_Y),
@@ -510,40 +522,49 @@ impl ShadowPass {
         u.split_blend = settings.split_blend;
         u.debug_splits = settings.debug_splits as u32;
         u.normal_offset = settings.bias.normal_offset;
-        u.resolution = res as f32;
+        u.resolution = settings.resolution as f32;
+        // The moment pass stores distance / far for perspective lights.
+        let p = perspective.0;
+        let inv_far = if perspective.2 == modes::LIGHT_DIRECTIONAL {
+            0.0
+        } else {
+            1.0 / perspective.1
+        };
         let mut view_bytes = vec![0u8; (VIEW_STRIDE * MAX_LAYERS as u64) as usize];
-        for (i, f) in frusta.iter().enumerate() {
+        for (i, f) in plan.frusta.iter().enumerate() {
             u.world_to_clip[i] = f.world_to_clip.to_cols_array_2d();
-            u.split_far[i / 4][i % 4] = if t.splits.is_some() {
-                cuts[i + 1]
+            u.split_far[i / 4][i % 4] = if settings.technique.splits.is_some() {
+                plan.cuts[i + 1]
             } else {
                 f32::MAX
             };
             u.texel_world[i / 4][i % 4] = f.texel_world_size;
-            let off = i * VIEW_STRIDE as usize;
-            view_bytes[off..off + 64]
-                .copy_from_slice(bytemuck::cast_slice(&f.world_to_clip.to_cols_array()));
-            // The moment pass stores distance / far for perspective lights.
-            let p = perspective.0;
-            let inv_far = if perspective.2 == 0 {
-                0.0
-            } else {
-                1.0 / perspective.1
+            let view = LightViewUniform {
+                world_to_clip: f.world_to_clip.to_cols_array_2d(),
+                light: [p.x, p.y, p.z, inv_far],
             };
-            view_bytes[off + 64..off + 80]
-                .copy_from_slice(bytemuck::cast_slice(&[p.x, p.y, p.z, inv_far]));
+            let off = i * VIEW_STRIDE as usize;
+            view_bytes[off..off + VIEW_SIZE as usize].copy_from_slice(bytemuck::bytes_of(&view));
         }
         ctx.queue
             .write_buffer(&self.uniform, 0, bytemuck::bytes_of(&u));
         ctx.queue.write_buffer(&self.views, 0, &view_bytes);
-        let map = self.map_texture(ctx, res, layers);
-        self.pipeline(ctx, settings);
-        let pipeline =
-            &self.pipelines[&BiasKey(settings.bias.constant, settings.bias.slope.to_bits())];
-        let mut writes = timestamp_writes;
-        // Moment techniques rasterise their own depth in the moment pass.
-        let depth_layers = if moment_format.is_some() { 0 } else { layers };
-        for layer in 0..depth_layers {
+    }
+
+    /// One depth pass per layer of `map`; one timestamp pair spans them all.
+    #[allow(clippy::too_many_arguments)]
+    fn encode_depth_layers(
+        &mut self,
+        ctx: &GpuContext,
+        enc: &mut wgpu::CommandEncoder,
+        settings: &ShadowSettings,
+        map: &wgpu::Texture,
+        layers: u32,
+        writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
+        draw: &dyn Fn(&mut wgpu::RenderPass<'_>),
+    ) {
+        let pipeline = self.pipeline(ctx, settings).clone();
+        for layer in 0..layers {
             let view = map.create_view(&wgpu::TextureViewDescriptor {
                 label: Some("shadow map layer"),
                 dimension: Some(wgpu::TextureViewDimension::D2),
@@ -551,21 +572,14 @@ impl ShadowPass {
                 array_layer_count: Some(1),
                 ..Default::default()
             });
-            // One timestamp pair spans every layer: begin on the first, end on the last.
             let (first, last) = (layer == 0, layer + 1 == layers);
             let tw = writes.as_ref().filter(|_| first || last).map(|w| {
                 wgpu::RenderPassTimestampWrites {
                     query_set: w.query_set,
-                    beginning_of_pass_write_index: if first {
-                        w.beginning_of_pass_write_index
-                    } else {
-                        None
-                    },
-                    end_of_pass_write_index: if last {
-                        w.end_of_pass_write_index
-                    } else {
-                        None
-                    },
+                    beginning_of_pass_write_index: w
+                        .beginning_of_pass_write_index
+                        .filter(|_| first),
+                    end_of_pass_write_index: w.end_of_pass_write_index.filter(|_| last),
                 }
             });
             let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -583,7 +597,7 @@ impl ShadowPass {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            pass.set_pipeline(pipeline);
+            pass.set_pipeline(&pipeline);
             pass.set_bind_group(
                 0,
                 &self.view_bind_group,
@@ -591,23 +605,31 @@ impl ShadowPass {
             );
             draw(&mut pass);
         }
-        writes.take();
-        let info = ShadowFrameInfo {
-            split_far: cuts[1..].to_vec(),
-            texels: res as u64 * res as u64 * layers as u64,
-        };
-        let Some(format) = moment_format else {
-            let dummy = self.dummy_moments.clone();
-            return Ok((self.bind_group(ctx, &map, &dummy, 1), info));
-        };
+    }
+
+    /// The moment pass, prefilter and mips into the moment maps; returns
+    /// the filtered moments.
+    #[allow(clippy::too_many_arguments)]
+    fn encode_moments(
+        &mut self,
+        ctx: &GpuContext,
+        enc: &mut wgpu::CommandEncoder,
+        settings: &ShadowSettings,
+        filter: &FilterSetup,
+        format: wgpu::TextureFormat,
+        map: &wgpu::Texture,
+        layers: u32,
+        draw: &dyn Fn(&mut wgpu::RenderPass<'_>),
+    ) -> wgpu::Texture {
+        let res = settings.resolution;
         let pipelines = self
             .moment_pipelines
-            .entry((format, split))
+            .entry((format, filter.split))
             .or_insert_with(|| {
                 super::moments::MomentPipelines::new(
                     ctx,
                     format,
-                    split,
+                    filter.split,
                     &self.view_layout,
                     &self.object_layout,
                 )
@@ -623,19 +645,73 @@ impl ShadowPass {
             ctx,
             enc,
             targets,
-            &map,
+            map,
             &self.view_bind_group,
             VIEW_STRIDE,
-            evsm.map(|_| exponents),
-            kernel / 2,
+            filter.evsm.then_some(filter.exponents),
+            filter.kernel / 2,
             draw,
         );
-        let moments = targets.moments.clone();
-        let anisotropy = settings.vsm_anisotropy;
-        self.moment_samplers
-            .entry(anisotropy)
-            .or_insert_with(|| moment_sampler(ctx, anisotropy));
-        Ok((self.bind_group(ctx, &map, &moments, anisotropy), info))
+        targets.moments.clone()
+    }
+}
+
+/// What the camera and scene are for one frame's shadow maps.
+pub struct ShadowView<'a> {
+    pub camera: &'a Camera,
+    /// The image's width over its height.
+    pub aspect: f32,
+    pub bounds: &'a Aabb,
+    /// Each object's world box (splits focus on the objects inside them).
+    pub objects: &'a [Aabb],
+    pub light: &'a Light,
+}
+
+/// How a technique's filter is set up on this device.
+struct FilterSetup {
+    /// One of [`modes`].
+    mode: u32,
+    /// PCF kernel or moment blur size.
+    kernel: u32,
+    bleed: f32,
+    evsm: bool,
+    moment_format: Option<wgpu::TextureFormat>,
+    exponents: (f32, f32),
+    /// Moments stored as two halves each.
+    split: bool,
+}
+
+impl FilterSetup {
+    fn new(ctx: &GpuContext, settings: &ShadowSettings) -> Result<Self> {
+        let (mode, kernel, bleed, evsm) = match settings.technique.filter {
+            ShadowFilter::Hard => (modes::HARD, 1, 0.0, false),
+            ShadowFilter::Pcf { kernel } => (modes::PCF, kernel, 0.0, false),
+            ShadowFilter::Vsm { blur, bleed } => (modes::VSM, blur, bleed, false),
+            ShadowFilter::Evsm { blur, bleed } => (modes::EVSM, blur, bleed, true),
+        };
+        let moment_format = if mode >= modes::VSM {
+            Some(super::moments::moment_format(
+                ctx,
+                evsm,
+                settings.moment_precision,
+            )?)
+        } else {
+            None
+        };
+        let exponents = match moment_format {
+            Some(wgpu::TextureFormat::Rgba16Float) => super::HALF_EVSM_EXPONENTS,
+            _ => super::DEFAULT_EVSM_EXPONENTS,
+        };
+        let split = moment_format.is_some_and(|f| super::moments::split_moments(f, evsm));
+        Ok(FilterSetup {
+            mode,
+            kernel,
+            bleed,
+            evsm,
+            moment_format,
+            exponents,
+            split,
+        })
     }
 }
 
@@ -647,8 +723,8 @@ pub struct MapPlan {
     /// View depths C_0..C_m of the splits ([near, far] for one map).
     pub cuts: Vec<f32>,
     pub frusta: Vec<focus::LightFrustum>,
-    /// (position, far, kind) of a perspective light; kind 0 is directional,
-    /// 1 spot, 2 point.
+    /// (position, far, kind) of a perspective light; kind is one of
+    /// [`modes`]' `LIGHT_*`.
     pub perspective: (Vec3, f32, u32),
 }
 
@@ -677,8 +753,7 @@ pub fn plan_maps(
             t.name()
         )));
     }
-    // (position, far, kind) of a perspective light; kind 0 is directional.
-    let mut perspective = (Vec3::ZERO, 0.0, 0u32);
+    let mut perspective = (Vec3::ZERO, 0.0, modes::LIGHT_DIRECTIONAL);
     let frusta: Vec<focus::LightFrustum> = match *light {
         Light::Directional { direction, .. } => (0..t.layers() as usize)
             .map(|i| {
@@ -703,7 +778,7 @@ pub fn plan_maps(
             ..
         } => {
             let (near, far) = focus::perspective_range(position, range, bounds);
-            perspective = (position, far, 1);
+            perspective = (position, far, modes::LIGHT_SPOT);
             // A little wider than the cone, so filters at its rim stay inside.
             let fov = (2.0 * outer_angle * SPOT_FOV_MARGIN).min(SPOT_MAX_FOV);
             vec![focus::perspective_light(
@@ -714,7 +789,7 @@ pub fn plan_maps(
             position, range, ..
         } => {
             let (near, far) = focus::perspective_range(position, range, bounds);
-            perspective = (position, far, 2);
+            perspective = (position, far, modes::LIGHT_POINT);
             focus::point_light_faces(position, near, far, res).to_vec()
         }
     };
@@ -738,4 +813,43 @@ fn view_range(camera: &Camera, bounds: &Aabb) -> (f32, f32) {
     }
     let far = far_needed.clamp(camera.near * 2.0, camera.far);
     (camera.near, far)
+}
+
+#[cfg(test)]
+mod layout_tests {
+    use super::*;
+
+    #[test]
+    fn uniforms_match_their_wgsl_structs() {
+        let forward = crate::surface::compose_variant(crate::surface::ShaderVariant {
+            technique: crate::surface::SurfaceTechnique::FLAT,
+            write_depth: false,
+        })
+        .unwrap();
+        crate::shader::assert_layout!(
+            forward,
+            "ShadowParams",
+            ShadowUniform,
+            [
+                world_to_clip,
+                split_far,
+                texel_world,
+                mode,
+                layers,
+                kernel,
+                debug_splits,
+                normal_offset,
+                resolution,
+                bleed,
+                min_variance,
+                exponents,
+                split_moments,
+                light_far,
+                light,
+                split_blend,
+            ]
+        );
+        let depth = depth_shader().unwrap();
+        crate::shader::assert_layout!(depth, "LightView", LightViewUniform, [world_to_clip, light]);
+    }
 }

@@ -1,6 +1,8 @@
+#define_import_path texmap::split_moments
+
 // 16-bit variance shadow maps: each moment stored as a rounded half and its
-// residual (see `MomentPrecision::F16`). Prepended to moments.wgsl and
-// blur.wgsl by their loaders.
+// residual (see `MomentPrecision::F16`). Imported by moments.wgsl and
+// blur.wgsl.
 
 // `x` rounded to the 11 significant bits of a half float, so that it and
 // the residual `x - round_half(x)` are both stored exactly enough in a

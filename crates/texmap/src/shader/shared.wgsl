@@ -1,0 +1,122 @@
+#define_import_path texmap::shared
+
+// Structs, constants and the vertex transform every texmap shader shares.
+// Each uniform struct mirrors a Rust struct; `shader::tests` checks that
+// their sizes and offsets agree.
+
+// Shadow lookup filters (`shadow::modes` on the Rust side).
+const SHADOW_NONE: u32 = 0u;
+const SHADOW_HARD: u32 = 1u;
+const SHADOW_PCF: u32 = 2u;
+const SHADOW_VSM: u32 = 3u;
+const SHADOW_EVSM: u32 = 4u;
+
+// What a shadow map's light is (`ShadowParams.light.w`).
+const SHADOW_LIGHT_DIRECTIONAL: u32 = 0u;
+const SHADOW_LIGHT_SPOT: u32 = 1u;
+const SHADOW_LIGHT_POINT: u32 = 2u;
+
+// What a shaded light is (`GpuLight.vector.w`).
+const LIGHT_DIRECTIONAL: f32 = 0.0;
+const LIGHT_POINT: f32 = 1.0;
+const LIGHT_SPOT: f32 = 2.0;
+
+const MAX_LIGHTS: u32 = 4u;
+
+// Bits of `SurfaceParams.flags`.
+const FLAG_DEPTH_BIAS: u32 = 1u;
+const FLAG_SELF_SHADOW: u32 = 2u;
+
+// One instance (group 1, dynamic offset), for every pass.
+struct Object {
+    model_to_world: mat4x4<f32>,
+    // Inverse-transpose of model_to_world's upper 3x3, in a 4x4.
+    normal_to_world: mat4x4<f32>,
+    // x: how far shadow passes push casters along their normals (world
+    // units), to the bottom of a relief.
+    shadow_offset: vec4<f32>,
+}
+
+// One view of a shadow pass.
+struct LightView {
+    world_to_clip: mat4x4<f32>,
+    // Perspective lights: position and 1 / far (w = 0: directional).
+    light: vec4<f32>,
+}
+
+struct GpuLight {
+    // xyz: travel direction (directional) or position (point, spot); w: the
+    // kind, LIGHT_*.
+    vector: vec4<f32>,
+    // rgb: colour * intensity; a: range (point and spot lights).
+    color: vec4<f32>,
+    // Spot lights: the direction it shines, cos(outer angle).
+    cone: vec4<f32>,
+    // Spot lights: x = 1 / (cos inner - cos outer).
+    cone_scale: vec4<f32>,
+}
+
+// Parameters of the height-field techniques (see `surface::SurfaceParams`).
+struct SurfaceParams {
+    min_steps: u32,
+    max_steps: u32,
+    binary_steps: u32,
+    // FLAG_* bits.
+    flags: u32,
+    shadow_softness: f32,
+    shadow_steps: u32,
+    pad_a: u32,
+    pad_b: u32,
+}
+
+struct Frame {
+    world_to_clip: mat4x4<f32>,
+    world_to_view: mat4x4<f32>,
+    eye: vec4<f32>,
+    ambient: vec4<f32>,
+    light_count: u32,
+    pad_a: u32,
+    pad_b: u32,
+    pad_c: u32,
+    lights: array<GpuLight, 4>,
+    surface: SurfaceParams,
+}
+
+struct MaterialParams {
+    base_color: vec4<f32>,
+    height_texel: vec2<f32>,
+    height_scale: f32,
+    normal_scale: f32,
+    specular: f32,
+    shininess: f32,
+    uv_scale: f32,
+    // -1 flips the normal map's green channel (a control that must fail).
+    normal_y_sign: f32,
+    has_base: u32,
+    has_normal: u32,
+    has_height: u32,
+    height_is_depth: u32,
+}
+
+// The one vertex layout (`render::vertex::GpuVertex`).
+struct VertexIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) uv: vec2<f32>,
+    @location(3) tangent: vec4<f32>,
+}
+
+fn world_position(o: Object, v: VertexIn) -> vec3<f32> {
+    return (o.model_to_world * vec4(v.position, 1.0)).xyz;
+}
+
+fn world_normal(o: Object, v: VertexIn) -> vec3<f32> {
+    return (o.normal_to_world * vec4(v.normal, 0.0)).xyz;
+}
+
+// A shadow caster's vertex: pushed along its normal by the object's shadow
+// offset.
+fn caster_position(o: Object, v: VertexIn) -> vec3<f32> {
+    let n = normalize(world_normal(o, v) + vec3(1e-12));
+    return world_position(o, v) + n * o.shadow_offset.x;
+}

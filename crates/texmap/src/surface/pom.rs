@@ -1,0 +1,24 @@
+//! `pom`: Tatarchuk 2006. The shader is `pom.wgsl`; its comment says how it works.
+
+use super::descriptor::{MapUse, Needs, SurfaceDescriptor};
+use super::params;
+
+pub static POM: SurfaceDescriptor = SurfaceDescriptor {
+    name: "pom",
+    description: "linear search + line intersection, soft self-shadows",
+    citation: "Tatarchuk 2006",
+    cost: "≤ max_steps height reads (+ 8 for the shadow)",
+    artifacts: "the linear fit rounds sharp corners; thin features can be missed",
+    wgsl: include_str!("pom.wgsl"),
+    entry: "surface_pom",
+    needs: Needs::maps(MapUse::Optional, MapUse::Optional),
+    displaces: true,
+    self_shadows: true,
+    params: &[
+        &params::MIN_STEPS,
+        &params::MAX_STEPS,
+        &params::SELF_SHADOW,
+        &params::SOFTNESS,
+        &params::DEPTH_WRITE,
+    ],
+};
