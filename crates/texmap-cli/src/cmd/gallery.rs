@@ -28,7 +28,8 @@ struct Entry {
     scene: BuiltinScene,
     technique: SurfaceTechnique,
     file: String,
-    ms: f64,
+    /// GPU time from timestamp queries, where the adapter has them.
+    ms: Option<f64>,
 }
 
 pub fn run(a: GalleryArgs) -> Result<()> {
@@ -62,9 +63,9 @@ pub fn run(a: GalleryArgs) -> Result<()> {
             s.lights = scene.lights.clone();
             s.ambient = scene.ambient;
             s.msaa = 4;
-            let t = Instant::now();
+            s.timing = true;
             let out = renderer.render(&ctx, &gpu_scene, &s)?;
-            let ms = t.elapsed().as_secs_f64() * 1e3;
+            let ms = out.gpu_ms;
             let file = format!("{}-{}.png", scene_kind.name(), technique.name());
             crate::args::save_png(&a.out.join(&file), &out.color)?;
             images.push((technique, out.color));
@@ -191,7 +192,7 @@ fn report_md(
     for (s, bn, bf) in agreement {
         let _ = writeln!(r, "| {} | {bn:.4} | {bf:.4} |", s.name());
     }
-    r.push_str("\n## Render time\n\nWall-clock milliseconds per render including readback (not a benchmark: one sample on a shared machine).\n\n| scene |");
+    r.push_str("\n## Render time\n\nGPU milliseconds per frame from timestamp queries, the renderer's one timing path (one sample on a shared machine, not a benchmark; `-` where the adapter has no timestamps).\n\n| scene |");
     for t in SurfaceTechnique::ALL {
         let _ = write!(r, " {} |", t.name());
     }
@@ -204,9 +205,10 @@ fn report_md(
         let _ = write!(r, "| {} |", s.name());
         for t in SurfaceTechnique::ALL {
             match entries.iter().find(|e| e.scene == *s && e.technique == *t) {
-                Some(e) => {
-                    let _ = write!(r, " {:.0} |", e.ms);
+                Some(Entry { ms: Some(ms), .. }) => {
+                    let _ = write!(r, " {ms:.1} |");
                 }
+                Some(_) => r.push_str(" - |"),
                 None => r.push_str(" |"),
             }
         }
@@ -258,40 +260,33 @@ fn surface_eval(ctx: &texmap::gpu::GpuContext) -> Result<Vec<texmap::eval::surfa
 fn surface_report(rows: &[texmap::eval::surface::SurfaceRow]) -> String {
     let mut r = String::from("\n## Surface techniques against true displaced geometry\n\n`texmap eval surface --angles 60,85` (plus `--height …/texture_rock_depth.png --depth-map` with TEXMAP_ASSETS). UV errors are in texels of the height map between the technique's final UV and the UV of the real displaced grid seen at the same pixel; shadow agreement compares self-shadowing (thresholded at 0.5) with an exact CPU ray cast through the height field; samples are height reads per pixel counted in the shader; the last column is the largest UV offset in units of the height scale.\n\n");
     r.push_str(&super::eval::surface_table(rows));
-    // The cost comparison: pom against relief at 60°.
+    // Which to pick: the fewest reads among the settings within a texel.
     for field in rows
         .iter()
         .map(|x| x.height_field.clone())
         .collect::<std::collections::BTreeSet<_>>()
     {
-        let find = |t: &str, p: &str| {
-            rows.iter().find(|x| {
-                x.height_field == field
-                    && x.angle_deg == 60.0
-                    && x.technique == t
-                    && x.preset.as_deref() == Some(p)
-            })
+        let at_60 = || {
+            rows.iter()
+                .filter(|x| x.height_field == field && x.angle_deg == 60.0)
         };
-        if let (Some(relief), Some(pom)) = (
-            find("relief", "policarpo2005"),
-            find("pom", "tatarchuk2006"),
-        ) {
-            let same = pom.p95_uv_error_texels <= relief.p95_uv_error_texels.max(1.0);
-            let fewer = pom.samples_per_pixel < relief.samples_per_pixel;
-            let _ = writeln!(
-                r,
-                "\n**{field}, 60°:** `pom` (tatarchuk2006) p95 {:.2} texels with {:.1} reads/px; `relief` (policarpo2005) p95 {:.2} with {:.1}. {}",
-                pom.p95_uv_error_texels,
-                pom.samples_per_pixel,
-                relief.p95_uv_error_texels,
-                relief.samples_per_pixel,
-                match (same, fewer) {
-                    (true, true) => format!("pom reaches relief's accuracy (both within 1 texel) with {:.0}% fewer reads.", 100.0 * (1.0 - pom.samples_per_pixel / relief.samples_per_pixel)),
-                    (false, _) => format!("pom misses relief's p95 by {:.2} texels.", pom.p95_uv_error_texels - relief.p95_uv_error_texels),
-                    (true, false) => format!("pom needs {:.0}% more reads than relief.", 100.0 * (pom.samples_per_pixel / relief.samples_per_pixel - 1.0)),
-                }
-            );
-        }
+        let accurate = at_60()
+            .filter(|x| x.p95_uv_error_texels <= 1.0)
+            .min_by(|a, b| a.samples_per_pixel.total_cmp(&b.samples_per_pixel));
+        let label = |x: &texmap::eval::surface::SurfaceRow| match &x.preset {
+            Some(p) => format!("`{}` ({p})", x.technique),
+            None => format!("`{}`", x.technique),
+        };
+        let line = match accurate {
+            Some(best) => format!(
+                "{} is the cheapest within 1 texel (p95 {:.2} texels, {:.1} reads/px)",
+                label(best),
+                best.p95_uv_error_texels,
+                best.samples_per_pixel
+            ),
+            None => "no technique is within 1 texel".to_string(),
+        };
+        let _ = writeln!(r, "\n**{field}, 60°:** {line}.");
     }
     r
 }

@@ -4,6 +4,7 @@ pub mod eval;
 pub mod gallery;
 pub mod info;
 pub mod render;
+mod surface_args;
 
 /// Flags every GPU subcommand takes.
 #[derive(clap::Args, Clone, Debug)]
@@ -25,67 +26,7 @@ pub fn print_json(adapter: &texmap::gpu::AdapterSummary, results: serde_json::Va
     );
 }
 
-/// Parameters of the height-field techniques; unset flags keep the preset's
-/// (or the default's) value.
-#[derive(clap::Args, Clone, Debug)]
-pub struct SurfaceArgs {
-    /// Published settings: policarpo2005, tatarchuk2006 or bevy.
-    #[arg(long)]
-    pub preset: Option<String>,
-    /// Linear-search steps looking straight down (default 8).
-    #[arg(long)]
-    pub min_steps: Option<u32>,
-    /// Linear-search steps at grazing angles, and steep's fixed count (default 32).
-    #[arg(long)]
-    pub max_steps: Option<u32>,
-    /// Binary-search steps of relief (default 8).
-    #[arg(long)]
-    pub binary_steps: Option<u32>,
-    /// Relief's depth bias: flattens the relief at grazing angles.
-    #[arg(long)]
-    pub depth_bias: bool,
-    /// Turn self-shadowing off.
-    #[arg(long)]
-    pub no_self_shadow: bool,
-    /// Steps of relief's shadow ray (default 16).
-    #[arg(long)]
-    pub shadow_steps: Option<u32>,
-    /// Softness of pom's shadows, in units of the height scale (default 0.01).
-    #[arg(long)]
-    pub softness: Option<f32>,
-    /// Do not write the displaced depth.
-    #[arg(long)]
-    pub no_depth_write: bool,
-}
-
-impl SurfaceArgs {
-    pub fn params(&self) -> anyhow::Result<texmap::surface::SurfaceParams> {
-        let mut p = match &self.preset {
-            Some(name) => name.parse::<texmap::surface::Preset>()?.params(),
-            None => texmap::surface::SurfaceParams::default(),
-        };
-        if let Some(v) = self.min_steps {
-            p.min_steps = v;
-        }
-        if let Some(v) = self.max_steps {
-            p.max_steps = v;
-        }
-        if let Some(v) = self.binary_steps {
-            p.binary_steps = v;
-        }
-        if let Some(v) = self.shadow_steps {
-            p.shadow_steps = v;
-        }
-        if let Some(v) = self.softness {
-            p.shadow_softness = v;
-        }
-        p.depth_bias |= self.depth_bias;
-        p.self_shadow &= !self.no_self_shadow;
-        p.write_depth &= !self.no_depth_write;
-        p.validate()?;
-        Ok(p)
-    }
-}
+pub use surface_args::SurfaceArgs;
 
 /// Shadow-map parameters.
 #[derive(clap::Args, Clone, Debug)]

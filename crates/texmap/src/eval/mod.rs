@@ -4,3 +4,4 @@ pub mod aliasing;
 pub mod shadow;
 pub mod surface;
 pub mod tangents;
+pub mod timing;

@@ -116,7 +116,8 @@ pub fn default_techniques() -> Vec<ShadowTechnique> {
     v
 }
 
-fn label(t: &ShadowTechnique) -> String {
+/// A technique's name with its kernel (`pcf 5x5`).
+pub fn label(t: &ShadowTechnique) -> String {
     match t.filter {
         ShadowFilter::Pcf { kernel } => format!("{} {kernel}x{kernel}", t.name()),
         ShadowFilter::Vsm { blur, .. } | ShadowFilter::Evsm { blur, .. } => {
@@ -450,9 +451,6 @@ pub fn compare_cost(
     settings: &ShadowEval,
     rounds: u32,
 ) -> Result<Option<Vec<CostRow>>> {
-    if !ctx.features.timestamp_query {
-        return Ok(None);
-    }
     let mut renderer = Renderer::new(ctx);
     let gpu = GpuScene::upload(ctx, &renderer, scene)?;
     let frames: Vec<RenderSettings> = settings
@@ -460,42 +458,19 @@ pub fn compare_cost(
         .iter()
         .map(|t| timed_frame(t, settings, camera, light))
         .collect();
-    // Warm-up: pipelines, shadow maps and moment targets.
-    for s in &frames {
-        renderer.render(ctx, &gpu, s)?;
-    }
-    let mut times = vec![Vec::new(); frames.len()];
-    let mut shadow_times = vec![Vec::new(); frames.len()];
-    let mut ratios = vec![Vec::new(); frames.len()];
-    for _ in 0..rounds.max(1) {
-        let mut round = Vec::new();
-        for (i, s) in frames.iter().enumerate() {
-            let out = renderer.render(ctx, &gpu, s)?;
-            match out.gpu_ms {
-                Some(ms) => round.push(ms),
-                None => return Ok(None),
-            }
-            shadow_times[i].extend(out.shadow_ms);
-        }
-        for (i, ms) in round.iter().enumerate() {
-            times[i].push(*ms);
-            ratios[i].push(ms / round[0].max(1e-9));
-        }
-    }
-    let median = |v: &mut Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        v.get(v.len() / 2).copied()
+    let Some(costs) = super::timing::interleaved(ctx, &mut renderer, &gpu, &frames, rounds)? else {
+        return Ok(None);
     };
     Ok(Some(
         settings
             .techniques
             .iter()
-            .enumerate()
-            .map(|(i, t)| CostRow {
+            .zip(costs)
+            .map(|(t, c)| CostRow {
                 technique: label(t),
-                gpu_ms: median(&mut times[i]).unwrap_or(0.0),
-                shadow_ms: median(&mut shadow_times[i]),
-                ratio_to_first: median(&mut ratios[i]).unwrap_or(1.0),
+                gpu_ms: c.gpu_ms,
+                shadow_ms: c.shadow_ms,
+                ratio_to_first: c.ratio_to_first,
             })
             .collect(),
     ))

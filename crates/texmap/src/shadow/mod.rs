@@ -13,6 +13,7 @@
 //!   (Donnelly & Lauritzen 2006; Lauritzen & McCool 2008).
 
 pub mod body;
+pub mod descriptor;
 pub mod focus;
 pub mod lispsm;
 pub mod moments;

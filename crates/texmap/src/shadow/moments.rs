@@ -197,39 +197,11 @@ impl MomentPipelines {
                 resource: params.as_entire_binding(),
             }],
         });
-        let raster_module = shader::builtin(moment_pass_shader()).create(dev);
-        let raster_layout = dev.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("moment pass layout"),
-            bind_group_layouts: &[Some(view_layout), Some(object_layout), Some(&params_layout)],
-            immediate_size: 0,
-        });
-        let raster = dev.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("moment pass pipeline"),
-            layout: Some(&raster_layout),
-            vertex: wgpu::VertexState {
-                module: &raster_module,
-                entry_point: Some("vs_moments"),
-                compilation_options: Default::default(),
-                buffers: &[Some(crate::gpu::vertex::GpuVertex::LAYOUT)],
-            },
-            primitive: Default::default(),
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: super::pass::SHADOW_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &raster_module,
-                entry_point: Some("fs_moments"),
-                compilation_options: Default::default(),
-                targets: &[Some(format.into())],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let raster = raster_pipeline(
+            ctx,
+            format,
+            &[Some(view_layout), Some(object_layout), Some(&params_layout)],
+        );
         let filter_bind_layout = dev.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("moment filter layout"),
             entries: &[
@@ -476,6 +448,48 @@ impl MomentPipelines {
             }
         }
     }
+}
+
+/// The moment pass: casters rasterised into `format` with their depth.
+fn raster_pipeline(
+    ctx: &GpuContext,
+    format: wgpu::TextureFormat,
+    layouts: &[Option<&wgpu::BindGroupLayout>],
+) -> wgpu::RenderPipeline {
+    let dev = &ctx.device;
+    let raster_module = shader::builtin(moment_pass_shader()).create(dev);
+    let raster_layout = dev.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("moment pass layout"),
+        bind_group_layouts: layouts,
+        immediate_size: 0,
+    });
+    dev.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("moment pass pipeline"),
+        layout: Some(&raster_layout),
+        vertex: wgpu::VertexState {
+            module: &raster_module,
+            entry_point: Some("vs_moments"),
+            compilation_options: Default::default(),
+            buffers: &[Some(crate::gpu::vertex::GpuVertex::LAYOUT)],
+        },
+        primitive: Default::default(),
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: super::pass::SHADOW_FORMAT,
+            depth_write_enabled: Some(true),
+            depth_compare: Some(wgpu::CompareFunction::Less),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: &raster_module,
+            entry_point: Some("fs_moments"),
+            compilation_options: Default::default(),
+            targets: &[Some(format.into())],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
 }
 
 /// A fullscreen pass of blur.wgsl writing `format`.

@@ -89,12 +89,6 @@ impl ShadowTechnique {
         }
     }
 
-    /// Whether the technique follows a directional light only (splits and
-    /// warps are built from the sun's direction and the view).
-    pub fn needs_directional_light(&self) -> bool {
-        self.splits.is_some() || self.warp != ShadowWarp::None
-    }
-
     /// Parses `none`, or `[pssm+][lispsm+]filter` where the filter is
     /// `basic` (left out after a prefix), `pcf`, `vsm` or `evsm`: `pssm`,
     /// `pssm+pcf`, `lispsm`, `pssm+lispsm`, `lispsm+vsm`, … `None` means no
@@ -116,13 +110,15 @@ impl ShadowTechnique {
             rest = tail;
         }
         let prefixed = t.splits.is_some() || t.warp != ShadowWarp::None;
-        let bleed = super::vsm::DEFAULT_BLEED_REDUCTION;
+        let filter = |name: &str| {
+            super::descriptor::PARTS.iter().find_map(|d| match d.part {
+                super::descriptor::ShadowPart::Filter(f) if d.name == name => Some(f),
+                _ => None,
+            })
+        };
         t.filter = match rest {
             [] if prefixed => ShadowFilter::Hard,
-            ["basic"] => ShadowFilter::Hard,
-            ["pcf"] => ShadowFilter::Pcf { kernel: 5 },
-            ["vsm"] => ShadowFilter::Vsm { blur: 5, bleed },
-            ["evsm"] => ShadowFilter::Evsm { blur: 5, bleed },
+            [name] if filter(name).is_some() => filter(name).expect("just found"),
             _ if parts.iter().any(|p| PLANNED.contains(p))
                 && parts.iter().all(|p| {
                     PLANNED.contains(p) || ["pssm", "pcf", "basic", "vsm", "evsm"].contains(p)
@@ -142,25 +138,26 @@ impl ShadowTechnique {
         Ok(Some(t))
     }
 
-    /// The stable name.
+    /// The stable name, from the descriptors of its parts; a filter
+    /// after a prefix is left out when it is `basic`.
     pub fn name(&self) -> String {
-        let f = match self.filter {
-            ShadowFilter::Hard => "basic",
-            ShadowFilter::Pcf { .. } => "pcf",
-            ShadowFilter::Vsm { .. } => "vsm",
-            ShadowFilter::Evsm { .. } => "evsm",
-        };
-        let mut parts = Vec::new();
-        if self.splits.is_some() {
-            parts.push("pssm");
-        }
-        if self.warp == ShadowWarp::Lispsm {
-            parts.push("lispsm");
-        }
-        if parts.is_empty() || self.filter != ShadowFilter::Hard {
-            parts.push(f);
-        }
-        parts.join("+")
+        let parts = super::descriptor::parts_of(self);
+        let n = parts.len();
+        parts
+            .iter()
+            .enumerate()
+            .filter(|(i, d)| n == 1 || *i + 1 < n || d.name != super::descriptor::BASIC.name)
+            .map(|(_, d)| d.name)
+            .collect::<Vec<_>>()
+            .join("+")
+    }
+
+    /// Whether the technique follows a directional light only (splits and
+    /// warps are built from the sun's direction and the view).
+    pub fn needs_directional_light(&self) -> bool {
+        super::descriptor::parts_of(self)
+            .iter()
+            .any(|d| d.needs_directional_light)
     }
 
     /// Number of layers of the shadow map array.
