@@ -12,6 +12,7 @@
 //!
 //! CPU-only parts (math, bakers, references, shader validation) run without a GPU.
 
+pub mod about;
 pub mod bake;
 pub mod error;
 pub mod eval;

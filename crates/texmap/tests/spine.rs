@@ -4,6 +4,7 @@
 mod common;
 
 use std::sync::Arc;
+use texmap::about::About;
 use texmap::gpu::GpuContext;
 use texmap::render::{GpuScene, RenderSettings, Renderer};
 use texmap::scene::{BuiltinParams, BuiltinScene, RgbaImage, Scene};
@@ -136,11 +137,13 @@ static SHADE: BakedMap = BakedMap {
 /// A technique made here: the light reaches only where the baked `shade`
 /// map is bright, and the normal map is used.
 static SHADE_MAP: SurfaceDescriptor = SurfaceDescriptor {
-    name: "shade-map",
-    description: "normal mapping, lit where a baked map says",
-    citation: "",
-    cost: "1 normal fetch, 1 baked-map fetch",
-    artifacts: "none; a test technique",
+    about: About {
+        name: "shade-map",
+        description: "normal mapping, lit where a baked map says",
+        citation: "",
+        cost: "1 normal fetch, 1 baked-map fetch",
+        artifacts: "none; a test technique",
+    },
     wgsl: "
 fn surface_shade_map(s: SurfaceInput) -> SurfaceOutput {
     var out = surface_unchanged(s);

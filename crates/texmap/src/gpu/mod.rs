@@ -6,6 +6,7 @@
 //! error (or a lost device) into [`Error::Gpu`]. Passes call it after
 //! submitting their work.
 
+pub mod objects;
 pub mod readback;
 pub mod timestamps;
 pub mod vertex;

@@ -423,12 +423,7 @@ impl MaterialLayouts {
                     texture_entry(1),
                     texture_entry(2),
                     texture_entry(3),
-                    wgpu::BindGroupLayoutEntry {
-                        binding: 4,
-                        visibility: wgpu::ShaderStages::FRAGMENT,
-                        ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                        count: None,
-                    },
+                    crate::gpu::objects::sampler_entry(4, wgpu::SamplerBindingType::Filtering),
                 ];
                 entries.extend((0..baked as u32).map(|i| texture_entry(FIRST_BAKED_BINDING + i)));
                 let layout =
@@ -494,29 +489,16 @@ fn material_bind_group(
 }
 
 fn uniform_entry(binding: u32, dynamic: bool, size: u64) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
+    crate::gpu::objects::uniform_entry(
         binding,
-        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Uniform,
-            has_dynamic_offset: dynamic,
-            min_binding_size: wgpu::BufferSize::new(size),
-        },
-        count: None,
-    }
+        wgpu::ShaderStages::VERTEX_FRAGMENT,
+        dynamic,
+        Some(size),
+    )
 }
 
 fn texture_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::FRAGMENT,
-        ty: wgpu::BindingType::Texture {
-            sample_type: wgpu::TextureSampleType::Float { filterable: true },
-            view_dimension: wgpu::TextureViewDimension::D2,
-            multisampled: false,
-        },
-        count: None,
-    }
+    crate::gpu::objects::float_texture_entry(binding, wgpu::TextureViewDimension::D2)
 }
 
 impl Renderer {
@@ -549,20 +531,12 @@ impl Renderer {
             mipmap_filter: wgpu::MipmapFilterMode::Linear,
             ..Default::default()
         });
-        let frame_buf = dev.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("frame uniform"),
-            size: std::mem::size_of::<FrameUniform>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let frame_bg = dev.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("frame bind group"),
-            layout: &frame_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: frame_buf.as_entire_binding(),
-            }],
-        });
+        let (frame_buf, frame_bg) = crate::gpu::objects::uniform_with_bind_group(
+            ctx,
+            "frame uniform",
+            std::mem::size_of::<FrameUniform>() as u64,
+            &frame_layout,
+        );
         let materials = MaterialLayouts {
             sampler,
             frame: frame_layout,
@@ -958,20 +932,17 @@ fn target(
     if copy {
         usage |= wgpu::TextureUsages::COPY_SRC;
     }
-    ctx.device.create_texture(&wgpu::TextureDescriptor {
-        label: Some(label),
-        size: wgpu::Extent3d {
-            width: w,
-            height: h,
-            depth_or_array_layers: 1,
+    crate::gpu::objects::texture_2d(
+        ctx,
+        &crate::gpu::objects::Texture2d {
+            label,
+            size: (w, h),
+            mips: 1,
+            samples,
+            format,
+            usage,
         },
-        mip_level_count: 1,
-        sample_count: samples,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage,
-        view_formats: &[],
-    })
+    )
 }
 
 impl Targets {
@@ -1042,14 +1013,10 @@ impl Targets {
         enc.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("forward pass"),
             color_attachments: &attachments,
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &depth_view,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
-                    store: wgpu::StoreOp::Discard,
-                }),
-                stencil_ops: None,
-            }),
+            depth_stencil_attachment: Some(crate::gpu::objects::cleared_depth(
+                &depth_view,
+                wgpu::StoreOp::Discard,
+            )),
             timestamp_writes,
             occlusion_query_set: None,
             multiview_mask: None,

@@ -6,6 +6,7 @@
 //! evaluations read these.
 
 use super::{ShadowFilter, ShadowTechnique, ShadowWarp};
+use crate::about::About;
 
 /// Which part of a [`ShadowTechnique`] a descriptor sets.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -32,11 +33,7 @@ pub struct ShadowParam {
 /// One part of a shadow technique.
 #[derive(Debug)]
 pub struct ShadowDescriptor {
-    pub name: &'static str,
-    pub description: &'static str,
-    pub citation: &'static str,
-    pub cost: &'static str,
-    pub artifacts: &'static str,
+    pub about: About,
     pub part: ShadowPart,
     /// Works only under a directional light.
     pub needs_directional_light: bool,
@@ -121,84 +118,92 @@ pub static DEBUG_SPLITS: ShadowParam = ShadowParam {
     doc: "Colour pixels by split.",
 };
 
+/// The parameters of vsm and evsm.
+const MOMENT_PARAMS: &[&ShadowParam] = &[
+    &SHADOW_RES,
+    &STABILIZE,
+    &VSM_BLUR,
+    &BLEED,
+    &VSM_ANISOTROPY,
+    &MOMENTS,
+];
+
 const BLEED_DEFAULT: f32 = super::vsm::DEFAULT_BLEED_REDUCTION;
 
 pub static BASIC: ShadowDescriptor = ShadowDescriptor {
-    name: "basic",
-    description: "one depth map, one nearest-texel comparison",
-    citation: "Williams 1978",
-    cost: "1 depth pass, 1 tap",
-    artifacts: "aliasing (jagged edges) where texels are large on screen",
+    about: About {
+        name: "basic",
+        description: "one depth map, one nearest-texel comparison",
+        citation: "Williams 1978",
+        cost: "1 depth pass, 1 tap",
+        artifacts: "aliasing (jagged edges) where texels are large on screen",
+    },
     part: ShadowPart::Filter(ShadowFilter::Hard),
     needs_directional_light: false,
     params: &[&SHADOW_RES, &STABILIZE],
 };
 pub static PCF: ShadowDescriptor = ShadowDescriptor {
-    name: "pcf",
-    description: "percentage-closer filtering with bilinear compare taps",
-    citation: "Reeves, Salesin & Cook 1987",
-    cost: "1 depth pass, k² bilinear compare taps",
-    artifacts: "soft but uniform-width edges; the kernel widens acne margins",
+    about: About {
+        name: "pcf",
+        description: "percentage-closer filtering with bilinear compare taps",
+        citation: "Reeves, Salesin & Cook 1987",
+        cost: "1 depth pass, k² bilinear compare taps",
+        artifacts: "soft but uniform-width edges; the kernel widens acne margins",
+    },
     part: ShadowPart::Filter(ShadowFilter::Pcf { kernel: 5 }),
     needs_directional_light: false,
     params: &[&SHADOW_RES, &STABILIZE, &PCF_KERNEL],
 };
 pub static VSM: ShadowDescriptor = ShadowDescriptor {
-    name: "vsm",
-    description: "variance shadow maps: prefiltered depth moments, Chebyshev's bound",
-    citation: "Donnelly & Lauritzen 2006",
-    cost: "moment pass, one prefilter pass and mips, 1 trilinear tap",
-    artifacts: "light bleeding where occluders overlap",
+    about: About {
+        name: "vsm",
+        description: "variance shadow maps: prefiltered depth moments, Chebyshev's bound",
+        citation: "Donnelly & Lauritzen 2006",
+        cost: "moment pass, one prefilter pass and mips, 1 trilinear tap",
+        artifacts: "light bleeding where occluders overlap",
+    },
     part: ShadowPart::Filter(ShadowFilter::Vsm {
         blur: 5,
         bleed: BLEED_DEFAULT,
     }),
     needs_directional_light: false,
-    params: &[
-        &SHADOW_RES,
-        &STABILIZE,
-        &VSM_BLUR,
-        &BLEED,
-        &VSM_ANISOTROPY,
-        &MOMENTS,
-    ],
+    params: MOMENT_PARAMS,
 };
 pub static EVSM: ShadowDescriptor = ShadowDescriptor {
-    name: "evsm",
-    description: "exponential variance shadow maps: both exponential warps, the smaller bound",
-    citation: "Lauritzen & McCool 2008",
-    cost: "as vsm with 4 moments",
-    artifacts: "far less bleeding; overflow limits the exponents",
+    about: About {
+        name: "evsm",
+        description: "exponential variance shadow maps: both exponential warps, the smaller bound",
+        citation: "Lauritzen & McCool 2008",
+        cost: "as vsm with 4 moments",
+        artifacts: "far less bleeding; overflow limits the exponents",
+    },
     part: ShadowPart::Filter(ShadowFilter::Evsm {
         blur: 5,
         bleed: BLEED_DEFAULT,
     }),
     needs_directional_light: false,
-    params: &[
-        &SHADOW_RES,
-        &STABILIZE,
-        &VSM_BLUR,
-        &BLEED,
-        &VSM_ANISOTROPY,
-        &MOMENTS,
-    ],
+    params: MOMENT_PARAMS,
 };
 pub static PSSM: ShadowDescriptor = ShadowDescriptor {
-    name: "pssm",
-    description: "parallel-split shadow maps: one map per slice of the view range",
-    citation: "Zhang et al. 2006",
-    cost: "one depth pass per split; the lookup picks one layer",
-    artifacts: "seams at split borders",
+    about: About {
+        name: "pssm",
+        description: "parallel-split shadow maps: one map per slice of the view range",
+        citation: "Zhang et al. 2006",
+        cost: "one depth pass per split; the lookup picks one layer",
+        artifacts: "seams at split borders",
+    },
     part: ShadowPart::Splits,
     needs_directional_light: true,
     params: &[&SPLITS, &SPLIT_SCHEME, &SPLIT_BLEND, &DEBUG_SPLITS],
 };
 pub static LISPSM: ShadowDescriptor = ShadowDescriptor {
-    name: "lispsm",
-    description: "light-space perspective shadow maps: a perspective warp along the view",
-    citation: "Wimmer, Scherzer & Purgathofer 2004",
-    cost: "as basic; the fit warps the map with a perspective in light space",
-    artifacts: "texel density varies across the map; degenerates to basic when the view looks along the light",
+    about: About {
+        name: "lispsm",
+        description: "light-space perspective shadow maps: a perspective warp along the view",
+        citation: "Wimmer, Scherzer & Purgathofer 2004",
+        cost: "as basic; the fit warps the map with a perspective in light space",
+        artifacts: "texel density varies across the map; degenerates to basic when the view looks along the light",
+    },
     part: ShadowPart::Warp(ShadowWarp::Lispsm),
     needs_directional_light: true,
     params: &[],
@@ -234,18 +239,20 @@ impl ShadowDescriptor {
             ShadowPart::Splits => "splits",
             ShadowPart::Warp(_) => "warp",
         };
-        serde_json::json!({
-            "name": self.name,
-            "description": self.description,
-            "citation": self.citation,
-            "cost": self.cost,
-            "artifacts": self.artifacts,
-            "part": part,
-            "needs_directional_light": self.needs_directional_light,
-            "params": self.params.iter().map(|p| serde_json::json!({
-                "flag": format!("--{}", p.flag), "type": p.kind, "default": p.default,
-                "range": p.range, "doc": p.doc,
-            })).collect::<Vec<_>>(),
-        })
+        let mut m = self.about.to_json();
+        m.extend(
+            serde_json::json!({
+                "part": part,
+                "needs_directional_light": self.needs_directional_light,
+                "params": self.params.iter().map(|p| serde_json::json!({
+                    "flag": format!("--{}", p.flag), "type": p.kind, "default": p.default,
+                    "range": p.range, "doc": p.doc,
+                })).collect::<Vec<_>>(),
+            })
+            .as_object()
+            .cloned()
+            .unwrap_or_default(),
+        );
+        serde_json::Value::Object(m)
     }
 }

@@ -13,6 +13,7 @@
 //! share.
 
 use super::MomentPrecision;
+use crate::gpu::objects::{float_texture_entry, sampler_entry, uniform_entry};
 use crate::gpu::GpuContext;
 use crate::shader::{self, Composed};
 use crate::{Error, Result};
@@ -172,67 +173,26 @@ impl MomentPipelines {
         let dev = &ctx.device;
         let params_layout = dev.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("moment params layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
+            entries: &[uniform_entry(0, wgpu::ShaderStages::FRAGMENT, false, None)],
         });
-        let params = dev.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("moment params"),
-            size: std::mem::size_of::<MomentParams>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let params_bg = dev.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("moment params"),
-            layout: &params_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: params.as_entire_binding(),
-            }],
-        });
+        let (params, params_bg) = crate::gpu::objects::uniform_with_bind_group(
+            ctx,
+            "moment params",
+            std::mem::size_of::<MomentParams>() as u64,
+            &params_layout,
+        );
         let raster = raster_pipeline(
             ctx,
             format,
             &[Some(view_layout), Some(object_layout), Some(&params_layout)],
         );
+        let pass_size = std::mem::size_of::<PassParams>() as u64;
         let filter_bind_layout = dev.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("moment filter layout"),
             entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D2Array,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 2,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: wgpu::BufferSize::new(
-                            std::mem::size_of::<PassParams>() as u64
-                        ),
-                    },
-                    count: None,
-                },
+                float_texture_entry(0, wgpu::TextureViewDimension::D2Array),
+                sampler_entry(1, wgpu::SamplerBindingType::Filtering),
+                uniform_entry(2, wgpu::ShaderStages::FRAGMENT, false, Some(pass_size)),
             ],
         });
         let filter_layout = dev.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -390,14 +350,10 @@ impl MomentPipelines {
                         store: wgpu::StoreOp::Store,
                     },
                 })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &depth_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
-                    }),
-                    stencil_ops: None,
-                }),
+                depth_stencil_attachment: Some(crate::gpu::objects::cleared_depth(
+                    &depth_view,
+                    wgpu::StoreOp::Discard,
+                )),
                 timestamp_writes: None,
                 occlusion_query_set: None,
                 multiview_mask: None,

@@ -110,54 +110,18 @@ pub struct ShadowPass {
 /// Group 3 of the forward pass: the lookup uniform, the depth maps, their
 /// comparison sampler, the moment maps and their sampler.
 fn lookup_layout(ctx: &GpuContext) -> wgpu::BindGroupLayout {
+    use crate::gpu::objects::{float_texture_entry, sampler_entry, texture_entry, uniform_entry};
+    let array = wgpu::TextureViewDimension::D2Array;
+    let size = std::mem::size_of::<ShadowUniform>() as u64;
     ctx.device
         .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("shadow lookup layout"),
             entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: wgpu::BufferSize::new(
-                            std::mem::size_of::<ShadowUniform>() as u64,
-                        ),
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Depth,
-                        view_dimension: wgpu::TextureViewDimension::D2Array,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 2,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 3,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D2Array,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 4,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
+                uniform_entry(0, wgpu::ShaderStages::FRAGMENT, false, Some(size)),
+                texture_entry(1, wgpu::TextureSampleType::Depth, array),
+                sampler_entry(2, wgpu::SamplerBindingType::Comparison),
+                float_texture_entry(3, array),
+                sampler_entry(4, wgpu::SamplerBindingType::Filtering),
             ],
         })
 }
@@ -265,16 +229,12 @@ impl ShadowPass {
         let layout = lookup_layout(ctx);
         let view_layout = dev.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("light view layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: true,
-                    min_binding_size: wgpu::BufferSize::new(VIEW_SIZE),
-                },
-                count: None,
-            }],
+            entries: &[crate::gpu::objects::uniform_entry(
+                0,
+                wgpu::ShaderStages::VERTEX_FRAGMENT,
+                true,
+                Some(VIEW_SIZE),
+            )],
         });
         let pipeline_layout = dev.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("shadow depth layout"),
@@ -592,14 +552,10 @@ impl ShadowPass {
             let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("shadow depth pass"),
                 color_attachments: &[],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Store,
-                    }),
-                    stencil_ops: None,
-                }),
+                depth_stencil_attachment: Some(crate::gpu::objects::cleared_depth(
+                    &view,
+                    wgpu::StoreOp::Store,
+                )),
                 timestamp_writes: tw,
                 occlusion_query_set: None,
                 multiview_mask: None,

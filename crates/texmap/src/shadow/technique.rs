@@ -112,7 +112,7 @@ impl ShadowTechnique {
         let prefixed = t.splits.is_some() || t.warp != ShadowWarp::None;
         let filter = |name: &str| {
             super::descriptor::PARTS.iter().find_map(|d| match d.part {
-                super::descriptor::ShadowPart::Filter(f) if d.name == name => Some(f),
+                super::descriptor::ShadowPart::Filter(f) if d.about.name == name => Some(f),
                 _ => None,
             })
         };
@@ -146,8 +146,10 @@ impl ShadowTechnique {
         parts
             .iter()
             .enumerate()
-            .filter(|(i, d)| n == 1 || *i + 1 < n || d.name != super::descriptor::BASIC.name)
-            .map(|(_, d)| d.name)
+            .filter(|(i, d)| {
+                n == 1 || *i + 1 < n || d.about.name != super::descriptor::BASIC.about.name
+            })
+            .map(|(_, d)| d.about.name)
             .collect::<Vec<_>>()
             .join("+")
     }

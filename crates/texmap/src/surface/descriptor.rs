@@ -4,20 +4,13 @@
 //! flags from it.
 
 use super::SurfaceParams;
+use crate::about::About;
 
 /// One surface-detail technique.
 #[derive(Debug)]
 pub struct SurfaceDescriptor {
-    /// The stable command-line name.
-    pub name: &'static str,
-    /// One line for reports.
-    pub description: &'static str,
-    /// The paper the technique follows ("" for none).
-    pub citation: &'static str,
-    /// Per-pixel cost, for reports.
-    pub cost: &'static str,
-    /// Where it breaks, for reports.
-    pub artifacts: &'static str,
+    /// Name, description, citation, cost and artifacts.
+    pub about: About,
     /// WGSL defining `entry`, a function `(SurfaceInput) -> SurfaceOutput`.
     /// It sees the forward shader's bindings and helpers (`height_at`,
     /// `detail_normal`, `linear_march`, …) and each baked map `m` of
@@ -202,12 +195,8 @@ impl SurfaceDescriptor {
     /// A JSON description for `info --json` and tools.
     pub fn to_json(&self) -> serde_json::Value {
         let map_use = |u: MapUse| format!("{u:?}").to_lowercase();
-        serde_json::json!({
-            "name": self.name,
-            "description": self.description,
-            "citation": self.citation,
-            "cost": self.cost,
-            "artifacts": self.artifacts,
+        let mut m = self.about.to_json();
+        m.extend(serde_json::json!({
             "displaces": self.displaces,
             "self_shadows": self.self_shadows,
             "needs": {
@@ -218,6 +207,7 @@ impl SurfaceDescriptor {
                 "directional_light": self.needs.directional_light,
             },
             "params": self.params.iter().map(|p| p.name).collect::<Vec<_>>(),
-        })
+        }).as_object().cloned().unwrap_or_default());
+        serde_json::Value::Object(m)
     }
 }

@@ -1,13 +1,16 @@
 //! `flat`. The shader is `flat.wgsl`; its comment says how it works.
 
 use super::descriptor::{MapUse, Needs, SurfaceDescriptor};
+use crate::about::About;
 
 pub static FLAT: SurfaceDescriptor = SurfaceDescriptor {
-    name: "flat",
-    description: "plain texture, vertex normals",
-    citation: "",
-    cost: "one colour fetch",
-    artifacts: "no detail",
+    about: About {
+        name: "flat",
+        description: "plain texture, vertex normals",
+        citation: "",
+        cost: "one colour fetch",
+        artifacts: "no detail",
+    },
     wgsl: include_str!("flat.wgsl"),
     entry: "surface_flat",
     needs: Needs::maps(MapUse::Unused, MapUse::Unused),

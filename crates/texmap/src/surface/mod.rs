@@ -81,17 +81,17 @@ impl SurfaceTechnique {
 
     /// The stable command-line name.
     pub fn name(self) -> &'static str {
-        self.0.name
+        self.0.about.name
     }
 
     /// One line for reports.
     pub fn description(self) -> &'static str {
-        self.0.description
+        self.0.about.description
     }
 
     /// The paper the technique follows.
     pub fn citation(self) -> &'static str {
-        self.0.citation
+        self.0.about.citation
     }
 
     /// Whether the technique casts rays into the height field (and so moves
@@ -135,7 +135,7 @@ impl SurfaceTechnique {
 
 impl PartialEq for SurfaceTechnique {
     fn eq(&self, other: &Self) -> bool {
-        self.0.name == other.0.name
+        self.0.about.name == other.0.about.name
     }
 }
 
@@ -143,7 +143,7 @@ impl Eq for SurfaceTechnique {}
 
 impl std::hash::Hash for SurfaceTechnique {
     fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
-        self.0.name.hash(state)
+        self.0.about.name.hash(state)
     }
 }
 
@@ -157,7 +157,7 @@ impl Ord for SurfaceTechnique {
     /// Built-in techniques in presentation order, then others by name.
     fn cmp(&self, other: &Self) -> std::cmp::Ordering {
         let rank = |t: &Self| Self::ALL.iter().position(|a| a == t).unwrap_or(usize::MAX);
-        (rank(self), self.0.name).cmp(&(rank(other), other.0.name))
+        (rank(self), self.0.about.name).cmp(&(rank(other), other.0.about.name))
     }
 }
 
@@ -254,7 +254,7 @@ pub fn compose_variant(variant: ShaderVariant) -> Result<crate::shader::Composed
     } else {
         &[]
     };
-    crate::shader::compose(&format!("forward.wgsl + {}", d.name), &src, defs)
+    crate::shader::compose(&format!("forward.wgsl + {}", d.about.name), &src, defs)
 }
 
 /// Composes and validates a technique's shader with naga, as the GPU would

@@ -2,13 +2,16 @@
 
 use super::descriptor::{MapUse, Needs, SurfaceDescriptor};
 use super::params;
+use crate::about::About;
 
 pub static PARALLAX: SurfaceDescriptor = SurfaceDescriptor {
-    name: "parallax",
-    description: "uv shifted by e.xy/e.z times depth",
-    citation: "Kaneko et al. 2001",
-    cost: "1 height read",
-    artifacts: "smears at grazing angles, where e.xy/e.z grows without bound",
+    about: About {
+        name: "parallax",
+        description: "uv shifted by e.xy/e.z times depth",
+        citation: "Kaneko et al. 2001",
+        cost: "1 height read",
+        artifacts: "smears at grazing angles, where e.xy/e.z grows without bound",
+    },
     wgsl: include_str!("parallax.wgsl"),
     entry: "surface_parallax",
     needs: Needs::maps(MapUse::Optional, MapUse::Optional),

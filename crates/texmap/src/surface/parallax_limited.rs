@@ -2,13 +2,16 @@
 
 use super::descriptor::{MapUse, Needs, SurfaceDescriptor};
 use super::params;
+use crate::about::About;
 
 pub static PARALLAX_LIMITED: SurfaceDescriptor = SurfaceDescriptor {
-    name: "parallax-limited",
-    description: "parallax with offset limiting",
-    citation: "Welsh 2004",
-    cost: "1 height read",
-    artifacts: "relief too flat at oblique angles",
+    about: About {
+        name: "parallax-limited",
+        description: "parallax with offset limiting",
+        citation: "Welsh 2004",
+        cost: "1 height read",
+        artifacts: "relief too flat at oblique angles",
+    },
     wgsl: include_str!("parallax_limited.wgsl"),
     entry: "surface_parallax_limited",
     needs: Needs::maps(MapUse::Optional, MapUse::Optional),

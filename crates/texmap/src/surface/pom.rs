@@ -2,13 +2,16 @@
 
 use super::descriptor::{MapUse, Needs, SurfaceDescriptor};
 use super::params;
+use crate::about::About;
 
 pub static POM: SurfaceDescriptor = SurfaceDescriptor {
-    name: "pom",
-    description: "linear search + line intersection, soft self-shadows",
-    citation: "Tatarchuk 2006",
-    cost: "≤ max_steps height reads (+ 8 for the shadow)",
-    artifacts: "the linear fit rounds sharp corners; thin features can be missed",
+    about: About {
+        name: "pom",
+        description: "linear search + line intersection, soft self-shadows",
+        citation: "Tatarchuk 2006",
+        cost: "≤ max_steps height reads (+ 8 for the shadow)",
+        artifacts: "the linear fit rounds sharp corners; thin features can be missed",
+    },
     wgsl: include_str!("pom.wgsl"),
     entry: "surface_pom",
     needs: Needs::maps(MapUse::Optional, MapUse::Optional),

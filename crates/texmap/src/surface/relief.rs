@@ -2,13 +2,16 @@
 
 use super::descriptor::{MapUse, Needs, SurfaceDescriptor};
 use super::params;
+use crate::about::About;
 
 pub static RELIEF: SurfaceDescriptor = SurfaceDescriptor {
-    name: "relief",
-    description: "linear + binary search, hard self-shadows",
-    citation: "Policarpo, Oliveira & Comba 2005",
-    cost: "≤ max_steps + binary_steps height reads (+ shadow_steps)",
-    artifacts: "features thinner than one linear step can be missed",
+    about: About {
+        name: "relief",
+        description: "linear + binary search, hard self-shadows",
+        citation: "Policarpo, Oliveira & Comba 2005",
+        cost: "≤ max_steps + binary_steps height reads (+ shadow_steps)",
+        artifacts: "features thinner than one linear step can be missed",
+    },
     wgsl: include_str!("relief.wgsl"),
     entry: "surface_relief",
     needs: Needs::maps(MapUse::Optional, MapUse::Optional),

@@ -2,13 +2,16 @@
 
 use super::descriptor::{MapUse, Needs, SurfaceDescriptor};
 use super::params;
+use crate::about::About;
 
 pub static STEEP: SurfaceDescriptor = SurfaceDescriptor {
-    name: "steep",
-    description: "fixed-step linear search",
-    citation: "linear search baseline",
-    cost: "≤ max_steps height reads",
-    artifacts: "stair-stepping, missed thin features",
+    about: About {
+        name: "steep",
+        description: "fixed-step linear search",
+        citation: "linear search baseline",
+        cost: "≤ max_steps height reads",
+        artifacts: "stair-stepping, missed thin features",
+    },
     wgsl: include_str!("steep.wgsl"),
     entry: "surface_steep",
     needs: Needs::maps(MapUse::Optional, MapUse::Optional),
