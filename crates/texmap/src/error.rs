@@ -18,6 +18,9 @@ pub enum Error {
     /// A glTF file could not be imported.
     #[error("{}: {reason}", path.display())]
     Gltf { path: PathBuf, reason: String },
+    /// A scene file (`.toml`) could not be read or has a bad field.
+    #[error("{}: {reason}", path.display())]
+    SceneFile { path: PathBuf, reason: String },
     /// A parameter is out of its valid range.
     #[error("invalid {name}: {reason}")]
     InvalidParam { name: String, reason: String },
@@ -51,6 +54,13 @@ impl Error {
 
     pub fn image(path: impl Into<PathBuf>, reason: impl Into<String>) -> Self {
         Error::Image {
+            path: path.into(),
+            reason: reason.into(),
+        }
+    }
+
+    pub fn scene_file(path: impl Into<PathBuf>, reason: impl Into<String>) -> Self {
+        Error::SceneFile {
             path: path.into(),
             reason: reason.into(),
         }

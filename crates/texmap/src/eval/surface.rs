@@ -315,6 +315,7 @@ fn single(mesh: Mesh, material: Material) -> Scene {
         camera: None,
         lights: vec![],
         ambient: Vec3::splat(0.05),
+        shadow_light: true,
     }
 }
 

@@ -434,6 +434,7 @@ pub fn stacked_plates() -> Scene {
         )),
         lights: vec![Light::sun(Vec3::new(0.05, -1.0, 0.03), 2.5)],
         ambient: Vec3::splat(0.1),
+        shadow_light: true,
     }
 }
 

@@ -212,6 +212,7 @@ pub fn load(path: &Path) -> Result<Scene> {
         camera: walk.camera,
         lights: walk.lights,
         ambient: Vec3::splat(0.05),
+        shadow_light: true,
     })
 }
 

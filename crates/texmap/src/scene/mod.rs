@@ -9,6 +9,7 @@ pub mod gltf_import;
 pub mod light;
 pub mod material;
 pub mod mesh;
+pub mod overrides;
 pub mod procedural;
 pub mod tangents;
 
@@ -17,6 +18,7 @@ pub use camera::Camera;
 pub use light::Light;
 pub use material::{HeightConvention, HeightMap, Material, RgbaImage};
 pub use mesh::Mesh;
+pub use overrides::TextureOverrides;
 
 use glam::{Mat4, Vec3};
 use std::sync::Arc;
@@ -31,7 +33,7 @@ pub struct Instance {
 }
 
 /// Everything the renderer draws.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct Scene {
     pub name: String,
     pub instances: Vec<Instance>,
@@ -41,6 +43,24 @@ pub struct Scene {
     pub lights: Vec<Light>,
     /// Ambient light colour, linear.
     pub ambient: Vec3,
+    /// Whether `lights[0]` casts shadows (the renderer shadows the first
+    /// light only). False only for scene files whose lights all say
+    /// `shadows = false`; true for every other scene.
+    pub shadow_light: bool,
+}
+
+impl Default for Scene {
+    fn default() -> Self {
+        Scene {
+            name: String::new(),
+            instances: Vec::new(),
+            materials: Vec::new(),
+            camera: None,
+            lights: Vec::new(),
+            ambient: Vec3::ZERO,
+            shadow_light: true,
+        }
+    }
 }
 
 /// An axis-aligned box.
