@@ -11,6 +11,7 @@ pub mod material;
 pub mod mesh;
 pub mod overrides;
 pub mod procedural;
+pub mod scene_file;
 pub mod tangents;
 
 pub use builtin::{BuiltinParams, BuiltinScene};

@@ -1,0 +1,1539 @@
+//! Scene files: a camera, lights, materials and objects in TOML.
+//!
+//! ```toml
+//! name = "example"                 # optional; default: the file's stem
+//! ambient = [0.08, 0.08, 0.08]     # optional linear RGB (default 0.08 grey)
+//!
+//! [camera]                         # optional; default: one that frames the scene
+//! eye = [1.5, 1.5, 1.5]
+//! target = [0.0, 0.0, 0.0]
+//! fov_y_deg = 45.0                 # optional, in (0, 180); default 45
+//! near = 0.05                      # optional, > 0; default from the eye's distance
+//! far = 100.0                      # optional, > near; default past the whole scene
+//!
+//! [[light]]                        # any number; none: the renderer's default sun
+//! kind = "point"                   # directional | point | spot
+//! position = [2.0, 1.0, -1.1]      # point and spot
+//! shadows = true
+//!
+//! [[material]]
+//! name = "bricks"
+//! base_color = "bricks_color.png"
+//! normal_map = "bricks_normal.png"
+//! height_map = "bricks_depth.png"
+//! height_convention = "depth"
+//! height_scale = 0.09
+//! roughness = 0.4
+//!
+//! [[object]]
+//! mesh = "cube"
+//! size = [1.0, 1.0, 1.0]
+//! translation = [0.0, 0.0, 0.0]
+//! rotation_deg = [0.0, 30.0, 0.0]
+//! material = "bricks"
+//! ```
+//!
+//! Every field, with its default:
+//!
+//! - top level: `name`; `ambient`, 3 numbers >= 0 (0.08 each). Tables
+//!   `camera`, and arrays of tables `light`, `material`, `object` (at least
+//!   one object).
+//! - `[camera]`: `eye` and `target` (required, distinct), `fov_y_deg` (45,
+//!   the vertical field of view), `near` and `far` (default: `near` 1% of
+//!   the eye's distance to the target, clamped to [0.001, 0.1]; `far` that
+//!   distance plus twice the scene's diagonal, at least 100).
+//! - `[[light]]`: `kind`; `color` (linear RGB >= 0, default white) and
+//!   `intensity` (>= 0; `color × intensity` is the light's colour);
+//!   `shadows` (default true).
+//!   - `directional`: `direction`, the way the light travels (non-zero);
+//!     default intensity 2.5.
+//!   - `point`: `position`; `range` (> 0, default 100).
+//!   - `spot`: `position`, `target` (distinct), `cone_deg` (the cone's
+//!     half-angle, in (0, 90]), `inner_cone_deg` (full intensity inside it,
+//!     in [0, cone_deg), default 0.8 × cone_deg), `range` (> 0, default 100).
+//!
+//!   The default intensity of a point or spot light is 2.5 times the square
+//!   of its distance to the centre of the scene's bounds: the default sun's
+//!   irradiance there. The renderer shadows the first light only: the first
+//!   light with `shadows = true` is moved to the front, and
+//!   [`Scene::shadow_light`] is false only when every light says
+//!   `shadows = false`.
+//! - `[[material]]`: `name` (required, unique). `color`, linear RGB or RGBA
+//!   in [0, 1] (glTF's `baseColorFactor`, multiplied with the colour map;
+//!   default white). Image files, relative to the scene file's folder and
+//!   loaded by [`crate::image_io`]: `base_color` (sRGB), `normal_map`
+//!   (tangent space, glTF convention: green = up in the image), `height_map`.
+//!   `height_convention`: `height` (white is high, the default) or `depth`
+//!   (white is deep), only with `height_map`. `height_scale`: world height of
+//!   white (>= 0, default 0.05). `normal_scale` (default 1). `roughness` and
+//!   `metallic` in [0, 1] give Blinn-Phong `shininess` and `specular` as
+//!   glTF materials do ([`super::gltf_import::blinn_phong_from_pbr`]:
+//!   `shininess = 2 / roughness⁴ − 2` clamped to [2, 512], `specular = 0.04
+//!   + 0.96 × metallic`); without either the material keeps
+//!   [`Material::default`]'s 32 and 0.3. `uv_scale` (> 0, default 1) repeats
+//!   every texture. `double_sided` (default false).
+//!   `procedural` generates textures in code ([`super::procedural`]), at
+//!   `texture_size` texels a side (4 to 2048, default 512): `bricks` (the
+//!   `wall` scene's colour and height maps), `shapes` (the `shapes` scene's
+//!   height field on a checker), `checker` (colour only) or `tiles` (grey
+//!   tiles, colour only). Files given beside it replace the generated map of
+//!   the same kind. A material with a height map and no normal map gets one
+//!   baked from the height map with the built-in scenes' scale
+//!   ([`Scene::bake_normal_map`]), so `normal` and `pom` agree.
+//! - `[[object]]`: `mesh` (required): `cube`, `plane` (horizontal, facing
+//!   +Y), `sphere`, or a `.gltf`/`.glb` path relative to the scene file.
+//!   `size`: cube `[x, y, z]` (default 1 each), plane `[x, z]` (default 1
+//!   each), sphere `[radius]` (default 0.5); not for glTF meshes. Every
+//!   primitive maps each face to UVs 0..1, with MikkTSpace tangents.
+//!   `translation` (default 0), `rotation_deg` (degrees about the world X,
+//!   then Y, then Z axes: R = Rz·Ry·Rx; default 0) and `scale` (`[s]` or
+//!   `[x, y, z]`, > 0, default 1) place it. `material`: a `[[material]]`'s
+//!   name; a primitive without one gets [`Material::default`], a glTF mesh
+//!   without one keeps its own materials (its cameras and lights are not
+//!   used).
+//!
+//! Lengths, positions and sizes must be finite and at most 1e6 in magnitude.
+//! Every error is one line naming the file, the entry (`light 2`, counted
+//! from 1 in file order) and the field; unknown fields are errors, and TOML
+//! syntax errors carry the line and column.
+
+use super::procedural;
+use super::{
+    Camera, HeightConvention, HeightMap, Instance, Light, Material, Mesh, RgbaImage, Scene,
+};
+use crate::{Error, Result};
+use glam::{Mat4, Vec3, Vec4};
+use serde::Deserialize;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// Largest magnitude accepted for positions, sizes and scales.
+pub const MAX_COORD: f32 = 1e6;
+/// Side limits of procedural textures.
+pub const PROCEDURAL_SIZES: std::ops::RangeInclusive<u32> = 4..=2048;
+/// The `procedural` texture names.
+pub const PROCEDURAL_NAMES: [&str; 4] = ["bricks", "shapes", "checker", "tiles"];
+
+/// Default ambient grey, intensity of directional lights and range of point
+/// and spot lights.
+const DEFAULT_AMBIENT: f32 = 0.08;
+const DEFAULT_SUN: f32 = 2.5;
+const DEFAULT_RANGE: f32 = 100.0;
+/// Segments around and rings of the sphere primitive (as the `sphere` scene).
+const SPHERE_SEGMENTS: u32 = 128;
+const SPHERE_RINGS: u32 = 64;
+/// Checker cells of the `shapes` and `checker` procedural colour maps.
+const SHAPES_CELLS: u32 = 16;
+const CHECKER_CELLS: u32 = 8;
+const TILES_CELLS: u32 = 4;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScene {
+    name: Option<String>,
+    ambient: Option<Vec<f64>>,
+    camera: Option<RawCamera>,
+    #[serde(default)]
+    light: Vec<RawLight>,
+    #[serde(default)]
+    material: Vec<RawMaterial>,
+    #[serde(default)]
+    object: Vec<RawObject>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCamera {
+    eye: Vec<f64>,
+    target: Vec<f64>,
+    fov_y_deg: Option<f64>,
+    near: Option<f64>,
+    far: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLight {
+    kind: String,
+    direction: Option<Vec<f64>>,
+    position: Option<Vec<f64>>,
+    target: Option<Vec<f64>>,
+    cone_deg: Option<f64>,
+    inner_cone_deg: Option<f64>,
+    range: Option<f64>,
+    color: Option<Vec<f64>>,
+    intensity: Option<f64>,
+    shadows: Option<bool>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMaterial {
+    name: String,
+    color: Option<Vec<f64>>,
+    base_color: Option<PathBuf>,
+    normal_map: Option<PathBuf>,
+    height_map: Option<PathBuf>,
+    height_convention: Option<String>,
+    height_scale: Option<f64>,
+    normal_scale: Option<f64>,
+    roughness: Option<f64>,
+    metallic: Option<f64>,
+    uv_scale: Option<f64>,
+    double_sided: Option<bool>,
+    procedural: Option<String>,
+    texture_size: Option<i64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawObject {
+    mesh: String,
+    size: Option<Vec<f64>>,
+    translation: Option<Vec<f64>>,
+    rotation_deg: Option<Vec<f64>>,
+    scale: Option<Vec<f64>>,
+    material: Option<String>,
+}
+
+/// Loads a scene file. See the module documentation for the format.
+pub fn load(path: &Path) -> Result<Scene> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let text = std::str::from_utf8(&bytes)
+        .map_err(|e| Error::scene_file(path, format!("not UTF-8 text: {e}")))?;
+    let raw: RawScene =
+        toml::from_str(text).map_err(|e| Error::scene_file(path, toml_error(text, &e)))?;
+    Loader {
+        path,
+        base: path.parent().unwrap_or(Path::new("")),
+        images: HashMap::new(),
+        heights: HashMap::new(),
+    }
+    .build(raw)
+}
+
+/// A TOML error on one line: "line L, column C: message".
+fn toml_error(text: &str, e: &toml::de::Error) -> String {
+    let msg = one_line(e.message());
+    match e.span() {
+        Some(span) => {
+            let at = span.start.min(text.len());
+            let at = (0..=at)
+                .rev()
+                .find(|&i| text.is_char_boundary(i))
+                .unwrap_or(0);
+            let before = &text[..at];
+            let line = before.matches('\n').count() + 1;
+            let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+            format!("line {line}, column {column}: {msg}")
+        }
+        None => msg,
+    }
+}
+
+fn one_line(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// A number as the error messages print it.
+fn num(v: f64) -> String {
+    format!("{}", v as f32)
+}
+
+fn list(v: &[f64]) -> String {
+    let parts: Vec<String> = v.iter().map(|&x| num(x)).collect();
+    format!("[{}]", parts.join(", "))
+}
+
+/// What an entry is called in messages: "camera", "light 2", …
+type At<'a> = &'a str;
+
+struct Loader<'a> {
+    path: &'a Path,
+    base: &'a Path,
+    images: HashMap<PathBuf, Arc<RgbaImage>>,
+    heights: HashMap<(PathBuf, bool), Arc<HeightMap>>,
+}
+
+impl Loader<'_> {
+    fn err(&self, at: At, reason: impl std::fmt::Display) -> Error {
+        Error::scene_file(self.path, one_line(&format!("{at}: {reason}")))
+    }
+
+    /// A finite number.
+    fn finite(&self, at: At, field: &str, v: f64) -> Result<f32> {
+        if v.is_finite() && v.abs() <= MAX_COORD as f64 {
+            Ok(v as f32)
+        } else {
+            Err(self.err(
+                at,
+                format!(
+                    "{field} {} must be a finite number of magnitude at most 1e6",
+                    num(v)
+                ),
+            ))
+        }
+    }
+
+    /// A finite number in `lo..=hi` (or `lo < v` when `open_low`).
+    fn ranged(&self, at: At, field: &str, v: f64, lo: f64, hi: f64, open_low: bool) -> Result<f32> {
+        let ok = v.is_finite() && (if open_low { v > lo } else { v >= lo }) && v <= hi;
+        if ok {
+            return Ok(v as f32);
+        }
+        let range = match (open_low, hi) {
+            (true, h) if h >= MAX_COORD as f64 => format!("> {}", num(lo)),
+            (false, h) if h >= MAX_COORD as f64 => format!(">= {}", num(lo)),
+            (true, _) => format!("in ({}, {}]", num(lo), num(hi)),
+            (false, _) => format!("in [{}, {}]", num(lo), num(hi)),
+        };
+        let limit = if hi >= MAX_COORD as f64 {
+            " and at most 1e6"
+        } else {
+            ""
+        };
+        Err(self.err(at, format!("{field} {} must be {range}{limit}", num(v))))
+    }
+
+    /// `n` finite numbers.
+    fn numbers(&self, at: At, field: &str, v: &[f64], n: usize) -> Result<Vec<f32>> {
+        if v.len() != n {
+            return Err(self.err(at, format!("{field} has {} numbers, not {n}", v.len())));
+        }
+        if v.iter()
+            .any(|x| !x.is_finite() || x.abs() > MAX_COORD as f64)
+        {
+            return Err(self.err(
+                at,
+                format!(
+                    "{field} {} must hold finite numbers of magnitude at most 1e6",
+                    list(v)
+                ),
+            ));
+        }
+        Ok(v.iter().map(|&x| x as f32).collect())
+    }
+
+    fn vec3(&self, at: At, field: &str, v: &[f64]) -> Result<Vec3> {
+        Ok(Vec3::from_slice(&self.numbers(at, field, v, 3)?))
+    }
+
+    /// Numbers that must all be > 0 (sizes, scales).
+    fn positive(&self, at: At, field: &str, v: &[f64], n: usize) -> Result<Vec<f32>> {
+        let out = self.numbers(at, field, v, n)?;
+        if out.iter().any(|&x| x <= 0.0) {
+            return Err(self.err(at, format!("{field} {} must be > 0", list(v))));
+        }
+        Ok(out)
+    }
+
+    /// A linear colour: 3 numbers >= 0 (at most `max`).
+    fn color(&self, at: At, field: &str, v: &[f64], max: f64) -> Result<Vec3> {
+        let c = self.vec3(at, field, v)?;
+        if c.min_element() < 0.0 || c.max_element() as f64 > max {
+            let range = if max < MAX_COORD as f64 {
+                format!("in [0, {}]", num(max))
+            } else {
+                ">= 0".to_string()
+            };
+            return Err(self.err(at, format!("{field} {} must be {range}", list(v))));
+        }
+        Ok(c)
+    }
+
+    fn require<'v, T>(&self, at: At, field: &str, kind: &str, v: &'v Option<T>) -> Result<&'v T> {
+        v.as_ref()
+            .ok_or_else(|| self.err(at, format!("a {kind} needs {field}")))
+    }
+
+    fn refuse<T>(&self, at: At, field: &str, kind: &str, v: &Option<T>) -> Result<()> {
+        match v {
+            Some(_) => Err(self.err(at, format!("{field} does not apply to a {kind}"))),
+            None => Ok(()),
+        }
+    }
+
+    fn file(&self, p: &Path) -> PathBuf {
+        self.base.join(p)
+    }
+
+    fn rgba(&mut self, at: At, field: &str, p: &Path) -> Result<Arc<RgbaImage>> {
+        let path = self.file(p);
+        if let Some(img) = self.images.get(&path) {
+            return Ok(img.clone());
+        }
+        let img =
+            crate::image_io::load_rgba(&path).map_err(|e| self.err(at, format!("{field}: {e}")))?;
+        let img = Arc::new(crate::image_io::fit_to_max(
+            img,
+            super::gltf_import::MAX_TEXTURE_SIZE,
+        ));
+        self.images.insert(path, img.clone());
+        Ok(img)
+    }
+
+    fn height(&mut self, at: At, p: &Path, convention: HeightConvention) -> Result<Arc<HeightMap>> {
+        let path = self.file(p);
+        let key = (path.clone(), convention == HeightConvention::Depth);
+        if let Some(h) = self.heights.get(&key) {
+            return Ok(h.clone());
+        }
+        let h = crate::image_io::load_height_map(&path, convention)
+            .map_err(|e| self.err(at, format!("height_map: {e}")))?;
+        let h = Arc::new(h);
+        self.heights.insert(key, h.clone());
+        Ok(h)
+    }
+
+    fn build(mut self, raw: RawScene) -> Result<Scene> {
+        let ambient = match &raw.ambient {
+            Some(v) => self.color("ambient", "ambient", v, MAX_COORD as f64)?,
+            None => Vec3::splat(DEFAULT_AMBIENT),
+        };
+        // Materials first: objects refer to them by name.
+        let mut materials = Vec::with_capacity(raw.material.len());
+        let mut by_name: HashMap<String, usize> = HashMap::new();
+        for (i, m) in raw.material.iter().enumerate() {
+            let at = format!("material {}", i + 1);
+            let mat = self.material(&at, m)?;
+            if by_name.insert(mat.name.clone(), i).is_some() {
+                return Err(self.err(
+                    &format!("{at} ('{}')", mat.name),
+                    format!("name '{}' is already used by another material", mat.name),
+                ));
+            }
+            materials.push(mat);
+        }
+        if raw.object.is_empty() {
+            return Err(Error::scene_file(
+                self.path,
+                "no [[object]]: a scene needs at least one object",
+            ));
+        }
+        let mut instances = Vec::new();
+        let mut default_material = None;
+        let mut meshes: HashMap<(u8, [u32; 3]), Arc<Mesh>> = HashMap::new();
+        let mut gltf: HashMap<PathBuf, Arc<Scene>> = HashMap::new();
+        for (i, o) in raw.object.iter().enumerate() {
+            let at = format!("object {}", i + 1);
+            let material =
+                match &o.material {
+                    Some(name) => Some(*by_name.get(name).ok_or_else(|| {
+                        self.err(&at, format!("material '{name}' is not defined"))
+                    })?),
+                    None => None,
+                };
+            let transform = self.transform(&at, o)?;
+            match primitive_kind(&o.mesh) {
+                Some(kind) => {
+                    let mesh = self.primitive(&at, kind, o.size.as_deref(), &mut meshes)?;
+                    let material = material.unwrap_or_else(|| {
+                        *default_material.get_or_insert_with(|| {
+                            materials.push(Material {
+                                name: "default".into(),
+                                ..Material::default()
+                            });
+                            materials.len() - 1
+                        })
+                    });
+                    instances.push(Instance {
+                        mesh,
+                        material,
+                        model_to_world: transform,
+                    });
+                }
+                None => {
+                    let ext = Path::new(&o.mesh)
+                        .extension()
+                        .and_then(|e| e.to_str())
+                        .map(|e| e.to_ascii_lowercase());
+                    if !matches!(ext.as_deref(), Some("gltf" | "glb")) {
+                        return Err(self.err(
+                            &at,
+                            format!(
+                                "mesh '{}' is not cube, plane, sphere nor a .gltf/.glb file",
+                                o.mesh
+                            ),
+                        ));
+                    }
+                    if o.size.is_some() {
+                        return Err(self.err(
+                            &at,
+                            "size applies to cube, plane and sphere; use scale for a glTF mesh",
+                        ));
+                    }
+                    let file = self.file(Path::new(&o.mesh));
+                    let imported = match gltf.get(&file) {
+                        Some(s) => s.clone(),
+                        None => {
+                            let s = Arc::new(
+                                super::gltf_import::load(&file)
+                                    .map_err(|e| self.err(&at, format!("mesh: {e}")))?,
+                            );
+                            gltf.insert(file, s.clone());
+                            s
+                        }
+                    };
+                    let offset = materials.len();
+                    if material.is_none() {
+                        materials.extend(imported.materials.iter().cloned());
+                    }
+                    for inst in &imported.instances {
+                        instances.push(Instance {
+                            mesh: inst.mesh.clone(),
+                            material: material.unwrap_or(offset + inst.material),
+                            model_to_world: transform * inst.model_to_world,
+                        });
+                    }
+                }
+            }
+        }
+        let mut scene = Scene {
+            name: raw.name.clone().unwrap_or_else(|| {
+                self.path
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_default()
+            }),
+            instances,
+            materials,
+            camera: None,
+            lights: Vec::new(),
+            ambient,
+            shadow_light: true,
+        };
+        let bounds = scene.bounds();
+        if let Some(c) = &raw.camera {
+            scene.camera = Some(self.camera(c, &bounds)?);
+        }
+        let centre = if bounds.is_empty() {
+            Vec3::ZERO
+        } else {
+            bounds.center()
+        };
+        let mut lights = Vec::with_capacity(raw.light.len());
+        for (i, l) in raw.light.iter().enumerate() {
+            let at = format!("light {}", i + 1);
+            lights.push((self.light(&at, l, centre)?, l.shadows.unwrap_or(true)));
+        }
+        if lights.len() > 4 {
+            log::warn!(
+                "{}: {} lights; the renderer draws the first 4",
+                self.path.display(),
+                lights.len()
+            );
+        }
+        if let Some(first) = lights.iter().position(|(_, shadows)| *shadows) {
+            let l = lights.remove(first);
+            lights.insert(0, l);
+        } else if !lights.is_empty() {
+            scene.shadow_light = false;
+        }
+        scene.lights = lights.into_iter().map(|(l, _)| l).collect();
+        for i in 0..scene.materials.len() {
+            if scene.materials[i].normal_texture.is_none()
+                && scene.materials[i].height_map.is_some()
+            {
+                let n = scene.bake_normal_map(i).map(Arc::new);
+                scene.materials[i].normal_texture = n;
+            }
+        }
+        Ok(scene)
+    }
+
+    fn transform(&self, at: At, o: &RawObject) -> Result<Mat4> {
+        let t = match &o.translation {
+            Some(v) => self.vec3(at, "translation", v)?,
+            None => Vec3::ZERO,
+        };
+        let r = match &o.rotation_deg {
+            Some(v) => self.vec3(at, "rotation_deg", v)?,
+            None => Vec3::ZERO,
+        };
+        let s = match o.scale.as_deref() {
+            Some(v) if v.len() == 1 => Vec3::splat(self.positive(at, "scale", v, 1)?[0]),
+            Some(v) => Vec3::from_slice(&self.positive(at, "scale", v, 3)?),
+            None => Vec3::ONE,
+        };
+        let r = Vec3::new(r.x.to_radians(), r.y.to_radians(), r.z.to_radians());
+        Ok(Mat4::from_translation(t)
+            * Mat4::from_rotation_z(r.z)
+            * Mat4::from_rotation_y(r.y)
+            * Mat4::from_rotation_x(r.x)
+            * Mat4::from_scale(s))
+    }
+
+    fn primitive(
+        &self,
+        at: At,
+        kind: u8,
+        size: Option<&[f64]>,
+        cache: &mut HashMap<(u8, [u32; 3]), Arc<Mesh>>,
+    ) -> Result<Arc<Mesh>> {
+        let (n, default, what) = match kind {
+            CUBE => (3, [1.0, 1.0, 1.0], "a cube's [x, y, z]"),
+            PLANE => (2, [1.0, 1.0, 0.0], "a plane's [x, z]"),
+            _ => (1, [0.5, 0.0, 0.0], "a sphere's [radius]"),
+        };
+        let mut s = default;
+        if let Some(v) = size {
+            if v.len() != n {
+                return Err(self.err(at, format!("size has {} numbers; it is {what}", v.len())));
+            }
+            let got = self.positive(at, "size", v, n)?;
+            s[..n].copy_from_slice(&got);
+        }
+        let key = (kind, s.map(f32::to_bits));
+        if let Some(m) = cache.get(&key) {
+            return Ok(m.clone());
+        }
+        let mut mesh = match kind {
+            CUBE => procedural::box_mesh(Vec3::from_array(s)),
+            PLANE => {
+                let mut m = Mesh::default();
+                // The +Z quad turned to face +Y, its top edge towards -Z.
+                procedural::append_transformed(
+                    &mut m,
+                    &procedural::quad(s[0], s[1], 1.0),
+                    Mat4::from_cols(Vec4::X, Vec4::NEG_Z, Vec4::Y, Vec4::W),
+                );
+                m
+            }
+            _ => procedural::uv_sphere(s[0], SPHERE_SEGMENTS, SPHERE_RINGS),
+        };
+        mesh.tangents.clear();
+        mesh.ensure_tangents();
+        let mesh = Arc::new(mesh);
+        cache.insert(key, mesh.clone());
+        Ok(mesh)
+    }
+
+    fn camera(&self, c: &RawCamera, bounds: &super::Aabb) -> Result<Camera> {
+        let at = "camera";
+        let eye = self.vec3(at, "eye", &c.eye)?;
+        let target = self.vec3(at, "target", &c.target)?;
+        let dist = (target - eye).length();
+        if dist < 1e-6 {
+            return Err(self.err(at, "eye and target must differ"));
+        }
+        let fov = match c.fov_y_deg {
+            Some(v) => {
+                let f = self.ranged(at, "fov_y_deg", v, 0.0, 180.0, true)?;
+                if f >= 180.0 {
+                    return Err(self.err(at, format!("fov_y_deg {} must be in (0, 180)", num(v))));
+                }
+                f
+            }
+            None => 45.0,
+        };
+        let near = match c.near {
+            Some(v) => self.ranged(at, "near", v, 0.0, MAX_COORD as f64, true)?,
+            None => (dist * 0.01).clamp(1e-3, 0.1),
+        };
+        let far = match c.far {
+            Some(v) => {
+                let f = self.ranged(at, "far", v, 0.0, MAX_COORD as f64, true)?;
+                if f <= near {
+                    return Err(self.err(
+                        at,
+                        format!("far {} must be greater than near {}", num(v), near),
+                    ));
+                }
+                f
+            }
+            None => {
+                let diag = if bounds.is_empty() {
+                    0.0
+                } else {
+                    bounds.extent().length()
+                };
+                (dist + 2.0 * diag).max(100.0).max(near * 10.0)
+            }
+        };
+        Ok(Camera::look_at(eye, target)
+            .with_fov_deg(fov)
+            .with_depth_range(near, far))
+    }
+
+    fn light(&self, at: At, l: &RawLight, centre: Vec3) -> Result<Light> {
+        let color = match &l.color {
+            Some(v) => self.color(at, "color", v, MAX_COORD as f64)?,
+            None => Vec3::ONE,
+        };
+        let intensity = l
+            .intensity
+            .map(|v| self.ranged(at, "intensity", v, 0.0, MAX_COORD as f64, false))
+            .transpose()?;
+        let range = |kind: &str| -> Result<f32> {
+            let _ = kind;
+            match l.range {
+                Some(v) => self.ranged(at, "range", v, 0.0, MAX_COORD as f64, true),
+                None => Ok(DEFAULT_RANGE),
+            }
+        };
+        // The default sun's irradiance at the scene's centre.
+        let punctual =
+            |p: Vec3| intensity.unwrap_or(DEFAULT_SUN * (p - centre).length_squared().max(1e-2));
+        match l.kind.as_str() {
+            "directional" => {
+                let kind = "directional light";
+                for (f, v) in [("position", &l.position), ("target", &l.target)] {
+                    self.refuse(at, f, kind, v)?;
+                }
+                self.refuse(at, "cone_deg", kind, &l.cone_deg)?;
+                self.refuse(at, "inner_cone_deg", kind, &l.inner_cone_deg)?;
+                self.refuse(at, "range", kind, &l.range)?;
+                let d = self.vec3(
+                    at,
+                    "direction",
+                    self.require(at, "direction", kind, &l.direction)?,
+                )?;
+                if d.length_squared() < 1e-12 {
+                    return Err(self.err(at, "direction must not be zero"));
+                }
+                Ok(Light::Directional {
+                    direction: d.normalize(),
+                    color: color * intensity.unwrap_or(DEFAULT_SUN),
+                })
+            }
+            "point" => {
+                let kind = "point light";
+                self.refuse(at, "direction", kind, &l.direction)?;
+                self.refuse(at, "target", kind, &l.target)?;
+                self.refuse(at, "cone_deg", kind, &l.cone_deg)?;
+                self.refuse(at, "inner_cone_deg", kind, &l.inner_cone_deg)?;
+                let position = self.vec3(
+                    at,
+                    "position",
+                    self.require(at, "position", kind, &l.position)?,
+                )?;
+                Ok(Light::Point {
+                    position,
+                    color: color * punctual(position),
+                    range: range(kind)?,
+                })
+            }
+            "spot" => {
+                let kind = "spot light";
+                self.refuse(at, "direction", kind, &l.direction)?;
+                let position = self.vec3(
+                    at,
+                    "position",
+                    self.require(at, "position", kind, &l.position)?,
+                )?;
+                let target =
+                    self.vec3(at, "target", self.require(at, "target", kind, &l.target)?)?;
+                if (target - position).length_squared() < 1e-12 {
+                    return Err(self.err(at, "position and target must differ"));
+                }
+                let cone = *self.require(at, "cone_deg", kind, &l.cone_deg)?;
+                let outer = self.ranged(at, "cone_deg", cone, 0.0, 90.0, true)?;
+                let inner = match l.inner_cone_deg {
+                    Some(v) => {
+                        let i = self.ranged(at, "inner_cone_deg", v, 0.0, 90.0, false)?;
+                        if i >= outer {
+                            return Err(self.err(
+                                at,
+                                format!(
+                                    "inner_cone_deg {} must be less than cone_deg {}",
+                                    num(v),
+                                    outer
+                                ),
+                            ));
+                        }
+                        i
+                    }
+                    None => outer * 0.8,
+                };
+                Ok(Light::Spot {
+                    position,
+                    direction: (target - position).normalize(),
+                    color: color * punctual(position),
+                    range: range(kind)?,
+                    inner_angle: inner.to_radians(),
+                    outer_angle: outer.to_radians(),
+                })
+            }
+            other => Err(self.err(
+                at,
+                format!("kind '{other}' is not directional, point or spot"),
+            )),
+        }
+    }
+
+    fn material(&mut self, at: At, m: &RawMaterial) -> Result<Material> {
+        if m.name.trim().is_empty() {
+            return Err(self.err(at, "name must not be empty"));
+        }
+        let at = &format!("{at} ('{}')", m.name);
+        let mut mat = Material {
+            name: m.name.clone(),
+            ..Material::default()
+        };
+        if let Some(c) = &m.color {
+            let rgba = match c.len() {
+                3 => self.color(at, "color", c, 1.0)?.extend(1.0),
+                4 => {
+                    let rgb = self.color(at, "color", &c[..3], 1.0)?;
+                    let a = self.ranged(at, "color's alpha", c[3], 0.0, 1.0, false)?;
+                    rgb.extend(a)
+                }
+                n => {
+                    return Err(self.err(
+                        at,
+                        format!("color has {n} numbers, not 3 (RGB) or 4 (RGBA)"),
+                    ))
+                }
+            };
+            mat.base_color = rgba;
+        }
+        if let Some(name) = &m.procedural {
+            let size = match m.texture_size {
+                Some(s) if PROCEDURAL_SIZES.contains(&u32::try_from(s).unwrap_or(0)) => s as u32,
+                Some(s) => {
+                    return Err(self.err(
+                        at,
+                        format!(
+                            "texture_size {s} must be in {}..={}",
+                            PROCEDURAL_SIZES.start(),
+                            PROCEDURAL_SIZES.end()
+                        ),
+                    ))
+                }
+                None => 512,
+            };
+            let (height, color) = match name.as_str() {
+                "bricks" => {
+                    let (h, c) = procedural::brick_wall(size);
+                    (Some(h), c)
+                }
+                "shapes" => (
+                    Some(procedural::shapes_height(size)),
+                    procedural::checker(size, SHAPES_CELLS),
+                ),
+                "checker" => (None, procedural::checker(size, CHECKER_CELLS)),
+                "tiles" => (None, procedural::grey_tiles(size, TILES_CELLS)),
+                other => {
+                    return Err(self.err(
+                        at,
+                        format!(
+                            "procedural '{other}' is not one of {}",
+                            PROCEDURAL_NAMES.join(", ")
+                        ),
+                    ))
+                }
+            };
+            mat.base_color_texture = Some(Arc::new(color));
+            mat.height_map = height.map(Arc::new);
+        } else if m.texture_size.is_some() {
+            return Err(self.err(at, "texture_size needs procedural"));
+        }
+        if let Some(p) = &m.base_color {
+            mat.base_color_texture = Some(self.rgba(at, "base_color", p)?);
+        }
+        if let Some(p) = &m.normal_map {
+            mat.normal_texture = Some(self.rgba(at, "normal_map", p)?);
+        }
+        let convention = match m.height_convention.as_deref() {
+            None | Some("height") => HeightConvention::Height,
+            Some("depth") => HeightConvention::Depth,
+            Some(other) => {
+                return Err(self.err(
+                    at,
+                    format!("height_convention '{other}' is not height or depth"),
+                ))
+            }
+        };
+        match &m.height_map {
+            // Loaded as heights (white = high) whatever the file's convention.
+            Some(p) => mat.height_map = Some(self.height(at, p, convention)?),
+            None if m.height_convention.is_some() => {
+                return Err(self.err(at, "height_convention needs height_map"))
+            }
+            None => {}
+        }
+        if let Some(v) = m.height_scale {
+            mat.height_scale = self.ranged(at, "height_scale", v, 0.0, MAX_COORD as f64, false)?;
+        }
+        if let Some(v) = m.normal_scale {
+            mat.normal_scale = self.finite(at, "normal_scale", v)?;
+        }
+        if m.roughness.is_some() || m.metallic.is_some() {
+            let r = match m.roughness {
+                Some(v) => self.ranged(at, "roughness", v, 0.0, 1.0, false)?,
+                None => 1.0,
+            };
+            let k = match m.metallic {
+                Some(v) => self.ranged(at, "metallic", v, 0.0, 1.0, false)?,
+                None => 0.0,
+            };
+            (mat.shininess, mat.specular) = super::gltf_import::blinn_phong_from_pbr(r, k);
+        }
+        if let Some(v) = m.uv_scale {
+            mat.uv_scale = self.ranged(at, "uv_scale", v, 0.0, MAX_COORD as f64, true)?;
+        }
+        if let Some(d) = m.double_sided {
+            mat.double_sided = d;
+        }
+        Ok(mat)
+    }
+}
+
+const CUBE: u8 = 0;
+const PLANE: u8 = 1;
+const SPHERE: u8 = 2;
+
+fn primitive_kind(mesh: &str) -> Option<u8> {
+    match mesh {
+        "cube" => Some(CUBE),
+        "plane" => Some(PLANE),
+        "sphere" => Some(SPHERE),
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    /// A temporary directory, removed on drop.
+    struct TempDir(PathBuf);
+
+    impl TempDir {
+        fn new(tag: &str) -> TempDir {
+            static N: AtomicUsize = AtomicUsize::new(0);
+            let d = std::env::temp_dir().join(format!(
+                "texmap-scene-file-{}-{tag}-{}",
+                std::process::id(),
+                N.fetch_add(1, Ordering::Relaxed)
+            ));
+            let _ = std::fs::remove_dir_all(&d);
+            std::fs::create_dir_all(&d).unwrap();
+            TempDir(d)
+        }
+
+        fn write(&self, name: &str, text: &str) -> PathBuf {
+            let p = self.0.join(name);
+            std::fs::write(&p, text).unwrap();
+            p
+        }
+    }
+
+    impl Drop for TempDir {
+        fn drop(&mut self) {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+
+    /// The shape of the module documentation, with procedural textures.
+    const PROCEDURAL: &str = r#"
+[camera]
+eye = [1.5, 1.5, 1.5]
+target = [0.0, 0.0, 0.0]
+fov_y_deg = 45.0
+
+[[light]]
+kind = "point"
+position = [2.0, 1.0, -1.1]
+shadows = true
+
+[[material]]
+name = "bricks"
+procedural = "bricks"
+texture_size = 64
+height_scale = 0.09
+roughness = 0.4
+
+[[material]]
+name = "ground"
+color = [0.0, 0.08, 0.0]
+
+[[object]]
+mesh = "cube"
+size = [1.0, 1.0, 1.0]
+translation = [0.0, 0.0, 0.0]
+rotation_deg = [0.0, 30.0, 0.0]
+material = "bricks"
+
+[[object]]
+mesh = "plane"
+size = [4.0, 3.0]
+translation = [0.0, -0.5, 0.0]
+material = "ground"
+
+[[object]]
+mesh = "sphere"
+size = [0.25]
+translation = [1.0, 0, 0]
+"#;
+
+    fn load_text(text: &str) -> Result<Scene> {
+        let d = TempDir::new("text");
+        load(&d.write("scene.toml", text))
+    }
+
+    /// The error of loading `text` as `scene.toml`: one line, naming the file.
+    fn error(text: &str) -> String {
+        match load_text(text) {
+            Ok(_) => panic!("loaded:\n{text}"),
+            Err(e) => {
+                let s = e.to_string();
+                assert!(
+                    !s.contains('\n') && !s.contains('\r'),
+                    "not one line: {s:?}"
+                );
+                assert!(s.contains("scene.toml: "), "{s}");
+                s
+            }
+        }
+    }
+
+    /// Each triangle's tangent follows dP/du and its bitangent -dP/dv (the
+    /// frame of `procedural`'s meshes and MikkTSpace).
+    fn check_frames(m: &Mesh) {
+        m.validate().unwrap();
+        assert_eq!(m.tangents.len(), m.positions.len());
+        let mut checked = 0;
+        for tri in m.indices.chunks_exact(3) {
+            let p: Vec<Vec3> = tri
+                .iter()
+                .map(|&i| Vec3::from(m.positions[i as usize]))
+                .collect();
+            let uv: Vec<glam::Vec2> = tri
+                .iter()
+                .map(|&i| glam::Vec2::from(m.uvs[i as usize]))
+                .collect();
+            let (e1, e2) = (p[1] - p[0], p[2] - p[0]);
+            let (d1, d2) = (uv[1] - uv[0], uv[2] - uv[0]);
+            let det = d1.perp_dot(d2);
+            if e1.cross(e2).length() < 1e-9 || det.abs() < 1e-12 {
+                continue;
+            }
+            let dpdu = (e1 * d2.y - e2 * d1.y) / det;
+            let dpdv = (e2 * d1.x - e1 * d2.x) / det;
+            for &i in tri {
+                let n = Vec3::from(m.normals[i as usize]);
+                let t = m.tangents[i as usize];
+                let t3 = Vec3::new(t[0], t[1], t[2]);
+                assert!((t3.length() - 1.0).abs() < 1e-3);
+                assert!(n.dot(e1.cross(e2)) > 0.0, "winding against the normal");
+                assert!(t3.dot(dpdu) > 0.0, "tangent against dP/du");
+                assert!(n.cross(t3).dot(dpdv) * t[3] < 0.0, "handedness");
+            }
+            checked += 1;
+        }
+        assert!(checked > 0);
+    }
+
+    #[test]
+    fn the_documented_shape_loads_with_procedural_textures() {
+        let s = load_text(PROCEDURAL).unwrap();
+        assert_eq!(s.name, "scene");
+        let cam = s.camera.unwrap();
+        assert_eq!(cam.eye, Vec3::splat(1.5));
+        assert!((cam.fov_y - 45f32.to_radians()).abs() < 1e-6);
+        assert!(cam.near > 0.0 && cam.far > cam.near);
+        assert!(s.shadow_light);
+        match s.lights[..] {
+            [Light::Point {
+                position,
+                range,
+                color,
+            }] => {
+                assert_eq!(position, Vec3::new(2.0, 1.0, -1.1));
+                assert_eq!(range, DEFAULT_RANGE);
+                // The default sun's irradiance at the centre of the bounds.
+                let d2 = (position - s.bounds().center()).length_squared();
+                assert!((color.x - 2.5 * d2).abs() < 1e-3 * color.x, "{color}");
+            }
+            ref other => panic!("{other:?}"),
+        }
+        // bricks, ground, and the default material of the sphere.
+        assert_eq!(s.materials.len(), 3);
+        let bricks = &s.materials[0];
+        let (shininess, specular) =
+            super::super::gltf_import::blinn_phong_from_pbr(std::hint::black_box(0.4), 0.0);
+        assert_eq!((bricks.shininess, bricks.specular), (shininess, specular));
+        assert_eq!(bricks.height_scale, 0.09);
+        let (h, c) = procedural::brick_wall(64);
+        assert_eq!(bricks.height_map.as_deref(), Some(&h));
+        assert_eq!(bricks.base_color_texture.as_deref(), Some(&c));
+        assert_eq!(
+            bricks.normal_texture.as_deref(),
+            s.bake_normal_map(0).as_ref()
+        );
+        let ground = &s.materials[1];
+        assert_eq!(ground.base_color, Vec4::new(0.0, 0.08, 0.0, 1.0));
+        assert!(ground.base_color_texture.is_none() && ground.normal_texture.is_none());
+        assert_eq!(s.materials[2].name, "default");
+
+        assert_eq!(s.instances.len(), 3);
+        assert_eq!(
+            s.instances.iter().map(|i| i.material).collect::<Vec<_>>(),
+            [0, 1, 2]
+        );
+        for inst in &s.instances {
+            check_frames(&inst.mesh);
+        }
+        // The cube turned 30° about +Y at the origin.
+        let cube = &s.instances[0];
+        let x = cube.model_to_world.transform_vector3(Vec3::X);
+        assert!(
+            (x - Vec3::new(30f32.to_radians().cos(), 0.0, -30f32.to_radians().sin())).length()
+                < 1e-5
+        );
+        assert_eq!(s.world_per_uv(0), Some(1.0));
+        // The plane faces +Y, 4 m along x and 3 m along z.
+        let plane = &s.instances[1];
+        let mut b = super::super::Aabb::EMPTY;
+        for p in &plane.mesh.positions {
+            b.grow(plane.model_to_world.transform_point3(Vec3::from(*p)));
+        }
+        assert!(
+            (b.extent() - Vec3::new(4.0, 0.0, 3.0)).length() < 1e-5,
+            "{:?}",
+            b
+        );
+        assert!(plane.mesh.normals.iter().all(|n| *n == [0.0, 1.0, 0.0]));
+        let sphere = &s.instances[2];
+        let r = sphere
+            .mesh
+            .positions
+            .iter()
+            .map(|p| Vec3::from(*p).length())
+            .fold(0.0, f32::max);
+        assert!((r - 0.25).abs() < 1e-5);
+    }
+
+    /// A flat 2 m plane of bricks turned to face +Z bakes the normal map of
+    /// the built-in wall: the same height field, scale and UV span.
+    #[test]
+    fn baked_normal_maps_match_the_built_in_wall() {
+        let s = load_text(
+            r#"
+[[material]]
+name = "b"
+procedural = "bricks"
+texture_size = 64
+height_scale = 0.06
+[[object]]
+mesh = "plane"
+size = [2, 2]
+rotation_deg = [90, 0, 0]
+material = "b"
+"#,
+        )
+        .unwrap();
+        let wall = super::super::BuiltinScene::Wall.build(&super::super::BuiltinParams {
+            texture_size: 64,
+            ..Default::default()
+        });
+        assert!((s.world_per_uv(0).unwrap() - 2.0).abs() < 1e-5);
+        assert_eq!(
+            s.materials[0].normal_texture,
+            wall.materials[0].normal_texture
+        );
+        assert_eq!(s.materials[0].height_map, wall.materials[0].height_map);
+        // Facing +Z after the turn, as the wall's quad.
+        let n = s.instances[0]
+            .model_to_world
+            .transform_vector3(Vec3::from(s.instances[0].mesh.normals[0]));
+        assert!((n - Vec3::Z).length() < 1e-5, "{n}");
+    }
+
+    fn write_png(d: &TempDir, name: &str, w: u32, h: u32, f: impl Fn(u32, u32) -> [u8; 4]) {
+        let img = RgbaImage::from_fn(w, h, |x, y| image::Rgba(f(x, y)));
+        crate::image_io::save_png_atomic(&d.0.join(name), &img).unwrap();
+    }
+
+    /// The documented shape with its three image files, written as small
+    /// PNGs beside the scene file (one in a subfolder).
+    #[test]
+    fn the_documented_shape_loads_with_image_files() {
+        let d = TempDir::new("files");
+        std::fs::create_dir(d.0.join("tex")).unwrap();
+        write_png(&d, "bricks_color.png", 8, 4, |x, _| {
+            [200, x as u8 * 10, 30, 255]
+        });
+        write_png(&d, "tex/bricks_normal.png", 8, 4, |_, _| {
+            [128, 128, 255, 255]
+        });
+        write_png(&d, "bricks_depth.png", 8, 4, |x, _| {
+            let v = (x * 255 / 7) as u8;
+            [v, v, v, 255]
+        });
+        let text = r#"
+[[light]]
+kind = "point"
+position = [2.0, 1.0, -1.1]
+shadows = true
+
+[[material]]
+name = "bricks"
+base_color = "bricks_color.png"
+normal_map = "tex/bricks_normal.png"
+height_map = "bricks_depth.png"
+height_convention = "depth"
+height_scale = 0.09
+roughness = 0.4
+
+[[material]]
+name = "baked"
+base_color = "bricks_color.png"
+height_map = "bricks_depth.png"
+
+[[object]]
+mesh = "cube"
+material = "bricks"
+[[object]]
+mesh = "cube"
+translation = [2, 0, 0]
+material = "baked"
+"#;
+        let s = load(&d.write("scene.toml", text)).unwrap();
+        let (a, b) = (&s.materials[0], &s.materials[1]);
+        let color = a.base_color_texture.as_ref().unwrap();
+        assert_eq!(color.get_pixel(3, 0).0, [200, 30, 30, 255]);
+        // The same file is decoded once.
+        assert!(Arc::ptr_eq(color, b.base_color_texture.as_ref().unwrap()));
+        assert_eq!(
+            a.normal_texture.as_ref().unwrap().get_pixel(0, 0).0,
+            [128, 128, 255, 255]
+        );
+        // A depth map is stored as heights: white (x = 7) is deep.
+        let h = a.height_map.as_ref().unwrap();
+        assert_eq!(a.height_convention, HeightConvention::Height);
+        assert!(
+            h.values[0] > 0.99 && h.values[7] < 0.01,
+            "{:?}",
+            &h.values[..8]
+        );
+        assert_eq!(b.height_map.as_ref().unwrap().values[7], 1.0);
+        // No normal map given: one baked from the height map.
+        assert_eq!(b.normal_texture.as_deref(), s.bake_normal_map(1).as_ref());
+        assert_eq!(s.camera, None);
+    }
+
+    #[test]
+    fn lights_of_every_kind_and_shadow_order() {
+        let s = load_text(
+            r#"
+[[light]]
+kind = "directional"
+direction = [0, -2, 0]
+color = [1, 0.5, 0.25]
+intensity = 2
+shadows = false
+[[light]]
+kind = "spot"
+position = [0, 5, 0]
+target = [0, 0, 0]
+cone_deg = 30
+inner_cone_deg = 10
+range = 20
+intensity = 50
+[[light]]
+kind = "point"
+position = [1, 1, 1]
+[[object]]
+mesh = "cube"
+"#,
+        )
+        .unwrap();
+        assert!(s.shadow_light);
+        // The first light that casts shadows (the spot) comes first.
+        match s.lights[..] {
+            [Light::Spot {
+                position,
+                direction,
+                color,
+                range,
+                inner_angle,
+                outer_angle,
+            }, Light::Directional {
+                direction: d,
+                color: c,
+            }, Light::Point { .. }] => {
+                assert_eq!(
+                    (position, direction, range),
+                    (Vec3::Y * 5.0, Vec3::NEG_Y, 20.0)
+                );
+                assert_eq!(color, Vec3::splat(50.0));
+                assert!((inner_angle - 10f32.to_radians()).abs() < 1e-6);
+                assert!((outer_angle - 30f32.to_radians()).abs() < 1e-6);
+                assert_eq!((d, c), (Vec3::NEG_Y, Vec3::new(2.0, 1.0, 0.5)));
+            }
+            ref other => panic!("{other:?}"),
+        }
+        let s = load_text(
+            "[[light]]\nkind = \"directional\"\ndirection = [1, -1, 0]\nshadows = false\n[[object]]\nmesh = \"cube\"\n",
+        )
+        .unwrap();
+        assert!(!s.shadow_light);
+        match s.lights[..] {
+            [Light::Directional { color, .. }] => assert_eq!(color, Vec3::splat(DEFAULT_SUN)),
+            ref other => panic!("{other:?}"),
+        }
+        // No lights: the renderer's default sun, which casts shadows.
+        assert!(
+            load_text("[[object]]\nmesh = \"cube\"\n")
+                .unwrap()
+                .shadow_light
+        );
+    }
+
+    /// A minimal glTF: one triangle in a `data:` buffer with a named material.
+    fn write_gltf(d: &TempDir) {
+        let mut bin = Vec::new();
+        for v in [0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0] {
+            bin.extend_from_slice(&v.to_le_bytes());
+        }
+        let b64 = {
+            const A: &[u8; 64] =
+                b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+            let mut s = String::new();
+            for c in bin.chunks(3) {
+                let v = (c[0] as u32) << 16
+                    | (*c.get(1).unwrap_or(&0) as u32) << 8
+                    | *c.get(2).unwrap_or(&0) as u32;
+                for k in 0..4 {
+                    s.push(if k <= c.len() {
+                        A[(v >> (18 - 6 * k) & 63) as usize] as char
+                    } else {
+                        '='
+                    });
+                }
+            }
+            s
+        };
+        let doc = serde_json::json!({
+            "asset": {"version": "2.0"},
+            "buffers": [{"byteLength": bin.len(), "uri": format!("data:application/octet-stream;base64,{b64}")}],
+            "bufferViews": [{"buffer": 0, "byteLength": 36}],
+            "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                           "min": [0, 0, 0], "max": [1, 1, 0]}],
+            "materials": [{"name": "tri-red", "pbrMetallicRoughness": {"baseColorFactor": [1, 0, 0, 1]}}],
+            "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "material": 0}]}],
+            "nodes": [{"mesh": 0, "translation": [0, 0, 1]}],
+            "scenes": [{"nodes": [0]}]
+        });
+        d.write("sub/tri.gltf", &doc.to_string());
+    }
+
+    #[test]
+    fn gltf_objects_are_placed_and_keep_or_replace_their_material() {
+        let d = TempDir::new("gltf");
+        std::fs::create_dir(d.0.join("sub")).unwrap();
+        write_gltf(&d);
+        let text = r#"
+[[material]]
+name = "blue"
+color = [0, 0, 1]
+[[object]]
+mesh = "sub/tri.gltf"
+translation = [10, 0, 0]
+scale = [2]
+[[object]]
+mesh = "sub/tri.gltf"
+rotation_deg = [0, 0, 90]
+material = "blue"
+"#;
+        let s = load(&d.write("scene.toml", text)).unwrap();
+        assert_eq!(s.instances.len(), 2);
+        let (a, b) = (&s.instances[0], &s.instances[1]);
+        assert!(Arc::ptr_eq(&a.mesh, &b.mesh), "one import per file");
+        // The glTF node's own translation, then the object's transform.
+        let p = a.model_to_world.transform_point3(Vec3::X);
+        assert!((p - Vec3::new(12.0, 0.0, 2.0)).length() < 1e-5, "{p}");
+        assert_eq!(s.materials[a.material].name, "tri-red");
+        let p = b.model_to_world.transform_point3(Vec3::X);
+        assert!((p - Vec3::new(0.0, 1.0, 1.0)).length() < 1e-5, "{p}");
+        assert_eq!(s.materials[b.material].name, "blue");
+        check_frames_finite(&a.mesh);
+    }
+
+    fn check_frames_finite(m: &Mesh) {
+        m.validate().unwrap();
+        assert_eq!(m.tangents.len(), m.positions.len());
+    }
+
+    #[test]
+    fn the_shipped_example_loads() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/example.toml");
+        let s = load(&path).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(s.name, "example");
+        assert!(s.camera.is_some() && s.shadow_light);
+        assert!(matches!(s.lights[0], Light::Point { .. }), "{:?}", s.lights);
+        assert!(s.instances.len() >= 3);
+        for inst in &s.instances {
+            check_frames(&inst.mesh);
+            let m = &s.materials[inst.material];
+            assert!(m.base_color_texture.is_some(), "{}", m.name);
+        }
+        // Procedural textures only: a fresh clone renders it.
+        let text = std::fs::read_to_string(&path).unwrap();
+        for field in ["base_color", "normal_map", "height_map", ".gltf", ".glb"] {
+            assert!(!text.contains(field), "{field}");
+        }
+        assert!(s
+            .materials
+            .iter()
+            .any(|m| m.height_map.is_some() && m.normal_texture.is_some()));
+    }
+
+    #[test]
+    fn bad_toml_gives_one_line_with_line_and_column() {
+        let e = error("[camera]\neye = [1, 2\n");
+        assert!(e.contains("line 2, column"), "{e}");
+        let e = error("name = \"a\"\nname = \"b\"\n");
+        assert!(e.contains("line 2"), "{e}");
+        let e = error("[[object]]\nmesh = 3\n");
+        assert!(e.contains("line 2") && e.contains("string"), "{e}");
+    }
+
+    #[test]
+    fn unknown_fields_are_errors() {
+        for (text, field) in [
+            ("colour = 1\n[[object]]\nmesh = \"cube\"\n", "colour"),
+            (
+                "[camera]\neye = [1, 1, 1]\ntarget = [0, 0, 0]\nfov = 40\n",
+                "fov",
+            ),
+            (
+                "[[light]]\nkind = \"point\"\nposition = [0, 1, 0]\npower = 3\n",
+                "power",
+            ),
+            ("[[material]]\nname = \"m\"\nalbedo = \"a.png\"\n", "albedo"),
+            ("[[object]]\nmesh = \"cube\"\nsizes = [1, 1, 1]\n", "sizes"),
+        ] {
+            let e = error(text);
+            assert!(
+                e.contains(&format!("unknown field `{field}`")) && e.contains("line "),
+                "{e}"
+            );
+        }
+    }
+
+    #[test]
+    fn bad_fields_are_named() {
+        let cube = "[[object]]\nmesh = \"cube\"\n";
+        let cases: Vec<(String, &[&str])> = vec![
+            ("[[object]]\nmesh = \"cube\"\n[[object]]\nmesh = \"cube\"\nmaterial = \"brick\"\n".into(),
+                &["object 2: material 'brick' is not defined"]),
+            (format!("[[light]]\nkind = \"spot\"\nposition = [0, 1, 0]\ntarget = [0, 0, 0]\ncone_deg = 120\n{cube}"),
+                &["light 1: cone_deg 120 must be in (0, 90]"]),
+            (format!("[[light]]\nkind = \"spot\"\nposition = [0, 1, 0]\ntarget = [0, 1, 0]\ncone_deg = 30\n{cube}"),
+                &["light 1: position and target must differ"]),
+            (format!("[[light]]\nkind = \"spot\"\nposition = [0, 1, 0]\ntarget = [0, 0, 0]\ncone_deg = 30\ninner_cone_deg = 40\n{cube}"),
+                &["light 1: inner_cone_deg 40 must be less than cone_deg 30"]),
+            (format!("[[light]]\nkind = \"spot\"\nposition = [0, 1, 0]\ntarget = [0, 0, 0]\n{cube}"),
+                &["light 1: a spot light needs cone_deg"]),
+            (format!("[[light]]\nkind = \"directional\"\ndirection = [0, 0, 0]\n{cube}"),
+                &["light 1: direction must not be zero"]),
+            (format!("[[light]]\nkind = \"directional\"\n{cube}"),
+                &["light 1: a directional light needs direction"]),
+            (format!("[[light]]\nkind = \"directional\"\ndirection = [0, -1, 0]\nposition = [1, 1, 1]\n{cube}"),
+                &["light 1: position does not apply to a directional light"]),
+            (format!("[[light]]\nkind = \"point\"\nposition = [0, 1, 0]\nrange = 0\n{cube}"),
+                &["light 1: range 0 must be > 0"]),
+            (format!("[[light]]\nkind = \"point\"\nposition = [0, 1, 0]\nintensity = -1\n{cube}"),
+                &["light 1: intensity -1 must be >= 0"]),
+            (format!("[[light]]\nkind = \"point\"\nposition = [0, 1, 0]\ncolor = [1, -1, 0]\n{cube}"),
+                &["light 1: color [1, -1, 0] must be >= 0"]),
+            (format!("[[light]]\nkind = \"point\"\nposition = [nan, 1, 0]\n{cube}"),
+                &["light 1: position [NaN, 1, 0] must hold finite numbers"]),
+            (format!("[[light]]\nkind = \"area\"\n{cube}"),
+                &["light 1: kind 'area' is not directional, point or spot"]),
+            (format!("[camera]\neye = [1, 2, 3]\ntarget = [1, 2, 3]\n{cube}"),
+                &["camera: eye and target must differ"]),
+            (format!("[camera]\neye = [1, 2, inf]\ntarget = [0, 0, 0]\n{cube}"),
+                &["camera: eye [1, 2, inf] must hold finite numbers"]),
+            (format!("[camera]\neye = [1, 2]\ntarget = [0, 0, 0]\n{cube}"),
+                &["camera: eye has 2 numbers, not 3"]),
+            (format!("[camera]\neye = [1, 2, 3]\ntarget = [0, 0, 0]\nfov_y_deg = 180\n{cube}"),
+                &["camera: fov_y_deg 180 must be in (0, 180)"]),
+            (format!("[camera]\neye = [1, 2, 3]\ntarget = [0, 0, 0]\nnear = 2\nfar = 1\n{cube}"),
+                &["camera: far 1 must be greater than near 2"]),
+            ("[[object]]\nmesh = \"cube\"\nsize = [1, 0, 1]\n".into(),
+                &["object 1: size [1, 0, 1] must be > 0"]),
+            ("[[object]]\nmesh = \"cube\"\nsize = [1, nan, 1]\n".into(),
+                &["object 1: size [1, NaN, 1] must hold finite numbers"]),
+            ("[[object]]\nmesh = \"sphere\"\nsize = [-inf]\n".into(),
+                &["object 1: size [-inf] must hold finite numbers"]),
+            ("[[object]]\nmesh = \"cube\"\nsize = [1e9, 1, 1]\n".into(),
+                &["object 1: size", "at most 1e6"]),
+            ("[[object]]\nmesh = \"plane\"\nsize = [1, 1, 1]\n".into(),
+                &["object 1: size has 3 numbers; it is a plane's [x, z]"]),
+            ("[[object]]\nmesh = \"cube\"\nscale = [0]\n".into(),
+                &["object 1: scale [0] must be > 0"]),
+            ("[[object]]\nmesh = \"cube\"\nrotation_deg = [0, 30]\n".into(),
+                &["object 1: rotation_deg has 2 numbers, not 3"]),
+            ("[[object]]\nmesh = \"cone\"\n".into(),
+                &["object 1: mesh 'cone' is not cube, plane, sphere nor a .gltf/.glb file"]),
+            ("[[object]]\nmesh = \"missing.glb\"\n".into(),
+                &["object 1: mesh: ", "missing.glb", "os error 2"]),
+            ("[[object]]\nmesh = \"missing.gltf\"\nsize = [1, 1, 1]\n".into(),
+                &["object 1: size applies to cube, plane and sphere"]),
+            ("[[material]]\nname = \"m\"\nbase_color = \"nope.png\"\n[[object]]\nmesh = \"cube\"\n".into(),
+                &["material 1 ('m'): base_color: ", "nope.png", "No such file", "os error 2"]),
+            ("[[material]]\nname = \"m\"\nheight_map = \"nope.png\"\n[[object]]\nmesh = \"cube\"\n".into(),
+                &["material 1 ('m'): height_map: ", "nope.png", "os error 2"]),
+            ("[[material]]\nname = \"m\"\nprocedural = \"marble\"\n".into(),
+                &["material 1 ('m'): procedural 'marble' is not one of bricks, shapes, checker, tiles"]),
+            ("[[material]]\nname = \"m\"\nprocedural = \"bricks\"\ntexture_size = 100000\n".into(),
+                &["material 1 ('m'): texture_size 100000 must be in 4..=2048"]),
+            ("[[material]]\nname = \"m\"\ntexture_size = 64\n".into(),
+                &["material 1 ('m'): texture_size needs procedural"]),
+            ("[[material]]\nname = \"m\"\nheight_convention = \"depth\"\n".into(),
+                &["material 1 ('m'): height_convention needs height_map"]),
+            ("[[material]]\nname = \"m\"\nprocedural = \"bricks\"\nheight_convention = \"up\"\n".into(),
+                &["material 1 ('m'): height_convention 'up' is not height or depth"]),
+            ("[[material]]\nname = \"m\"\nroughness = 2\n".into(),
+                &["material 1 ('m'): roughness 2 must be in [0, 1]"]),
+            ("[[material]]\nname = \"m\"\ncolor = [0.5, 2, 0]\n".into(),
+                &["material 1 ('m'): color [0.5, 2, 0] must be in [0, 1]"]),
+            ("[[material]]\nname = \"m\"\ncolor = [0.5, 0.5]\n".into(),
+                &["material 1 ('m'): color has 2 numbers, not 3 (RGB) or 4 (RGBA)"]),
+            ("[[material]]\nname = \"m\"\nheight_scale = -0.1\n".into(),
+                &["material 1 ('m'): height_scale -0.1 must be >= 0"]),
+            ("[[material]]\nname = \"m\"\nuv_scale = 0\n".into(),
+                &["material 1 ('m'): uv_scale 0 must be > 0"]),
+            ("[[material]]\nname = \"m\"\n[[material]]\nname = \"m\"\n".into(),
+                &["material 2 ('m'): name 'm' is already used by another material"]),
+            ("[[material]]\nname = \" \"\n".into(), &["material 1: name must not be empty"]),
+            ("ambient = [0.1, 0.1]\n[[object]]\nmesh = \"cube\"\n".into(),
+                &["ambient: ambient has 2 numbers, not 3"]),
+            ("[[material]]\nname = \"m\"\n".into(),
+                &["no [[object]]: a scene needs at least one object"]),
+        ];
+        for (text, needles) in cases {
+            let e = error(&text);
+            for n in needles {
+                assert!(e.contains(n), "{e:?} lacks {n:?}\n{text}");
+            }
+        }
+    }
+
+    #[test]
+    fn unreadable_files_are_errors() {
+        let d = TempDir::new("unreadable");
+        let e = load(&d.0.join("none.toml")).unwrap_err().to_string();
+        assert!(e.contains("none.toml") && e.contains("os error 2"), "{e}");
+        let p = d.0.join("bin.toml");
+        std::fs::write(&p, [0xff, 0xfe, 0x00, 0x41]).unwrap();
+        let e = load(&p).unwrap_err().to_string();
+        assert!(e.contains("bin.toml: not UTF-8"), "{e}");
+        let e = load(&d.0).unwrap_err().to_string();
+        assert!(!e.contains('\n'), "{e}");
+        // A garbage image is the image loader's one line.
+        d.write("bad.png", "not a png");
+        let p = d.write(
+            "s.toml",
+            "[[material]]\nname = \"m\"\nnormal_map = \"bad.png\"\n[[object]]\nmesh = \"cube\"\n",
+        );
+        let e = load(&p).unwrap_err().to_string();
+        assert!(e.contains("normal_map: ") && e.contains("bad.png"), "{e}");
+    }
+}
