@@ -164,7 +164,7 @@ pub fn open_gpu(backend: BackendChoice) -> Result<GpuContext> {
     Ok(ctx)
 }
 
-/// A built-in scene by name, or a .gltf/.glb file.
+/// A built-in scene by name, a .toml scene file or a .gltf/.glb file.
 pub fn load_scene(spec: &str, params: &BuiltinParams) -> Result<Scene> {
     if let Some(b) = BuiltinScene::from_name(spec) {
         return Ok(b.build(params));
@@ -176,10 +176,11 @@ pub fn load_scene(spec: &str, params: &BuiltinParams) -> Result<Scene> {
         .map(|e| e.to_ascii_lowercase());
     match ext.as_deref() {
         Some("gltf") | Some("glb") => Ok(texmap::scene::gltf_import::load(path)?),
+        Some("toml") => Ok(texmap::scene::scene_file::load(path)?),
         _ => {
             let names: Vec<&str> = BuiltinScene::ALL.iter().map(|s| s.name()).collect();
             bail!(
-                "unknown scene '{spec}': not a built-in scene ({}) nor a .gltf/.glb file",
+                "unknown scene '{spec}': not a built-in scene ({}) nor a .toml scene file nor a .gltf/.glb file",
                 names.join(", ")
             )
         }

@@ -355,7 +355,60 @@ fn render_bad_input() {
             "unknown scene name",
             vec!["--scene", "nosuch"],
             1,
-            &["unknown scene 'nosuch'", "wall"],
+            &[
+                "unknown scene 'nosuch'",
+                "wall",
+                ".toml scene file",
+                ".gltf/.glb",
+            ],
+        ),
+        (
+            "missing scene file (.toml)",
+            vec!["--scene", "missing.toml"],
+            1,
+            &["missing.toml", "No such file"],
+        ),
+        (
+            "--depth-map without --height",
+            vec!["--depth-map"],
+            1,
+            &["--depth-map needs --height"],
+        ),
+        (
+            "missing height map",
+            vec!["--height", "missing.png"],
+            1,
+            &["missing.png", "No such file"],
+        ),
+        (
+            "missing normal map",
+            vec!["--normal-map", "missing.png"],
+            1,
+            &["missing.png", "No such file"],
+        ),
+        (
+            "garbage colour map",
+            vec!["--base-color", "garbage.png"],
+            1,
+            &["garbage.png", "Invalid PNG signature"],
+        ),
+        (
+            "height map is a directory",
+            vec!["--height", "sub", "--surface", "pom"],
+            1,
+            &["sub", "directory"],
+        ),
+        (
+            "shadow resolution 0",
+            vec!["--shadow-res", "0"],
+            1,
+            &["invalid shadow resolution: 0 must be in 1..=16384"],
+        ),
+        (
+            "shadow resolution too large with a shadow",
+            vec!["--shadow-res", "20000", "--shadow", "basic"],
+            1,
+            &["invalid shadow resolution: 20000"],
         ),
         (
             "unknown technique",
@@ -541,6 +594,102 @@ fn render_bad_input() {
         };
         check_case(&c, Some("out.png"), &|d: &Path| {
             std::fs::create_dir(d.join("sub")).unwrap();
+            std::fs::write(d.join("garbage.png"), b"not an image").unwrap();
+        });
+    }
+}
+
+/// Scene files with one bad field each, written into the case's directory
+/// as `bad.toml` (with a `good.png` beside it).
+#[test]
+fn render_bad_scene_files() {
+    let cube = "[[object]]\nmesh = \"cube\"\n";
+    let cases: Vec<(&str, String, &[&str])> = vec![
+        (
+            "TOML syntax",
+            "[camera\neye = [1, 2, 3]\n".into(),
+            &["bad.toml: line 1, column"],
+        ),
+        (
+            "unknown field",
+            format!("{cube}colour = [1, 0, 0]\n"),
+            &["bad.toml: line 3", "unknown field `colour`"],
+        ),
+        (
+            "undefined material",
+            format!("{cube}[[object]]\nmesh = \"cube\"\nmaterial = \"brick\"\n"),
+            &["bad.toml: object 2: material 'brick' is not defined"],
+        ),
+        (
+            "spot cone too wide",
+            format!("[[light]]\nkind = \"spot\"\nposition = [0, 2, 0]\ntarget = [0, 0, 0]\ncone_deg = 120\n{cube}"),
+            &["bad.toml: light 1: cone_deg 120 must be in (0, 90]"],
+        ),
+        (
+            "zero light direction",
+            format!("[[light]]\nkind = \"directional\"\ndirection = [0, 0, 0]\n{cube}"),
+            &["bad.toml: light 1: direction must not be zero"],
+        ),
+        (
+            "eye on the target",
+            format!("[camera]\neye = [1, 1, 1]\ntarget = [1, 1, 1]\n{cube}"),
+            &["bad.toml: camera: eye and target must differ"],
+        ),
+        (
+            "NaN size",
+            "[[object]]\nmesh = \"cube\"\nsize = [1, nan, 1]\n".into(),
+            &["bad.toml: object 1: size [1, NaN, 1] must hold finite numbers"],
+        ),
+        (
+            "zero size",
+            "[[object]]\nmesh = \"sphere\"\nsize = [0]\n".into(),
+            &["bad.toml: object 1: size [0] must be > 0"],
+        ),
+        (
+            "missing texture",
+            format!("[[material]]\nname = \"m\"\nbase_color = \"nope.png\"\n{cube}"),
+            &["bad.toml: material 1 ('m'): base_color: ", "nope.png", "(os error 2)"],
+        ),
+        (
+            "unknown procedural",
+            format!("[[material]]\nname = \"m\"\nprocedural = \"marble\"\n{cube}"),
+            &["procedural 'marble' is not one of bricks"],
+        ),
+        (
+            "no objects",
+            "[[material]]\nname = \"m\"\nbase_color = \"good.png\"\n".into(),
+            &["bad.toml: no [[object]]"],
+        ),
+    ];
+    for (what, text, needles) in cases {
+        let c = Case {
+            what,
+            args: render_args(&["--scene", "bad.toml"]),
+            code: 1,
+            needles,
+        };
+        check_case(&c, Some("out.png"), &|d: &Path| {
+            std::fs::write(d.join("bad.toml"), &text).unwrap();
+            write_height_png(&d.join("good.png"));
+        });
+    }
+    // The evals read scene files through the same loader.
+    for sub in [
+        &["eval", "shadow", "--scene", "bad.toml"][..],
+        &["eval", "aliasing", "--scene", "bad.toml"][..],
+    ] {
+        let c = Case {
+            what: sub[1],
+            args: args(sub),
+            code: 1,
+            needles: &["bad.toml: light 1: cone_deg 120 must be in (0, 90]"],
+        };
+        check_case(&c, None, &|d: &Path| {
+            std::fs::write(
+                d.join("bad.toml"),
+                format!("[[light]]\nkind = \"spot\"\nposition = [0, 2, 0]\ntarget = [0, 0, 0]\ncone_deg = 120\n{cube}"),
+            )
+            .unwrap();
         });
     }
 }
@@ -1031,6 +1180,92 @@ fn render_writes_a_png_of_the_asked_size() {
     );
     assert!(o.status.success(), "{}", text(&o.stderr));
     assert_eq!(png_size(&d.path("x.png")), (64, 64));
+}
+
+/// The shipped example scene file: its path from this crate.
+fn example_scene() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/example.toml")
+}
+
+/// Share of pixels that differ from the top-left one (the background) and
+/// the number of distinct colours: a blank or flat image has few of both.
+fn coverage(path: &Path) -> (f64, usize) {
+    let img = texmap::image_io::load_rgba(path).unwrap();
+    let bg = img.get_pixel(0, 0).0;
+    let differ = img.pixels().filter(|p| p.0 != bg).count();
+    let mut colours: Vec<[u8; 4]> = img.pixels().map(|p| p.0).collect();
+    colours.sort();
+    colours.dedup();
+    (differ as f64 / img.pixels().len() as f64, colours.len())
+}
+
+#[test]
+fn render_scene_file_and_texture_flags() {
+    if !have_gpu("render --scene <file>.toml") {
+        return;
+    }
+    let d = TempDir::new("render-toml");
+    let scene = example_scene();
+    let o = texmap(
+        &d.0,
+        &[
+            "render",
+            "--scene",
+            scene.to_str().unwrap(),
+            "--surface",
+            "pom",
+            "--shadow",
+            "pcf",
+            "--size",
+            "96x64",
+            "--out",
+            "x.png",
+        ],
+    );
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert_eq!(png_size(&d.path("x.png")), (96, 64));
+    let (share, colours) = coverage(&d.path("x.png"));
+    assert!(share > 0.4 && colours > 200, "{share} {colours}");
+
+    // A depth map for the wall: pom gets the new relief, and normal mapping
+    // a normal map baked from it, which changes the image.
+    write_height_png(&d.path("h.png"));
+    let wall = |extra: &[&str], out: &str| {
+        let mut a = vec!["render", "--scene", "wall", "--size", "64x64", "--out", out];
+        a.extend_from_slice(extra);
+        let o = texmap(&d.0, &a);
+        assert!(o.status.success(), "{a:?}: {}", text(&o.stderr));
+        texmap::image_io::load_rgba(&d.path(out)).unwrap()
+    };
+    let pom = wall(
+        &["--height", "h.png", "--depth-map", "--surface", "pom"],
+        "pom.png",
+    );
+    assert!(coverage(&d.path("pom.png")).0 > 0.4);
+    let own = wall(&["--surface", "pom"], "own.png");
+    assert_ne!(pom, own, "--height did not change the relief");
+    let baked = wall(
+        &["--height", "h.png", "--depth-map", "--surface", "normal"],
+        "n1.png",
+    );
+    assert_ne!(baked, wall(&["--surface", "normal"], "n0.png"));
+    // A normal map given beside the height map is used instead of a bake.
+    let up = RgbaImage::from_raw(8, 8, [128, 128, 255, 255].repeat(64)).unwrap();
+    texmap::image_io::save_png_atomic(&d.path("up.png"), &up).unwrap();
+    let given = wall(
+        &[
+            "--height",
+            "h.png",
+            "--normal-map",
+            "up.png",
+            "--surface",
+            "normal",
+        ],
+        "n2.png",
+    );
+    assert_ne!(given, baked);
+    let colour = wall(&["--base-color", "h.png", "--surface", "flat"], "c.png");
+    assert_ne!(colour, wall(&["--surface", "flat"], "c0.png"));
 }
 
 #[test]

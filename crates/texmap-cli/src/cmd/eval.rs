@@ -1,3 +1,4 @@
+use super::groups::{CameraArgs, LightArgs, SceneArgs, ShadowResArgs};
 use super::GpuArgs;
 use anyhow::{Context, Result};
 use glam::Vec3;
@@ -18,21 +19,14 @@ pub enum EvalCommand {
 
 #[derive(clap::Args, Debug)]
 pub struct AliasingArgs {
-    /// A built-in scene or a .gltf/.glb file.
-    #[arg(long, default_value = "city")]
-    pub scene: String,
-    /// Direction the sun travels (default: the scene's sun).
-    #[arg(long, value_parser = crate::args::parse_direction)]
-    pub light: Option<Vec3>,
-    /// Camera as EX,EY,EZ:TX,TY,TZ (default: the scene's).
-    #[arg(long, value_parser = crate::args::parse_camera)]
-    pub camera: Option<(Vec3, Vec3)>,
-    /// Texel budget: the side of the single map; splits share the same total.
-    #[arg(long, default_value_t = 2048)]
-    pub shadow_res: u32,
-    /// Image size, WxH (the pixel size follows the height).
-    #[arg(long, default_value = "960x540", value_parser = crate::args::parse_size)]
-    pub size: (u32, u32),
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    #[command(flatten)]
+    pub lights: LightArgs,
+    #[command(flatten)]
+    pub view: CameraArgs,
+    #[command(flatten)]
+    pub res: ShadowResArgs,
     /// Shadow techniques, comma-separated (default: basic, pssm, lispsm,
     /// pssm+lispsm).
     #[arg(long)]
@@ -47,29 +41,14 @@ pub struct AliasingArgs {
 
 #[derive(clap::Args, Debug)]
 pub struct ShadowEvalArgs {
-    /// A built-in scene or a .gltf/.glb file (default: city, plus the truck
-    /// town when TEXMAP_ASSETS is set).
-    #[arg(long)]
-    pub scene: Option<String>,
-    /// Direction the sun travels (default: the scene's sun).
-    #[arg(long, value_parser = crate::args::parse_direction)]
-    pub light: Option<Vec3>,
-    /// A point light instead, PX,PY,PZ[:RANGE]; pssm rows are left out.
-    #[arg(long, value_parser = crate::args::parse_point_light, conflicts_with_all = ["light", "spot_light"])]
-    pub point_light: Option<texmap::scene::Light>,
-    /// A spot light instead, PX,PY,PZ:TX,TY,TZ:DEGREES[:RANGE]; pssm rows
-    /// are left out.
-    #[arg(long, value_parser = crate::args::parse_spot_light, conflicts_with_all = ["light", "point_light"])]
-    pub spot_light: Option<texmap::scene::Light>,
-    /// Camera as EX,EY,EZ:TX,TY,TZ (default: the scene's).
-    #[arg(long, value_parser = crate::args::parse_camera)]
-    pub camera: Option<(Vec3, Vec3)>,
-    /// Texel budget: the side of the single map; splits share the same total.
-    #[arg(long, default_value_t = 2048)]
-    pub shadow_res: u32,
-    /// Image size, WxH.
-    #[arg(long, default_value = "960x540", value_parser = crate::args::parse_size)]
-    pub size: (u32, u32),
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    #[command(flatten)]
+    pub lights: LightArgs,
+    #[command(flatten)]
+    pub view: CameraArgs,
+    #[command(flatten)]
+    pub res: ShadowResArgs,
     /// Timed frames per technique (the median is reported).
     #[arg(long, default_value_t = 3)]
     pub repeats: u32,
@@ -96,10 +75,13 @@ pub struct ShadowEvalArgs {
 /// A scene with an optional camera (eye, target) and sun direction.
 type ShadowCase = (texmap::scene::Scene, Option<(Vec3, Vec3)>, Option<Vec3>);
 
+/// The scene `eval shadow` and `eval aliasing` measure without `--scene`
+/// (the first of [`default_shadow_scenes`]).
+pub const DEFAULT_SHADOW_SCENE: &str = "city";
+
 /// The scenes `eval shadow` runs on by default, with their cameras and suns.
-pub fn default_shadow_scenes() -> Result<Vec<ShadowCase>> {
-    let params = texmap::scene::BuiltinParams::default();
-    let mut v = vec![(texmap::scene::BuiltinScene::City.build(&params), None, None)];
+pub fn default_shadow_scenes(params: &texmap::scene::BuiltinParams) -> Result<Vec<ShadowCase>> {
+    let mut v = vec![(texmap::scene::BuiltinScene::City.build(params), None, None)];
     if let Some(dir) = std::env::var_os("TEXMAP_ASSETS") {
         let path = std::path::Path::new(&dir).join("godot-truck-town/model/town_model_jpg.gltf");
         if path.exists() {
@@ -113,31 +95,18 @@ pub fn default_shadow_scenes() -> Result<Vec<ShadowCase>> {
     Ok(v)
 }
 
-/// The scene's first directional light, or a default sun where it has none.
-fn scene_sun(scene: &texmap::scene::Scene) -> texmap::scene::Light {
-    scene
-        .lights
-        .iter()
-        .copied()
-        .find(|l| matches!(l, texmap::scene::Light::Directional { .. }))
-        .unwrap_or(texmap::scene::Light::sun(Vec3::new(0.4, -0.6, -0.7), 2.5))
-}
-
 fn run_shadow(a: ShadowEvalArgs) -> Result<()> {
     use texmap::eval::shadow::{evaluate, ShadowEval};
-    let scenes = match &a.scene {
-        Some(spec) => vec![(
-            crate::args::load_scene(spec, &texmap::scene::BuiltinParams::default())?,
-            None,
-            None,
-        )],
-        None => default_shadow_scenes()?,
+    let budget = a.res.resolution()?;
+    let scenes = match &a.scene.scene {
+        Some(_) => vec![(a.scene.load()?, None, None)],
+        None => default_shadow_scenes(&a.scene.params())?,
     };
     let ctx = crate::args::open_gpu(a.gpu.backend)?;
     let settings = ShadowEval {
-        width: a.size.0,
-        height: a.size.1,
-        budget: a.shadow_res,
+        width: a.view.size.0,
+        height: a.view.size.1,
+        budget,
         repeats: a.repeats,
         moment_precision: a.moments.parse()?,
         error_maps: a.error_maps.clone(),
@@ -145,15 +114,8 @@ fn run_shadow(a: ShadowEvalArgs) -> Result<()> {
     };
     let mut rows = Vec::new();
     for (scene, cam, sun) in scenes {
-        let aspect = a.size.0 as f32 / a.size.1 as f32;
-        let camera = crate::args::pick_camera(&scene, a.camera.or(cam), aspect);
-        let light = match a.light.or(sun) {
-            _ if a.point_light.or(a.spot_light).is_some() => {
-                a.point_light.or(a.spot_light).expect("just checked")
-            }
-            Some(d) => texmap::scene::Light::sun(d, 2.5),
-            None => scene_sun(&scene),
-        };
+        let camera = a.view.camera_or(&scene, cam);
+        let light = a.lights.sun(&scene, sun);
         let progress = |m: &str| eprintln!("{}: {m}", scene.name);
         match (a.sun_azimuths, light) {
             (Some(count), texmap::scene::Light::Directional { direction, .. }) => {
@@ -430,18 +392,12 @@ pub fn run(c: EvalCommand) -> Result<()> {
 fn run_aliasing(a: AliasingArgs) -> Result<()> {
     use texmap::eval::aliasing::{evaluate, AliasingEval};
     let mut settings = AliasingEval {
-        width: a.size.0,
-        height: a.size.1,
-        budget: a.shadow_res,
+        width: a.view.size.0,
+        height: a.view.size.1,
+        budget: a.res.resolution()?,
         depths: a.depths,
         ..AliasingEval::default()
     };
-    if a.shadow_res == 0 || a.shadow_res > 16384 {
-        anyhow::bail!(
-            "invalid shadow resolution: {} must be in 1..=16384",
-            a.shadow_res
-        );
-    }
     if let Some(list) = &a.techniques {
         settings.techniques = list
             .split(',')
@@ -452,12 +408,9 @@ fn run_aliasing(a: AliasingArgs) -> Result<()> {
             })
             .collect::<std::result::Result<_, _>>()?;
     }
-    let scene = crate::args::load_scene(&a.scene, &texmap::scene::BuiltinParams::default())?;
-    let aspect = a.size.0 as f32 / a.size.1 as f32;
-    let camera = crate::args::pick_camera(&scene, a.camera, aspect);
-    let light = a
-        .light
-        .map_or_else(|| scene_sun(&scene), |d| texmap::scene::Light::sun(d, 2.5));
+    let scene = a.scene.load_or(DEFAULT_SHADOW_SCENE)?;
+    let camera = a.view.camera(&scene);
+    let light = a.lights.sun(&scene, None);
     eprintln!(
         "{}: aliasing of {} techniques",
         scene.name,

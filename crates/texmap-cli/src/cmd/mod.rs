@@ -2,6 +2,7 @@ pub mod bake;
 pub mod chart;
 pub mod eval;
 pub mod gallery;
+pub mod groups;
 pub mod info;
 pub mod render;
 
@@ -90,9 +91,8 @@ impl SurfaceArgs {
 /// Shadow-map parameters.
 #[derive(clap::Args, Clone, Debug)]
 pub struct ShadowArgs {
-    /// Side of each shadow map (each split's, for pssm).
-    #[arg(long, default_value_t = 2048)]
-    pub shadow_res: u32,
+    #[command(flatten)]
+    pub res: groups::ShadowResArgs,
     /// PCF kernel: 1 (one bilinear tap), 3, 5 or 7.
     #[arg(long)]
     pub pcf_kernel: Option<u32>,
@@ -176,7 +176,7 @@ impl ShadowArgs {
             }
             s.moment_precision = m.parse()?;
         }
-        s.resolution = self.shadow_res;
+        s.resolution = self.res.resolution()?;
         if let Some(a) = self.vsm_anisotropy {
             if !matches!(
                 t.filter,
