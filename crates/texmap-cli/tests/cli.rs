@@ -1439,6 +1439,12 @@ fn eval_aliasing_rows_carry_technique_errors_and_curve() {
             1,
             "moon",
         ),
+        (
+            "pssm under a point light",
+            vec!["eval", "aliasing", "--point-light", "0,5,0"],
+            1,
+            "pssm with a point or spot light",
+        ),
     ] {
         assert_error(what, &texmap(&d.0, &args), code, &[needle]);
     }

@@ -408,6 +408,18 @@ fn run_aliasing(a: AliasingArgs) -> Result<()> {
             })
             .collect::<std::result::Result<_, _>>()?;
     }
+    if a.lights.punctual() {
+        if let Some(t) = settings
+            .techniques
+            .iter()
+            .find(|t| t.needs_directional_light())
+        {
+            anyhow::bail!(
+                "unsupported: {} with a point or spot light (splits and warps follow a directional light; pass --techniques basic)",
+                t.name()
+            );
+        }
+    }
     let scene = a.scene.load_or(DEFAULT_SHADOW_SCENE)?;
     let camera = a.view.camera(&scene);
     let light = a.lights.sun(&scene, None);
