@@ -110,6 +110,9 @@ use std::sync::Arc;
 
 /// Largest magnitude accepted for positions, sizes and scales.
 pub const MAX_COORD: f32 = 1e6;
+/// Largest world coordinate a placed glTF mesh may reach (primitives stay
+/// within `MAX_COORD`² by construction).
+const MAX_WORLD: f32 = 1e15;
 /// Side limits of procedural textures.
 pub const PROCEDURAL_SIZES: std::ops::RangeInclusive<u32> = 4..=2048;
 /// The `procedural` texture names.
@@ -480,10 +483,24 @@ impl Loader<'_> {
                         materials.extend(imported.materials.iter().cloned());
                     }
                     for inst in &imported.instances {
+                        let model_to_world = transform * inst.model_to_world;
+                        let reach = inst.mesh.positions.iter().all(|p| {
+                            model_to_world
+                                .transform_point3(Vec3::from(*p))
+                                .abs()
+                                .max_element()
+                                <= MAX_WORLD
+                        });
+                        if !(model_to_world.is_finite() && reach) {
+                            return Err(self.err(
+                                &at,
+                                format!("placed, the glTF mesh reaches past {MAX_WORLD:e} from the origin"),
+                            ));
+                        }
                         instances.push(Instance {
                             mesh: inst.mesh.clone(),
                             material: material.unwrap_or(offset + inst.material),
-                            model_to_world: transform * inst.model_to_world,
+                            model_to_world,
                         });
                     }
                 }
@@ -1285,7 +1302,7 @@ mesh = "cube"
     }
 
     /// A minimal glTF: one triangle in a `data:` buffer with a named material.
-    fn write_gltf(d: &TempDir) {
+    fn write_gltf(d: &TempDir, name: &str, node: serde_json::Value) {
         let mut bin = Vec::new();
         for v in [0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0] {
             bin.extend_from_slice(&v.to_le_bytes());
@@ -1316,17 +1333,36 @@ mesh = "cube"
                            "min": [0, 0, 0], "max": [1, 1, 0]}],
             "materials": [{"name": "tri-red", "pbrMetallicRoughness": {"baseColorFactor": [1, 0, 0, 1]}}],
             "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "material": 0}]}],
-            "nodes": [{"mesh": 0, "translation": [0, 0, 1]}],
+            "nodes": [node],
             "scenes": [{"nodes": [0]}]
         });
-        d.write("sub/tri.gltf", &doc.to_string());
+        d.write(name, &doc.to_string());
     }
 
     #[test]
     fn gltf_objects_are_placed_and_keep_or_replace_their_material() {
         let d = TempDir::new("gltf");
         std::fs::create_dir(d.0.join("sub")).unwrap();
-        write_gltf(&d);
+        write_gltf(
+            &d,
+            "sub/tri.gltf",
+            serde_json::json!({"mesh": 0, "translation": [0, 0, 1]}),
+        );
+        write_gltf(
+            &d,
+            "huge.gltf",
+            serde_json::json!({"mesh": 0, "scale": [1e30, 1e30, 1e30]}),
+        );
+        let e = load(&d.write(
+            "far.toml",
+            "[[object]]\nmesh = \"huge.gltf\"\nscale = [1e6]\n",
+        ))
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("far.toml: object 1: placed, the glTF mesh reaches past 1e15"),
+            "{e}"
+        );
         let text = r#"
 [[material]]
 name = "blue"
