@@ -274,6 +274,117 @@ def height_seeds():
     }
 
 
+def scene_seeds():
+    """Scene files for the scene_file target; t.png, h.png and m.gltf sit
+    beside them (see fuzz_targets/scene_file.rs)."""
+    return {
+        "documented.toml": """[camera]
+eye = [1.5, 1.5, 1.5]
+target = [0.0, 0.0, 0.0]
+fov_y_deg = 45.0
+
+[[light]]
+kind = "point"
+position = [2.0, 1.0, -1.1]
+shadows = true
+
+[[material]]
+name = "bricks"
+base_color = "t.png"
+normal_map = "t.png"
+height_map = "h.png"
+height_convention = "depth"
+height_scale = 0.09
+roughness = 0.4
+
+[[material]]
+name = "ground"
+color = [0.0, 0.08, 0.0]
+
+[[object]]
+mesh = "cube"
+size = [1.0, 1.0, 1.0]
+translation = [0.0, 0.0, 0.0]
+rotation_deg = [0.0, 30.0, 0.0]
+material = "bricks"
+
+[[object]]
+mesh = "plane"
+size = [4.0, 4.0]
+material = "ground"
+""",
+        "procedural.toml": """name = "p"
+ambient = [0.1, 0.1, 0.1]
+[[light]]
+kind = "spot"
+position = [0, 4, 0]
+target = [0, 0, 0]
+cone_deg = 30
+inner_cone_deg = 20
+range = 20
+intensity = 40
+color = [1, 0.9, 0.8]
+[[light]]
+kind = "directional"
+direction = [0.3, -1, 0.2]
+shadows = false
+[[material]]
+name = "shapes"
+procedural = "shapes"
+texture_size = 16
+height_scale = 0.1
+uv_scale = 2
+[[material]]
+name = "tiles"
+procedural = "tiles"
+texture_size = 8
+metallic = 0.5
+double_sided = true
+normal_scale = 0.5
+[[object]]
+mesh = "sphere"
+size = [0.5]
+scale = [2]
+material = "shapes"
+[[object]]
+mesh = "plane"
+size = [3, 2]
+rotation_deg = [90, 0, 45]
+material = "tiles"
+""",
+        "gltf.toml": """[camera]
+eye = [0, 0, 3]
+target = [0, 0, 0]
+near = 0.1
+far = 50
+[[material]]
+name = "m"
+procedural = "checker"
+texture_size = 4
+color = [0.5, 0.5, 0.5, 1]
+[[object]]
+mesh = "m.gltf"
+translation = [1, 0, 0]
+scale = [1, 2, 3]
+[[object]]
+mesh = "m.gltf"
+material = "m"
+[[object]]
+mesh = "cube"
+""",
+        "bricks.toml": """[[material]]
+name = "b"
+procedural = "bricks"
+texture_size = 8
+base_color = "t.png"
+[[object]]
+mesh = "cube"
+size = [2, 1, 0.5]
+material = "b"
+""",
+    }
+
+
 def write(target, files):
     d = os.path.join(HERE, "corpus", target)
     os.makedirs(d, exist_ok=True)
@@ -288,6 +399,7 @@ def write(target, files):
 def main():
     write("gltf_import", gltf_seeds())
     write("height_map_bake", height_seeds())
+    write("scene_file", scene_seeds())
     if "--assets" in sys.argv:
         root = os.environ.get("TEXMAP_ASSETS")
         src = os.path.join(root or "", "khronos", "glb")

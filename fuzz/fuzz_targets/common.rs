@@ -39,3 +39,13 @@ pub fn assert_one_line(e: &texmap::Error) {
     assert!(!s.contains('\n'), "multi-line error: {s:?}");
     assert!(!s.trim().is_empty(), "empty error message");
 }
+
+/// A one-triangle glTF with its buffer in a `data:` URI and one material.
+#[allow(dead_code)] // used by some targets only
+pub const TRIANGLE_GLTF: &str = r#"{"asset":{"version":"2.0"},
+"buffers":[{"byteLength":36,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}],
+"bufferViews":[{"buffer":0,"byteLength":36}],
+"accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}],
+"materials":[{"name":"red","pbrMetallicRoughness":{"baseColorFactor":[1,0,0,1]}}],
+"meshes":[{"primitives":[{"attributes":{"POSITION":0},"material":0}]}],
+"nodes":[{"mesh":0}],"scenes":[{"nodes":[0]}]}"#;
