@@ -29,42 +29,42 @@ pub fn print_json(adapter: &texmap::gpu::AdapterSummary, results: serde_json::Va
 
 pub use surface_args::SurfaceArgs;
 
-/// Shadow-map parameters.
+use texmap::shadow::descriptor as sd;
+
+/// A shadow flag's help, from its descriptor.
+fn shadow_help(p: &sd::ShadowParam) -> String {
+    let doc = p.doc.trim_end_matches('.');
+    match (p.range, p.kind) {
+        (_, "bool") => format!("{doc}."),
+        ("", _) => format!("{doc} (default {}).", p.default),
+        (range, _) => format!("{doc}: {range} (default {}).", p.default),
+    }
+}
+
+/// Shadow-map parameters; their help comes from the shadow descriptors.
 #[derive(clap::Args, Clone, Debug)]
 pub struct ShadowArgs {
     #[command(flatten)]
     pub res: groups::ShadowResArgs,
-    /// PCF kernel: 1 (one bilinear tap), 3, 5 or 7.
-    #[arg(long)]
+    #[arg(long, help = shadow_help(&sd::PCF_KERNEL))]
     pub pcf_kernel: Option<u32>,
-    /// VSM/EVSM Gaussian prefilter size: 1, 3, 5, 7 or 9 (default 5).
-    #[arg(long)]
+    #[arg(long, help = shadow_help(&sd::VSM_BLUR))]
     pub vsm_blur: Option<u32>,
-    /// VSM/EVSM anisotropic filtering: 1 (trilinear, default), 2, 4, 8 or 16.
-    #[arg(long)]
+    #[arg(long, help = shadow_help(&sd::VSM_ANISOTROPY))]
     pub vsm_anisotropy: Option<u16>,
-    /// VSM/EVSM light-bleeding reduction in [0, 1) (default 0.2).
-    #[arg(long)]
+    #[arg(long, help = shadow_help(&sd::BLEED))]
     pub bleed: Option<f32>,
-    /// vsm/evsm moment storage: auto (32-bit floats where they can be
-    /// filtered), f32 or f16.
-    #[arg(long)]
+    #[arg(long, help = shadow_help(&sd::MOMENTS))]
     pub moments: Option<String>,
-    /// Number of pssm splits (1 to 8).
-    #[arg(long)]
+    #[arg(long, help = shadow_help(&sd::SPLITS))]
     pub splits: Option<u32>,
-    /// pssm split scheme: uniform, log, practical or practical:LAMBDA.
-    #[arg(long)]
+    #[arg(long, help = shadow_help(&sd::SPLIT_SCHEME))]
     pub split_scheme: Option<String>,
-    /// pssm: fade each split into the next over this share of its depth
-    /// range (0 to 0.5; default 0, a sharp switch).
-    #[arg(long)]
+    #[arg(long, help = shadow_help(&sd::SPLIT_BLEND))]
     pub split_blend: Option<f32>,
-    /// Snap split frusta to texels so shadows do not swim.
-    #[arg(long)]
+    #[arg(long, help = shadow_help(&sd::STABILIZE))]
     pub stabilize: bool,
-    /// Colour pixels by pssm split.
-    #[arg(long)]
+    #[arg(long, help = shadow_help(&sd::DEBUG_SPLITS))]
     pub debug_splits: bool,
 }
 
@@ -138,5 +138,31 @@ impl ShadowArgs {
         // The adapter's size limit is checked when rendering.
         s.validate(u32::MAX)?;
         Ok(Some(s))
+    }
+}
+
+#[cfg(test)]
+mod descriptor_flag_tests {
+    use clap::{Args, Command};
+
+    /// Every parameter a surface or shadow descriptor declares is a flag of
+    /// `render`, so descriptors and the command line cannot drift apart.
+    #[test]
+    fn every_descriptor_parameter_is_a_render_flag() {
+        let cmd = super::render::RenderArgs::augment_args(Command::new("render"));
+        let flags: Vec<String> = cmd
+            .get_arguments()
+            .filter_map(|a| a.get_long().map(str::to_string))
+            .collect();
+        let mut wanted: Vec<String> = texmap::surface::SurfaceTechnique::all_params()
+            .iter()
+            .map(|p| p.flag())
+            .collect();
+        for d in texmap::shadow::descriptor::PARTS {
+            wanted.extend(d.params.iter().map(|p| p.flag.to_string()));
+        }
+        for w in wanted {
+            assert!(flags.contains(&w), "render has no --{w}");
+        }
     }
 }
