@@ -6,9 +6,10 @@
 //! file is created where none was, and an existing output file keeps its
 //! bytes. Every bad case fails before a GPU is opened, so these run anywhere.
 //!
-//! Good input: `render`, `info --json` and `gallery` need an adapter; where
-//! `texmap info` exits with 2 (no adapter) they print one "skipped" line and
-//! pass. `bake normal` runs on the CPU and always runs.
+//! Good input: `render`, `info --json`, `eval` and `gallery` need an
+//! adapter; where `texmap info` exits with 2 (no adapter) they print one
+//! "skipped" line and pass, or fail where `CI` or `TEXMAP_REQUIRE_GPU=1` is
+//! set. `bake normal` runs on the CPU and always runs.
 //!
 //! Every run gets `XDG_RUNTIME_DIR` set to a private temporary directory:
 //! without it Mesa's Vulkan/EGL loader prints
@@ -961,7 +962,8 @@ fn no_subcommand_and_help() {
 // Good input.
 
 /// Whether an adapter is there (`texmap info` does not exit with 2); prints
-/// one "skipped" line for `what` when not.
+/// one "skipped" line for `what` when not (in CI a failure, see
+/// [`texmap::gpu::require::no_adapter`]).
 fn have_gpu(what: &str) -> bool {
     static GPU: OnceLock<bool> = OnceLock::new();
     let ok = *GPU.get_or_init(|| {
@@ -974,7 +976,7 @@ fn have_gpu(what: &str) -> bool {
         }
     });
     if !ok {
-        println!("skipped {what}: no GPU adapter (texmap info exits with 2)");
+        texmap::gpu::require::no_adapter(what, "texmap info exits with 2");
     }
     ok
 }

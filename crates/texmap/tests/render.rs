@@ -160,10 +160,11 @@ fn vulkan_and_gl_agree() {
     };
     let open = |b| match GpuContext::new(b) {
         Ok(c) => Some(c),
-        Err(e) => {
-            println!("skipped: {b:?} unavailable: {e}");
+        Err(texmap::Error::NoAdapter(why)) => {
+            texmap::gpu::require::no_adapter(&format!("vulkan_and_gl_agree on {b:?}"), &why);
             None
         }
+        Err(e) => panic!("opening {b:?} failed: {e}"),
     };
     let (Some(vk), Some(gl)) = (open(BackendChoice::Vulkan), open(BackendChoice::Gl)) else {
         return;

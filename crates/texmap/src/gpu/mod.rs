@@ -7,6 +7,7 @@
 //! submitting their work.
 
 pub mod readback;
+pub mod require;
 pub mod timestamps;
 
 use crate::{Error, Result};

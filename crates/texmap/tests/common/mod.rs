@@ -6,26 +6,28 @@
 use std::sync::{Mutex, MutexGuard, OnceLock};
 use texmap::gpu::{BackendChoice, GpuContext};
 
-static GPU: OnceLock<Option<GpuContext>> = OnceLock::new();
+static GPU: OnceLock<Result<GpuContext, String>> = OnceLock::new();
 static LOCK: Mutex<()> = Mutex::new(());
 
-/// The shared context and a guard, or `None` (after printing one line)
-/// when there is no adapter.
+/// The shared context and a guard, or `None` when there is no adapter
+/// (after one "skipped" line; in CI a failure, see
+/// [`texmap::gpu::require::no_adapter`]).
 pub fn gpu() -> Option<(&'static GpuContext, MutexGuard<'static, ()>)> {
     let guard = LOCK.lock().unwrap_or_else(|e| e.into_inner());
     let ctx = GPU.get_or_init(|| match GpuContext::new(BackendChoice::Auto) {
-        Ok(ctx) => Some(ctx),
-        Err(texmap::Error::NoAdapter(_)) => None,
+        Ok(ctx) => Ok(ctx),
+        Err(texmap::Error::NoAdapter(why)) => Err(why),
         Err(e) => panic!("opening the GPU failed: {e}"),
     });
     match ctx {
-        Some(ctx) => {
+        Ok(ctx) => {
             ctx.check()
                 .expect("a GPU error was left over from an earlier test");
             Some((ctx, guard))
         }
-        None => {
-            println!("skipped: no GPU adapter");
+        Err(why) => {
+            let test = std::thread::current();
+            texmap::gpu::require::no_adapter(test.name().unwrap_or("GPU test"), why);
             None
         }
     }
