@@ -85,9 +85,48 @@ const MAX_ZERO_ACCESSOR_BYTES: usize = 1 << 30;
 /// A decoded primitive and its glTF material index.
 type Built = (Arc<Mesh>, Option<usize>);
 
+/// The imported materials and the slot of each glTF material index among
+/// them (`None`: the default material).
+type Materials = (Vec<Material>, HashMap<Option<usize>, usize>);
+
 /// Loads a `.gltf` or `.glb` file. See the module documentation for what is
 /// imported and how.
 pub fn load(path: &Path) -> Result<Scene> {
+    let fail = |reason: String| Error::gltf(path, reason);
+    let (document, blob) = parse(path)?;
+    if document
+        .extensions_used()
+        .any(|e| e == "KHR_texture_transform")
+    {
+        log::warn!("{}: KHR_texture_transform is not applied", path.display());
+    }
+
+    let base = path.parent().unwrap_or(Path::new("."));
+    let buffers = load_buffers(&document, base, blob).map_err(fail)?;
+    let walk = walk_nodes(&document).map_err(fail)?;
+    let primitives = decode_primitives(&document, &walk, &buffers).map_err(fail)?;
+    let (materials, material_slot) = load_materials(&document, &primitives, &buffers, path)?;
+    let instances = place_instances(&walk, &primitives, &material_slot);
+    if instances.is_empty() {
+        log::warn!("{}: no triangle meshes in the scene", path.display());
+    }
+
+    Ok(Scene {
+        name: path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default(),
+        instances,
+        materials,
+        camera: walk.camera,
+        lights: walk.lights,
+        ambient: Vec3::splat(0.05),
+    })
+}
+
+/// Reads and parses the file, checks its required extensions and validates
+/// it; returns the document and a GLB's binary chunk.
+fn parse(path: &Path) -> Result<(gltf::Document, Option<Vec<u8>>)> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
     let fail = |reason: String| Error::gltf(path, reason);
 
@@ -106,18 +145,16 @@ pub fn load(path: &Path) -> Result<Scene> {
     drop(bytes);
     check_required_extensions(&document).map_err(fail)?;
     validate(&document).map_err(fail)?;
-    if document
-        .extensions_used()
-        .any(|e| e == "KHR_texture_transform")
-    {
-        log::warn!("{}: KHR_texture_transform is not applied", path.display());
-    }
+    Ok((document, blob))
+}
 
-    let base = path.parent().unwrap_or(Path::new("."));
-    let buffers = load_buffers(&document, base, blob).map_err(fail)?;
-    let walk = walk_nodes(&document).map_err(fail)?;
-
-    // Decode every primitive of every mesh that some node draws, in parallel.
+/// Decodes every primitive of every mesh that some node draws, in parallel:
+/// the triangle primitives of each glTF mesh by its index, in order.
+fn decode_primitives(
+    document: &gltf::Document,
+    walk: &Walk,
+    buffers: &[Vec<u8>],
+) -> std::result::Result<HashMap<usize, Vec<Built>>, String> {
     let mesh_ids: BTreeSet<usize> = walk.draws.iter().map(|&(m, _)| m).collect();
     let jobs: Vec<(usize, usize)> = mesh_ids
         .iter()
@@ -132,46 +169,36 @@ pub fn load(path: &Path) -> Result<Scene> {
                 .nth(m)
                 .and_then(|mesh| mesh.primitives().nth(p))
                 .ok_or_else(|| format!("mesh {m} primitive {p} is missing"))?;
-            let mesh = build_primitive(&prim, &buffers)
+            let mesh = build_primitive(&prim, buffers)
                 .map_err(|e| format!("mesh {m} primitive {p}: {e}"))?;
             Ok(mesh.map(|mesh| (Arc::new(mesh), prim.material().index())))
         })
-        .collect::<std::result::Result<_, String>>()
-        .map_err(fail)?;
+        .collect::<std::result::Result<_, String>>()?;
     let mut primitives: HashMap<usize, Vec<Built>> = HashMap::new();
     for (&(m, _), b) in jobs.iter().zip(built) {
         if let Some(b) = b {
             primitives.entry(m).or_default().push(b);
         }
     }
+    Ok(primitives)
+}
 
-    // Materials in glTF order, the default one last; then the images they use.
+/// The materials the primitives use, in glTF order with the default one
+/// last, and their slots.
+fn load_materials(
+    document: &gltf::Document,
+    primitives: &HashMap<usize, Vec<Built>>,
+    buffers: &[Vec<u8>],
+    path: &Path,
+) -> Result<Materials> {
+    let fail = |reason: String| Error::gltf(path, reason);
     let used: BTreeSet<usize> = primitives
         .values()
         .flatten()
         .filter_map(|(_, mat)| *mat)
         .collect();
     let needs_default = primitives.values().flatten().any(|(_, mat)| mat.is_none());
-    let mut image_ids = BTreeSet::new();
-    for m in used.iter().filter_map(|&i| document.materials().nth(i)) {
-        if let Some(info) = m.pbr_metallic_roughness().base_color_texture() {
-            image_ids.insert(info.texture().source().index());
-        }
-        if let Some(n) = m.normal_texture() {
-            image_ids.insert(n.texture().source().index());
-        }
-    }
-    let images: HashMap<usize, Arc<RgbaImage>> = image_ids
-        .par_iter()
-        .map(|&i| {
-            let img = document
-                .images()
-                .nth(i)
-                .ok_or_else(|| Error::gltf(path, format!("image {i} is missing")))?;
-            Ok((i, Arc::new(decode_image(&img, &buffers, base, path)?)))
-        })
-        .collect::<Result<_>>()?;
-
+    let images = decode_images(document, &used, buffers, path)?;
     let mut materials = Vec::new();
     let mut material_slot: HashMap<Option<usize>, usize> = HashMap::new();
     for &i in &used {
@@ -187,7 +214,46 @@ pub fn load(path: &Path) -> Result<Scene> {
         material_slot.insert(None, materials.len());
         materials.push(Material::default());
     }
+    Ok((materials, material_slot))
+}
 
+/// Decodes the images that the materials `used` refer to, in parallel, once
+/// each.
+fn decode_images(
+    document: &gltf::Document,
+    used: &BTreeSet<usize>,
+    buffers: &[Vec<u8>],
+    path: &Path,
+) -> Result<HashMap<usize, Arc<RgbaImage>>> {
+    let base = path.parent().unwrap_or(Path::new("."));
+    let mut image_ids = BTreeSet::new();
+    for m in used.iter().filter_map(|&i| document.materials().nth(i)) {
+        if let Some(info) = m.pbr_metallic_roughness().base_color_texture() {
+            image_ids.insert(info.texture().source().index());
+        }
+        if let Some(n) = m.normal_texture() {
+            image_ids.insert(n.texture().source().index());
+        }
+    }
+    image_ids
+        .par_iter()
+        .map(|&i| {
+            let img = document
+                .images()
+                .nth(i)
+                .ok_or_else(|| Error::gltf(path, format!("image {i} is missing")))?;
+            Ok((i, Arc::new(decode_image(&img, buffers, base, path)?)))
+        })
+        .collect()
+}
+
+/// An instance per primitive of every mesh a node draws, with the node's
+/// transform.
+fn place_instances(
+    walk: &Walk,
+    primitives: &HashMap<usize, Vec<Built>>,
+    material_slot: &HashMap<Option<usize>, usize>,
+) -> Vec<Instance> {
     let mut instances = Vec::new();
     for (m, world) in &walk.draws {
         for (mesh, mat) in primitives.get(m).into_iter().flatten() {
@@ -198,21 +264,7 @@ pub fn load(path: &Path) -> Result<Scene> {
             });
         }
     }
-    if instances.is_empty() {
-        log::warn!("{}: no triangle meshes in the scene", path.display());
-    }
-
-    Ok(Scene {
-        name: path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default(),
-        instances,
-        materials,
-        camera: walk.camera,
-        lights: walk.lights,
-        ambient: Vec3::splat(0.05),
-    })
+    instances
 }
 
 fn check_required_extensions(doc: &gltf::Document) -> std::result::Result<(), String> {
