@@ -1,7 +1,7 @@
 //! Small SVG line charts for reports (no dependencies, text a browser or a
 //! Markdown viewer shows as is).
 
-use std::fmt::Write;
+use std::fmt::{Display, Write};
 
 /// One named line of (x, y) points.
 pub struct Series {
@@ -26,7 +26,7 @@ pub fn log_log(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> 
         series
             .iter()
             .flat_map(|s| s.points.iter())
-            .filter(|p| p[0] > 0.0 && p[1] > 0.0 && p[0].is_finite() && p[1].is_finite())
+            .filter(plottable)
     };
     let range = |i: usize| {
         let (lo, hi) = pts().fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), p| {
@@ -47,25 +47,15 @@ pub fn log_log(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> 
         escape(title)
     );
     for d in x0 as i32..=x1 as i32 {
-        let x = px(10f32.powi(d));
-        let _ = writeln!(
-            svg,
-            "<line x1=\"{x:.1}\" y1=\"{TOP}\" x2=\"{x:.1}\" y2=\"{}\" stroke=\"#ddd\"/><text x=\"{x:.1}\" y=\"{}\" text-anchor=\"middle\">{}</text>",
-            H - BOTTOM,
-            H - BOTTOM + 16.0,
-            decade(d)
-        );
+        let x = format!("{:.1}", px(10f32.powi(d)));
+        let line = [&x as &dyn Display, &TOP, &x, &(H - BOTTOM)];
+        grid_line(&mut svg, line, [&x, &(H - BOTTOM + 16.0)], "middle", d);
     }
     for d in y0 as i32..=y1 as i32 {
         let y = py(10f32.powi(d));
-        let _ = writeln!(
-            svg,
-            "<line x1=\"{LEFT}\" y1=\"{y:.1}\" x2=\"{}\" y2=\"{y:.1}\" stroke=\"#ddd\"/><text x=\"{}\" y=\"{:.1}\" text-anchor=\"end\">{}</text>",
-            W - RIGHT,
-            LEFT - 6.0,
-            y + 4.0,
-            decade(d)
-        );
+        let (at, label_at) = (format!("{y:.1}"), format!("{:.1}", y + 4.0));
+        let line = [&LEFT as &dyn Display, &at, &(W - RIGHT), &at];
+        grid_line(&mut svg, line, [&(LEFT - 6.0), &label_at], "end", d);
     }
     let _ = writeln!(
         svg,
@@ -82,7 +72,7 @@ pub fn log_log(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> 
         let line: Vec<String> = s
             .points
             .iter()
-            .filter(|p| p[0] > 0.0 && p[1] > 0.0 && p[0].is_finite() && p[1].is_finite())
+            .filter(plottable)
             .map(|p| format!("{:.1},{:.1}", px(p[0]), py(p[1])))
             .collect();
         let _ = writeln!(
@@ -98,6 +88,28 @@ pub fn log_log(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> 
     svg
 }
 
+/// A light grey grid line from (x1, y1) to (x2, y2) and the label of
+/// decade `d` at (x, y), anchored there by `anchor`; coordinates as they are
+/// to be written.
+fn grid_line(
+    svg: &mut String,
+    [x1, y1, x2, y2]: [&dyn Display; 4],
+    [x, y]: [&dyn Display; 2],
+    anchor: &str,
+    d: i32,
+) {
+    let _ = writeln!(
+        svg,
+        "<line x1=\"{x1}\" y1=\"{y1}\" x2=\"{x2}\" y2=\"{y2}\" stroke=\"#ddd\"/><text x=\"{x}\" y=\"{y}\" text-anchor=\"{anchor}\">{}</text>",
+        decade(d)
+    );
+}
+
+/// Whether a point can be drawn on logarithmic axes.
+fn plottable(p: &&[f32; 2]) -> bool {
+    p[0] > 0.0 && p[1] > 0.0 && p[0].is_finite() && p[1].is_finite()
+}
+
 fn decade(d: i32) -> String {
     match d {
         0 => "1".into(),
@@ -107,7 +119,8 @@ fn decade(d: i32) -> String {
     }
 }
 
-fn escape(s: &str) -> String {
+/// Escapes text for HTML and SVG.
+pub fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
