@@ -1,15 +1,19 @@
 //! `texmap gallery`: every technique on every built-in scene, with an HTML
 //! index to look at and a Markdown report of the measured figures.
 
+use super::chart::escape;
 use super::GpuArgs;
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
+use texmap::eval::shadow::{self as shadow_eval, ShadowEval, ShadowRow};
+use texmap::gpu::GpuContext;
 use texmap::image_io::write_atomic;
 use texmap::render::{GpuScene, RenderSettings, Renderer};
-use texmap::scene::{BuiltinParams, BuiltinScene};
+use texmap::scene::{BuiltinParams, BuiltinScene, Camera, Light, Scene};
+use texmap::shadow::{ShadowSettings, ShadowTechnique};
 use texmap::surface::SurfaceTechnique;
 
 #[derive(clap::Args, Debug)]
@@ -58,10 +62,7 @@ pub fn run(a: GalleryArgs) -> Result<()> {
         let mut images = Vec::new();
         for &technique in SurfaceTechnique::ALL {
             bar.set_message(format!("{} / {}", scene_kind.name(), technique.name()));
-            let mut s = RenderSettings::new(w, h, technique, camera);
-            s.lights = scene.lights.clone();
-            s.ambient = scene.ambient;
-            s.msaa = 4;
+            let s = render_settings(&scene, (w, h), technique, camera);
             let t = Instant::now();
             let out = renderer.render(&ctx, &gpu_scene, &s)?;
             let ms = t.elapsed().as_secs_f64() * 1e3;
@@ -113,12 +114,6 @@ pub fn run(a: GalleryArgs) -> Result<()> {
         a.out.join("index.html").display()
     );
     Ok(())
-}
-
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
 }
 
 fn index_html(entries: &[Entry], adapter: &str) -> String {
@@ -299,27 +294,53 @@ fn surface_report(rows: &[texmap::eval::surface::SurfaceRow]) -> String {
 /// Shadow names shown in the gallery, plus the split debug view.
 const SHADOWS: &[&str] = texmap::shadow::technique::NAMES;
 
-/// Renders `city` and `wall` with every shadow technique and runs
-/// `eval shadow` on city; returns the HTML table and the report section.
-fn shadow_section(
-    ctx: &texmap::gpu::GpuContext,
-    renderer: &mut Renderer,
-    out: &std::path::Path,
+/// The gallery's render settings for `scene`: its lights and ambient, 4x MSAA.
+fn render_settings(
+    scene: &Scene,
     (w, h): (u32, u32),
-) -> Result<(String, String)> {
-    use texmap::shadow::{ShadowSettings, ShadowTechnique};
-    let params = BuiltinParams::default();
-    let mut html = String::from("<h2>Shadows</h2><p>Shadow techniques on the first (sun) light; the last column colours pssm's splits.</p><table><tr><th></th>");
-    for n in SHADOWS {
-        let _ = write!(html, "<th>{n}</th>");
+    technique: SurfaceTechnique,
+    camera: Camera,
+) -> RenderSettings {
+    let mut s = RenderSettings::new(w, h, technique, camera);
+    s.lights = scene.lights.clone();
+    s.ambient = scene.ambient;
+    s.msaa = 4;
+    s
+}
+
+/// What every shadow image of the index needs.
+struct Shots<'a> {
+    ctx: &'a GpuContext,
+    renderer: &'a mut Renderer,
+    out: &'a Path,
+    size: (u32, u32),
+}
+
+impl Shots<'_> {
+    /// Renders `s` into `out/file` and appends its table cell to `html`.
+    fn cell(
+        &mut self,
+        gpu: &GpuScene,
+        s: &RenderSettings,
+        file: &str,
+        html: &mut String,
+    ) -> Result<()> {
+        let img = self.renderer.render(self.ctx, gpu, s)?.color;
+        crate::args::save_png(&self.out.join(file), &img)?;
+        let _ = write!(html, "<td><a href=\"{file}\"><img src=\"{file}\"></a></td>");
+        Ok(())
     }
-    html.push_str("<th>pssm splits</th></tr>");
-    for (kind, surface) in [
-        (BuiltinScene::City, SurfaceTechnique::Flat),
-        (BuiltinScene::Wall, SurfaceTechnique::Relief),
-    ] {
-        let scene = kind.build(&params);
-        let gpu = GpuScene::upload(ctx, renderer, &scene)?;
+
+    /// One scene under its sun: a cell per technique, then pssm's split
+    /// colours.
+    fn sun_row(
+        &mut self,
+        scene: &Scene,
+        kind: BuiltinScene,
+        surface: SurfaceTechnique,
+        html: &mut String,
+    ) -> Result<()> {
+        let gpu = GpuScene::upload(self.ctx, self.renderer, scene)?;
         let _ = write!(
             html,
             "<tr><th>{}<br><small>{}</small></th>",
@@ -328,30 +349,32 @@ fn shadow_section(
         );
         for (i, name) in SHADOWS.iter().chain(["pssm"].iter()).enumerate() {
             let debug = i == SHADOWS.len();
-            let mut s = RenderSettings::new(w, h, surface, scene.camera.unwrap());
-            s.lights = scene.lights.clone();
-            s.ambient = scene.ambient;
-            s.msaa = 4;
+            let mut s = render_settings(scene, self.size, surface, scene.camera.unwrap());
             s.shadow = ShadowTechnique::parse(name)?.map(|t| ShadowSettings {
                 debug_splits: debug,
                 ..ShadowSettings::new(t)
             });
-            let img = renderer.render(ctx, &gpu, &s)?.color;
             let file = format!(
                 "shadow-{}-{}{}.png",
                 kind.name(),
                 name.replace('+', "-"),
                 if debug { "-splits" } else { "" }
             );
-            crate::args::save_png(&out.join(&file), &img)?;
-            let _ = write!(html, "<td><a href=\"{file}\"><img src=\"{file}\"></a></td>");
+            self.cell(&gpu, &s, &file, html)?;
         }
         html.push_str("</tr>");
+        Ok(())
     }
-    // Point and spot lights: the techniques that take them.
-    let city = BuiltinScene::City.build(&params);
-    let city_gpu = GpuScene::upload(ctx, renderer, &city)?;
-    for (light_name, light) in texmap::scene::builtin::city_punctual_lights() {
+
+    /// City under one point or spot light: a cell per technique that takes
+    /// it.
+    fn punctual_row(
+        &mut self,
+        city: &Scene,
+        city_gpu: &GpuScene,
+        (light_name, light): (&str, Light),
+        html: &mut String,
+    ) -> Result<()> {
         let _ = write!(
             html,
             "<tr><th>city<br><small>{light_name} light</small></th>"
@@ -365,21 +388,53 @@ fn shadow_section(
                 html.push_str("<td><small>needs a directional light</small></td>");
                 continue;
             }
-            let mut s = RenderSettings::new(w, h, SurfaceTechnique::Flat, city.camera.unwrap());
+            let camera = city.camera.unwrap();
+            let mut s = render_settings(city, self.size, SurfaceTechnique::Flat, camera);
             s.lights = vec![light];
-            s.ambient = city.ambient;
-            s.msaa = 4;
             s.shadow = Some(ShadowSettings::new(t));
-            let img = renderer.render(ctx, &city_gpu, &s)?.color;
             let file = format!("shadow-city-{light_name}-{}.png", name.replace('+', "-"));
-            crate::args::save_png(&out.join(&file), &img)?;
-            let _ = write!(html, "<td><a href=\"{file}\"><img src=\"{file}\"></a></td>");
+            self.cell(city_gpu, &s, &file, html)?;
         }
         html.push_str("<td></td></tr>");
+        Ok(())
+    }
+}
+
+/// Renders `city` and `wall` with every shadow technique and runs
+/// `eval shadow` on city; returns the HTML table and the report section.
+fn shadow_section(
+    ctx: &GpuContext,
+    renderer: &mut Renderer,
+    out: &Path,
+    size: (u32, u32),
+) -> Result<(String, String)> {
+    let params = BuiltinParams::default();
+    let mut shots = Shots {
+        ctx,
+        renderer,
+        out,
+        size,
+    };
+    let mut html = String::from("<h2>Shadows</h2><p>Shadow techniques on the first (sun) light; the last column colours pssm's splits.</p><table><tr><th></th>");
+    for n in SHADOWS {
+        let _ = write!(html, "<th>{n}</th>");
+    }
+    html.push_str("<th>pssm splits</th></tr>");
+    for (kind, surface) in [
+        (BuiltinScene::City, SurfaceTechnique::Flat),
+        (BuiltinScene::Wall, SurfaceTechnique::Relief),
+    ] {
+        shots.sun_row(&kind.build(&params), kind, surface, &mut html)?;
+    }
+    // Point and spot lights: the techniques that take them.
+    let city = BuiltinScene::City.build(&params);
+    let city_gpu = GpuScene::upload(ctx, shots.renderer, &city)?;
+    for light in texmap::scene::builtin::city_punctual_lights() {
+        shots.punctual_row(&city, &city_gpu, light, &mut html)?;
     }
     html.push_str("</table>");
-    let settings = texmap::eval::shadow::ShadowEval::default();
-    let rows = texmap::eval::shadow::evaluate(
+    let settings = ShadowEval::default();
+    let rows = shadow_eval::evaluate(
         ctx,
         &city,
         city.camera.unwrap(),
@@ -389,19 +444,35 @@ fn shadow_section(
     )?;
     let mut md = String::from("\n## Shadow techniques against ray-traced shadows\n\n`texmap eval shadow --scene city` (sun at 30°, camera near the ground, 960x540). Every technique has the same texel budget; the reference casts a ray per pixel through a BVH of the scene's triangles. Misclassified: hard visibility (thresholded at 0.5) against the reference, over pixels facing the sun.\n\n");
     md.push_str(&super::eval::shadow_table(&rows));
+    let sweep = sun_sweep_md(ctx, &city, &settings, &mut md)?;
+    md.push_str(&aliasing_chart(&city, out, &mut html)?);
+    md.push_str(&punctual_md(ctx, &city, &settings)?);
+    md.push_str(&cost_md(ctx, &city)?);
+    md.push_str(&bleeding_md(ctx, &rows)?);
+    md.push_str(&splits_pay_md(&rows, &sweep));
+    Ok((html, md))
+}
+
+/// Appends the mean over eight sun azimuths to `md`; returns the sweep's rows.
+fn sun_sweep_md(
+    ctx: &GpuContext,
+    city: &Scene,
+    settings: &ShadowEval,
+    md: &mut String,
+) -> Result<Vec<ShadowRow>> {
     let elevation = match city.lights[0] {
-        texmap::scene::Light::Directional { direction, .. } => {
-            texmap::eval::shadow::sun_elevation_deg(direction).unwrap_or(30.0)
+        Light::Directional { direction, .. } => {
+            shadow_eval::sun_elevation_deg(direction).unwrap_or(30.0)
         }
         _ => 30.0,
     };
-    let sweep_settings = texmap::eval::shadow::ShadowEval {
+    let sweep_settings = ShadowEval {
         repeats: 1,
         ..settings.clone()
     };
-    let sweep = texmap::eval::shadow::sun_sweep(
+    let sweep = shadow_eval::sun_sweep(
         ctx,
-        &city,
+        city,
         city.camera.unwrap(),
         elevation,
         8,
@@ -413,9 +484,14 @@ fn shadow_section(
         "\nThe same view with the sun at {elevation:.0}° turned to eight azimuths (`texmap eval shadow --scene city --sun-azimuths 8`), each technique's mean; one view's score can hinge on where a single shadow edge near the camera falls on the texel grid, the mean does not.\n\n{}",
         super::eval::mean_table(&sweep)
     );
-    // Perspective aliasing of the parameterisations, as a chart.
+    Ok(sweep)
+}
+
+/// Perspective aliasing of the parameterisations on city: writes
+/// `aliasing.svg`, shows it in `html` and returns the report's part.
+fn aliasing_chart(city: &Scene, out: &Path, html: &mut String) -> Result<String> {
     let aliasing = texmap::eval::aliasing::evaluate(
-        &city,
+        city,
         city.camera.unwrap(),
         city.lights[0],
         &texmap::eval::aliasing::AliasingEval::default(),
@@ -435,35 +511,37 @@ fn shadow_section(
     );
     write_atomic(&out.join("aliasing.svg"), svg.as_bytes())?;
     html.push_str("<h2>Perspective aliasing</h2><img src=\"aliasing.svg\">");
-    let _ = write!(
-        md,
+    Ok(format!(
         "\n### Perspective aliasing\n\n`texmap eval aliasing --scene city`: a shadow-map texel's width over a screen pixel's at each view depth (the worst over a 65×65 lattice across the image at that depth), the same texel budget for each; 1 is a texel per pixel.\n\n![aliasing](aliasing.svg)\n\n{}",
         super::eval::aliasing_table(&aliasing)
-    );
-    md.push_str("\nThe same under a point light (six cube faces sharing the budget) and a spot light above and behind the camera (`--point-light 10,12,5:120`, `--spot-light 10,12,5:0,0,-25:35:120`); pssm needs a directional light.\n\n");
+    ))
+}
+
+/// `eval shadow` on city under its point and spot lights.
+fn punctual_md(ctx: &GpuContext, city: &Scene, settings: &ShadowEval) -> Result<String> {
+    let mut md = String::from("\nThe same under a point light (six cube faces sharing the budget) and a spot light above and behind the camera (`--point-light 10,12,5:120`, `--spot-light 10,12,5:0,0,-25:35:120`); pssm needs a directional light.\n\n");
     let mut punctual = Vec::new();
     for (light_name, light) in texmap::scene::builtin::city_punctual_lights() {
-        let mut r = texmap::eval::shadow::evaluate(
-            ctx,
-            &city,
-            city.camera.unwrap(),
-            light,
-            &settings,
-            |_| {},
-        )?;
+        let mut r =
+            shadow_eval::evaluate(ctx, city, city.camera.unwrap(), light, settings, |_| {})?;
         for row in &mut r {
             row.scene = format!("city, {light_name} light");
         }
         punctual.extend(r);
     }
     md.push_str(&super::eval::shadow_table(&punctual));
-    // Cost at 1920x1080, side by side in one run.
+    Ok(md)
+}
+
+/// Cost of pcf 7x7 and vsm at 1920x1080, side by side in one run; empty
+/// without timestamp queries.
+fn cost_md(ctx: &GpuContext, city: &Scene) -> Result<String> {
     let pcf7 = ShadowTechnique {
         filter: texmap::shadow::ShadowFilter::Pcf { kernel: 7 },
         splits: None,
         ..ShadowTechnique::BASIC
     };
-    let timing = texmap::eval::shadow::ShadowEval {
+    let timing = ShadowEval {
         width: 1920,
         height: 1080,
         techniques: vec![
@@ -473,34 +551,38 @@ fn shadow_section(
         ..Default::default()
     };
     let rounds = 7;
-    let cost = texmap::eval::shadow::compare_cost(
+    let cost = shadow_eval::compare_cost(
         ctx,
-        &city,
+        city,
         city.camera.unwrap(),
         city.lights[0],
         &timing,
         rounds,
     )?;
-    if let Some([pcf, vsm]) = cost.as_deref() {
-        let ratio = vsm.ratio_to_first;
-        let verdict = if ratio < 1.0 {
-            format!("vsm is {:.0}% cheaper", 100.0 * (1.0 - ratio))
-        } else {
-            format!("vsm is {:.0}% more expensive", 100.0 * (ratio - 1.0))
-        };
-        let shadow = |r: &texmap::eval::shadow::CostRow| {
-            r.shadow_ms
-                .map(|ms| format!(" ({ms:.1} ms of it shadow maps)"))
-                .unwrap_or_default()
-        };
-        let _ = writeln!(
-            md,
-            "\n**Cost at 1920x1080** (whole frames from timestamp queries, {rounds} rounds alternating the two, medians): `{}` {:.1} ms{}, `{}` {:.1} ms{}; per-round ratio {ratio:.2}, {verdict}.",
-            pcf.technique, pcf.gpu_ms, shadow(pcf), vsm.technique, vsm.gpu_ms, shadow(vsm)
-        );
-    }
+    let Some([pcf, vsm]) = cost.as_deref() else {
+        return Ok(String::new());
+    };
+    let ratio = vsm.ratio_to_first;
+    let verdict = if ratio < 1.0 {
+        format!("vsm is {:.0}% cheaper", 100.0 * (1.0 - ratio))
+    } else {
+        format!("vsm is {:.0}% more expensive", 100.0 * (ratio - 1.0))
+    };
+    let shadow = |r: &shadow_eval::CostRow| {
+        r.shadow_ms
+            .map(|ms| format!(" ({ms:.1} ms of it shadow maps)"))
+            .unwrap_or_default()
+    };
+    Ok(format!(
+        "\n**Cost at 1920x1080** (whole frames from timestamp queries, {rounds} rounds alternating the two, medians): `{}` {:.1} ms{}, `{}` {:.1} ms{}; per-round ratio {ratio:.2}, {verdict}.\n",
+        pcf.technique, pcf.gpu_ms, shadow(pcf), vsm.technique, vsm.gpu_ms, shadow(vsm)
+    ))
+}
+
+/// Light bleeding of vsm and evsm on the stacked plates, and on city (`rows`).
+fn bleeding_md(ctx: &GpuContext, rows: &[ShadowRow]) -> Result<String> {
     let plates = texmap::scene::builtin::stacked_plates();
-    let bleed = texmap::eval::shadow::ShadowEval {
+    let bleed = ShadowEval {
         width: 640,
         height: 360,
         techniques: vec![
@@ -510,7 +592,7 @@ fn shadow_section(
         repeats: 1,
         ..Default::default()
     };
-    let bleeding = texmap::eval::shadow::evaluate(
+    let bleeding = shadow_eval::evaluate(
         ctx,
         &plates,
         plates.camera.unwrap(),
@@ -518,37 +600,41 @@ fn shadow_section(
         &bleed,
         |_| {},
     )?;
-    if let [vsm, evsm] = bleeding.as_slice() {
-        let _ = writeln!(
-            md,
-            "\n**Light bleeding where occluders overlap** (`scene::builtin::stacked_plates`: a high plate over half of a low plate near the ground): umbra bleeding {:.2}% with vsm, {:.2}% with evsm. On city: {}.",
-            vsm.umbra_bleeding_pct,
-            evsm.umbra_bleeding_pct,
-            match (
-                rows.iter().find(|r| r.technique.starts_with("vsm")),
-                rows.iter().find(|r| r.technique.starts_with("evsm")),
-            ) {
-                (Some(v), Some(e)) => format!("{:.2}% and {:.2}%", v.umbra_bleeding_pct, e.umbra_bleeding_pct),
-                _ => "-".into(),
-            }
-        );
-    }
-    if let (Some(basic), Some(pssm)) = (
+    let [vsm, evsm] = bleeding.as_slice() else {
+        return Ok(String::new());
+    };
+    let on_city = match (
+        rows.iter().find(|r| r.technique.starts_with("vsm")),
+        rows.iter().find(|r| r.technique.starts_with("evsm")),
+    ) {
+        (Some(v), Some(e)) => format!(
+            "{:.2}% and {:.2}%",
+            v.umbra_bleeding_pct, e.umbra_bleeding_pct
+        ),
+        _ => "-".into(),
+    };
+    Ok(format!(
+        "\n**Light bleeding where occluders overlap** (`scene::builtin::stacked_plates`: a high plate over half of a low plate near the ground): umbra bleeding {:.2}% with vsm, {:.2}% with evsm. On city: {on_city}.\n",
+        vsm.umbra_bleeding_pct, evsm.umbra_bleeding_pct,
+    ))
+}
+
+/// pssm against basic in the scene's view and over the sun sweep.
+fn splits_pay_md(rows: &[ShadowRow], sweep: &[ShadowRow]) -> String {
+    let (Some(basic), Some(pssm)) = (
         rows.iter().find(|r| r.technique == "basic"),
         rows.iter().find(|r| r.technique == "pssm"),
-    ) {
-        let mean =
-            |t: &str| texmap::eval::shadow::mean_misclassified(&sweep, t).unwrap_or(f64::NAN);
-        let _ = writeln!(
-            md,
-            "\n**Splits pay:** pssm misclassifies {:.2}% against basic's {:.2}% with the same budget ({:.3}x), and {:.2}% against {:.2}% on average over eight sun azimuths ({:.3}x); the target is at most 1/3.",
-            pssm.misclassified_pct,
-            basic.misclassified_pct,
-            pssm.misclassified_pct / basic.misclassified_pct.max(1e-9),
-            mean("pssm"),
-            mean("basic"),
-            mean("pssm") / mean("basic").max(1e-9)
-        );
-    }
-    Ok((html, md))
+    ) else {
+        return String::new();
+    };
+    let mean = |t: &str| shadow_eval::mean_misclassified(sweep, t).unwrap_or(f64::NAN);
+    format!(
+        "\n**Splits pay:** pssm misclassifies {:.2}% against basic's {:.2}% with the same budget ({:.3}x), and {:.2}% against {:.2}% on average over eight sun azimuths ({:.3}x); the target is at most 1/3.\n",
+        pssm.misclassified_pct,
+        basic.misclassified_pct,
+        pssm.misclassified_pct / basic.misclassified_pct.max(1e-9),
+        mean("pssm"),
+        mean("basic"),
+        mean("pssm") / mean("basic").max(1e-9)
+    )
 }
