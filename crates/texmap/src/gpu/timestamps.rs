@@ -52,15 +52,22 @@ impl GpuTimer {
         self.set.is_some()
     }
 
-    /// Timestamp writes for the next pass, or `None` when timing is off or
-    /// the timer is full. Returns the measurement's index with it.
-    pub fn pass_writes(&mut self) -> Option<(usize, wgpu::RenderPassTimestampWrites<'_>)> {
-        let set = self.set.as_ref()?;
-        if self.used + 2 > self.capacity {
+    /// Reserves the next two queries (a pass's beginning and end): their
+    /// first index and the set, or `None` when timing is off or the timer is
+    /// full.
+    fn reserve_pair(&mut self) -> Option<(u32, &wgpu::QuerySet)> {
+        if self.set.is_none() || self.used + 2 > self.capacity {
             return None;
         }
         let i = self.used;
         self.used += 2;
+        Some((i, self.set.as_ref()?))
+    }
+
+    /// Timestamp writes for the next pass, or `None` when timing is off or
+    /// the timer is full. Returns the measurement's index with it.
+    pub fn pass_writes(&mut self) -> Option<(usize, wgpu::RenderPassTimestampWrites<'_>)> {
+        let (i, set) = self.reserve_pair()?;
         Some((
             (i / 2) as usize,
             wgpu::RenderPassTimestampWrites {
@@ -73,12 +80,7 @@ impl GpuTimer {
 
     /// Compute-pass variant of [`GpuTimer::pass_writes`].
     pub fn compute_writes(&mut self) -> Option<(usize, wgpu::ComputePassTimestampWrites<'_>)> {
-        let set = self.set.as_ref()?;
-        if self.used + 2 > self.capacity {
-            return None;
-        }
-        let i = self.used;
-        self.used += 2;
+        let (i, set) = self.reserve_pair()?;
         Some((
             (i / 2) as usize,
             wgpu::ComputePassTimestampWrites {
