@@ -220,23 +220,15 @@ pub fn displaced_grid(heights: &HeightMap, width: f32, height: f32, scale: f32) 
 /// Tangents are analytic (eastwards), also at the poles.
 pub fn uv_sphere(radius: f32, segments: u32, rings: u32) -> Mesh {
     let (segments, rings) = (segments.max(3), rings.max(2));
-    let mut m = Mesh::default();
-    for j in 0..=rings {
-        let v = j as f32 / rings as f32;
+    parametric(segments, rings, true, |u, v| {
         let (st, ct) = (v * PI).sin_cos();
-        for i in 0..=segments {
-            let u = i as f32 / segments as f32;
-            let (sp, cp) = (u * TAU).sin_cos();
-            let mut n = Vec3::new(-st * sp, ct, -st * cp);
-            if j == 0 || j == rings {
-                n = Vec3::new(0.0, ct.signum(), 0.0); // exact poles
-            }
-            let t = Vec3::new(-cp, 0.0, sp);
-            push_vertex(&mut m, n * radius, n, Vec2::new(u, v), t);
+        let (sp, cp) = (u * TAU).sin_cos();
+        let mut n = Vec3::new(-st * sp, ct, -st * cp);
+        if v == 0.0 || v == 1.0 {
+            n = Vec3::new(0.0, ct.signum(), 0.0); // exact poles
         }
-    }
-    push_lattice(&mut m, 0, segments, rings, true);
-    m
+        (n * radius, n, Vec3::new(-cp, 0.0, sp))
+    })
 }
 
 /// A torus centred at the origin lying in the XZ plane (axis +Y):
@@ -247,21 +239,35 @@ pub fn uv_sphere(radius: f32, segments: u32, rings: u32) -> Mesh {
 /// outside. Seams are duplicated; tangents analytic.
 pub fn torus(major: f32, minor: f32, seg_major: u32, seg_minor: u32) -> Mesh {
     let (seg_major, seg_minor) = (seg_major.max(3), seg_minor.max(3));
-    let mut m = Mesh::default();
-    for j in 0..=seg_minor {
-        let v = j as f32 / seg_minor as f32;
+    parametric(seg_major, seg_minor, false, |u, v| {
         let (sb, cb) = (v * TAU).sin_cos();
-        for i in 0..=seg_major {
-            let u = i as f32 / seg_major as f32;
-            let (sa, ca) = (u * TAU).sin_cos();
-            let dir = Vec3::new(-sa, 0.0, -ca);
-            let n = dir * cb - Vec3::Y * sb;
-            let p = dir * major + n * minor;
-            let t = Vec3::new(-ca, 0.0, sa);
+        let (sa, ca) = (u * TAU).sin_cos();
+        let dir = Vec3::new(-sa, 0.0, -ca);
+        let n = dir * cb - Vec3::Y * sb;
+        (dir * major + n * minor, n, Vec3::new(-ca, 0.0, sa))
+    })
+}
+
+/// A parametric surface on a `cols × rows` lattice over (u, v) in [0, 1]²:
+/// `rows + 1` rows of `cols + 1` vertices (seams duplicated), v growing from
+/// row to row, each vertex's position, normal and tangent from `f(u, v)`.
+/// `skip_degenerate` as in [`push_lattice`].
+fn parametric(
+    cols: u32,
+    rows: u32,
+    skip_degenerate: bool,
+    f: impl Fn(f32, f32) -> (Vec3, Vec3, Vec3),
+) -> Mesh {
+    let mut m = Mesh::default();
+    for j in 0..=rows {
+        let v = j as f32 / rows as f32;
+        for i in 0..=cols {
+            let u = i as f32 / cols as f32;
+            let (p, n, t) = f(u, v);
             push_vertex(&mut m, p, n, Vec2::new(u, v), t);
         }
     }
-    push_lattice(&mut m, 0, seg_major, seg_minor, false);
+    push_lattice(&mut m, 0, cols, rows, skip_degenerate);
     m
 }
 
