@@ -65,19 +65,27 @@ impl Light {
             Light::Point {
                 position, range, ..
             } => (p - position).length() < range,
+            Light::Spot { .. } => self.spot_cone().is_some_and(|c| c.reaches(p)),
+        }
+    }
+
+    /// A spot light's cone (what its shadow frustum must hold); `None` for
+    /// other lights.
+    pub fn spot_cone(&self) -> Option<SpotCone> {
+        match *self {
             Light::Spot {
                 position,
                 direction,
                 range,
                 outer_angle,
                 ..
-            } => {
-                let d = p - position;
-                let len = d.length();
-                len < range
-                    && len > 0.0
-                    && d.dot(direction.normalize_or(Vec3::NEG_Y)) / len > outer_angle.cos()
-            }
+            } => Some(SpotCone {
+                position,
+                direction,
+                range,
+                outer_angle,
+            }),
+            _ => None,
         }
     }
 
@@ -95,5 +103,34 @@ impl Light {
         let (e, a) = (elevation_deg.to_radians(), azimuth_deg.to_radians());
         let to_sun = Vec3::new(a.sin() * e.cos(), e.sin(), -a.cos() * e.cos());
         Light::sun(-to_sun, intensity)
+    }
+}
+
+/// The part of a spot light that bounds where it shines: apex, axis, reach
+/// and outer half-angle (radians).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpotCone {
+    pub position: Vec3,
+    pub direction: Vec3,
+    pub range: f32,
+    pub outer_angle: f32,
+}
+
+impl SpotCone {
+    /// Whether `p` lies inside the range and the outer cone (not at the
+    /// apex).
+    pub fn reaches(&self, p: Vec3) -> bool {
+        let d = p - self.position;
+        let len = d.length();
+        len < self.range
+            && len > 0.0
+            && d.dot(self.direction.normalize_or(Vec3::NEG_Y)) / len > self.outer_angle.cos()
+    }
+
+    /// The full field of view of a frustum around the cone: its opening
+    /// widened by `margin` (so filters at the rim stay inside), at most
+    /// `max` (radians).
+    pub fn frustum_fov(&self, margin: f32, max: f32) -> f32 {
+        (2.0 * self.outer_angle * margin).min(max)
     }
 }

@@ -14,7 +14,7 @@ pub mod tangents;
 
 pub use builtin::{BuiltinParams, BuiltinScene};
 pub use camera::Camera;
-pub use light::Light;
+pub use light::{Light, SpotCone};
 pub use material::{HeightConvention, HeightMap, Material, RgbaImage};
 pub use mesh::Mesh;
 
