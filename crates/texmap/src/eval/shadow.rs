@@ -10,7 +10,8 @@ use crate::gpu::GpuContext;
 use crate::reference::raytrace::Bvh;
 use crate::render::{GpuScene, RenderSettings, Renderer};
 use crate::scene::{Camera, Light, Scene};
-use crate::shadow::{MomentPrecision, ShadowFilter, ShadowSettings, ShadowTechnique, SplitScheme};
+use crate::shadow::technique::NAMES;
+use crate::shadow::{MomentPrecision, ShadowFilter, ShadowSettings, ShadowTechnique, ShadowWarp};
 use crate::surface::SurfaceTechnique;
 use crate::{Error, Result};
 use glam::{Vec2, Vec3, Vec4};
@@ -82,38 +83,32 @@ impl Default for ShadowEval {
 }
 
 /// basic, pcf 3/5/7, pssm (3 practical splits, λ = 0.5), pssm+pcf, vsm,
-/// evsm, pssm+vsm and pssm+evsm (5×5 blur), lispsm and pssm+lispsm.
+/// evsm, pssm+vsm and pssm+evsm (5×5 blur), lispsm and pssm+lispsm: every
+/// technique of [`NAMES`] with its defaults, the unwarped depth maps first
+/// (single-map pcf at three kernels), then the moment maps and the warped
+/// ones, each group in `NAMES`'s order.
 pub fn default_techniques() -> Vec<ShadowTechnique> {
-    let pssm = Some((3, SplitScheme::Practical { lambda: 0.5 }));
-    let mut v = vec![ShadowTechnique::BASIC];
-    for kernel in [3, 5, 7] {
-        v.push(ShadowTechnique {
-            filter: ShadowFilter::Pcf { kernel },
-            splits: None,
-            ..ShadowTechnique::BASIC
+    let (depth, others): (Vec<_>, Vec<_>) = NAMES
+        .iter()
+        .filter_map(|n| ShadowTechnique::parse(n).expect("every listed name parses"))
+        .partition(|t| {
+            matches!(t.filter, ShadowFilter::Hard | ShadowFilter::Pcf { .. })
+                && t.warp == ShadowWarp::None
         });
-    }
-    v.push(ShadowTechnique {
-        filter: ShadowFilter::Hard,
-        splits: pssm,
-        ..ShadowTechnique::BASIC
-    });
-    v.push(ShadowTechnique {
-        filter: ShadowFilter::Pcf { kernel: 5 },
-        splits: pssm,
-        ..ShadowTechnique::BASIC
-    });
-    for name in [
-        "vsm",
-        "evsm",
-        "pssm+vsm",
-        "pssm+evsm",
-        "lispsm",
-        "pssm+lispsm",
-    ] {
-        v.push(ShadowTechnique::parse(name).unwrap().unwrap());
-    }
-    v
+    let pcf_kernels = |t: ShadowTechnique| match t.filter {
+        ShadowFilter::Pcf { .. } if t.splits.is_none() => [3, 5, 7]
+            .map(|kernel| ShadowTechnique {
+                filter: ShadowFilter::Pcf { kernel },
+                ..t
+            })
+            .to_vec(),
+        _ => vec![t],
+    };
+    depth
+        .into_iter()
+        .flat_map(pcf_kernels)
+        .chain(others)
+        .collect()
 }
 
 fn label(t: &ShadowTechnique) -> String {
@@ -504,6 +499,23 @@ pub fn compare_cost(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn default_techniques_keep_their_order_and_settings() {
+        let v = default_techniques();
+        let names: Vec<String> = v.iter().map(label).collect();
+        assert_eq!(
+            names.join(", "),
+            "basic, pcf 3x3, pcf 5x5, pcf 7x7, pssm, pssm+pcf 5x5, vsm 5x5, evsm 5x5, \
+             pssm+vsm 5x5, pssm+evsm 5x5, lispsm, pssm+lispsm"
+        );
+        let pssm = Some((3, crate::shadow::SplitScheme::Practical { lambda: 0.5 }));
+        for t in &v {
+            let name = t.name();
+            assert_eq!(t.splits.is_some(), name.starts_with("pssm"), "{name}");
+            assert!(t.splits.is_none() || t.splits == pssm, "{name}");
+        }
+    }
 
     fn row(technique: &str, pct: f64) -> ShadowRow {
         let mut r = score(&[], &[], |_| None);
