@@ -6,9 +6,10 @@
 //! file is created where none was, and an existing output file keeps its
 //! bytes. Every bad case fails before a GPU is opened, so these run anywhere.
 //!
-//! Good input: `render`, `info --json` and `gallery` need an adapter; where
-//! `texmap info` exits with 2 (no adapter) they print one "skipped" line and
-//! pass. `bake normal` runs on the CPU and always runs.
+//! Good input: `render`, `info --json`, `eval` and `gallery` need an
+//! adapter; where `texmap info` exits with 2 (no adapter) they print one
+//! "skipped" line and pass, or fail where `CI` or `TEXMAP_REQUIRE_GPU=1` is
+//! set. `bake normal` runs on the CPU and always runs.
 //!
 //! Every run gets `XDG_RUNTIME_DIR` set to a private temporary directory:
 //! without it Mesa's Vulkan/EGL loader prints
@@ -1110,7 +1111,8 @@ fn no_subcommand_and_help() {
 // Good input.
 
 /// Whether an adapter is there (`texmap info` does not exit with 2); prints
-/// one "skipped" line for `what` when not.
+/// one "skipped" line for `what` when not (in CI a failure, see
+/// [`texmap::gpu::require::no_adapter`]).
 fn have_gpu(what: &str) -> bool {
     static GPU: OnceLock<bool> = OnceLock::new();
     let ok = *GPU.get_or_init(|| {
@@ -1123,7 +1125,7 @@ fn have_gpu(what: &str) -> bool {
         }
     });
     if !ok {
-        println!("skipped {what}: no GPU adapter (texmap info exits with 2)");
+        texmap::gpu::require::no_adapter(what, "texmap info exits with 2");
     }
     ok
 }
@@ -1555,4 +1557,81 @@ fn gallery_bad_input() {
             std::fs::write(d.join("file"), SENTINEL).unwrap()
         });
     }
+}
+
+/// Every GPU command runs on the GL backend (llvmpipe where there is no
+/// GPU): `render`, each `eval` subcommand and `gallery`, at small sizes.
+/// `eval aliasing` takes no backend (it runs on the CPU); `eval tangents`
+/// needs the Khronos model from TEXMAP_ASSETS and is left out without it.
+#[test]
+fn every_command_runs_on_gl() {
+    if !have_gpu("every_command_runs_on_gl") {
+        return;
+    }
+    let d = TempDir::new("gl");
+    let o = texmap(&d.0, &["info", "--backend", "gl"]);
+    match o.status.code() {
+        Some(0) => {}
+        Some(2) => {
+            let why = "texmap info --backend gl exits with 2";
+            return texmap::gpu::require::no_adapter("every_command_runs_on_gl", why);
+        }
+        other => panic!("texmap info --backend gl: {other:?}\n{}", text(&o.stderr)),
+    }
+    let run = |args: &[&str]| {
+        let o = texmap(&d.0, args);
+        assert!(
+            o.status.success(),
+            "texmap {}: {:?}\n{}",
+            args.join(" "),
+            o.status,
+            text(&o.stderr)
+        );
+        o
+    };
+    let gl = ["--backend", "gl"];
+    run(&[
+        &["render", "--scene", "wall", "--surface", "relief"],
+        &["--shadow", "pcf", "--size", "64x48", "--out", "r.png"][..],
+        &gl,
+    ]
+    .concat());
+    assert_eq!(png_size(&d.path("r.png")), (64, 48));
+    let o = run(&[
+        &["eval", "surface", "--size", "64", "--angles", "60"],
+        &["--techniques", "parallax-limited,relief", "--json"][..],
+        &gl,
+    ]
+    .concat());
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
+    assert!(
+        v["adapter"].as_str().is_some_and(|a| a.contains("gl")),
+        "{v}"
+    );
+    assert!(!v["results"].as_array().unwrap().is_empty(), "{v}");
+    let o = run(&[
+        &["eval", "shadow", "--scene", "city", "--size", "96x54"],
+        &["--shadow-res", "256", "--repeats", "1", "--json"][..],
+        &gl,
+    ]
+    .concat());
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
+    assert!(!v["results"].as_array().unwrap().is_empty(), "{v}");
+    run(&["eval", "aliasing", "--depths", "4"]);
+    match std::env::var_os("TEXMAP_ASSETS") {
+        Some(dir) => {
+            let model =
+                Path::new(&dir).join("khronos/NormalTangentTest/glTF/NormalTangentTest.gltf");
+            let model = model.to_str().unwrap();
+            run(&[
+                &["eval", "tangents", "--model", model, "--size", "128"][..],
+                &gl,
+            ]
+            .concat());
+        }
+        None => println!("skipped eval tangents on GL: TEXMAP_ASSETS not set"),
+    }
+    run(&[&["gallery", "--out", "g", "--size", "32x32"][..], &gl].concat());
+    let report = std::fs::read_to_string(d.path("g/report.md")).unwrap();
+    assert!(report.contains("(gl,"), "{report}");
 }

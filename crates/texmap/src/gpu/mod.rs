@@ -8,6 +8,7 @@
 
 pub mod objects;
 pub mod readback;
+pub mod require;
 pub mod timestamps;
 pub mod vertex;
 
