@@ -185,22 +185,51 @@ fn vulkan_and_gl_agree() {
     }
     // Shadows too.
     let city = BuiltinScene::City.build(&small_params());
-    for name in [
-        "basic", "pcf", "pssm+pcf", "vsm", "evsm", "pssm+vsm", "lispsm",
+    // Point lights (six cube faces) and six splits give layer counts that
+    // wgpu's GL backend would take for cube maps.
+    let [(_, point), _] = texmap::scene::builtin::city_punctual_lights();
+    for (name, splits, light) in [
+        ("basic", None, None),
+        ("pcf", None, None),
+        ("pssm+pcf", None, None),
+        ("vsm", None, None),
+        ("evsm", None, None),
+        ("pssm+vsm", None, None),
+        ("lispsm", None, None),
+        ("pssm", Some(6), None),
+        ("pcf", None, Some(point)),
+        ("vsm", None, Some(point)),
     ] {
         let shadow = texmap::shadow::ShadowTechnique::parse(name)
             .unwrap()
-            .map(|t| texmap::shadow::ShadowSettings {
-                // GL has no filterable 32-bit floats: compare like with like.
-                moment_precision: MomentPrecision::F16,
-                ..texmap::shadow::ShadowSettings::new(t)
+            .map(|mut t| {
+                if let (Some(n), Some(s)) = (splits, t.splits.as_mut()) {
+                    s.0 = n;
+                }
+                texmap::shadow::ShadowSettings {
+                    // GL has no filterable 32-bit floats: compare like with like.
+                    moment_precision: MomentPrecision::F16,
+                    ..texmap::shadow::ShadowSettings::new(t)
+                }
             });
+        let name = format!(
+            "{name}{}{}",
+            splits.map(|n| format!(" ({n} splits)")).unwrap_or_default(),
+            if light.is_some() {
+                " (point light)"
+            } else {
+                ""
+            }
+        );
         let draw = |ctx: &GpuContext| {
             let mut renderer = Renderer::new(ctx);
             let gpu = GpuScene::upload(ctx, &renderer, &city).unwrap();
             let mut s =
                 RenderSettings::new(SIZE, SIZE, SurfaceTechnique::FLAT, city.camera.unwrap());
-            s.lights = city.lights.clone();
+            s.lights = match light {
+                Some(l) => vec![l],
+                None => city.lights.clone(),
+            };
             s.shadow = shadow;
             renderer.render(ctx, &gpu, &s).unwrap().color
         };

@@ -91,22 +91,13 @@ pub fn run(a: GalleryArgs) -> Result<()> {
     }
     bar.finish_and_clear();
     let surface_rows = surface_eval(&ctx)?;
-    let shadows = if ctx.summary.backend == "gl" {
-        eprintln!("gallery: vsm and evsm are not supported on GL; skipping the shadow section");
-        None
-    } else {
-        Some(shadow_section(&ctx, &mut renderer, &a.out, (w, h))?)
-    };
+    let (shadow_html, shadow_md) = shadow_section(&ctx, &mut renderer, &a.out, (w, h))?;
     let mut html = index_html(&entries, &ctx.summary.to_string());
-    if let Some((shadow_html, _)) = &shadows {
-        html = html.replace("</body></html>", &format!("{shadow_html}</body></html>"));
-    }
+    html = html.replace("</body></html>", &format!("{shadow_html}</body></html>"));
     write_atomic(&a.out.join("index.html"), html.as_bytes())?;
     let mut report = report_md(&entries, &agreement, &ctx.summary.to_string(), (w, h));
     report.push_str(&surface_report(&surface_rows));
-    if let Some((_, shadow_md)) = &shadows {
-        report.push_str(shadow_md);
-    }
+    report.push_str(&shadow_md);
     write_atomic(&a.out.join("report.md"), report.as_bytes())?;
     eprintln!(
         "gallery: {} images in {:.1} s; open {}",

@@ -126,14 +126,20 @@ fn lookup_layout(ctx: &GpuContext) -> wgpu::BindGroupLayout {
         })
 }
 
-/// Layers to allocate for an array of `layers`: wgpu's GL backend guesses a
-/// texture's view dimension from its layer count and treats one layer as a
-/// plain 2D texture, so array textures get at least two layers there.
+/// Layers to allocate for an array of `layers`: wgpu's GL backend guesses
+/// a texture's view dimension from its shape, taking one layer for a plain
+/// 2D texture and a square texture with a multiple of six layers for a cube
+/// map (point lights' six faces, six splits), so array textures get at
+/// least two layers there and never a multiple of six.
 fn array_layers(ctx: &GpuContext, layers: u32) -> u32 {
-    if ctx.summary.backend == "gl" {
-        layers.max(2)
+    if ctx.summary.backend != "gl" {
+        return layers;
+    }
+    let l = layers.max(2);
+    if l % 6 == 0 {
+        l + 1
     } else {
-        layers
+        l
     }
 }
 
