@@ -395,117 +395,14 @@ impl Loader<'_> {
             None => Vec3::splat(DEFAULT_AMBIENT),
         };
         // Materials first: objects refer to them by name.
-        let mut materials = Vec::with_capacity(raw.material.len());
-        let mut by_name: HashMap<String, usize> = HashMap::new();
-        for (i, m) in raw.material.iter().enumerate() {
-            let at = format!("material {}", i + 1);
-            let mat = self.material(&at, m)?;
-            if by_name.insert(mat.name.clone(), i).is_some() {
-                return Err(self.err(
-                    &format!("{at} ('{}')", mat.name),
-                    format!("name '{}' is already used by another material", mat.name),
-                ));
-            }
-            materials.push(mat);
-        }
+        let (mut materials, by_name) = self.materials(&raw)?;
         if raw.object.is_empty() {
             return Err(Error::scene_file(
                 self.path,
                 "no [[object]]: a scene needs at least one object",
             ));
         }
-        let mut instances = Vec::new();
-        let mut default_material = None;
-        let mut meshes: HashMap<(u8, [u32; 3]), Arc<Mesh>> = HashMap::new();
-        let mut gltf: HashMap<PathBuf, Arc<Scene>> = HashMap::new();
-        for (i, o) in raw.object.iter().enumerate() {
-            let at = format!("object {}", i + 1);
-            let material =
-                match &o.material {
-                    Some(name) => Some(*by_name.get(name).ok_or_else(|| {
-                        self.err(&at, format!("material '{name}' is not defined"))
-                    })?),
-                    None => None,
-                };
-            let transform = self.transform(&at, o)?;
-            match primitive_kind(&o.mesh) {
-                Some(kind) => {
-                    let mesh = self.primitive(&at, kind, o.size.as_deref(), &mut meshes)?;
-                    let material = material.unwrap_or_else(|| {
-                        *default_material.get_or_insert_with(|| {
-                            materials.push(Material {
-                                name: "default".into(),
-                                ..Material::default()
-                            });
-                            materials.len() - 1
-                        })
-                    });
-                    instances.push(Instance {
-                        mesh,
-                        material,
-                        model_to_world: transform,
-                    });
-                }
-                None => {
-                    let ext = Path::new(&o.mesh)
-                        .extension()
-                        .and_then(|e| e.to_str())
-                        .map(|e| e.to_ascii_lowercase());
-                    if !matches!(ext.as_deref(), Some("gltf" | "glb")) {
-                        return Err(self.err(
-                            &at,
-                            format!(
-                                "mesh '{}' is not cube, plane, sphere nor a .gltf/.glb file",
-                                o.mesh
-                            ),
-                        ));
-                    }
-                    if o.size.is_some() {
-                        return Err(self.err(
-                            &at,
-                            "size applies to cube, plane and sphere; use scale for a glTF mesh",
-                        ));
-                    }
-                    let file = self.file(Path::new(&o.mesh));
-                    let imported = match gltf.get(&file) {
-                        Some(s) => s.clone(),
-                        None => {
-                            let s = Arc::new(
-                                super::gltf_import::load(&file)
-                                    .map_err(|e| self.err(&at, format!("mesh: {e}")))?,
-                            );
-                            gltf.insert(file, s.clone());
-                            s
-                        }
-                    };
-                    let offset = materials.len();
-                    if material.is_none() {
-                        materials.extend(imported.materials.iter().cloned());
-                    }
-                    for inst in &imported.instances {
-                        let model_to_world = transform * inst.model_to_world;
-                        let reach = inst.mesh.positions.iter().all(|p| {
-                            model_to_world
-                                .transform_point3(Vec3::from(*p))
-                                .abs()
-                                .max_element()
-                                <= MAX_WORLD
-                        });
-                        if !(model_to_world.is_finite() && reach) {
-                            return Err(self.err(
-                                &at,
-                                format!("placed, the glTF mesh reaches past {MAX_WORLD:e} from the origin"),
-                            ));
-                        }
-                        instances.push(Instance {
-                            mesh: inst.mesh.clone(),
-                            material: material.unwrap_or(offset + inst.material),
-                            model_to_world,
-                        });
-                    }
-                }
-            }
-        }
+        let instances = self.objects(&raw, &by_name, &mut materials)?;
         let mut scene = Scene {
             name: raw.name.clone().unwrap_or_else(|| {
                 self.path
@@ -524,6 +421,164 @@ impl Loader<'_> {
         if let Some(c) = &raw.camera {
             scene.camera = Some(self.camera(c, &bounds)?);
         }
+        self.lights(&raw, &mut scene)?;
+        for i in 0..scene.materials.len() {
+            if scene.materials[i].normal_texture.is_none()
+                && scene.materials[i].height_map.is_some()
+            {
+                let n = scene.bake_normal_map(i).map(Arc::new);
+                scene.materials[i].normal_texture = n;
+            }
+        }
+        Ok(scene)
+    }
+
+    /// Every `[[material]]`, and each one's index by name.
+    fn materials(&mut self, raw: &RawScene) -> Result<(Vec<Material>, HashMap<String, usize>)> {
+        let mut materials = Vec::with_capacity(raw.material.len());
+        let mut by_name: HashMap<String, usize> = HashMap::new();
+        for (i, m) in raw.material.iter().enumerate() {
+            let at = format!("material {}", i + 1);
+            let mat = self.material(&at, m)?;
+            if by_name.insert(mat.name.clone(), i).is_some() {
+                return Err(self.err(
+                    &format!("{at} ('{}')", mat.name),
+                    format!("name '{}' is already used by another material", mat.name),
+                ));
+            }
+            materials.push(mat);
+        }
+        Ok((materials, by_name))
+    }
+
+    /// Every `[[object]]`'s instances; glTF objects without a material bring
+    /// their own, and primitives without one share a default material.
+    fn objects(
+        &mut self,
+        raw: &RawScene,
+        by_name: &HashMap<String, usize>,
+        materials: &mut Vec<Material>,
+    ) -> Result<Vec<Instance>> {
+        let mut instances = Vec::new();
+        let mut default_material = None;
+        let mut meshes: HashMap<(u8, [u32; 3]), Arc<Mesh>> = HashMap::new();
+        let mut gltf: HashMap<PathBuf, Arc<Scene>> = HashMap::new();
+        for (i, o) in raw.object.iter().enumerate() {
+            let at = format!("object {}", i + 1);
+            let material =
+                match &o.material {
+                    Some(name) => Some(*by_name.get(name).ok_or_else(|| {
+                        self.err(&at, format!("material '{name}' is not defined"))
+                    })?),
+                    None => None,
+                };
+            let transform = self.transform(&at, o)?;
+            let Some(kind) = primitive_kind(&o.mesh) else {
+                self.gltf_object(
+                    &at,
+                    o,
+                    transform,
+                    material,
+                    &mut gltf,
+                    materials,
+                    &mut instances,
+                )?;
+                continue;
+            };
+            let mesh = self.primitive(&at, kind, o.size.as_deref(), &mut meshes)?;
+            let material = material.unwrap_or_else(|| {
+                *default_material.get_or_insert_with(|| {
+                    materials.push(Material {
+                        name: "default".into(),
+                        ..Material::default()
+                    });
+                    materials.len() - 1
+                })
+            });
+            instances.push(Instance {
+                mesh,
+                material,
+                model_to_world: transform,
+            });
+        }
+        Ok(instances)
+    }
+
+    /// A glTF object's instances, placed with the object's transform.
+    #[allow(clippy::too_many_arguments)]
+    fn gltf_object(
+        &mut self,
+        at: &str,
+        o: &RawObject,
+        transform: Mat4,
+        material: Option<usize>,
+        gltf: &mut HashMap<PathBuf, Arc<Scene>>,
+        materials: &mut Vec<Material>,
+        instances: &mut Vec<Instance>,
+    ) -> Result<()> {
+        let ext = Path::new(&o.mesh)
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(|e| e.to_ascii_lowercase());
+        if !matches!(ext.as_deref(), Some("gltf" | "glb")) {
+            return Err(self.err(
+                at,
+                format!(
+                    "mesh '{}' is not cube, plane, sphere nor a .gltf/.glb file",
+                    o.mesh
+                ),
+            ));
+        }
+        if o.size.is_some() {
+            return Err(self.err(
+                at,
+                "size applies to cube, plane and sphere; use scale for a glTF mesh",
+            ));
+        }
+        let file = self.file(Path::new(&o.mesh));
+        let imported = match gltf.get(&file) {
+            Some(s) => s.clone(),
+            None => {
+                let s = Arc::new(
+                    super::gltf_import::load(&file)
+                        .map_err(|e| self.err(at, format!("mesh: {e}")))?,
+                );
+                gltf.insert(file, s.clone());
+                s
+            }
+        };
+        let offset = materials.len();
+        if material.is_none() {
+            materials.extend(imported.materials.iter().cloned());
+        }
+        for inst in &imported.instances {
+            let model_to_world = transform * inst.model_to_world;
+            let reach = inst.mesh.positions.iter().all(|p| {
+                model_to_world
+                    .transform_point3(Vec3::from(*p))
+                    .abs()
+                    .max_element()
+                    <= MAX_WORLD
+            });
+            if !(model_to_world.is_finite() && reach) {
+                return Err(self.err(
+                    at,
+                    format!("placed, the glTF mesh reaches past {MAX_WORLD:e} from the origin"),
+                ));
+            }
+            instances.push(Instance {
+                mesh: inst.mesh.clone(),
+                material: material.unwrap_or(offset + inst.material),
+                model_to_world,
+            });
+        }
+        Ok(())
+    }
+
+    /// Every `[[light]]`, the first that casts shadows moved first (the
+    /// renderer shadows the first light).
+    fn lights(&mut self, raw: &RawScene, scene: &mut Scene) -> Result<()> {
+        let bounds = scene.bounds();
         let centre = if bounds.is_empty() {
             Vec3::ZERO
         } else {
@@ -548,15 +603,7 @@ impl Loader<'_> {
             scene.shadow_light = false;
         }
         scene.lights = lights.into_iter().map(|(l, _)| l).collect();
-        for i in 0..scene.materials.len() {
-            if scene.materials[i].normal_texture.is_none()
-                && scene.materials[i].height_map.is_some()
-            {
-                let n = scene.bake_normal_map(i).map(Arc::new);
-                scene.materials[i].normal_texture = n;
-            }
-        }
-        Ok(scene)
+        Ok(())
     }
 
     fn transform(&self, at: At, o: &RawObject) -> Result<Mat4> {
