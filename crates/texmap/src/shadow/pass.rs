@@ -136,7 +136,7 @@ fn array_layers(ctx: &GpuContext, layers: u32) -> u32 {
         return layers;
     }
     let l = layers.max(2);
-    if l % 6 == 0 {
+    if l.is_multiple_of(6) {
         l + 1
     } else {
         l
