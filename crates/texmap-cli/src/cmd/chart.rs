@@ -9,12 +9,10 @@ pub struct Series {
     pub points: Vec<[f32; 2]>,
 }
 
-const W: f32 = 640.0;
-const H: f32 = 400.0;
-const LEFT: f32 = 64.0;
-const RIGHT: f32 = 150.0;
-const TOP: f32 = 36.0;
-const BOTTOM: f32 = 48.0;
+/// The image's width and height.
+const SIZE: [f32; 2] = [640.0, 400.0];
+/// Margins around the plot: left, right, top, bottom.
+const MARGINS: [f32; 4] = [64.0, 150.0, 36.0, 48.0];
 const COLOURS: [&str; 8] = [
     "#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf",
 ];
@@ -22,6 +20,8 @@ const COLOURS: [&str; 8] = [
 /// A chart with logarithmic x and y axes (decades marked) of every series'
 /// positive points; non-positive or non-finite points are left out.
 pub fn log_log(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> String {
+    let [w, h] = SIZE;
+    let [left, right, top, bottom] = MARGINS;
     let pts = || {
         series
             .iter()
@@ -39,32 +39,32 @@ pub fn log_log(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> 
         }
     };
     let ((x0, x1), (y0, y1)) = (range(0), range(1));
-    let px = |x: f32| LEFT + (x.log10() - x0) / (x1 - x0) * (W - LEFT - RIGHT);
-    let py = |y: f32| H - BOTTOM - (y.log10() - y0) / (y1 - y0) * (H - TOP - BOTTOM);
+    let px = |x: f32| left + (x.log10() - x0) / (x1 - x0) * (w - left - right);
+    let py = |y: f32| h - bottom - (y.log10() - y0) / (y1 - y0) * (h - top - bottom);
     let mut svg = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{W}\" height=\"{H}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{}\" y=\"20\" text-anchor=\"middle\" font-size=\"14\">{}</text>\n",
-        (LEFT + W - RIGHT) / 2.0,
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{}\" y=\"20\" text-anchor=\"middle\" font-size=\"14\">{}</text>\n",
+        (left + w - right) / 2.0,
         escape(title)
     );
     for d in x0 as i32..=x1 as i32 {
         let x = format!("{:.1}", px(10f32.powi(d)));
-        let line = [&x as &dyn Display, &TOP, &x, &(H - BOTTOM)];
-        grid_line(&mut svg, line, [&x, &(H - BOTTOM + 16.0)], "middle", d);
+        let line = [&x as &dyn Display, &top, &x, &(h - bottom)];
+        grid_line(&mut svg, line, [&x, &(h - bottom + 16.0)], "middle", d);
     }
     for d in y0 as i32..=y1 as i32 {
         let y = py(10f32.powi(d));
         let (at, label_at) = (format!("{y:.1}"), format!("{:.1}", y + 4.0));
-        let line = [&LEFT as &dyn Display, &at, &(W - RIGHT), &at];
-        grid_line(&mut svg, line, [&(LEFT - 6.0), &label_at], "end", d);
+        let line = [&left as &dyn Display, &at, &(w - right), &at];
+        grid_line(&mut svg, line, [&(left - 6.0), &label_at], "end", d);
     }
     let _ = writeln!(
         svg,
         "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n<text x=\"16\" y=\"{}\" text-anchor=\"middle\" transform=\"rotate(-90 16 {})\">{}</text>",
-        (LEFT + W - RIGHT) / 2.0,
-        H - 10.0,
+        (left + w - right) / 2.0,
+        h - 10.0,
         escape(x_label),
-        (TOP + H - BOTTOM) / 2.0,
-        (TOP + H - BOTTOM) / 2.0,
+        (top + h - bottom) / 2.0,
+        (top + h - bottom) / 2.0,
         escape(y_label)
     );
     for (i, s) in series.iter().enumerate() {
@@ -79,8 +79,8 @@ pub fn log_log(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> 
             svg,
             "<polyline fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\" points=\"{}\"/>\n<text x=\"{}\" y=\"{}\" fill=\"{colour}\">{}</text>",
             line.join(" "),
-            W - RIGHT + 10.0,
-            TOP + 16.0 * (i as f32 + 1.0),
+            w - right + 10.0,
+            top + 16.0 * (i as f32 + 1.0),
             escape(&s.name)
         );
     }

@@ -1,4 +1,18 @@
 use super::groups::{CameraArgs, LightArgs, SceneArgs, ShadowResArgs};
+
+/// What both shadow evaluations look at: the scene, its lights, the view
+/// and the texel budget.
+#[derive(clap::Args, Debug)]
+pub struct ShadowSetupArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    #[command(flatten)]
+    pub lights: LightArgs,
+    #[command(flatten)]
+    pub view: CameraArgs,
+    #[command(flatten)]
+    pub res: ShadowResArgs,
+}
 use super::GpuArgs;
 use anyhow::{Context, Result};
 use glam::Vec3;
@@ -20,13 +34,7 @@ pub enum EvalCommand {
 #[derive(clap::Args, Debug)]
 pub struct AliasingArgs {
     #[command(flatten)]
-    pub scene: SceneArgs,
-    #[command(flatten)]
-    pub lights: LightArgs,
-    #[command(flatten)]
-    pub view: CameraArgs,
-    #[command(flatten)]
-    pub res: ShadowResArgs,
+    pub setup: ShadowSetupArgs,
     /// Shadow techniques, comma-separated (default: basic, pssm, lispsm,
     /// pssm+lispsm).
     #[arg(long)]
@@ -42,13 +50,7 @@ pub struct AliasingArgs {
 #[derive(clap::Args, Debug)]
 pub struct ShadowEvalArgs {
     #[command(flatten)]
-    pub scene: SceneArgs,
-    #[command(flatten)]
-    pub lights: LightArgs,
-    #[command(flatten)]
-    pub view: CameraArgs,
-    #[command(flatten)]
-    pub res: ShadowResArgs,
+    pub setup: ShadowSetupArgs,
     /// Timed frames per technique (the median is reported).
     #[arg(long, default_value_t = 3)]
     pub repeats: u32,
@@ -97,15 +99,15 @@ pub fn default_shadow_scenes(params: &texmap::scene::BuiltinParams) -> Result<Ve
 
 fn run_shadow(a: ShadowEvalArgs) -> Result<()> {
     use texmap::eval::shadow::{evaluate, ShadowEval};
-    let budget = a.res.resolution()?;
-    let scenes = match &a.scene.scene {
-        Some(_) => vec![(a.scene.load()?, None, None)],
-        None => default_shadow_scenes(&a.scene.params())?,
+    let budget = a.setup.res.resolution()?;
+    let scenes = match &a.setup.scene.scene {
+        Some(_) => vec![(a.setup.scene.load()?, None, None)],
+        None => default_shadow_scenes(&a.setup.scene.params())?,
     };
     let ctx = crate::args::open_gpu(a.gpu.backend)?;
     let settings = ShadowEval {
-        width: a.view.size.0,
-        height: a.view.size.1,
+        width: a.setup.view.size.0,
+        height: a.setup.view.size.1,
         budget,
         repeats: a.repeats,
         moment_precision: a.moments.parse()?,
@@ -114,8 +116,8 @@ fn run_shadow(a: ShadowEvalArgs) -> Result<()> {
     };
     let mut rows = Vec::new();
     for (scene, cam, sun) in scenes {
-        let camera = a.view.camera_or(&scene, cam);
-        let light = a.lights.sun(&scene, sun);
+        let camera = a.setup.view.camera_or(&scene, cam);
+        let light = a.setup.lights.sun(&scene, sun);
         let progress = |m: &str| eprintln!("{}: {m}", scene.name);
         match (a.sun_azimuths, light) {
             (Some(count), texmap::scene::Light::Directional { direction, .. }) => {
@@ -392,9 +394,9 @@ pub fn run(c: EvalCommand) -> Result<()> {
 fn run_aliasing(a: AliasingArgs) -> Result<()> {
     use texmap::eval::aliasing::{evaluate, AliasingEval};
     let mut settings = AliasingEval {
-        width: a.view.size.0,
-        height: a.view.size.1,
-        budget: a.res.resolution()?,
+        width: a.setup.view.size.0,
+        height: a.setup.view.size.1,
+        budget: a.setup.res.resolution()?,
         depths: a.depths,
         ..AliasingEval::default()
     };
@@ -408,7 +410,7 @@ fn run_aliasing(a: AliasingArgs) -> Result<()> {
             })
             .collect::<std::result::Result<_, _>>()?;
     }
-    if a.lights.punctual() {
+    if a.setup.lights.punctual() {
         if let Some(t) = settings
             .techniques
             .iter()
@@ -420,9 +422,9 @@ fn run_aliasing(a: AliasingArgs) -> Result<()> {
             );
         }
     }
-    let scene = a.scene.load_or(DEFAULT_SHADOW_SCENE)?;
-    let camera = a.view.camera(&scene);
-    let light = a.lights.sun(&scene, None);
+    let scene = a.setup.scene.load_or(DEFAULT_SHADOW_SCENE)?;
+    let camera = a.setup.view.camera(&scene);
+    let light = a.setup.lights.sun(&scene, None);
     eprintln!(
         "{}: aliasing of {} techniques",
         scene.name,

@@ -152,7 +152,11 @@ impl BuiltinScene {
             BuiltinScene::ShapesGeometry => shapes_geometry(size, height_scale),
             BuiltinScene::City => city(size, params),
             BuiltinScene::Sphere => brick_object(
-                procedural::uv_sphere(SPHERE_RADIUS, 128, 64),
+                procedural::uv_sphere(
+                    SPHERE_RADIUS,
+                    procedural::SPHERE_SEGMENTS,
+                    procedural::SPHERE_RINGS,
+                ),
                 SPHERE_UV_REPEAT,
                 TAU * SPHERE_RADIUS / SPHERE_UV_REPEAT.x,
                 size,
@@ -596,10 +600,11 @@ fn city(size: u32, params: &BuiltinParams) -> Scene {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn small() -> BuiltinParams {
+    /// Small textures, for fast tests (also used by `overrides`' tests).
+    pub(crate) fn small() -> BuiltinParams {
         BuiltinParams {
             texture_size: 64,
             ..BuiltinParams::default()

@@ -150,14 +150,9 @@ impl Scene {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::{BuiltinParams, BuiltinScene};
+    use crate::scene::BuiltinScene;
 
-    fn small() -> BuiltinParams {
-        BuiltinParams {
-            texture_size: 64,
-            ..BuiltinParams::default()
-        }
-    }
+    use crate::scene::builtin::tests::small;
 
     /// The wall's quad is 2 m per UV unit, and baking its height map here
     /// gives the normal map the built-in scene baked.

@@ -214,6 +214,10 @@ pub fn displaced_grid(heights: &HeightMap, width: f32, height: f32, scale: f32) 
     m
 }
 
+/// Segments and rings of the `sphere` scene and the scene files' sphere.
+pub const SPHERE_SEGMENTS: u32 = 128;
+pub const SPHERE_RINGS: u32 = 64;
+
 /// A UV sphere of `radius` centred at the origin: `segments` around the Y
 /// axis, `rings` from the north pole (+Y, v = 0) to the south pole (v = 1).
 /// The u seam (duplicated vertices) is at the back (−Z); u = 0.5 faces +Z.
