@@ -140,6 +140,37 @@ fn check_shadows(source: &HeightSource) {
     assert!(p >= 95.0, "{}: pom agrees on {p:.2}% < 95%", source.name);
 }
 
+/// Relief's hard shadow starts on the surface whatever the step counts:
+/// without a binary search, and under the tatarchuk2006 preset (which sets
+/// only the linear search's counts).
+#[test]
+fn relief_shadows_hold_without_a_binary_search() {
+    let wall = builtin_sources()
+        .into_iter()
+        .find(|s| s.name == "wall")
+        .unwrap();
+    let mut unrefined = Candidate::new(SurfaceTechnique::RELIEF, None);
+    unrefined.params.binary_steps = 0;
+    let tatarchuk = Candidate::new(SurfaceTechnique::RELIEF, Some(Preset::Tatarchuk2006));
+    let Some(rows) = run(&wall, &[60.0], vec![unrefined, tatarchuk]) else {
+        return;
+    };
+    let plain = rows.iter().find(|r| r.preset.is_none()).unwrap();
+    let preset = rows.iter().find(|r| r.preset.is_some()).unwrap();
+    let a = plain.shadow_agreement_pct.unwrap();
+    assert!(
+        a >= 90.0,
+        "relief without binary steps agrees on {a:.2}% < 90%"
+    );
+    let b = preset.shadow_agreement_pct.unwrap();
+    assert!(b >= 97.0, "relief@tatarchuk2006 agrees on {b:.2}% < 97%");
+    assert!(
+        preset.p95_uv_error_texels <= 1.0,
+        "relief@tatarchuk2006 p95 {:.2} texels",
+        preset.p95_uv_error_texels
+    );
+}
+
 #[test]
 fn self_shadows_agree_with_the_exact_reference() {
     for s in builtin_sources() {

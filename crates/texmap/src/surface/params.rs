@@ -178,7 +178,9 @@ impl SurfaceParams {
 pub enum Preset {
     /// Policarpo et al. 2005: up to 32 linear steps plus 8 binary steps.
     Policarpo2005,
-    /// Tatarchuk 2006 (the DirectX SDK sample): 8 to 50 samples.
+    /// Tatarchuk 2006 (the DirectX SDK sample): 8 to 50 samples. POM has
+    /// no binary search, so the preset leaves `binary_steps` at its
+    /// default (relief keeps its refinement under it).
     Tatarchuk2006,
     /// Bevy's material defaults: 16 layers, relief with 5 binary steps.
     Bevy,
@@ -196,7 +198,8 @@ impl Preset {
         }
     }
 
-    /// The parameters of this preset.
+    /// The parameters of this preset: the defaults with the values the
+    /// source publishes, and only those.
     pub fn params(self) -> SurfaceParams {
         let d = SurfaceParams::default();
         match self {
@@ -209,7 +212,6 @@ impl Preset {
             Preset::Tatarchuk2006 => SurfaceParams {
                 min_steps: 8,
                 max_steps: 50,
-                binary_steps: 0,
                 ..d
             },
             Preset::Bevy => SurfaceParams {
@@ -247,7 +249,9 @@ mod tests {
         let p = Preset::Policarpo2005.params();
         assert_eq!((p.max_steps, p.binary_steps), (32, 8));
         let t = Preset::Tatarchuk2006.params();
-        assert_eq!((t.min_steps, t.max_steps, t.binary_steps), (8, 50, 0));
+        assert_eq!((t.min_steps, t.max_steps), (8, 50));
+        // Tatarchuk publishes no binary search: relief keeps its default.
+        assert_eq!(t.binary_steps, SurfaceParams::default().binary_steps);
         let b = Preset::Bevy.params();
         assert_eq!((b.max_steps, b.binary_steps), (16, 5));
         for p in Preset::ALL {

@@ -34,10 +34,17 @@ fn surface_relief(s: SurfaceInput) -> SurfaceOutput {
             }
         }
     }
-    let d = select(hi, 0.5 * (lo + hi), m.hit && hi > lo && frame.surface.binary_steps > 0u);
+    let refined = m.hit && hi > lo && frame.surface.binary_steps > 0u;
+    let d = select(hi, 0.5 * (lo + hi), refined);
     var out = displaced(s, s.uv + uv_per_d * d, d);
     if faces_light(s) {
-        out.self_shadow = relief_hard_shadow(s, out.uv, d);
+        // The shadow ray starts on the surface: without a refinement the
+        // hit lies up to one linear step below it, and would shadow itself.
+        var start = d;
+        if !refined {
+            start = min(d, depth_at(out.uv, s.height_lod));
+        }
+        out.self_shadow = relief_hard_shadow(s, out.uv, start);
     }
     return out;
 }
