@@ -26,6 +26,24 @@ fn settings(scene: &Scene, technique: SurfaceTechnique) -> RenderSettings {
     s
 }
 
+/// A texture the test owns, as a window's swapchain image would be.
+fn caller_texture(ctx: &GpuContext, format: wgpu::TextureFormat) -> wgpu::Texture {
+    ctx.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("caller's target"),
+        size: wgpu::Extent3d {
+            width: SIZE,
+            height: SIZE,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    })
+}
+
 /// Reads an 8-bit, four-channel texture back, as the test's own code.
 fn read_bgra(ctx: &GpuContext, texture: &wgpu::Texture) -> Vec<[u8; 4]> {
     let bytes = texmap::gpu::readback::read_texture(ctx, texture, 4).unwrap();
@@ -54,20 +72,7 @@ fn renders_into_a_caller_owned_bgra8_unorm_texture() {
     let gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();
     let s = settings(&scene, SurfaceTechnique::POM);
     let format = wgpu::TextureFormat::Bgra8Unorm;
-    let texture = ctx.device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("caller's target"),
-        size: wgpu::Extent3d {
-            width: SIZE,
-            height: SIZE,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
+    let texture = caller_texture(ctx, format);
     let view = texture.create_view(&Default::default());
     renderer.prepare(ctx, &gpu, &s, format).unwrap();
     let mut enc = ctx.device.create_command_encoder(&Default::default());
@@ -105,20 +110,7 @@ fn encode_without_prepare_is_refused() {
     let gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();
     let s = settings(&scene, SurfaceTechnique::FLAT);
     let format = wgpu::TextureFormat::Rgba8Unorm;
-    let texture = ctx.device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("unprepared target"),
-        size: wgpu::Extent3d {
-            width: SIZE,
-            height: SIZE,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-        view_formats: &[],
-    });
+    let texture = caller_texture(ctx, format);
     let view = texture.create_view(&Default::default());
     let mut enc = ctx.device.create_command_encoder(&Default::default());
     let err = renderer

@@ -15,7 +15,8 @@ pub struct SurfaceArgs {
     values: Vec<(&'static Param, ParamValue)>,
 }
 
-/// The flag's id and name, kept for the process (clap wants 'static ids).
+/// The flag's id and name, kept for the process (clap wants 'static ids
+/// when the command is built; lookups take any &str).
 fn flag_name(p: &Param) -> &'static str {
     Box::leak(p.flag().into_boxed_str())
 }
@@ -72,7 +73,8 @@ impl clap::FromArgMatches for SurfaceArgs {
             self.preset = Some(p.clone());
         }
         for p in SurfaceTechnique::all_params() {
-            let id = flag_name(p);
+            let flag = p.flag();
+            let id = flag.as_str();
             let value = match (p.kind, p.default_value()) {
                 (ParamKind::Bool, ParamValue::Bool(d)) => {
                     m.get_flag(id).then_some(ParamValue::Bool(!d))

@@ -31,9 +31,7 @@ const NORMALS_AUX_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float
 const MAX_LIGHTS: usize = 4;
 const OBJECT_STRIDE: u64 = 256;
 
-/// The first material binding of a technique's baked maps (see
-/// [`crate::surface::Needs::baked_maps`]).
-pub const FIRST_BAKED_BINDING: u32 = 5;
+pub use crate::surface::FIRST_BAKED_BINDING;
 
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]

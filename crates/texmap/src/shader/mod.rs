@@ -125,7 +125,8 @@ pub fn builtin(composed: Result<Composed>) -> Composed {
 
 /// The values of the u32 constants `names` of the shared module `module`,
 /// as naga reads them (for tests that check Rust mirrors of them).
-pub fn shared_u32_constants(module: &str, names: &[&str]) -> Result<Vec<Option<u32>>> {
+#[cfg(test)]
+pub(crate) fn shared_u32_constants(module: &str, names: &[&str]) -> Result<Vec<Option<u32>>> {
     let probe = format!(
         "#import {module}::{{{}}}\n@compute @workgroup_size(1)\nfn probe() {{\n    var v = array<u32, {}>({});\n    v[0] = v[1];\n}}\n",
         names.join(", "),

@@ -46,6 +46,11 @@ pub struct BakedMap {
     pub doc: &'static str,
 }
 
+/// The first material binding (group 2) of a technique's baked maps, in
+/// the order of [`Needs::baked_maps`]; bindings 0 to 4 are the material's
+/// uniform, base colour, normal and height maps and sampler.
+pub const FIRST_BAKED_BINDING: u32 = 5;
+
 /// Per-vertex data a technique reads. Every pass uses one vertex layout
 /// (`render::vertex`), so every mesh carries all of them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -32,6 +32,7 @@ mod steep;
 
 pub use descriptor::{
     BakedMap, MapUse, Needs, Param, ParamKind, ParamValue, SurfaceDescriptor, VertexAttribute,
+    FIRST_BAKED_BINDING,
 };
 pub use params::{Preset, SurfaceParams};
 
@@ -238,7 +239,7 @@ pub fn compose_variant(variant: ShaderVariant) -> Result<crate::shader::Composed
     for (i, map) in d.needs.baked_maps.iter().enumerate() {
         src.push_str(&format!(
             "\n@group(2) @binding({}) var {}_tex: texture_2d<f32>;",
-            crate::render::FIRST_BAKED_BINDING + i as u32,
+            FIRST_BAKED_BINDING + i as u32,
             map.name
         ));
     }
