@@ -66,9 +66,9 @@ pub fn parse_camera(s: &str) -> Result<(Vec3, Vec3), String> {
 }
 
 /// Intensity of the point and spot lights the command line makes: the
-/// irradiance of the default sun (2.5) at a twelfth of their range.
+/// irradiance of the default sun at a twelfth of their range.
 fn punctual_intensity(range: f32) -> f32 {
-    2.5 * (range / 12.0).powi(2)
+    texmap::scene::light::DEFAULT_SUN_INTENSITY * (range / 12.0).powi(2)
 }
 
 fn parse_range(s: Option<&str>, whole: &str) -> Result<f32, String> {
@@ -191,7 +191,7 @@ pub fn load_scene(spec: &str, params: &BuiltinParams) -> Result<Scene> {
 pub fn pick_camera(scene: &Scene, flag: Option<(Vec3, Vec3)>, aspect: f32) -> Camera {
     match flag {
         Some((eye, target)) => {
-            let base = scene.camera.unwrap_or_else(|| scene.framing_camera(aspect));
+            let base = scene.opening_camera(aspect);
             let dist = (target - eye).length();
             let b = scene.bounds();
             let far = if b.is_empty() {
@@ -205,7 +205,7 @@ pub fn pick_camera(scene: &Scene, flag: Option<(Vec3, Vec3)>, aspect: f32) -> Ca
             }
             .with_depth_range(base.near.min(dist * 0.05).max(1e-3), far)
         }
-        None => scene.camera.unwrap_or_else(|| scene.framing_camera(aspect)),
+        None => scene.opening_camera(aspect),
     }
 }
 

@@ -1347,6 +1347,92 @@ fn info_json_is_one_object() {
     assert!(techniques.as_array().is_some_and(|t| !t.is_empty()), "{v}");
 }
 
+/// Shadow rows of `eval shadow … --json`.
+fn shadow_rows(d: &TempDir, extra: &[&str]) -> (Vec<serde_json::Value>, String) {
+    let mut a = vec!["eval", "shadow", "--repeats", "1", "--json"];
+    a.extend_from_slice(extra);
+    let o = texmap(&d.0, &a);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
+    (
+        v["results"].as_array().expect("results").clone(),
+        text(&o.stderr),
+    )
+}
+
+#[test]
+fn eval_shadow_flags_views_that_measure_nothing() {
+    if !have_gpu("eval shadow vacuous views") {
+        return;
+    }
+    let d = TempDir::new("vacuous");
+    // A lone sphere shadows none of the pixels facing its sun.
+    let (rows, stderr) = shadow_rows(&d, &["--scene", "sphere", "--size", "96x54"]);
+    assert!(rows.iter().all(|r| r["vacuous"] == true), "{rows:?}");
+    let warnings: Vec<&str> = stderr
+        .lines()
+        .filter(|l| l.starts_with("warning:"))
+        .collect();
+    assert_eq!(warnings.len(), 1, "{stderr}");
+    assert!(
+        warnings[0].contains("--camera") && warnings[0].contains("--light"),
+        "{stderr}"
+    );
+    let o = texmap(
+        &d.0,
+        &[
+            "eval",
+            "shadow",
+            "--scene",
+            "sphere",
+            "--size",
+            "96x54",
+            "--repeats",
+            "1",
+        ],
+    );
+    let table = text(&o.stdout);
+    let basic = table
+        .lines()
+        .find(|l| l.starts_with("| sphere | basic |"))
+        .expect("basic row");
+    assert_eq!(basic.matches("| — ").count(), 4, "{table}");
+    // City's default view is not vacuous, and says nothing.
+    let (rows, stderr) = shadow_rows(
+        &d,
+        &["--scene", "city", "--size", "96x54", "--shadow-res", "256"],
+    );
+    assert!(rows.iter().all(|r| r["vacuous"] == false), "{rows:?}");
+    assert!(!stderr.contains("warning:"), "{stderr}");
+}
+
+#[test]
+fn eval_shadow_default_views_are_never_vacuous() {
+    if !have_gpu("eval shadow default views") {
+        return;
+    }
+    let d = TempDir::new("default-views");
+    let (rows, stderr) = shadow_rows(&d, &[]);
+    assert!(!stderr.contains("warning:"), "{stderr}");
+    for r in &rows {
+        let shadowed = r["reference_shadowed_pct"].as_f64().unwrap();
+        assert_eq!(r["vacuous"], false, "{r}");
+        // The truck town's view is held to 10% of either, as city is.
+        assert!((10.0..=90.0).contains(&shadowed), "{r}");
+    }
+    let town = rows
+        .iter()
+        .filter(|r| r["scene"] == "town_model_jpg")
+        .count();
+    match std::env::var_os("TEXMAP_ASSETS") {
+        Some(_) => assert!(
+            town > 0,
+            "the truck town is a default scene with TEXMAP_ASSETS"
+        ),
+        None => println!("truck town left out: TEXMAP_ASSETS not set"),
+    }
+}
+
 #[test]
 fn eval_shadow_sun_sweep_tags_rows_with_their_azimuth() {
     if !have_gpu("eval shadow --sun-azimuths") {
@@ -1494,6 +1580,15 @@ fn gallery_writes_every_scene_and_technique() {
     let html = std::fs::read_to_string(g.join("index.html")).unwrap();
     let report = std::fs::read_to_string(g.join("report.md")).unwrap();
     assert!(report.starts_with("# texmap gallery report"), "{report}");
+    // No shadow row it prints is vacuous (a dash in place of its scores).
+    assert!(!report.contains("| — |"), "a vacuous row in the report");
+    assert!(!text(&o.stderr).contains("vacuous"), "{}", text(&o.stderr));
+    if std::env::var_os("TEXMAP_ASSETS").is_some() {
+        assert!(
+            report.contains("| town_model_jpg | pssm |"),
+            "the truck town's shadow rows"
+        );
+    }
     let mut want = vec!["index.html".to_string(), "report.md".to_string()];
     // One PNG per scene and surface technique, each shown in the index.
     for s in &scenes {

@@ -81,6 +81,10 @@ type ShadowCase = (texmap::scene::Scene, Option<(Vec3, Vec3)>, Option<Vec3>);
 /// (the first of [`default_shadow_scenes`]).
 pub const DEFAULT_SHADOW_SCENE: &str = "city";
 
+/// The truck town's scored view (eye, target) and sun direction.
+pub const TRUCK_TOWN_VIEW: (Vec3, Vec3) = (Vec3::new(-70.0, 20.0, 30.0), Vec3::new(10.0, 4.0, 0.0));
+pub const TRUCK_TOWN_SUN: Vec3 = Vec3::new(-0.8, -0.35, 0.5);
+
 /// The scenes `eval shadow` runs on by default, with their cameras and suns.
 pub fn default_shadow_scenes(params: &texmap::scene::BuiltinParams) -> Result<Vec<ShadowCase>> {
     let mut v = vec![(texmap::scene::BuiltinScene::City.build(params), None, None)];
@@ -88,9 +92,12 @@ pub fn default_shadow_scenes(params: &texmap::scene::BuiltinParams) -> Result<Ve
         let path = std::path::Path::new(&dir).join("godot-truck-town/model/town_model_jpg.gltf");
         if path.exists() {
             let scene = texmap::scene::gltf_import::load(&path)?;
-            // Upstream's sun (SOURCE.md) and a view over the town centre.
-            let sun = Vec3::new(0.497, -0.819, 0.287);
-            let camera = (Vec3::new(-60.0, 18.0, -60.0), Vec3::new(20.0, 2.0, 20.0));
+            // A low sun (20° up, from +X and −Z) and a view from
+            // 20 m up at the west edge across the houses and hills, where
+            // shadows are long and splits and warps matter. Upstream's sun
+            // (SOURCE.md), 55° up, leaves 2% of this view in shadow.
+            let sun = TRUCK_TOWN_SUN;
+            let camera = TRUCK_TOWN_VIEW;
             v.push((scene, Some(camera), Some(sun)));
         }
     }
@@ -131,6 +138,7 @@ fn run_shadow(a: ShadowEvalArgs) -> Result<()> {
             _ => rows.extend(evaluate(&ctx, &scene, camera, light, &settings, progress)?),
         }
     }
+    warn_vacuous(&rows);
     if a.json {
         super::print_json(&ctx.summary, serde_json::to_value(&rows)?);
     } else {
@@ -142,7 +150,8 @@ fn run_shadow(a: ShadowEvalArgs) -> Result<()> {
     Ok(())
 }
 
-/// The rows as a Markdown table (with a sun azimuth column for a sweep).
+/// The rows as a Markdown table (with a sun azimuth column for a sweep). A
+/// vacuous row shows a dash for each score.
 pub fn shadow_table(rows: &[texmap::eval::shadow::ShadowRow]) -> String {
     let sweep = rows.iter().any(|r| r.sun_azimuth_deg.is_some());
     let (head, rule) = if sweep {
@@ -150,28 +159,59 @@ pub fn shadow_table(rows: &[texmap::eval::shadow::ShadowRow]) -> String {
     } else {
         ("", "")
     };
-    let mut t = format!("{head}| scene | technique | texels | misclassified % | false lit % | false shadow % | umbra bleeding % | GPU ms |\n{rule}|---|---|---|---|---|---|---|---|\n");
+    let mut t = format!("{head}| scene | technique | texels | reference shadowed % | misclassified % | false lit % | false shadow % | umbra bleeding % | GPU ms |\n{rule}|---|---|---|---|---|---|---|---|---|\n");
     for r in rows {
         if sweep {
             t.push_str(&format!("| {}° ", r.sun_azimuth_deg.unwrap_or(f32::NAN)));
         }
+        let scores = [
+            r.misclassified_pct,
+            r.false_lit_pct,
+            r.false_shadow_pct,
+            r.umbra_bleeding_pct,
+        ]
+        .map(|v| {
+            if r.vacuous {
+                "—".to_string()
+            } else {
+                format!("{v:.2}")
+            }
+        })
+        .join(" | ");
         t.push_str(&format!(
-            "| {} | {} | {} ({}x {}²) | {:.2} | {:.2} | {:.2} | {:.2} | {} |\n",
+            "| {} | {} | {} ({}x {}²) | {:.1} | {scores} | {} |\n",
             r.scene,
             r.technique,
             r.texels,
             r.layers,
             r.resolution,
-            r.misclassified_pct,
-            r.false_lit_pct,
-            r.false_shadow_pct,
-            r.umbra_bleeding_pct,
+            r.reference_shadowed_pct,
             r.gpu_ms
                 .map(|v| format!("{v:.2}"))
                 .unwrap_or_else(|| "-".into()),
         ));
     }
     t
+}
+
+/// One stderr line per scene with vacuous views: how many, and what to try.
+pub fn warn_vacuous(rows: &[texmap::eval::shadow::ShadowRow]) {
+    let mut scenes: Vec<&str> = rows.iter().map(|r| r.scene.as_str()).collect();
+    scenes.dedup();
+    for scene in scenes {
+        let of: Vec<_> = rows.iter().filter(|r| r.scene == scene).collect();
+        let Some(first) = of.iter().find(|r| r.vacuous) else {
+            continue;
+        };
+        let views = of.iter().filter(|r| r.vacuous).count();
+        eprintln!(
+            "warning: {scene}: {views} of {} rows are vacuous (the reference has {:.1}% of receiver pixels in shadow, {:.1}% lit; under {}% of either measures nothing): pick a view with --camera EX,EY,EZ:TX,TY,TZ or a sun with --light DX,DY,DZ",
+            of.len(),
+            first.reference_shadowed_pct,
+            100.0 - first.reference_shadowed_pct,
+            texmap::eval::shadow::VACUOUS_PCT,
+        );
+    }
 }
 
 /// Each scene and technique's mean misclassification over a sun sweep, and
@@ -196,7 +236,13 @@ pub fn mean_table(rows: &[texmap::eval::shadow::ShadowRow]) -> String {
             .iter()
             .filter(|x| x.technique == r.technique)
             .count();
-        let mean = mean_misclassified(&of_scene, &r.technique).unwrap_or(f64::NAN);
+        let Some(mean) = mean_misclassified(&of_scene, &r.technique) else {
+            t.push_str(&format!(
+                "| {} | {} | {suns} | — | — |\n",
+                r.scene, r.technique
+            ));
+            continue;
+        };
         let ratio = mean_misclassified(&of_scene, "basic")
             .map(|b| format!("{:.3}", mean / b.max(1e-9)))
             .unwrap_or_else(|| "-".into());

@@ -57,9 +57,7 @@ pub fn run(a: GalleryArgs) -> Result<()> {
         bar.set_message(format!("building {}", scene_kind.name()));
         let scene = scene_kind.build(&params);
         let gpu_scene = GpuScene::upload(&ctx, &renderer, &scene)?;
-        let camera = scene
-            .camera
-            .unwrap_or_else(|| scene.framing_camera(w as f32 / h as f32));
+        let camera = scene.opening_camera(w as f32 / h as f32);
         let mut images = Vec::new();
         for &technique in SurfaceTechnique::ALL {
             bar.set_message(format!("{} / {}", scene_kind.name(), technique.name()));
@@ -428,8 +426,28 @@ fn shadow_section(
         &settings,
         |_| {},
     )?;
-    let mut md = String::from("\n## Shadow techniques against ray-traced shadows\n\n`texmap eval shadow --scene city` (sun at 30°, camera near the ground, 960x540). Every technique has the same texel budget; the reference casts a ray per pixel through a BVH of the scene's triangles. Misclassified: hard visibility (thresholded at 0.5) against the reference, over pixels facing the sun.\n\n");
-    md.push_str(&super::eval::shadow_table(&rows));
+    let mut md = String::from("\n## Shadow techniques against ray-traced shadows\n\n`texmap eval shadow` (city: sun at 30°, camera near the ground; with TEXMAP_ASSETS also the truck town, sun at 20°, a view across its houses; 960x540). Every technique has the same texel budget; the reference casts a ray per pixel through a BVH of the scene's triangles. Misclassified: hard visibility (thresholded at 0.5) against the reference, over pixels facing the sun.\n\n");
+    let mut table_rows = rows.clone();
+    for (scene, view, sun) in super::eval::default_shadow_scenes(&BuiltinParams::default())?
+        .into_iter()
+        .skip(1)
+    {
+        let camera =
+            crate::args::pick_camera(&scene, view, settings.width as f32 / settings.height as f32);
+        let light = sun
+            .map(|d| Light::sun(d, super::groups::SUN_INTENSITY))
+            .unwrap_or_else(|| super::groups::scene_sun(&scene));
+        table_rows.extend(shadow_eval::evaluate(
+            ctx,
+            &scene,
+            camera,
+            light,
+            &settings,
+            |_| {},
+        )?);
+    }
+    super::eval::warn_vacuous(&table_rows);
+    md.push_str(&super::eval::shadow_table(&table_rows));
     let sweep = sun_sweep_md(ctx, &city, &settings, &mut md)?;
     md.push_str(&aliasing_chart(&city, out, &mut html)?);
     md.push_str(&punctual_md(ctx, &city, &settings)?);

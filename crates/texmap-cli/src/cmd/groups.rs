@@ -6,10 +6,8 @@ use anyhow::Result;
 use glam::Vec3;
 use texmap::scene::{BuiltinParams, Camera, Light, Scene};
 
-/// Direction and intensity of the sun used where neither the flags nor the
-/// scene give a light.
-pub const DEFAULT_SUN: Vec3 = Vec3::new(0.4, -0.6, -0.7);
-pub const SUN_INTENSITY: f32 = 2.5;
+/// Intensity of `--light` suns.
+pub const SUN_INTENSITY: f32 = texmap::scene::light::DEFAULT_SUN_INTENSITY;
 
 /// `--scene` and `--sun`.
 #[derive(clap::Args, Clone, Debug)]
@@ -82,7 +80,8 @@ impl CameraArgs {
 #[derive(clap::Args, Clone, Debug)]
 pub struct LightArgs {
     /// Direction a directional light travels, DX,DY,DZ (replaces the
-    /// scene's lights) [default: the scene's lights, else 0.4,-0.6,-0.7].
+    /// scene's lights) [default: the scene's lights, else a sun 40° up
+    /// shining from +Z, −X].
     #[arg(long, value_parser = parse_direction)]
     pub light: Option<Vec3>,
     /// A point light instead, PX,PY,PZ[:RANGE] (range 100 by default).
@@ -113,7 +112,7 @@ impl LightArgs {
     pub fn lights(&self, scene: &Scene) -> Vec<Light> {
         match self.given() {
             Some(l) => vec![l],
-            None if scene.lights.is_empty() => vec![Light::sun(DEFAULT_SUN, SUN_INTENSITY)],
+            None if scene.lights.is_empty() => vec![Light::default_sun()],
             None => scene.lights.clone(),
         }
     }
@@ -141,7 +140,7 @@ pub fn scene_sun(scene: &Scene) -> Light {
         .iter()
         .copied()
         .find(|l| matches!(l, Light::Directional { .. }))
-        .unwrap_or(Light::sun(DEFAULT_SUN, SUN_INTENSITY))
+        .unwrap_or_else(Light::default_sun)
 }
 
 /// `--shadow-res`, part of [`super::ShadowArgs`] and of the shadow evals.

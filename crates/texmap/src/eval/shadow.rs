@@ -17,6 +17,11 @@ use crate::{Error, Result};
 use glam::{Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
+/// A view whose reference has fewer than this share (percent) of its scored
+/// receiver pixels in shadow, or fewer lit, is vacuous: every technique
+/// scores near zero on it and the scores measure nothing.
+pub const VACUOUS_PCT: f64 = 1.0;
+
 /// The least cosine between the GPU's and the reference's normals at a
 /// pixel for both to be taken as seeing the same surface.
 const SAME_SURFACE_COS: f32 = 0.8;
@@ -36,6 +41,10 @@ pub struct ShadowRow {
     pub misclassified_pct: f64,
     /// Pixels the reference has in shadow, of the same pixels.
     pub reference_shadowed_pct: f64,
+    /// Whether the view measures nothing: no pixel scored, or under
+    /// [`VACUOUS_PCT`] of them shadowed or under it lit in the reference.
+    /// Tables print a dash for such a row's scores.
+    pub vacuous: bool,
     pub false_lit_pct: f64,
     pub false_shadow_pct: f64,
     /// Pixels deep in the reference umbra (their 5×5 neighbourhood all
@@ -359,12 +368,19 @@ fn score(
         layers: 0,
         misclassified_pct: pct(false_lit + false_shadow, n),
         reference_shadowed_pct: pct(shadowed, n),
+        vacuous: is_vacuous(n, pct(shadowed, n)),
         false_lit_pct: pct(false_lit, n),
         false_shadow_pct: pct(false_shadow, n),
         umbra_bleeding_pct: pct(bleed, umbra_n),
         gpu_ms: None,
         sun_azimuth_deg: None,
     }
+}
+
+/// Whether `scored` pixels with `shadowed_pct` of them shadowed in the
+/// reference make a vacuous view (see [`ShadowRow::vacuous`]).
+pub fn is_vacuous(scored: usize, shadowed_pct: f64) -> bool {
+    scored == 0 || shadowed_pct < VACUOUS_PCT || 100.0 - shadowed_pct < VACUOUS_PCT
 }
 
 /// [`evaluate`] under a sun at `elevation_deg` from each of `count` azimuths
@@ -403,11 +419,12 @@ pub fn sun_sweep(
 }
 
 /// The mean `misclassified_pct` of `technique` over `rows` (for example a
-/// [`sun_sweep`]'s), each view weighted alike; `None` without such rows.
+/// [`sun_sweep`]'s), each view weighted alike and vacuous ones left out;
+/// `None` without such rows.
 pub fn mean_misclassified(rows: &[ShadowRow], technique: &str) -> Option<f64> {
     let v: Vec<f64> = rows
         .iter()
-        .filter(|r| r.technique == technique)
+        .filter(|r| r.technique == technique && !r.vacuous)
         .map(|r| r.misclassified_pct)
         .collect();
     (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
@@ -496,15 +513,40 @@ mod tests {
         let mut r = score(&[], &[], |_| None);
         r.technique = technique.into();
         r.misclassified_pct = pct;
+        r.vacuous = false;
         r
     }
 
     #[test]
     fn mean_misclassified_weighs_each_view_alike() {
-        let rows = [row("basic", 2.0), row("pssm", 1.0), row("basic", 4.0)];
+        let mut rows = vec![row("basic", 2.0), row("pssm", 1.0), row("basic", 4.0)];
         assert_eq!(mean_misclassified(&rows, "basic"), Some(3.0));
         assert_eq!(mean_misclassified(&rows, "pssm"), Some(1.0));
         assert_eq!(mean_misclassified(&rows, "vsm"), None);
+        // A vacuous view does not count.
+        rows.push(ShadowRow {
+            vacuous: true,
+            ..row("basic", 0.0)
+        });
+        assert_eq!(mean_misclassified(&rows, "basic"), Some(3.0));
+    }
+
+    #[test]
+    fn views_without_shadow_or_without_light_are_vacuous() {
+        let lit = |n: usize| vec![Some(true); n];
+        let mut reference = lit(1000);
+        let umbra = vec![false; 1000];
+        let scored = |r: &[Option<bool>]| score(r, &umbra, |_| Some(1.0));
+        assert!(scored(&reference).vacuous);
+        // 0.9% shadowed: still vacuous; 1.5%: not.
+        reference[..9].fill(Some(false));
+        assert!(scored(&reference).vacuous);
+        reference[..15].fill(Some(false));
+        assert!(!scored(&reference).vacuous);
+        // All but 0.5% shadowed, or nothing scored at all.
+        reference[..995].fill(Some(false));
+        assert!(scored(&reference).vacuous);
+        assert!(score(&reference, &umbra, |_| None).vacuous);
     }
 
     #[test]

@@ -206,7 +206,8 @@ fn surface_input(in: VertexOut, front: bool) -> SurfaceInput {
     s.normal = normalize(in.normal) * facing;
     s.tangent = in.tangent.xyz * facing;
     s.bitangent = cross(in.normal, in.tangent.xyz) * in.tangent.w * facing;
-    s.to_eye = normalize(frame.eye.xyz - in.world_pos);
+    // w = 0: an orthographic camera, eye.xyz points toward the viewer.
+    s.to_eye = normalize(frame.eye.xyz - in.world_pos * frame.eye.w);
     s.to_light = vec3(0.0);
     if frame.light_count > 0u {
         s.to_light = light_direction(frame.lights[0], in.world_pos);

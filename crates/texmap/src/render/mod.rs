@@ -859,6 +859,16 @@ fn mat4_cols(m: Mat4) -> [[f32; 4]; 4] {
     m.to_cols_array_2d()
 }
 
+/// The eye as the shaders take it: a point (w = 1) for a perspective
+/// camera; for an orthographic one the direction toward the viewer (w = 0),
+/// the same at every pixel.
+fn eye_uniform(camera: &crate::scene::Camera) -> [f32; 4] {
+    match camera.orthographic {
+        Some(_) => (-camera.forward()).extend(0.0).to_array(),
+        None => camera.eye.extend(1.0).to_array(),
+    }
+}
+
 fn frame_uniform(s: &RenderSettings) -> FrameUniform {
     let aspect = s.width as f32 / s.height as f32;
     let mut lights = [GpuLight::zeroed(); MAX_LIGHTS];
@@ -900,7 +910,7 @@ fn frame_uniform(s: &RenderSettings) -> FrameUniform {
     FrameUniform {
         world_to_clip: mat4_cols(s.camera.world_to_clip(aspect)),
         world_to_view: mat4_cols(s.camera.world_to_view()),
-        eye: s.camera.eye.extend(1.0).to_array(),
+        eye: eye_uniform(&s.camera),
         ambient: s.ambient.extend(0.0).to_array(),
         light_count: s.lights.len().min(MAX_LIGHTS) as u32,
         _pad: [0; 3],

@@ -1,9 +1,10 @@
-//! A perspective camera.
+//! A perspective or orthographic camera.
 
 use glam::{Mat4, Vec3};
 
-/// A right-handed perspective camera looking from `eye` at `target`.
-/// Clip space follows wgpu: depth in [0, 1].
+/// A right-handed camera looking from `eye` at `target`: perspective, or
+/// orthographic when [`Camera::orthographic`] is set. Clip space follows
+/// wgpu: depth in [0, 1].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Camera {
     pub eye: Vec3,
@@ -13,6 +14,10 @@ pub struct Camera {
     pub fov_y: f32,
     pub near: f32,
     pub far: f32,
+    /// `Some(h)` makes the camera orthographic: it sees view-space
+    /// y ∈ [−h, h] and x ∈ [−h·aspect, h·aspect] (glTF's `ymag` is h), and
+    /// `fov_y` is unused.
+    pub orthographic: Option<f32>,
 }
 
 impl Default for Camera {
@@ -24,6 +29,7 @@ impl Default for Camera {
             fov_y: 45f32.to_radians(),
             near: 0.05,
             far: 100.0,
+            orthographic: None,
         }
     }
 }
@@ -73,7 +79,10 @@ impl Camera {
     }
 
     pub fn view_to_clip(&self, aspect: f32) -> Mat4 {
-        Mat4::perspective_rh(self.fov_y, aspect, self.near, self.far)
+        match self.orthographic {
+            Some(h) => Mat4::orthographic_rh(-h * aspect, h * aspect, -h, h, self.near, self.far),
+            None => Mat4::perspective_rh(self.fov_y, aspect, self.near, self.far),
+        }
     }
 
     pub fn world_to_clip(&self, aspect: f32) -> Mat4 {

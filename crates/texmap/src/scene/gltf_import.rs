@@ -27,10 +27,13 @@
 //!   exponent whose lobe matches a Beckmann/GGX lobe of `alpha = roughness^2`)
 //!   and `specular = 0.04 + 0.96 * metallic` (F0 of a dielectric, rising to
 //!   1 for metals). Primitives without a material get [`Material::default`].
-//! - **Camera**: the first perspective camera met in a depth-first walk of the
+//! - **Camera**: the first camera met in a depth-first walk of the
 //!   hierarchy: eye at the node's world origin, looking down its -Z with its
-//!   +Y up, `yfov`, `znear`, `zfar` (1000 when infinite). Its aspect ratio is
-//!   ignored (the viewport decides).
+//!   +Y up. A perspective camera keeps `yfov`, `znear` and `zfar` (1000 when
+//!   infinite); an orthographic one keeps `ymag` as its half height, `znear`
+//!   and `zfar`. The aspect ratio (`aspectRatio`, `xmag`) is ignored: the
+//!   image's decides. A scene without a camera gets
+//!   [`super::Scene::framing_camera`].
 //! - **Lights** (`KHR_lights_punctual`): directional lights travel along the
 //!   node's world -Z; point and spot lights stand at the node's world origin
 //!   with `range` defaulting to 100, spots shining down the node's -Z with
@@ -468,9 +471,7 @@ fn walk_nodes(doc: &gltf::Document) -> std::result::Result<Walk, String> {
             walk.draws.push((mesh.index(), world));
         }
         if let (None, Some(cam)) = (&walk.camera, node.camera()) {
-            if let gltf::camera::Projection::Perspective(p) = cam.projection() {
-                walk.camera = Some(make_camera(&p, world));
-            }
+            walk.camera = make_camera(cam.projection(), world);
         }
         let light = doc
             .as_json()
@@ -493,29 +494,47 @@ fn walk_nodes(doc: &gltf::Document) -> std::result::Result<Walk, String> {
     Ok(walk)
 }
 
-fn make_camera(p: &gltf::camera::Perspective, world: Mat4) -> Camera {
+/// A glTF camera at its node's world transform; `None` for an
+/// orthographic one whose `ymag` is not positive and finite.
+fn make_camera(projection: gltf::camera::Projection, world: Mat4) -> Option<Camera> {
+    use gltf::camera::Projection;
     let eye = world.transform_point3(Vec3::ZERO);
     let forward = world
         .transform_vector3(Vec3::NEG_Z)
         .normalize_or(Vec3::NEG_Z);
     let up = world.transform_vector3(Vec3::Y).normalize_or(Vec3::Y);
-    let near = Some(p.znear())
+    let (znear, zfar) = match &projection {
+        Projection::Perspective(p) => (p.znear(), p.zfar()),
+        Projection::Orthographic(o) => (o.znear(), Some(o.zfar())),
+    };
+    let near = Some(znear)
         .filter(|n| n.is_finite() && *n > 0.0)
         .unwrap_or(0.01);
-    let far = p
-        .zfar()
+    let far = zfar
         .filter(|f| f.is_finite() && *f > near)
         .unwrap_or(DEFAULT_FAR.max(near * 2.0));
-    let fov_y = Some(p.yfov())
-        .filter(|f| f.is_finite() && *f > 0.0 && *f < std::f32::consts::PI)
-        .unwrap_or(Camera::default().fov_y);
-    Camera {
+    let base = Camera {
         eye,
         target: eye + forward,
         up,
-        fov_y,
         near,
         far,
+        ..Camera::default()
+    };
+    match projection {
+        Projection::Perspective(p) => Some(Camera {
+            fov_y: Some(p.yfov())
+                .filter(|f| f.is_finite() && *f > 0.0 && *f < std::f32::consts::PI)
+                .unwrap_or(base.fov_y),
+            ..base
+        }),
+        Projection::Orthographic(o) => {
+            let h = o.ymag().abs();
+            (h.is_finite() && h > 0.0).then_some(Camera {
+                orthographic: Some(h),
+                ..base
+            })
+        }
     }
 }
 
@@ -1470,6 +1489,30 @@ mod tests {
         prim["mode"] = json!(1);
         let scene = load_doc(&b.document(prim, &b.data_uri())).unwrap();
         assert!(scene.instances.is_empty());
+    }
+
+    #[test]
+    fn orthographic_cameras_keep_their_half_height() {
+        let (b, prim) = triangle();
+        let mut doc = b.document(prim, &b.data_uri());
+        doc["scenes"] = json!([{"nodes": [0, 1]}]);
+        doc["nodes"] = json!([{"mesh": 0}, {"camera": 0, "translation": [0.0, 0.0, 4.0]}]);
+        let ortho = |ymag: f64| {
+            json!([{"type": "orthographic",
+                "orthographic": {"xmag": 9.0, "ymag": ymag, "znear": 0.5, "zfar": 20.0}}])
+        };
+        doc["cameras"] = ortho(2.0);
+        let cam = load_doc(&doc).unwrap().camera.unwrap();
+        assert_eq!(
+            (cam.orthographic, cam.near, cam.far),
+            (Some(2.0), 0.5, 20.0)
+        );
+        // The image's aspect, not xmag, sets the width.
+        let corner = cam.view_to_clip(2.0) * glam::Vec4::new(4.0, 2.0, -1.0, 1.0);
+        assert!((corner.truncate() / corner.w - Vec3::new(1.0, 1.0, 0.5 / 19.5)).length() < 1e-5);
+        // A zero ymag is no camera at all.
+        doc["cameras"] = ortho(0.0);
+        assert!(load_doc(&doc).unwrap().camera.is_none());
     }
 
     #[test]

@@ -2,6 +2,14 @@
 
 use glam::Vec3;
 
+/// Elevation of [`Light::default_sun`] above the horizon, degrees.
+pub const DEFAULT_SUN_ELEVATION_DEG: f32 = 40.0;
+/// Azimuth of [`Light::default_sun`], degrees clockwise from −Z seen from
+/// above: it shines from the +Z, −X side.
+pub const DEFAULT_SUN_AZIMUTH_DEG: f32 = 210.0;
+/// Irradiance of [`Light::default_sun`] and of `--light` suns.
+pub const DEFAULT_SUN_INTENSITY: f32 = 2.5;
+
 /// A light source. Colours are linear and premultiplied by intensity.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Light {
@@ -97,6 +105,20 @@ impl Light {
         }
     }
 
+    /// The sun of a scene that brings no lights (a glTF without
+    /// `KHR_lights_punctual`, a scene file without `[[light]]`):
+    /// [`DEFAULT_SUN_ELEVATION_DEG`] up, from [`DEFAULT_SUN_AZIMUTH_DEG`],
+    /// white at [`DEFAULT_SUN_INTENSITY`]. It comes from the front left of
+    /// [`super::Scene::framing_camera`]'s view, so the faces it sees are lit
+    /// and the shadows fall back and to the right, in view.
+    pub fn default_sun() -> Self {
+        Light::sun_from_angles(
+            DEFAULT_SUN_ELEVATION_DEG,
+            DEFAULT_SUN_AZIMUTH_DEG,
+            DEFAULT_SUN_INTENSITY,
+        )
+    }
+
     /// The direction a sun at `elevation_deg` above the horizon and
     /// `azimuth_deg` (clockwise from -Z, seen from above) shines.
     pub fn sun_from_angles(elevation_deg: f32, azimuth_deg: f32, intensity: f32) -> Self {
@@ -132,5 +154,25 @@ impl SpotCone {
     /// `max` (radians).
     pub fn frustum_fov(&self, margin: f32, max: f32) -> f32 {
         (2.0 * self.outer_angle * margin).min(max)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_default_sun_stands_at_its_documented_elevation() {
+        let Light::Directional { direction, color } = Light::default_sun() else {
+            panic!("the default sun is directional");
+        };
+        let elevation = (-direction.y).asin().to_degrees();
+        assert!(
+            (elevation - DEFAULT_SUN_ELEVATION_DEG).abs() < 1e-3,
+            "{elevation}"
+        );
+        // Shining from +Z and −X: travelling toward −Z and +X.
+        assert!(direction.z < 0.0 && direction.x > 0.0, "{direction}");
+        assert_eq!(color, Vec3::splat(DEFAULT_SUN_INTENSITY));
     }
 }

@@ -5,6 +5,7 @@
 
 pub mod builtin;
 pub mod camera;
+pub mod framing;
 pub mod gltf_import;
 pub mod light;
 pub mod material;
@@ -133,21 +134,6 @@ impl Scene {
                 b
             })
             .collect()
-    }
-
-    /// A camera that frames the whole scene from the front (+Z), used when the
-    /// scene has none and the user gives none.
-    pub fn framing_camera(&self, aspect: f32) -> Camera {
-        let b = self.bounds();
-        if b.is_empty() {
-            return Camera::default();
-        }
-        let c = b.center();
-        let r = (b.extent().length() * 0.5).max(1e-3);
-        let fov = Camera::default().fov_y;
-        let dist = r / (fov * 0.5).tan().min((fov * 0.5).tan() * aspect) * 1.1;
-        Camera::look_at(c + Vec3::new(0.0, 0.0, dist), c)
-            .with_depth_range(dist * 0.01, dist + r * 2.0)
     }
 
     /// Number of triangles over all instances.

@@ -121,7 +121,7 @@ pub const PROCEDURAL_NAMES: [&str; 4] = ["bricks", "shapes", "checker", "tiles"]
 /// Default ambient grey, intensity of directional lights and range of point
 /// and spot lights.
 pub const DEFAULT_AMBIENT: f32 = 0.08;
-pub const DEFAULT_SUN: f32 = 2.5;
+pub const DEFAULT_SUN: f32 = super::light::DEFAULT_SUN_INTENSITY;
 pub const DEFAULT_RANGE: f32 = 100.0;
 
 #[derive(Deserialize)]

@@ -72,6 +72,7 @@ struct SurfaceParams {
 struct Frame {
     world_to_clip: mat4x4<f32>,
     world_to_view: mat4x4<f32>,
+    // A point (w = 1), or toward the viewer for an orthographic camera (w = 0).
     eye: vec4<f32>,
     ambient: vec4<f32>,
     light_count: u32,

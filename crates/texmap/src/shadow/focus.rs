@@ -102,13 +102,14 @@ impl LightFrustum {
 pub fn frustum_corners_world(camera: &Camera, aspect: f32, near: f32, far: f32) -> [Vec3; 8] {
     let view_to_world = camera_world_to_view(camera).inverse();
     let (near, far) = sane_slice(near, far);
-    let (tan_x, tan_y) = half_extent_slopes(camera.fov_y, aspect);
+    let extents = ViewExtents::of(camera, aspect);
     let mut corners = [Vec3::ZERO; 8];
     for (i, corner) in corners.iter_mut().enumerate() {
         let depth = if i < 4 { near } else { far };
         let sx = if i & 1 == 0 { -1.0 } else { 1.0 };
         let sy = if i & 2 == 0 { -1.0 } else { 1.0 };
-        let view = Vec3::new(sx * tan_x * depth, sy * tan_y * depth, -depth);
+        let half = extents.at(depth);
+        let view = Vec3::new(sx * half.x, sy * half.y, -depth);
         *corner = view_to_world.transform_point3(view);
     }
     corners
@@ -535,8 +536,8 @@ fn snap_to_texels(receivers: &Aabb, side: Vec2, res: f32) -> (Vec2, Vec2) {
 
 /// The stabilised x, y side of a split: its bounding sphere's diameter.
 fn stable_slice_side(camera: &Camera, aspect: f32, near: f32, far: f32, pad: f32) -> Vec2 {
-    let (tan_x, tan_y) = half_extent_slopes(camera.fov_y, aspect);
-    let radius = slice_bounding_radius(tan_x.hypot(tan_y), near, far);
+    let extents = ViewExtents::of(camera, aspect);
+    let radius = slice_bounding_radius(extents.offset.length(), extents.slope.length(), near, far);
     Vec2::splat(stable_extent(2.0 * radius, pad))
 }
 
@@ -549,9 +550,10 @@ fn stable_extent(diameter: f32, pad: f32) -> f32 {
 /// The radius of the smallest sphere centred on the view axis around a
 /// frustum slice whose corners lie `tan_diagonal` · depth from the axis. It
 /// depends on the camera's lens and the depths only, not on its pose.
-fn slice_bounding_radius(tan_diagonal: f32, near: f32, far: f32) -> f32 {
+fn slice_bounding_radius(offset_diagonal: f32, tan_diagonal: f32, near: f32, far: f32) -> f32 {
     let (t, n, f) = (f64::from(tan_diagonal), f64::from(near), f64::from(far));
-    let (a, b) = (n * t, f * t);
+    let o = f64::from(offset_diagonal);
+    let (a, b) = (o + n * t, o + f * t);
     let centre = if f > n {
         ((f * f + b * b - n * n - a * a) / (2.0 * (f - n))).clamp(n, f)
     } else {
@@ -730,15 +732,46 @@ fn sane_fov(fov_y: f32) -> f32 {
     }
 }
 
-/// tan of the half field of view horizontally and vertically.
-fn half_extent_slopes(fov_y: f32, aspect: f32) -> (f32, f32) {
-    let aspect = if aspect.is_finite() && aspect > 0.0 {
-        aspect.clamp(MIN_ASPECT, MAX_ASPECT)
-    } else {
-        1.0
-    };
-    let tan_y = (sane_fov(fov_y) * 0.5).tan();
-    (tan_y * aspect, tan_y)
+/// The camera's half extents (x, y) at view depth d: `offset + slope · d`.
+/// A perspective camera has no offset and slopes tan(fov / 2); an
+/// orthographic one has its half size as offset and no slope.
+struct ViewExtents {
+    offset: Vec2,
+    slope: Vec2,
+}
+
+impl ViewExtents {
+    fn of(camera: &Camera, aspect: f32) -> Self {
+        let aspect = if aspect.is_finite() && aspect > 0.0 {
+            aspect.clamp(MIN_ASPECT, MAX_ASPECT)
+        } else {
+            1.0
+        };
+        match camera.orthographic {
+            Some(h) => {
+                let h = if h.is_finite() && h > 0.0 {
+                    h.clamp(MIN_DEPTH, MAX_DEPTH)
+                } else {
+                    1.0
+                };
+                ViewExtents {
+                    offset: Vec2::new(h * aspect, h),
+                    slope: Vec2::ZERO,
+                }
+            }
+            None => {
+                let tan_y = (sane_fov(camera.fov_y) * 0.5).tan();
+                ViewExtents {
+                    offset: Vec2::ZERO,
+                    slope: Vec2::new(tan_y * aspect, tan_y),
+                }
+            }
+        }
+    }
+
+    fn at(&self, depth: f32) -> Vec2 {
+        self.offset + self.slope * depth
+    }
 }
 
 /// A slice depth range with 0 < near <= far <= MAX_DEPTH.
@@ -814,9 +847,19 @@ mod tests {
 
     #[test]
     fn frustum_corners_match_the_camera_projection() {
-        let camera = overview_camera();
+        let perspective = overview_camera();
+        let orthographic = Camera {
+            orthographic: Some(7.0),
+            ..perspective
+        };
+        for camera in [perspective, orthographic] {
+            corners_match_projection(&camera);
+        }
+    }
+
+    fn corners_match_projection(camera: &Camera) {
         let world_to_clip = camera.world_to_clip(1.5);
-        let corners = frustum_corners_world(&camera, 1.5, camera.near, camera.far);
+        let corners = frustum_corners_world(camera, 1.5, camera.near, camera.far);
         for (i, c) in corners.iter().enumerate() {
             let ndc = world_to_clip.project_point3(*c);
             let want_x = if i & 1 == 0 { -1.0 } else { 1.0 };

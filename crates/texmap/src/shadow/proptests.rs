@@ -81,6 +81,7 @@ fn camera() -> impl Strategy<Value = (Camera, f32)> {
                     fov_y: fov_deg.to_radians(),
                     near,
                     far: near * 10f32.powf(log_ratio),
+                    orthographic: None,
                 };
                 (camera, aspect)
             },
