@@ -332,6 +332,11 @@ pub fn save_png_atomic(path: &Path, img: &RgbaImage) -> Result<()> {
     write_atomic(path, &encode_png(path, img)?)
 }
 
+/// Encodes `img` as a 16-bit RGBA PNG and writes it with [`write_atomic`].
+pub fn save_png16_atomic(path: &Path, img: &ImageBuffer<image::Rgba<u16>, Vec<u16>>) -> Result<()> {
+    write_atomic(path, &encode_png(path, img)?)
+}
+
 /// Saves a height map as a 16-bit grey PNG with [`write_atomic`].
 pub fn save_height_map_png_atomic(path: &Path, h: &HeightMap) -> Result<()> {
     write_atomic(path, &encode_png(path, &height_map_to_image(h))?)

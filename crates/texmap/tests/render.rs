@@ -38,7 +38,9 @@ fn render_from(
     camera: texmap::scene::Camera,
 ) -> image::RgbaImage {
     let mut renderer = Renderer::new(ctx);
-    let gpu = GpuScene::upload(ctx, &renderer, scene).expect("upload");
+    let mut scene = scene.clone();
+    texmap::bake::at_load::bake_missing(&mut scene, technique, None, &|_, _, _| {}).unwrap();
+    let gpu = GpuScene::upload(ctx, &renderer, &scene).expect("upload");
     let mut s = RenderSettings::new(SIZE, SIZE, technique, camera);
     s.lights = scene.lights.clone();
     s.ambient = scene.ambient;

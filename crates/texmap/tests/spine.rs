@@ -124,6 +124,7 @@ fn encode_without_prepare_is_refused() {
 static SHADE: BakedMap = BakedMap {
     name: "shade",
     doc: "red channel: 1 lit, 0 in shadow",
+    baker: None,
 };
 
 /// A technique made here: the light reaches only where the baked `shade`

@@ -271,6 +271,10 @@ pub struct SurfaceArgs {
     /// Render size (square).
     #[arg(long, default_value_t = 512)]
     pub size: u32,
+    /// Light elevations above the surface, degrees, comma-separated, at the
+    /// default light's azimuth [default: the default light alone, 41.3° up].
+    #[arg(long)]
+    pub light_elevations: Option<String>,
     /// Only these techniques (comma-separated names; `relief@bevy` picks a preset).
     #[arg(long)]
     pub techniques: Option<String>,
@@ -299,6 +303,20 @@ fn parse_angles(s: &str) -> Result<Vec<f32>> {
         .collect()
 }
 
+fn parse_elevations(s: &str) -> Result<Vec<f32>> {
+    s.split(',')
+        .map(|a| {
+            a.trim()
+                .parse::<f32>()
+                .ok()
+                .filter(|v| *v > 0.0 && *v <= 90.0)
+                .ok_or_else(|| {
+                    anyhow::anyhow!("invalid light elevations: '{a}' is not a number in (0, 90]")
+                })
+        })
+        .collect()
+}
+
 fn parse_candidates(s: &str) -> Result<Vec<texmap::eval::surface::Candidate>> {
     use texmap::eval::surface::Candidate;
     s.split(',')
@@ -317,6 +335,11 @@ fn run_surface(a: SurfaceArgs) -> Result<()> {
     let mut settings = SurfaceEval {
         size: a.size,
         angles: parse_angles(&a.angles)?,
+        light_elevations: a
+            .light_elevations
+            .as_deref()
+            .map(parse_elevations)
+            .transpose()?,
         ..Default::default()
     };
     if let Some(t) = &a.techniques {
@@ -356,7 +379,9 @@ fn run_surface(a: SurfaceArgs) -> Result<()> {
         }
     };
     let ctx = crate::args::open_gpu(a.gpu.backend)?;
-    let total = (sources.len() * settings.angles.len() * (settings.candidates.len() + 1)) as u64;
+    let lights = settings.light_elevations.as_ref().map_or(1, Vec::len);
+    let total =
+        (sources.len() * settings.angles.len() * (lights * settings.candidates.len() + 1)) as u64;
     let bar = indicatif::ProgressBar::new(total);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{msg:40} [{bar:30}] {pos}/{len} {elapsed}")
@@ -380,14 +405,15 @@ fn run_surface(a: SurfaceArgs) -> Result<()> {
 
 /// The rows as a Markdown table.
 pub fn surface_table(rows: &[texmap::eval::surface::SurfaceRow]) -> String {
-    let mut t = String::from("| height field | technique | preset | angle | mean uv err (texels) | p95 uv err | coverage mismatch % | shadow agreement % | samples/px | max offset / scale | GPU ms |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+    let mut t = String::from("| height field | technique | preset | angle | light elevation | mean uv err (texels) | p95 uv err | coverage mismatch % | shadow agreement % | samples/px | max offset / scale | GPU ms |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for r in rows {
         t.push_str(&format!(
-            "| {} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {} | {:.1} | {:.2} | {} |\n",
+            "| {} | {} | {} | {} | {:.1}° | {:.2} | {:.2} | {:.2} | {} | {:.1} | {:.2} | {} |\n",
             r.height_field,
             r.technique,
             r.preset.as_deref().unwrap_or("-"),
             r.angle_deg,
+            r.light_elevation_deg,
             r.mean_uv_error_texels,
             r.p95_uv_error_texels,
             r.coverage_mismatch_pct,

@@ -55,7 +55,10 @@ pub fn run(a: GalleryArgs) -> Result<()> {
     let mut agreement = Vec::new();
     for &scene_kind in BuiltinScene::ALL.iter() {
         bar.set_message(format!("building {}", scene_kind.name()));
-        let scene = scene_kind.build(&params);
+        let mut scene = scene_kind.build(&params);
+        for &technique in SurfaceTechnique::ALL {
+            super::bake::bake_for(&mut scene, technique)?;
+        }
         let gpu_scene = GpuScene::upload(&ctx, &renderer, &scene)?;
         let camera = scene.opening_camera(w as f32 / h as f32);
         let mut images = Vec::new();

@@ -84,6 +84,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
     )?;
     let mut scene = a.scene.load()?;
     scene.apply_overrides(&overrides);
+    super::bake::bake_for(&mut scene, technique)?;
     if shadow.is_some() && !a.lights.shadowed(&scene) {
         log::warn!(
             "{}: no light casts shadows (every light has shadows = false); rendering without --shadow {}",

@@ -81,6 +81,9 @@ pub struct SurfaceEval {
     pub angles: Vec<f32>,
     /// The way the light travels (world space; the quad faces +Z).
     pub light_direction: Vec3,
+    /// Light elevations above the surface, degrees, each scored with
+    /// `light_direction`'s azimuth; `None`: `light_direction` alone.
+    pub light_elevations: Option<Vec<f32>>,
     pub candidates: Vec<Candidate>,
 }
 
@@ -90,6 +93,7 @@ impl Default for SurfaceEval {
             size: 512,
             angles: vec![0.0, 30.0, 60.0, 75.0],
             light_direction: Vec3::new(0.6, -0.45, -0.66),
+            light_elevations: None,
             candidates: Candidate::defaults(),
         }
     }
@@ -102,6 +106,8 @@ pub struct SurfaceRow {
     pub technique: String,
     pub preset: Option<String>,
     pub angle_deg: f32,
+    /// The light's elevation above the surface, degrees.
+    pub light_elevation_deg: f32,
     pub mean_uv_error_texels: f64,
     pub p95_uv_error_texels: f64,
     pub coverage_mismatch_pct: f64,
@@ -136,9 +142,11 @@ pub fn evaluate(
     progress("building the reference geometry");
     let reference_scene = reference_scene(source, margin);
     let reference_gpu = GpuScene::upload(ctx, &renderer, &reference_scene)?;
-    let test_gpu = GpuScene::upload(ctx, &renderer, &test_scene(source, margin))?;
-    let light = Light::sun(settings.light_direction, 2.5);
-    let to_light = -settings.light_direction.normalize();
+    let mut test = test_scene(source, margin);
+    for c in &settings.candidates {
+        crate::bake::at_load::bake_missing(&mut test, c.technique, None, &|_, _, _| {})?;
+    }
+    let test_gpu = GpuScene::upload(ctx, &renderer, &test)?;
     let mut rows = Vec::new();
     for &angle in &settings.angles {
         let camera = camera_at(angle);
@@ -148,37 +156,67 @@ pub fn evaluate(
             &mut renderer,
             &reference_gpu,
             camera,
-            light,
+            Light::sun(settings.light_direction, 2.5),
             settings.size,
             None,
         )?;
-        let ref_shadow = reference_shadows(source, &reference.0, to_light);
-        for c in &settings.candidates {
-            progress(&format!("{}: {} at {angle}°", source.name, c.label()));
-            let (aux, gpu_ms) = render_aux(
-                ctx,
-                &mut renderer,
-                &test_gpu,
-                camera,
-                light,
-                settings.size,
-                Some(c),
-            )?;
-            let mut row = compare(
-                source,
-                &reference.0,
-                &aux,
-                &ref_shadow,
-                c,
-                camera,
-                settings.size,
-            );
-            row.angle_deg = angle;
-            row.gpu_ms = gpu_ms;
-            rows.push(row);
+        for direction in light_directions(settings) {
+            let light = Light::sun(direction, 2.5);
+            let ref_shadow = reference_shadows(source, &reference.0, -direction.normalize());
+            for c in &settings.candidates {
+                progress(&format!("{}: {} at {angle}°", source.name, c.label()));
+                let (aux, gpu_ms) = render_aux(
+                    ctx,
+                    &mut renderer,
+                    &test_gpu,
+                    camera,
+                    light,
+                    settings.size,
+                    Some(c),
+                )?;
+                let mut row = compare(
+                    source,
+                    &reference.0,
+                    &aux,
+                    &ref_shadow,
+                    c,
+                    camera,
+                    settings.size,
+                );
+                row.angle_deg = angle;
+                row.light_elevation_deg = elevation_deg(direction);
+                row.gpu_ms = gpu_ms;
+                rows.push(row);
+            }
         }
     }
     Ok(rows)
+}
+
+/// The light directions scored: `light_direction` at each of
+/// `light_elevations` (its azimuth kept), or alone.
+fn light_directions(settings: &SurfaceEval) -> Vec<Vec3> {
+    let to_light = -settings.light_direction.normalize_or(Vec3::NEG_Z);
+    let across = to_light.truncate().normalize_or(Vec2::X);
+    match &settings.light_elevations {
+        None => vec![settings.light_direction],
+        Some(es) => es
+            .iter()
+            .map(|e| {
+                let e = e.to_radians();
+                -(across * e.cos()).extend(e.sin())
+            })
+            .collect(),
+    }
+}
+
+/// Elevation above the quad (which faces +Z) of a light travelling along
+/// `direction`, degrees.
+fn elevation_deg(direction: Vec3) -> f32 {
+    (-direction.normalize_or(Vec3::NEG_Z).z)
+        .clamp(-1.0, 1.0)
+        .asin()
+        .to_degrees()
 }
 
 fn validate(source: &HeightSource, settings: &SurfaceEval) -> Result<()> {
@@ -195,6 +233,17 @@ fn validate(source: &HeightSource, settings: &SurfaceEval) -> Result<()> {
         return Err(Error::param(
             "angles",
             format!("{a} is not in [0, 89] degrees"),
+        ));
+    }
+    if let Some(e) = settings
+        .light_elevations
+        .iter()
+        .flatten()
+        .find(|e| !(**e > 0.0 && **e <= 90.0))
+    {
+        return Err(Error::param(
+            "light elevations",
+            format!("{e} is not in (0, 90] degrees"),
         ));
     }
     if settings.size < 16 {
@@ -469,6 +518,7 @@ fn compare(
         technique: candidate.technique.name().to_string(),
         preset: candidate.preset.map(|p| p.name().to_string()),
         angle_deg: 0.0,
+        light_elevation_deg: 0.0,
         mean_uv_error_texels: mean,
         p95_uv_error_texels: percentile(&errors, 0.95),
         coverage_mismatch_pct: 100.0 * mismatch as f64 / any.max(1) as f64,

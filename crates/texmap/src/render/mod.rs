@@ -1345,12 +1345,7 @@ fn upload_material(
     let baked = m
         .baked
         .iter()
-        .map(|(name, img)| {
-            Ok((
-                name.clone(),
-                cache.rgba(ctx, Some(img), false, [0; 4], max)?,
-            ))
-        })
+        .map(|(name, img)| Ok((name.clone(), cache.baked(ctx, img, max)?)))
         .collect::<Result<HashMap<_, _>>>()?;
     if !(m.height_scale.is_finite() && m.height_scale >= 0.0) {
         return Err(Error::param(

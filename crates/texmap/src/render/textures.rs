@@ -12,7 +12,7 @@ use std::sync::Arc;
 
 #[derive(Default)]
 pub(super) struct TextureCache {
-    rgba: HashMap<(usize, bool), wgpu::TextureView>,
+    rgba: HashMap<(usize, bool, bool), wgpu::TextureView>,
     height: HashMap<usize, wgpu::TextureView>,
     fallback: HashMap<[u8; 4], wgpu::TextureView>,
     flat_height: Option<wgpu::TextureView>,
@@ -212,7 +212,29 @@ impl TextureCache {
                 })
                 .clone());
         };
-        let key = (Arc::as_ptr(img) as usize, srgb);
+        self.rgba_as(ctx, img, srgb, !srgb, max_dim)
+    }
+
+    /// A baked map (horizon, basis, cone maps): linear data whose mips
+    /// average each channel alone, unlike a normal map's.
+    pub fn baked(
+        &mut self,
+        ctx: &GpuContext,
+        img: &Arc<RgbaImage>,
+        max_dim: u32,
+    ) -> Result<wgpu::TextureView> {
+        self.rgba_as(ctx, img, false, false, max_dim)
+    }
+
+    fn rgba_as(
+        &mut self,
+        ctx: &GpuContext,
+        img: &Arc<RgbaImage>,
+        srgb: bool,
+        normal: bool,
+        max_dim: u32,
+    ) -> Result<wgpu::TextureView> {
+        let key = (Arc::as_ptr(img) as usize, srgb, normal);
         if let Some(v) = self.rgba.get(&key) {
             return Ok(v.clone());
         }
@@ -223,8 +245,12 @@ impl TextureCache {
         } else {
             img
         };
-        let label = if srgb { "colour map" } else { "normal map" };
-        let view = upload_rgba(ctx, src, srgb, !srgb, label).create_view(&Default::default());
+        let label = match (srgb, normal) {
+            (true, _) => "colour map",
+            (false, true) => "normal map",
+            (false, false) => "baked map",
+        };
+        let view = upload_rgba(ctx, src, srgb, normal, label).create_view(&Default::default());
         self.rgba.insert(key, view.clone());
         Ok(view)
     }

@@ -44,7 +44,44 @@ pub enum MapUse {
 pub struct BakedMap {
     pub name: &'static str,
     pub doc: &'static str,
+    /// How the map is baked from a material's height field when the
+    /// material lacks it ([`crate::bake::at_load`]); `None` for a map only
+    /// its maker can supply.
+    pub baker: Option<&'static Baker>,
 }
+
+/// Bakes a family of maps (a horizon map's two RGBA halves and its basis
+/// textures, say) from one height field.
+pub struct Baker {
+    /// Names the bake in progress messages and cache keys.
+    pub name: &'static str,
+    /// Bumped when the output changes, so cached bakes are not reused.
+    pub version: u32,
+    /// Heights (white = high), the height of 1.0 in map widths, and a
+    /// progress callback; returns every map of the family by name.
+    pub bake: BakeFn,
+}
+
+/// See [`Baker::bake`].
+pub type BakeFn = fn(
+    &crate::scene::HeightMap,
+    f32,
+    Option<crate::bake::normal::Progress>,
+) -> crate::Result<Vec<(&'static str, crate::scene::RgbaImage)>>;
+
+impl std::fmt::Debug for Baker {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Baker({} v{})", self.name, self.version)
+    }
+}
+
+impl PartialEq for Baker {
+    fn eq(&self, other: &Self) -> bool {
+        (self.name, self.version) == (other.name, other.version)
+    }
+}
+
+impl Eq for Baker {}
 
 /// The first material binding (group 2) of a technique's baked maps, in
 /// the order of [`Needs::baked_maps`]; bindings 0 to 4 are the material's

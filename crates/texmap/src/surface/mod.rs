@@ -13,6 +13,7 @@
 //! | `flat` | 0 | no detail | — |
 //! | `bump` | 4 + derivatives | no parallax, flat silhouettes | Blinn 1978 |
 //! | `normal` | 0 (1 normal fetch) | no parallax, flat silhouettes; needs a tangent frame | Peercy et al. 1997 |
+//! | `horizon` | 0 (1 normal + 4 map fetches; baked horizons) | no parallax; 8 directions interpolated | Max 1988; Sloan & Cohen 2000 |
 //! | `parallax` | 1 | smears at grazing angles | Kaneko et al. 2001 |
 //! | `parallax-limited` | 1 | relief too flat at oblique angles | Welsh 2004 |
 //! | `steep` | ≤ max_steps | stair-stepping, missed thin features | linear search baseline |
@@ -22,6 +23,7 @@
 mod bump;
 pub mod descriptor;
 mod flat;
+pub mod horizon;
 mod normal;
 mod parallax;
 mod parallax_limited;
@@ -31,8 +33,8 @@ mod relief;
 mod steep;
 
 pub use descriptor::{
-    BakedMap, MapUse, Needs, Param, ParamKind, ParamValue, SurfaceDescriptor, VertexAttribute,
-    FIRST_BAKED_BINDING,
+    BakeFn, BakedMap, Baker, MapUse, Needs, Param, ParamKind, ParamValue, SurfaceDescriptor,
+    VertexAttribute, FIRST_BAKED_BINDING,
 };
 pub use params::{Preset, SurfaceParams};
 
@@ -47,6 +49,7 @@ impl SurfaceTechnique {
     pub const FLAT: SurfaceTechnique = SurfaceTechnique(&flat::FLAT);
     pub const BUMP: SurfaceTechnique = SurfaceTechnique(&bump::BUMP);
     pub const NORMAL: SurfaceTechnique = SurfaceTechnique(&normal::NORMAL);
+    pub const HORIZON: SurfaceTechnique = SurfaceTechnique(&horizon::HORIZON);
     pub const PARALLAX: SurfaceTechnique = SurfaceTechnique(&parallax::PARALLAX);
     pub const PARALLAX_LIMITED: SurfaceTechnique =
         SurfaceTechnique(&parallax_limited::PARALLAX_LIMITED);
@@ -59,6 +62,7 @@ impl SurfaceTechnique {
         Self::FLAT,
         Self::BUMP,
         Self::NORMAL,
+        Self::HORIZON,
         Self::PARALLAX,
         Self::PARALLAX_LIMITED,
         Self::STEEP,
@@ -69,7 +73,7 @@ impl SurfaceTechnique {
     /// Names of every technique planned by the command-line contract that is
     /// not implemented yet, so the CLI can say "not implemented" rather than
     /// "unknown".
-    pub const PLANNED: &'static [&'static str] = &["horizon", "cone", "relief-curved"];
+    pub const PLANNED: &'static [&'static str] = &["cone", "relief-curved"];
 
     /// A technique described outside this crate.
     pub const fn custom(descriptor: &'static SurfaceDescriptor) -> SurfaceTechnique {

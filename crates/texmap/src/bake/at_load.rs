@@ -1,0 +1,184 @@
+//! Baking at load: the maps a technique needs ([`crate::surface::BakedMap`])
+//! that a material lacks are baked from its height field before drawing, so
+//! `render --surface horizon --height my.png` needs no separate bake step.
+//!
+//! A bake that took over [`CACHE_AFTER`] is kept on disk in [`cache_dir`],
+//! keyed by a hash of the heights, the scale and the baker's name and
+//! version, and read back the next time instead of baked again.
+
+use super::normal::Progress;
+use crate::scene::{RgbaImage, Scene};
+use crate::surface::{Baker, SurfaceTechnique};
+use crate::Result;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// Bakes that take longer than this are cached.
+pub const CACHE_AFTER: Duration = Duration::from_secs(1);
+
+/// Where bakes are cached: `TEXMAP_CACHE_DIR`, else `$XDG_CACHE_HOME/texmap`,
+/// else `$HOME/.cache/texmap`; `None` when none is set.
+pub fn cache_dir() -> Option<PathBuf> {
+    let var = |k: &str| {
+        std::env::var_os(k)
+            .filter(|v| !v.is_empty())
+            .map(PathBuf::from)
+    };
+    var("TEXMAP_CACHE_DIR")
+        .or_else(|| var("XDG_CACHE_HOME").map(|d| d.join("texmap")))
+        .or_else(|| var("HOME").map(|d| d.join(".cache").join("texmap")))
+}
+
+/// What [`bake_missing`] did for one material and baker.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BakeReport {
+    pub material: String,
+    pub baker: &'static str,
+    /// Read from the cache rather than baked.
+    pub cached: bool,
+    pub seconds: f64,
+}
+
+/// Bakes, for every material, the maps `technique` needs and the material
+/// lacks, reading and writing the cache in `cache` (none
+/// when `None`). The height scale in map widths is the material's height
+/// scale over [`Scene::world_per_uv`], as for [`Scene::bake_normal_map`].
+/// `progress(baker, done, total)` follows each bake. A material without a
+/// height map gets the maps of a flat one-texel field.
+pub fn bake_missing(
+    scene: &mut Scene,
+    technique: SurfaceTechnique,
+    cache: Option<&Path>,
+    progress: &(dyn Fn(&str, u64, u64) + Sync),
+) -> Result<Vec<BakeReport>> {
+    let mut reports = Vec::new();
+    for i in 0..scene.materials.len() {
+        for baker in missing_bakers(scene, i, technique) {
+            let m = &scene.materials[i];
+            // A material without a height map is flat: its maps are those of
+            // a one-texel flat field.
+            let heights = match &m.height_map {
+                Some(h) => h.to_heights(m.height_convention),
+                None => crate::scene::HeightMap::new(1, 1, vec![0.0]),
+            };
+            let per_uv = scene.world_per_uv(i).unwrap_or(1.0);
+            let scale = (m.height_scale / per_uv).max(0.0);
+            let scale = if scale.is_finite() { scale } else { 0.0 };
+            let start = Instant::now();
+            let key = cache_key(baker, &heights.values, heights.width, heights.height, scale);
+            let names = family(technique, baker);
+            let (maps, cached) = match cache.and_then(|d| read_cached(d, baker, key, &names)) {
+                Some(maps) => (maps, true),
+                None => {
+                    let each = |done: u64, total: u64| progress(baker.name, done, total);
+                    let maps = (baker.bake)(&heights, scale, Some(&each as Progress))?;
+                    if start.elapsed() > CACHE_AFTER {
+                        if let Some(dir) = cache {
+                            write_cache(dir, baker, key, &maps);
+                        }
+                    }
+                    (maps, false)
+                }
+            };
+            let m = &mut scene.materials[i];
+            for (name, img) in maps {
+                m.baked
+                    .entry(name.to_string())
+                    .or_insert_with(|| Arc::new(img));
+            }
+            reports.push(BakeReport {
+                material: m.name.clone(),
+                baker: baker.name,
+                cached,
+                seconds: start.elapsed().as_secs_f64(),
+            });
+        }
+    }
+    Ok(reports)
+}
+
+/// The bakers of the maps `technique` needs that material `i` lacks, each
+/// once.
+fn missing_bakers(scene: &Scene, i: usize, technique: SurfaceTechnique) -> Vec<&'static Baker> {
+    let m = &scene.materials[i];
+    let mut bakers: Vec<&'static Baker> = Vec::new();
+    for map in technique.descriptor().needs.baked_maps {
+        if let (false, Some(b)) = (m.baked.contains_key(map.name), map.baker) {
+            if !bakers.contains(&b) {
+                bakers.push(b);
+            }
+        }
+    }
+    bakers
+}
+
+/// The maps of `technique` that `baker` makes.
+fn family(technique: SurfaceTechnique, baker: &Baker) -> Vec<&'static str> {
+    technique
+        .descriptor()
+        .needs
+        .baked_maps
+        .iter()
+        .filter(|m| m.baker == Some(baker))
+        .map(|m| m.name)
+        .collect()
+}
+
+/// FNV-1a over the baker, the scale and the heights' bits.
+fn cache_key(baker: &Baker, values: &[f32], width: u32, height: u32, scale: f32) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |bytes: &[u8]| {
+        for &b in bytes {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+    };
+    eat(baker.name.as_bytes());
+    eat(&baker.version.to_le_bytes());
+    eat(&width.to_le_bytes());
+    eat(&height.to_le_bytes());
+    eat(&scale.to_bits().to_le_bytes());
+    for v in values {
+        eat(&v.to_bits().to_le_bytes());
+    }
+    h
+}
+
+fn cache_file(dir: &Path, baker: &Baker, key: u64, map: &str) -> PathBuf {
+    dir.join(format!(
+        "{}-v{}-{key:016x}-{map}.png",
+        baker.name, baker.version
+    ))
+}
+
+/// The cached maps `names` of `key`, if every one of them reads back.
+fn read_cached(
+    dir: &Path,
+    baker: &Baker,
+    key: u64,
+    names: &[&'static str],
+) -> Option<Vec<(&'static str, RgbaImage)>> {
+    names
+        .iter()
+        .map(|&name| {
+            let img = image::open(cache_file(dir, baker, key, name)).ok()?;
+            Some((name, img.into_rgba8()))
+        })
+        .collect()
+}
+
+/// Writes the maps; a cache that cannot be written is only a slower next
+/// run, so failures are logged, not returned.
+fn write_cache(dir: &Path, baker: &Baker, key: u64, maps: &[(&'static str, RgbaImage)]) {
+    let write = || -> Result<()> {
+        crate::image_io::ensure_dir(dir)?;
+        for (name, img) in maps {
+            crate::image_io::save_png_atomic(&cache_file(dir, baker, key, name), img)?;
+        }
+        Ok(())
+    };
+    if let Err(e) = write() {
+        log::warn!("bake cache {}: {e}", dir.display());
+    }
+}

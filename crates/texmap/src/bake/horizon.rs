@@ -1,0 +1,504 @@
+//! Horizon maps: for every texel and each of M directions, the elevation of
+//! the horizon, the highest angle at which the height field is seen from the
+//! texel along that direction (Max 1988; Sloan & Cohen 2000 store eight
+//! directions in two RGBA maps and interpolate them with basis textures).
+//!
+//! Conventions are those of [`super::normal`]: white = high, a value of 1.0
+//! stands `scale` map widths tall, texels are square. Directions are lattice
+//! directions, k · 360° / M from +u toward +v, M = 4 or 8, so that each scan
+//! line passes through texel centres and the horizon is exact for the
+//! sampled height field: the maximum elevation over the whole ray, out to
+//! the border or, for a tiling map, around the wrap (one period, past which
+//! the heights repeat farther away).
+//!
+//! The fast bake sweeps each scan line once from its far end, keeping the
+//! upper convex hull of the samples already passed; the tangent from a new
+//! sample to that hull is its horizon, found by popping the hull points
+//! below it (each is popped once, so a line costs O(length)). This is the
+//! convex-hull formulation of Timonen & Westerholm 2010. [`bake_naive`]
+//! marches every texel's ray to the end instead, O(length) per texel; it is
+//! the reference the tests and the benchmark compare with.
+
+use super::normal::Progress;
+use crate::scene::{HeightMap, RgbaImage};
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Horizon directions the bake supports: lattice directions only.
+pub const DIRECTION_COUNTS: [u32; 2] = [4, 8];
+/// Side of the basis textures.
+pub const BASIS_SIZE: u32 = 64;
+
+/// Where a ray that reaches the edge of the map goes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Edges {
+    /// Around the wrap: the map tiles.
+    #[default]
+    Wrap,
+    /// The ray ends at the border.
+    Clamp,
+}
+
+/// Horizon elevations, radians, `directions` per texel (texel-major):
+/// `angles[(y * width + x) * directions + k]`. −π/2 where nothing lies
+/// ahead (at a clamped border).
+#[derive(Clone, Debug, PartialEq)]
+pub struct HorizonMap {
+    pub width: u32,
+    pub height: u32,
+    pub directions: u32,
+    pub angles: Vec<f32>,
+}
+
+/// The texel step of direction `k` of `m` (4 or 8): axis steps at even
+/// multiples of 45°, diagonal ones at odd.
+pub fn direction_step(k: u32, m: u32) -> (i64, i64) {
+    const STEPS: [(i64, i64); 8] = [
+        (1, 0),
+        (1, 1),
+        (0, 1),
+        (-1, 1),
+        (-1, 0),
+        (-1, -1),
+        (0, -1),
+        (1, -1),
+    ];
+    STEPS[((k * 8 / m) % 8) as usize]
+}
+
+fn check(height: &HeightMap, directions: u32) -> crate::Result<()> {
+    if !DIRECTION_COUNTS.contains(&directions) {
+        return Err(crate::Error::param(
+            "horizon directions",
+            format!("{directions} is not one of 4, 8 (lattice directions, whose scan lines pass through texel centres)"),
+        ));
+    }
+    if height.width == 0 || height.height == 0 {
+        return Err(crate::Error::param("height map", "is empty".to_string()));
+    }
+    Ok(())
+}
+
+/// Bakes the horizon of every texel in `directions` directions (4 or 8) by
+/// the convex-hull sweep. Scan lines run in parallel; `progress(done,
+/// total)` counts them.
+pub fn bake(
+    height: &HeightMap,
+    scale: f32,
+    directions: u32,
+    edges: Edges,
+    progress: Option<Progress>,
+) -> crate::Result<HorizonMap> {
+    check(height, directions)?;
+    let (w, h) = (height.width as usize, height.height as usize);
+    let m = directions as usize;
+    let mut angles = vec![0f32; w * h * m];
+    let per_direction: Vec<Vec<Vec<usize>>> = (0..directions)
+        .map(|k| scan_lines(w, h, direction_step(k, directions), edges))
+        .collect();
+    let total: u64 = per_direction.iter().map(|l| l.len() as u64).sum();
+    let done = AtomicU64::new(0);
+    for (k, lines) in per_direction.iter().enumerate() {
+        let (dx, dy) = direction_step(k as u32, directions);
+        let spacing = ((dx * dx + dy * dy) as f32).sqrt() / w as f32;
+        let swept: Vec<Vec<f32>> = lines
+            .par_iter()
+            .map(|line| {
+                let out = sweep_line(&height.values, line, spacing, scale, edges);
+                report(progress, &done, total);
+                out
+            })
+            .collect();
+        for (line, out) in lines.iter().zip(swept) {
+            for (&texel, a) in line.iter().zip(out) {
+                angles[texel * m + k] = a;
+            }
+        }
+    }
+    if let Some(p) = progress {
+        p(total, total);
+    }
+    Ok(HorizonMap {
+        width: height.width,
+        height: height.height,
+        directions,
+        angles,
+    })
+}
+
+fn report(progress: Option<Progress>, done: &AtomicU64, total: u64) {
+    if let Some(p) = progress {
+        let d = done.fetch_add(1, Ordering::Relaxed) + 1;
+        if d.is_multiple_of((total / 100).max(1)) {
+            p(d, total);
+        }
+    }
+}
+
+/// The texels of every scan line of step `(dx, dy)`, in ray order. With
+/// wrap each line is a whole cycle of the torus; with clamp it runs from
+/// border to border.
+fn scan_lines(w: usize, h: usize, (dx, dy): (i64, i64), edges: Edges) -> Vec<Vec<usize>> {
+    let (wi, hi) = (w as i64, h as i64);
+    let mut lines = Vec::new();
+    match edges {
+        Edges::Wrap => {
+            let mut seen = vec![false; w * h];
+            for start in 0..w * h {
+                if seen[start] {
+                    continue;
+                }
+                let mut line = Vec::new();
+                let (mut x, mut y) = ((start % w) as i64, (start / w) as i64);
+                loop {
+                    let t = (y * wi + x) as usize;
+                    if seen[t] {
+                        break;
+                    }
+                    seen[t] = true;
+                    line.push(t);
+                    x = (x + dx).rem_euclid(wi);
+                    y = (y + dy).rem_euclid(hi);
+                }
+                lines.push(line);
+            }
+        }
+        Edges::Clamp => {
+            // A line starts at every texel whose predecessor is off the map.
+            for start in 0..w * h {
+                let (x, y) = ((start % w) as i64, (start / w) as i64);
+                let (px, py) = (x - dx, y - dy);
+                if px >= 0 && py >= 0 && px < wi && py < hi {
+                    continue;
+                }
+                let mut line = Vec::new();
+                let (mut x, mut y) = (x, y);
+                while x >= 0 && y >= 0 && x < wi && y < hi {
+                    line.push((y * wi + x) as usize);
+                    x += dx;
+                    y += dy;
+                }
+                lines.push(line);
+            }
+        }
+    }
+    lines
+}
+
+/// Horizon angles along one scan line (`spacing` map widths between
+/// samples). With wrap the line is a cycle, swept twice round so that each
+/// sample sees at least one whole period ahead; the sample one period ahead
+/// has the same height, so a wrapped horizon is never below 0.
+fn sweep_line(values: &[f32], line: &[usize], spacing: f32, scale: f32, edges: Edges) -> Vec<f32> {
+    let n = line.len();
+    let steps = match edges {
+        Edges::Wrap => 2 * n,
+        Edges::Clamp => n,
+    };
+    let z = |i: usize| f64::from(scale) * f64::from(values[line[i % n]]);
+    let pos = |i: usize| i as f64 * f64::from(spacing);
+    let slope = |from: usize, to: usize| (z(to) - z(from)) / (pos(to) - pos(from));
+    let mut out = vec![-std::f32::consts::FRAC_PI_2; n];
+    // Upper hull of the samples ahead, nearest last.
+    let mut hull: Vec<usize> = Vec::with_capacity(64);
+    for i in (0..steps).rev() {
+        while hull.len() >= 2 && slope(i, hull[hull.len() - 1]) <= slope(i, hull[hull.len() - 2]) {
+            hull.pop();
+        }
+        if i < n {
+            if let Some(&top) = hull.last() {
+                out[i] = slope(i, top).atan() as f32;
+            }
+        }
+        hull.push(i);
+    }
+    out
+}
+
+/// The horizon by marching each texel's ray sample by sample to its end
+/// (one period with wrap): O(length) per texel and direction, the reference
+/// for [`bake`]. `rows` limits the work to those rows (all when `None`);
+/// other texels are left at 0.
+pub fn bake_naive(
+    height: &HeightMap,
+    scale: f32,
+    directions: u32,
+    edges: Edges,
+    rows: Option<&[u32]>,
+) -> crate::Result<HorizonMap> {
+    check(height, directions)?;
+    let (w, h) = (height.width as i64, height.height as i64);
+    let all: Vec<u32> = (0..height.height).collect();
+    let rows = rows.unwrap_or(&all);
+    let m = directions as usize;
+    let mut angles = vec![0f32; (w * h) as usize * m];
+    let per_row: Vec<(u32, Vec<f32>)> = rows
+        .par_iter()
+        .map(|&y| {
+            let mut row = vec![0f32; w as usize * m];
+            for x in 0..w {
+                for k in 0..directions {
+                    row[x as usize * m + k as usize] = march(
+                        height,
+                        scale,
+                        (x, y as i64),
+                        direction_step(k, directions),
+                        edges,
+                    );
+                }
+            }
+            (y, row)
+        })
+        .collect();
+    for (y, row) in per_row {
+        let at = y as usize * w as usize * m;
+        angles[at..at + row.len()].copy_from_slice(&row);
+    }
+    Ok(HorizonMap {
+        width: height.width,
+        height: height.height,
+        directions,
+        angles,
+    })
+}
+
+fn march(
+    height: &HeightMap,
+    scale: f32,
+    (x0, y0): (i64, i64),
+    (dx, dy): (i64, i64),
+    edges: Edges,
+) -> f32 {
+    let (w, h) = (height.width as i64, height.height as i64);
+    let spacing = ((dx * dx + dy * dy) as f64).sqrt() / w as f64;
+    let z0 = f64::from(scale) * f64::from(height.values[(y0 * w + x0) as usize]);
+    // One period of the wrapped ray: the cycle's length on the torus.
+    let period = match edges {
+        Edges::Wrap => cycle_length(w, h, dx, dy),
+        Edges::Clamp => i64::MAX,
+    };
+    let mut best = f64::NEG_INFINITY;
+    let mut t = 1i64;
+    loop {
+        let (x, y) = (x0 + dx * t, y0 + dy * t);
+        let (x, y) = match edges {
+            Edges::Wrap if t > period => break,
+            Edges::Wrap => (x.rem_euclid(w), y.rem_euclid(h)),
+            Edges::Clamp if x < 0 || y < 0 || x >= w || y >= h => break,
+            Edges::Clamp => (x, y),
+        };
+        let z = f64::from(scale) * f64::from(height.values[(y * w + x) as usize]);
+        best = best.max((z - z0) / (t as f64 * spacing));
+        t += 1;
+    }
+    if best == f64::NEG_INFINITY {
+        -std::f32::consts::FRAC_PI_2
+    } else {
+        best.atan() as f32
+    }
+}
+
+/// Steps until a ray of step (dx, dy) returns to its start on a w × h torus.
+fn cycle_length(w: i64, h: i64, dx: i64, dy: i64) -> i64 {
+    let along = |n: i64, d: i64| if d == 0 { 1 } else { n / gcd(n, d.abs()) };
+    lcm(along(w, dx), along(h, dy))
+}
+
+fn gcd(a: i64, b: i64) -> i64 {
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
+    }
+}
+
+fn lcm(a: i64, b: i64) -> i64 {
+    a / gcd(a, b) * b
+}
+
+impl HorizonMap {
+    /// The horizon maps as the GPU reads them: directions 4i..4i+3 in the
+    /// RGBA channels of map i, each the elevation clamped to [0°, 90°]
+    /// over 90° (a horizon below the tangent plane never shadows a light
+    /// above it), so one 8-bit step is 0.35°.
+    pub fn to_images(&self) -> Vec<RgbaImage> {
+        let m = self.directions as usize;
+        (0..m.div_ceil(4))
+            .map(|map| {
+                RgbaImage::from_fn(self.width, self.height, |x, y| {
+                    let t = (y * self.width + x) as usize * m;
+                    let mut px = [0u8; 4];
+                    for (c, p) in px.iter_mut().enumerate() {
+                        if let Some(a) =
+                            self.angles.get(t + map * 4 + c).filter(|_| map * 4 + c < m)
+                        {
+                            let v = (a / std::f32::consts::FRAC_PI_2).clamp(0.0, 1.0);
+                            *p = (v * 255.0).round() as u8;
+                        }
+                    }
+                    image::Rgba(px)
+                })
+            })
+            .collect()
+    }
+
+    /// 16-bit copies of [`HorizonMap::to_images`] for files (one step is
+    /// 0.0014°).
+    pub fn to_images_16(&self) -> Vec<image::ImageBuffer<image::Rgba<u16>, Vec<u16>>> {
+        let m = self.directions as usize;
+        (0..m.div_ceil(4))
+            .map(|map| {
+                image::ImageBuffer::from_fn(self.width, self.height, |x, y| {
+                    let t = (y * self.width + x) as usize * m;
+                    let mut px = [0u16; 4];
+                    for (c, p) in px.iter_mut().enumerate() {
+                        if map * 4 + c < m {
+                            let v = (self.angles[t + map * 4 + c] / std::f32::consts::FRAC_PI_2)
+                                .clamp(0.0, 1.0);
+                            *p = (v * 65535.0).round() as u16;
+                        }
+                    }
+                    image::Rgba(px)
+                })
+            })
+            .collect()
+    }
+}
+
+/// The basis textures (Sloan & Cohen 2000): texel (i, j) stands for the
+/// tangent-space light direction (x, y) = (2(i + ½)/size − 1, 2(j + ½)/size
+/// − 1), with x along +u and y along +v, and holds the weights of the
+/// `directions` horizon directions for its azimuth: hat functions one
+/// direction wide, so they sum to 1 and the weighted horizon interpolates
+/// linearly between the two nearest directions. Map i holds directions
+/// 4i..4i+3.
+pub fn basis_images(directions: u32, size: u32) -> Vec<RgbaImage> {
+    let m = directions.max(1) as usize;
+    let width = std::f32::consts::TAU / m as f32;
+    (0..m.div_ceil(4))
+        .map(|map| {
+            RgbaImage::from_fn(size, size, |i, j| {
+                let x = 2.0 * (i as f32 + 0.5) / size as f32 - 1.0;
+                let y = 2.0 * (j as f32 + 0.5) / size as f32 - 1.0;
+                let azimuth = y.atan2(x).rem_euclid(std::f32::consts::TAU);
+                let mut px = [0u8; 4];
+                for (c, p) in px.iter_mut().enumerate() {
+                    let k = map * 4 + c;
+                    if k < m {
+                        let centre = k as f32 * width;
+                        let d = (azimuth - centre).rem_euclid(std::f32::consts::TAU);
+                        let d = d.min(std::f32::consts::TAU - d);
+                        *p = ((1.0 - d / width).max(0.0) * 255.0).round() as u8;
+                    }
+                }
+                image::Rgba(px)
+            })
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn bumpy(n: u32) -> HeightMap {
+        HeightMap::from_fn(n, n, |u, v| {
+            let a = (u * 13.0).sin() * (v * 7.0).cos() * 0.3 + 0.5;
+            let spike = if ((u * 97.0) as u32 + (v * 89.0) as u32).is_multiple_of(17) {
+                0.4
+            } else {
+                0.0
+            };
+            a + spike
+        })
+    }
+
+    #[test]
+    fn the_sweep_agrees_with_brute_force_everywhere() {
+        let h = bumpy(128);
+        for edges in [Edges::Wrap, Edges::Clamp] {
+            for m in DIRECTION_COUNTS {
+                let fast = bake(&h, 0.1, m, edges, None).unwrap();
+                let slow = bake_naive(&h, 0.1, m, edges, None).unwrap();
+                let worst = fast
+                    .angles
+                    .iter()
+                    .zip(&slow.angles)
+                    .map(|(a, b)| (a - b).abs().to_degrees())
+                    .fold(0.0, f32::max);
+                assert!(worst < 0.5, "{edges:?}, {m} directions: {worst}°");
+                assert!(
+                    worst < 1e-3,
+                    "{edges:?}, {m} directions: {worst}° (same samples)"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn non_square_maps_wrap_around_their_cycles() {
+        let h = HeightMap::from_fn(48, 20, |u, v| (u * 31.0 + v * 11.0).sin() * 0.5 + 0.5);
+        let fast = bake(&h, 0.2, 8, Edges::Wrap, None).unwrap();
+        let slow = bake_naive(&h, 0.2, 8, Edges::Wrap, None).unwrap();
+        for (a, b) in fast.angles.iter().zip(&slow.angles) {
+            assert!((a - b).abs() < 1e-5, "{a} against {b}");
+        }
+        // Around the wrap the horizon never falls below the tangent plane.
+        assert!(fast.angles.iter().all(|&a| a >= 0.0));
+    }
+
+    #[test]
+    fn a_wall_ahead_sets_the_horizon() {
+        // A flat map with one row of tall texels: looking along +v from two
+        // rows before it, the horizon is atan(scale · 1 / (2 texels)).
+        let mut h = HeightMap::new(16, 16, vec![0.0; 256]);
+        for x in 0..16 {
+            h.values[8 * 16 + x] = 1.0;
+        }
+        let map = bake(&h, 0.5, 8, Edges::Clamp, None).unwrap();
+        let at = |x: usize, y: usize, k: usize| map.angles[(y * 16 + x) * 8 + k];
+        let want = (0.5f32 / (2.0 / 16.0)).atan();
+        assert!((at(3, 6, 2) - want).abs() < 1e-6);
+        // Looking away (−v) over flat ground to the border: 0; at the border
+        // itself nothing lies ahead.
+        assert!(at(3, 6, 6).abs() < 1e-6);
+        assert_eq!(at(3, 0, 6), -std::f32::consts::FRAC_PI_2);
+    }
+
+    #[test]
+    fn other_direction_counts_are_refused() {
+        let h = bumpy(8);
+        assert!(bake(&h, 0.1, 6, Edges::Wrap, None).is_err());
+        assert!(bake(&HeightMap::new(0, 0, vec![]), 0.1, 8, Edges::Wrap, None).is_err());
+    }
+
+    #[test]
+    fn basis_weights_sum_to_one_and_peak_on_their_direction() {
+        for m in DIRECTION_COUNTS {
+            let maps = basis_images(m, BASIS_SIZE);
+            for (i, j) in [(60, 32), (40, 50), (5, 10), (33, 2)] {
+                let sum: u32 = maps
+                    .iter()
+                    .flat_map(|img| img.get_pixel(i, j).0)
+                    .map(u32::from)
+                    .sum();
+                assert!(
+                    (sum as i32 - 255).abs() <= 2,
+                    "{m} directions at ({i}, {j}): {sum}"
+                );
+            }
+            // Straight along +u: all weight on direction 0.
+            assert!(maps[0].get_pixel(BASIS_SIZE - 1, BASIS_SIZE / 2).0[0] > 240);
+        }
+    }
+
+    #[test]
+    fn images_hold_four_directions_each() {
+        let map = bake(&bumpy(16), 0.1, 8, Edges::Wrap, None).unwrap();
+        let images = map.to_images();
+        assert_eq!(images.len(), 2);
+        let a = map.angles[5 * 8 + 6];
+        let stored = images[1].get_pixel(5, 0).0[2] as f32 / 255.0 * std::f32::consts::FRAC_PI_2;
+        assert!((stored - a.clamp(0.0, std::f32::consts::FRAC_PI_2)).abs() < 0.004);
+    }
+}
