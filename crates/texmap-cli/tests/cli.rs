@@ -788,6 +788,108 @@ fn render_bad_gltf_scenes() {
     }
 }
 
+#[test]
+fn bake_horizon_writes_four_maps_or_none() {
+    let d = TempDir::new("bake-horizon");
+    write_height_png(&d.path("h.png"));
+    let o = texmap(
+        &d.0,
+        &[
+            "bake", "horizon", "--in", "h.png", "--scale", "0.1", "--out", "rock",
+        ],
+    );
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    for f in ["horizon0", "horizon1", "basis0", "basis1"] {
+        assert!(d.path(&format!("rock-{f}.png")).is_file(), "rock-{f}.png");
+    }
+    let setup = |dir: &Path| {
+        write_height_png(&dir.join("h.png"));
+    };
+    let horizon = |extra: &[&str]| {
+        let mut a = args(&["bake", "horizon", "--in", "h.png", "--scale", "0.1"]);
+        a.extend(args(extra));
+        a
+    };
+    let cases: Vec<(&str, Vec<String>, i32, &[&str])> = vec![
+        (
+            "missing input",
+            args(&[
+                "bake", "horizon", "--in", "no.png", "--scale", "0.1", "--out", "p",
+            ]),
+            1,
+            &["no.png"],
+        ),
+        (
+            "scale 0",
+            args(&[
+                "bake", "horizon", "--in", "h.png", "--scale", "0", "--out", "p",
+            ]),
+            1,
+            &["scale", "> 0"],
+        ),
+        (
+            "6 directions",
+            horizon(&["--directions", "6", "--out", "p"]),
+            1,
+            &["directions", "4 or 8"],
+        ),
+        (
+            "output dir missing",
+            horizon(&["--out", "nowhere/p"]),
+            1,
+            &["nowhere", "does not exist"],
+        ),
+    ];
+    for (what, a, code, needles) in cases {
+        let c = Case {
+            what,
+            args: a,
+            code,
+            needles,
+        };
+        check_case(&c, Some("p-horizon0.png"), &setup);
+    }
+}
+
+#[test]
+fn eval_surface_bad_angles_and_light_elevations() {
+    let cases: Vec<(&str, Vec<String>, i32, &[&str])> = vec![
+        (
+            "angle 90",
+            args(&["eval", "surface", "--angles", "30,90"]),
+            1,
+            &["angles", "'90'", "[0, 89]"],
+        ),
+        (
+            "elevation 0",
+            args(&["eval", "surface", "--light-elevations", "0,30"]),
+            1,
+            &["light elevations", "'0'", "(0, 90]"],
+        ),
+        (
+            "elevation 91",
+            args(&["eval", "surface", "--light-elevations", "91"]),
+            1,
+            &["light elevations", "'91'"],
+        ),
+        (
+            "elevation not a number",
+            args(&["eval", "surface", "--light-elevations", "low"]),
+            1,
+            &["light elevations", "'low'"],
+        ),
+    ];
+    for (what, a, code, needles) in cases {
+        let c = Case {
+            what,
+            args: a,
+            code,
+            needles,
+        };
+        check_case(&c, None, &no_setup);
+    }
+}
+
 // ---------------------------------------------------------------------------
 // Bad input: bake normal.
 

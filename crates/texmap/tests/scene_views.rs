@@ -83,14 +83,14 @@ fn shared_gltf_scenes_open_on_their_content() {
         assert_shows(file, &mask);
         // What remains without meshes ten times wider than the content (the
         // town's 2 km ground plane) must show too.
-        let mut content = scene.clone();
         let limit = 10.0 * scene.content_bounds().extent().length();
-        let bounds = scene.instance_bounds();
-        let mut i = 0;
-        content.instances.retain(|_| {
-            i += 1;
-            bounds[i - 1].extent().length() <= limit
-        });
+        let content = Scene {
+            instances: (scene.instances.iter().zip(scene.instance_bounds()))
+                .filter(|(_, b)| b.extent().length() <= limit)
+                .map(|(inst, _)| inst.clone())
+                .collect(),
+            ..scene.clone()
+        };
         assert_shows(
             &format!("{file} without outliers"),
             &covered(&content, camera).unwrap(),

@@ -279,3 +279,41 @@ fn displaced_depth_lets_geometry_pierce_the_relief() {
         "with depth output the slab must show where the relief is deep ({with} px)"
     );
 }
+
+/// Horizon mapping seen head-on, where it has no parallax to miss, with the
+/// maps baked at load and read below their first mip level (256 pixels
+/// over a 512² map). 95% is the target. It holds from 30° at the
+/// default light's azimuth, between two baked directions, and at 10° along
+/// a baked direction; low suns between directions still miss it (README).
+#[test]
+fn horizon_shadows_agree_head_on() {
+    let Some((ctx, _guard)) = common::gpu() else {
+        return;
+    };
+    let between = SurfaceEval {
+        size: 256,
+        angles: vec![0.0],
+        light_elevations: Some(vec![30.0, 45.0, 60.0]),
+        candidates: vec![Candidate::new(SurfaceTechnique::HORIZON, None)],
+        ..SurfaceEval::default()
+    };
+    // Travelling +x: toward the light is −u, a baked direction.
+    let along = SurfaceEval {
+        light_direction: glam::Vec3::new(1.0, 0.0, -1.0),
+        light_elevations: Some(vec![10.0]),
+        ..between.clone()
+    };
+    for settings in [between, along] {
+        let rows = evaluate(ctx, &shapes(), &settings, |_| {}).expect("evaluation runs");
+        assert_eq!(
+            rows.len(),
+            settings.light_elevations.as_ref().unwrap().len()
+        );
+        for r in &rows {
+            let agreement = r.shadow_agreement_pct.expect("horizon self-shadows");
+            let sun = r.light_elevation_deg;
+            println!("shapes horizon, sun {sun:.0}°: {agreement:.1}%");
+            assert!(agreement >= 95.0, "sun {sun:.0}°: {agreement:.1}%");
+        }
+    }
+}

@@ -1,6 +1,7 @@
 use anyhow::{bail, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 use texmap::scene::HeightConvention;
 
@@ -55,15 +56,48 @@ pub struct BakeNormalArgs {
 }
 
 /// A progress bar that only appears once the work has run for a second.
-pub fn delayed_bar(len: u64, what: &str) -> (ProgressBar, Instant) {
-    let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::hidden());
-    bar.set_style(
-        ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} ({eta})")
-            .unwrap()
-            .progress_chars("=> "),
-    );
-    bar.set_message(what.to_string());
-    (bar, Instant::now())
+pub struct DelayedBar {
+    bar: ProgressBar,
+    start: Instant,
+    shown: AtomicBool,
+}
+
+impl DelayedBar {
+    pub fn new(what: &str) -> Self {
+        let bar = ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::hidden());
+        bar.set_style(
+            ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} ({eta})")
+                .unwrap()
+                .progress_chars("=> "),
+        );
+        bar.set_message(what.to_string());
+        DelayedBar {
+            bar,
+            start: Instant::now(),
+            shown: AtomicBool::new(false),
+        }
+    }
+
+    /// `done` of `total`, from any thread; the bar shows from the first
+    /// update after a second.
+    pub fn update(&self, done: u64, total: u64) {
+        if !self.shown.load(Ordering::Relaxed) && self.start.elapsed() > Duration::from_secs(1) {
+            self.shown.store(true, Ordering::Relaxed);
+            self.bar.set_draw_target(ProgressDrawTarget::stderr());
+        }
+        self.bar.set_length(total);
+        self.bar.set_position(done);
+    }
+
+    pub fn set_message(&self, what: String) {
+        self.bar.set_message(what);
+    }
+
+    /// Clears the bar; returns the seconds since it was made.
+    pub fn finish(&self) -> f64 {
+        self.bar.finish_and_clear();
+        self.start.elapsed().as_secs_f64()
+    }
 }
 
 /// Bakes the maps `technique` needs that the scene's materials lack
@@ -73,23 +107,15 @@ pub fn bake_for(
     scene: &mut texmap::scene::Scene,
     technique: texmap::surface::SurfaceTechnique,
 ) -> Result<()> {
-    let (bar, start) = delayed_bar(0, "baking");
-    let shown = std::sync::atomic::AtomicBool::new(false);
+    let bar = DelayedBar::new("baking");
     let progress = |name: &str, done: u64, total: u64| {
-        if !shown.load(std::sync::atomic::Ordering::Relaxed)
-            && start.elapsed() > Duration::from_secs(1)
-        {
-            shown.store(true, std::sync::atomic::Ordering::Relaxed);
-            bar.set_draw_target(ProgressDrawTarget::stderr());
-        }
         bar.set_message(format!("baking {name} maps"));
-        bar.set_length(total);
-        bar.set_position(done);
+        bar.update(done, total);
     };
     let cache = texmap::bake::at_load::cache_dir();
     let reports =
         texmap::bake::at_load::bake_missing(scene, technique, cache.as_deref(), &progress)?;
-    bar.finish_and_clear();
+    bar.finish();
     for r in reports {
         log::info!(
             "{}: {} maps {} in {:.2} s",
@@ -132,43 +158,41 @@ fn run_horizon(a: BakeHorizonArgs) -> Result<()> {
             a.directions
         );
     }
-    let name = a
-        .out
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
+    let Some(name) = a.out.file_name().map(|n| n.to_string_lossy().into_owned()) else {
+        bail!(
+            "invalid output prefix: {} has no file name",
+            a.out.display()
+        );
+    };
     let path = |what: &str| a.out.with_file_name(format!("{name}-{what}.png"));
     crate::args::check_output(&path("horizon0"))?;
     let height = texmap::image_io::load_height_map(&a.input, convention(a.depth_map))?;
     let edges = if a.clamp { Edges::Clamp } else { Edges::Wrap };
-    let (bar, start) = delayed_bar(0, "baking horizon maps");
-    let shown = std::sync::atomic::AtomicBool::new(false);
-    let progress = |done: u64, total: u64| {
-        if !shown.load(std::sync::atomic::Ordering::Relaxed)
-            && start.elapsed() > Duration::from_secs(1)
-        {
-            shown.store(true, std::sync::atomic::Ordering::Relaxed);
-            bar.set_draw_target(ProgressDrawTarget::stderr());
-        }
-        bar.set_length(total);
-        bar.set_position(done);
-    };
+    let bar = DelayedBar::new("baking horizon maps");
+    let progress = |done: u64, total: u64| bar.update(done, total);
     let map = horizon::bake(&height, a.scale, a.directions, edges, Some(&progress))?;
-    bar.finish_and_clear();
-    let seconds = start.elapsed().as_secs_f64();
-    let mut written = Vec::new();
-    for (i, img) in map.to_images_16().iter().enumerate() {
-        let p = path(&format!("horizon{i}"));
-        texmap::image_io::save_png16_atomic(&p, img)?;
-        written.push(p);
-    }
-    for (i, img) in horizon::basis_images(a.directions, BASIS_SIZE)
-        .iter()
-        .enumerate()
-    {
-        let p = path(&format!("basis{i}"));
-        crate::args::save_png(&p, img)?;
-        written.push(p);
+    let seconds = bar.finish();
+    // All four files or none: those written before a failure are removed.
+    let mut written: Vec<PathBuf> = Vec::new();
+    let mut write_all = || -> Result<()> {
+        for (i, img) in map.to_images_16().iter().enumerate() {
+            let p = path(&format!("horizon{i}"));
+            texmap::image_io::save_png16_atomic(&p, img)?;
+            written.push(p);
+        }
+        let basis = horizon::basis_images(a.directions, BASIS_SIZE);
+        for (i, img) in basis.iter().enumerate() {
+            let p = path(&format!("basis{i}"));
+            crate::args::save_png(&p, img)?;
+            written.push(p);
+        }
+        Ok(())
+    };
+    if let Err(e) = write_all() {
+        for p in &written {
+            let _ = std::fs::remove_file(p);
+        }
+        return Err(e);
     }
     let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
     eprintln!(
@@ -187,26 +211,16 @@ fn run_normal(a: BakeNormalArgs) -> Result<()> {
     }
     crate::args::check_output(&a.out)?;
     let height = texmap::image_io::load_height_map(&a.input, convention(a.depth_map))?;
-    let (bar, start) = delayed_bar(height.height as u64, "baking normal map");
-    let shown = std::sync::atomic::AtomicBool::new(false);
-    let progress = |done: u64, _total: u64| {
-        if !shown.load(std::sync::atomic::Ordering::Relaxed)
-            && start.elapsed() > Duration::from_secs(1)
-        {
-            shown.store(true, std::sync::atomic::Ordering::Relaxed);
-            bar.set_draw_target(ProgressDrawTarget::stderr());
-        }
-        bar.set_position(done);
-    };
+    let bar = DelayedBar::new("baking normal map");
+    let progress = |done: u64, total: u64| bar.update(done, total);
     let normal = texmap::bake::normal::height_to_normal_map(&height, a.scale, Some(&progress));
-    bar.finish_and_clear();
+    let seconds = bar.finish();
     crate::args::save_png(&a.out, &normal)?;
     eprintln!(
-        "wrote {} ({}x{}, {:.2} s)",
+        "wrote {} ({}x{}, {seconds:.2} s)",
         a.out.display(),
         normal.width(),
         normal.height(),
-        start.elapsed().as_secs_f64()
     );
     Ok(())
 }

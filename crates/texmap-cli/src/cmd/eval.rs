@@ -96,9 +96,7 @@ pub fn default_shadow_scenes(params: &texmap::scene::BuiltinParams) -> Result<Ve
             // 20 m up at the west edge across the houses and hills, where
             // shadows are long and splits and warps matter. Upstream's sun
             // (SOURCE.md), 55° up, leaves 2% of this view in shadow.
-            let sun = TRUCK_TOWN_SUN;
-            let camera = TRUCK_TOWN_VIEW;
-            v.push((scene, Some(camera), Some(sun)));
+            v.push((scene, Some(TRUCK_TOWN_VIEW), Some(TRUCK_TOWN_SUN)));
         }
     }
     Ok(v)
@@ -291,30 +289,30 @@ pub struct SurfaceArgs {
     pub gpu: GpuArgs,
 }
 
-fn parse_angles(s: &str) -> Result<Vec<f32>> {
+/// Comma-separated degrees, each in `lo..=hi` (above `lo` when `open`).
+fn parse_degrees(s: &str, what: &str, lo: f32, hi: f32, open: bool) -> Result<Vec<f32>> {
+    let range = if open {
+        format!("({lo}, {hi}]")
+    } else {
+        format!("[{lo}, {hi}]")
+    };
     s.split(',')
         .map(|a| {
             a.trim()
                 .parse::<f32>()
                 .ok()
-                .filter(|v| (0.0..=89.0).contains(v))
-                .ok_or_else(|| anyhow::anyhow!("invalid angles: '{a}' is not a number in [0, 89]"))
+                .filter(|v| (lo..=hi).contains(v) && !(open && *v == lo))
+                .ok_or_else(|| anyhow::anyhow!("invalid {what}: '{a}' is not a number in {range}"))
         })
         .collect()
 }
 
+fn parse_angles(s: &str) -> Result<Vec<f32>> {
+    parse_degrees(s, "angles", 0.0, 89.0, false)
+}
+
 fn parse_elevations(s: &str) -> Result<Vec<f32>> {
-    s.split(',')
-        .map(|a| {
-            a.trim()
-                .parse::<f32>()
-                .ok()
-                .filter(|v| *v > 0.0 && *v <= 90.0)
-                .ok_or_else(|| {
-                    anyhow::anyhow!("invalid light elevations: '{a}' is not a number in (0, 90]")
-                })
-        })
-        .collect()
+    parse_degrees(s, "light elevations", 0.0, 90.0, true)
 }
 
 fn parse_candidates(s: &str) -> Result<Vec<texmap::eval::surface::Candidate>> {

@@ -437,9 +437,7 @@ fn shadow_section(
     {
         let camera =
             crate::args::pick_camera(&scene, view, settings.width as f32 / settings.height as f32);
-        let light = sun
-            .map(|d| Light::sun(d, super::groups::SUN_INTENSITY))
-            .unwrap_or_else(|| super::groups::scene_sun(&scene));
+        let light = super::groups::sun_or(&scene, sun);
         table_rows.extend(shadow_eval::evaluate(
             ctx,
             &scene,

@@ -127,10 +127,16 @@ impl LightArgs {
     /// (a direction), else the scene's first directional light, else the
     /// default sun.
     pub fn sun(&self, scene: &Scene, fallback: Option<Vec3>) -> Light {
-        self.given()
-            .or(fallback.map(|d| Light::sun(d, SUN_INTENSITY)))
-            .unwrap_or_else(|| scene_sun(scene))
+        self.given().unwrap_or_else(|| sun_or(scene, fallback))
     }
+}
+
+/// A sun travelling along `direction`, else the scene's first directional
+/// light, else the default sun.
+pub fn sun_or(scene: &Scene, direction: Option<Vec3>) -> Light {
+    direction
+        .map(|d| Light::sun(d, SUN_INTENSITY))
+        .unwrap_or_else(|| scene_sun(scene))
 }
 
 /// The scene's first directional light, or the default sun where it has none.

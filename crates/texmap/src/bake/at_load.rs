@@ -7,9 +7,10 @@
 //! version, and read back the next time instead of baked again.
 
 use super::normal::Progress;
-use crate::scene::{RgbaImage, Scene};
+use crate::scene::{HeightMap, RgbaImage, Scene};
 use crate::surface::{Baker, SurfaceTechnique};
 use crate::Result;
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -35,17 +36,16 @@ pub fn cache_dir() -> Option<PathBuf> {
 pub struct BakeReport {
     pub material: String,
     pub baker: &'static str,
-    /// Read from the cache rather than baked.
+    /// Read from the disk cache, or shared with an earlier material of the
+    /// same call, rather than baked.
     pub cached: bool,
     pub seconds: f64,
 }
 
 /// Bakes, for every material, the maps `technique` needs and the material
-/// lacks, reading and writing the cache in `cache` (none
-/// when `None`). The height scale in map widths is the material's height
-/// scale over [`Scene::world_per_uv`], as for [`Scene::bake_normal_map`].
-/// `progress(baker, done, total)` follows each bake. A material without a
-/// height map gets the maps of a flat one-texel field.
+/// lacks, reading and writing the cache in `cache` (none when `None`).
+/// Materials with the same heights and scale share one bake (and so one
+/// GPU texture). `progress(baker, done, total)` follows each bake.
 pub fn bake_missing(
     scene: &mut Scene,
     technique: SurfaceTechnique,
@@ -53,39 +53,42 @@ pub fn bake_missing(
     progress: &(dyn Fn(&str, u64, u64) + Sync),
 ) -> Result<Vec<BakeReport>> {
     let mut reports = Vec::new();
+    let mut done: HashMap<u64, Vec<(&'static str, Arc<RgbaImage>)>> = HashMap::new();
     for i in 0..scene.materials.len() {
         for baker in missing_bakers(scene, i, technique) {
-            let m = &scene.materials[i];
-            // A material without a height map is flat: its maps are those of
-            // a one-texel flat field.
-            let heights = match &m.height_map {
-                Some(h) => h.to_heights(m.height_convention),
-                None => crate::scene::HeightMap::new(1, 1, vec![0.0]),
-            };
-            let per_uv = scene.world_per_uv(i).unwrap_or(1.0);
-            let scale = (m.height_scale / per_uv).max(0.0);
-            let scale = if scale.is_finite() { scale } else { 0.0 };
             let start = Instant::now();
+            let (heights, scale) = bake_input(scene, i);
             let key = cache_key(baker, &heights.values, heights.width, heights.height, scale);
-            let names = family(technique, baker);
-            let (maps, cached) = match cache.and_then(|d| read_cached(d, baker, key, &names)) {
-                Some(maps) => (maps, true),
+            let cached = match done.get(&key) {
+                Some(_) => true,
                 None => {
-                    let each = |done: u64, total: u64| progress(baker.name, done, total);
-                    let maps = (baker.bake)(&heights, scale, Some(&each as Progress))?;
-                    if start.elapsed() > CACHE_AFTER {
-                        if let Some(dir) = cache {
-                            write_cache(dir, baker, key, &maps);
+                    let names = family(technique, baker);
+                    let (maps, cached) = match cache
+                        .and_then(|d| read_cached(d, baker, key, &names))
+                    {
+                        Some(maps) => (maps, true),
+                        None => {
+                            let each = |done: u64, total: u64| progress(baker.name, done, total);
+                            let maps = (baker.bake)(&heights, scale, Some(&each as Progress))?;
+                            if let (Some(dir), true) = (cache, start.elapsed() > CACHE_AFTER) {
+                                write_cache(dir, baker, key, &maps);
+                            }
+                            (maps, false)
                         }
-                    }
-                    (maps, false)
+                    };
+                    let shared = maps
+                        .into_iter()
+                        .map(|(n, img)| (n, Arc::new(img)))
+                        .collect();
+                    done.insert(key, shared);
+                    cached
                 }
             };
             let m = &mut scene.materials[i];
-            for (name, img) in maps {
+            for (name, img) in &done[&key] {
                 m.baked
                     .entry(name.to_string())
-                    .or_insert_with(|| Arc::new(img));
+                    .or_insert_with(|| img.clone());
             }
             reports.push(BakeReport {
                 material: m.name.clone(),
@@ -96,6 +99,20 @@ pub fn bake_missing(
         }
     }
     Ok(reports)
+}
+
+/// Material `i`'s heights (white = high) and their scale in map widths:
+/// its height scale over [`Scene::world_per_uv`], as for
+/// [`Scene::bake_normal_map`]. A material without a height map is flat: a
+/// one-texel field.
+fn bake_input(scene: &Scene, i: usize) -> (HeightMap, f32) {
+    let m = &scene.materials[i];
+    let heights = match &m.height_map {
+        Some(h) => h.to_heights(m.height_convention),
+        None => HeightMap::new(1, 1, vec![0.0]),
+    };
+    let scale = (m.height_scale / scene.world_per_uv(i).unwrap_or(1.0)).max(0.0);
+    (heights, if scale.is_finite() { scale } else { 0.0 })
 }
 
 /// The bakers of the maps `technique` needs that material `i` lacks, each
@@ -180,5 +197,90 @@ fn write_cache(dir: &Path, baker: &Baker, key: u64, maps: &[(&'static str, RgbaI
     };
     if let Err(e) = write() {
         log::warn!("bake cache {}: {e}", dir.display());
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::{BuiltinParams, BuiltinScene};
+
+    fn wall() -> Scene {
+        BuiltinScene::Wall.build(&BuiltinParams {
+            texture_size: 32,
+            ..BuiltinParams::default()
+        })
+    }
+
+    fn names(scene: &Scene) -> Vec<String> {
+        scene.materials[0].baked.keys().cloned().collect()
+    }
+
+    #[test]
+    fn missing_maps_are_baked_once_and_then_left_alone() {
+        let mut scene = wall();
+        let first =
+            bake_missing(&mut scene, SurfaceTechnique::HORIZON, None, &|_, _, _| {}).unwrap();
+        assert!(!first.is_empty() && first.iter().all(|r| r.baker == "horizon"));
+        assert_eq!(
+            names(&scene),
+            [
+                "horizon_a",
+                "horizon_b",
+                "horizon_basis_a",
+                "horizon_basis_b"
+            ]
+        );
+        let again =
+            bake_missing(&mut scene, SurfaceTechnique::HORIZON, None, &|_, _, _| {}).unwrap();
+        assert!(again.is_empty(), "{again:?}");
+        // Techniques that read no baked map bake nothing.
+        let mut plain = wall();
+        assert!(
+            bake_missing(&mut plain, SurfaceTechnique::POM, None, &|_, _, _| {})
+                .unwrap()
+                .is_empty()
+        );
+    }
+
+    #[test]
+    fn a_cached_bake_is_read_back_instead_of_baked() {
+        let dir = std::env::temp_dir().join(format!("texmap-bake-cache-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let mut baked = wall();
+        bake_missing(&mut baked, SurfaceTechnique::HORIZON, None, &|_, _, _| {}).unwrap();
+        // Store the bake as a slow one would be stored.
+        let baker = crate::surface::horizon::HORIZON_A.baker.unwrap();
+        let (heights, scale) = bake_input(&baked, 0);
+        let key = cache_key(baker, &heights.values, heights.width, heights.height, scale);
+        let maps: Vec<(&'static str, RgbaImage)> = family(SurfaceTechnique::HORIZON, baker)
+            .into_iter()
+            .map(|n| (n, (*baked.materials[0].baked[n]).clone()))
+            .collect();
+        write_cache(&dir, baker, key, &maps);
+        let mut scene = wall();
+        let reports = bake_missing(
+            &mut scene,
+            SurfaceTechnique::HORIZON,
+            Some(&dir),
+            &|_, _, _| {},
+        )
+        .unwrap();
+        assert!(reports[0].cached, "{reports:?}");
+        for (name, img) in &scene.materials[0].baked {
+            assert_eq!(**img, *baked.materials[0].baked[name], "{name}");
+        }
+        // A different scale is a different bake.
+        let mut taller = wall();
+        taller.materials[0].height_scale *= 2.0;
+        let reports = bake_missing(
+            &mut taller,
+            SurfaceTechnique::HORIZON,
+            Some(&dir),
+            &|_, _, _| {},
+        )
+        .unwrap();
+        assert!(!reports[0].cached, "{reports:?}");
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

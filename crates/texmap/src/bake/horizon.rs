@@ -322,43 +322,39 @@ impl HorizonMap {
     /// over 90° (a horizon below the tangent plane never shadows a light
     /// above it), so one 8-bit step is 0.35°.
     pub fn to_images(&self) -> Vec<RgbaImage> {
-        let m = self.directions as usize;
-        (0..m.div_ceil(4))
-            .map(|map| {
-                RgbaImage::from_fn(self.width, self.height, |x, y| {
-                    let t = (y * self.width + x) as usize * m;
-                    let mut px = [0u8; 4];
-                    for (c, p) in px.iter_mut().enumerate() {
-                        if let Some(a) =
-                            self.angles.get(t + map * 4 + c).filter(|_| map * 4 + c < m)
-                        {
-                            let v = (a / std::f32::consts::FRAC_PI_2).clamp(0.0, 1.0);
-                            *p = (v * 255.0).round() as u8;
-                        }
-                    }
-                    image::Rgba(px)
-                })
-            })
-            .collect()
+        self.encode(|v| (v * 255.0).round() as u8)
     }
 
     /// 16-bit copies of [`HorizonMap::to_images`] for files (one step is
     /// 0.0014°).
     pub fn to_images_16(&self) -> Vec<image::ImageBuffer<image::Rgba<u16>, Vec<u16>>> {
+        self.encode(|v| (v * 65535.0).round() as u16)
+    }
+
+    /// Map i of [`HorizonMap::to_images`], each channel's value in [0, 1]
+    /// quantised by `quantise`; channels past the last direction are 0.
+    fn encode<T>(
+        &self,
+        quantise: impl Fn(f32) -> T,
+    ) -> Vec<image::ImageBuffer<image::Rgba<T>, Vec<T>>>
+    where
+        image::Rgba<T>: image::Pixel<Subpixel = T>,
+    {
         let m = self.directions as usize;
         (0..m.div_ceil(4))
             .map(|map| {
                 image::ImageBuffer::from_fn(self.width, self.height, |x, y| {
                     let t = (y * self.width + x) as usize * m;
-                    let mut px = [0u16; 4];
-                    for (c, p) in px.iter_mut().enumerate() {
-                        if map * 4 + c < m {
-                            let v = (self.angles[t + map * 4 + c] / std::f32::consts::FRAC_PI_2)
-                                .clamp(0.0, 1.0);
-                            *p = (v * 65535.0).round() as u16;
+                    image::Rgba(std::array::from_fn(|c| {
+                        let k = map * 4 + c;
+                        if k < m {
+                            quantise(
+                                (self.angles[t + k] / std::f32::consts::FRAC_PI_2).clamp(0.0, 1.0),
+                            )
+                        } else {
+                            quantise(0.0)
                         }
-                    }
-                    image::Rgba(px)
+                    }))
                 })
             })
             .collect()

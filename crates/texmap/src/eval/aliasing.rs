@@ -109,6 +109,12 @@ pub fn evaluate(
             ),
         ));
     }
+    if camera.orthographic.is_some() {
+        return Err(Error::param(
+            "camera",
+            "is orthographic; eval aliasing measures perspective aliasing, which needs a perspective view (give one with --camera)",
+        ));
+    }
     let aspect = settings.width as f32 / settings.height as f32;
     let bounds = scene.bounds();
     let objects = scene.instance_bounds();
@@ -195,6 +201,20 @@ mod tests {
             &AliasingEval::default(),
         )
         .unwrap()
+    }
+
+    #[test]
+    fn orthographic_cameras_are_refused() {
+        let city = BuiltinScene::City.build(&BuiltinParams {
+            texture_size: 16,
+            ..BuiltinParams::default()
+        });
+        let camera = Camera {
+            orthographic: Some(10.0),
+            ..city.camera.unwrap()
+        };
+        let e = evaluate(&city, camera, city.lights[0], &AliasingEval::default()).unwrap_err();
+        assert!(e.to_string().contains("orthographic"), "{e}");
     }
 
     /// A single orthographic map's texels have one size, so its error falls

@@ -62,10 +62,12 @@ impl Scene {
             min: bulk.min - size * 0.5,
             max: bulk.max + size * 0.5,
         };
-        let inside = |p: Vec3| p.cmpge(near_bulk.min).all() && p.cmple(near_bulk.max).all();
         let mut content = bulk;
         for b in self.instance_bounds() {
-            if !b.is_empty() && b.extent().length() <= 2.0 * size.length() && inside(b.center()) {
+            if !b.is_empty()
+                && b.extent().length() <= 2.0 * size.length()
+                && near_bulk.contains(b.center())
+            {
                 content.grow(b.min);
                 content.grow(b.max);
             }
@@ -94,7 +96,7 @@ impl Scene {
         let points: Vec<Vec3> = self
             .sampled_positions(MAX_FIT_POINTS)
             .into_iter()
-            .filter(|p| p.cmpge(content.min).all() && p.cmple(content.max).all())
+            .filter(|&p| content.contains(p))
             .collect();
         let view = ViewFit::new(aspect);
         let mut target = content.center();
@@ -265,7 +267,7 @@ mod tests {
         let points: Vec<Vec3> = scene
             .sampled_positions(usize::MAX)
             .into_iter()
-            .filter(|p| p.cmpge(b.min).all() && p.cmple(b.max).all())
+            .filter(|&p| b.contains(p))
             .collect();
         let inside = points
             .iter()

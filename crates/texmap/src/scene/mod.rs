@@ -87,6 +87,11 @@ impl Aabb {
         self.max = self.max.max(p);
     }
 
+    /// Whether `p` lies in the box, faces included.
+    pub fn contains(&self, p: Vec3) -> bool {
+        p.cmpge(self.min).all() && p.cmple(self.max).all()
+    }
+
     pub fn center(&self) -> Vec3 {
         (self.min + self.max) * 0.5
     }

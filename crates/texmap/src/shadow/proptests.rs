@@ -172,7 +172,7 @@ fn in_slice(camera: &Camera, aspect: f32, near: f32, far: f32, p: Vec3) -> bool 
 }
 
 fn in_box(b: &Aabb, p: Vec3) -> bool {
-    !b.is_empty() && p.cmpge(b.min).all() && p.cmple(b.max).all()
+    !b.is_empty() && b.contains(p)
 }
 
 fn scene_bounds(choice: SceneChoice, camera: &Camera, aspect: f32) -> Aabb {
