@@ -852,6 +852,114 @@ fn bake_horizon_writes_four_maps_or_none() {
 }
 
 #[test]
+fn bake_cone_writes_a_map_or_nothing() {
+    let d = TempDir::new("bake-cone");
+    write_height_png(&d.path("h.png"));
+    let o = texmap(
+        &d.0,
+        &[
+            "bake", "cone", "--in", "h.png", "--scale", "0.1", "--out", "c.png",
+        ],
+    );
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let img = texmap::image_io::load_rgba(&d.path("c.png")).unwrap();
+    let h = texmap::image_io::load_height_map(&d.path("h.png"), Default::default()).unwrap();
+    let (w, h) = (h.width, h.height);
+    assert_eq!(img.dimensions(), (w, h));
+    // Cones open somewhere, and none is wider than 4 × scale.
+    let widest = img
+        .pixels()
+        .map(|p| texmap::bake::cone::ConeMap::decode(p.0).0)
+        .fold(0.0, f32::max);
+    assert!(widest > 0.0 && widest <= 0.4 + 1e-6, "widest cone {widest}");
+    let setup = |dir: &Path| {
+        write_height_png(&dir.join("h.png"));
+    };
+    let cases: Vec<(&str, Vec<String>, i32, &[&str])> = vec![
+        (
+            "missing input",
+            args(&["bake", "cone", "--in", "no.png", "--out", "c.png"]),
+            1,
+            &["no.png"],
+        ),
+        (
+            "scale 0",
+            args(&[
+                "bake", "cone", "--in", "h.png", "--scale", "0", "--out", "c.png",
+            ]),
+            1,
+            &["scale", "> 0"],
+        ),
+        (
+            "output dir missing",
+            args(&["bake", "cone", "--in", "h.png", "--out", "nowhere/c.png"]),
+            1,
+            &["nowhere", "does not exist"],
+        ),
+    ];
+    for (what, a, code, needles) in cases {
+        let c = Case {
+            what,
+            args: a,
+            code,
+            needles,
+        };
+        check_case(&c, Some("c.png"), &setup);
+    }
+}
+
+#[test]
+fn bake_quadric_writes_the_fitted_quadrics() {
+    let d = TempDir::new("bake-quadric");
+    let o = texmap(
+        &d.0,
+        &["bake", "quadric", "--model", "sphere", "--out", "q.json"],
+    );
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.path("q.json")).unwrap()).unwrap();
+    let mesh = &doc["meshes"][0];
+    let quadrics = mesh["quadrics"].as_array().unwrap();
+    assert_eq!(quadrics.len() as u64, mesh["vertices"].as_u64().unwrap());
+    // The unit sphere bends by −1/(2R) = −0.5 away from its poles.
+    let middle = &quadrics[quadrics.len() / 2];
+    for c in 0..2 {
+        let v = middle[c].as_f64().unwrap();
+        assert!((v + 0.5).abs() < 0.01, "{v}");
+    }
+    let cases: Vec<(&str, Vec<String>, i32, &[&str])> = vec![
+        (
+            "missing model",
+            args(&["bake", "quadric", "--model", "no.glb", "--out", "q.json"]),
+            1,
+            &["no.glb"],
+        ),
+        (
+            "output dir missing",
+            args(&[
+                "bake",
+                "quadric",
+                "--model",
+                "torus",
+                "--out",
+                "nowhere/q.json",
+            ]),
+            1,
+            &["nowhere", "does not exist"],
+        ),
+    ];
+    for (what, a, code, needles) in cases {
+        let c = Case {
+            what,
+            args: a,
+            code,
+            needles,
+        };
+        check_case(&c, Some("q.json"), &no_setup);
+    }
+}
+
+#[test]
 fn eval_surface_bad_angles_and_light_elevations() {
     let cases: Vec<(&str, Vec<String>, i32, &[&str])> = vec![
         (

@@ -804,6 +804,7 @@ proptest! {
             uvs,
             positions,
             tangents: Vec::new(),
+            curvatures: Vec::new(),
             indices: raw_indices,
         };
         if consistent {

@@ -19,6 +19,10 @@ fn pom() -> Candidate {
     Candidate::new(SurfaceTechnique::POM, Some(Preset::Tatarchuk2006))
 }
 
+fn cone() -> Candidate {
+    Candidate::new(SurfaceTechnique::CONE, None)
+}
+
 fn limited() -> Candidate {
     Candidate::new(SurfaceTechnique::PARALLAX_LIMITED, None)
 }
@@ -131,13 +135,38 @@ fn offset_limiting_bounds_the_offset_at_85_degrees() {
 }
 
 fn check_shadows(source: &HeightSource) {
-    let Some(rows) = run(source, &[60.0], vec![relief(), pom()]) else {
+    let Some(rows) = run(source, &[60.0], vec![relief(), pom(), cone()]) else {
         return;
     };
     let r = row(&rows, &relief()).shadow_agreement_pct.unwrap();
     let p = row(&rows, &pom()).shadow_agreement_pct.unwrap();
+    let c = row(&rows, &cone()).shadow_agreement_pct.unwrap();
     assert!(r >= 97.0, "{}: relief agrees on {r:.2}% < 97%", source.name);
     assert!(p >= 95.0, "{}: pom agrees on {p:.2}% < 95%", source.name);
+    assert!(c >= 97.0, "{}: cone agrees on {c:.2}% < 97%", source.name);
+}
+
+/// Relaxed cone stepping at 75° on shapes: within half a texel at p95, with
+/// at most half the reads of pom at tatarchuk2006 (GPU time is compared by
+/// `eval surface` and the benchmarks, not here).
+#[test]
+fn cone_reads_half_of_pom_within_half_a_texel_at_75_degrees() {
+    let Some(rows) = run(&shapes(), &[75.0], vec![pom(), cone()]) else {
+        return;
+    };
+    let p = row(&rows, &pom());
+    let c = row(&rows, &cone());
+    assert!(
+        c.p95_uv_error_texels <= 0.5,
+        "cone p95 {:.3} texels > 0.5",
+        c.p95_uv_error_texels
+    );
+    assert!(
+        c.samples_per_pixel * 2.0 <= p.samples_per_pixel,
+        "cone reads {:.1}/px, more than half of pom@tatarchuk2006's {:.1}",
+        c.samples_per_pixel,
+        p.samples_per_pixel
+    );
 }
 
 /// Relief's hard shadow starts on the surface whatever the step counts:
@@ -315,5 +344,56 @@ fn horizon_shadows_agree_head_on() {
             println!("shapes horizon, sun {sun:.0}°: {agreement:.1}%");
             assert!(agreement >= 95.0, "sun {sun:.0}°: {agreement:.1}%");
         }
+    }
+}
+
+/// Curved relief's silhouettes follow the displaced object (IoU ≥ 0.95 at
+/// every view), and better than plain relief's, which keep the polygon's.
+#[test]
+fn relief_curved_silhouettes_follow_the_displaced_geometry() {
+    let Some((ctx, _guard)) = common::gpu() else {
+        return;
+    };
+    use texmap::eval::silhouette::{evaluate, SilhouetteEval};
+    let rows = evaluate(ctx, &SilhouetteEval::default(), |_| {}).expect("evaluation runs");
+    for r in &rows {
+        println!(
+            "{} {} {}°: IoU {:.4} (extra {}, missing {})",
+            r.scene,
+            r.technique,
+            r.elevation_deg,
+            r.silhouette_iou,
+            r.extra_pixels,
+            r.missing_pixels
+        );
+    }
+    assert_eq!(rows.len(), 2 * 3 * 2);
+    for curved in rows.iter().filter(|r| r.technique == "relief-curved") {
+        let plain = rows
+            .iter()
+            .find(|r| {
+                r.technique == "relief"
+                    && r.scene == curved.scene
+                    && r.elevation_deg == curved.elevation_deg
+            })
+            .unwrap();
+        assert!(
+            curved.silhouette_iou >= 0.95,
+            "{} at {}°: IoU {:.4}",
+            curved.scene,
+            curved.elevation_deg,
+            curved.silhouette_iou
+        );
+        // Plain relief covers the whole undisplaced object.
+        assert_eq!(plain.missing_pixels, 0);
+        assert!(
+            curved.extra_pixels * 4 <= plain.extra_pixels
+                && curved.silhouette_iou > plain.silhouette_iou,
+            "{} at {}°: relief-curved {:?} vs relief {:?}",
+            curved.scene,
+            curved.elevation_deg,
+            (curved.silhouette_iou, curved.extra_pixels),
+            (plain.silhouette_iou, plain.extra_pixels)
+        );
     }
 }

@@ -15,6 +15,48 @@ pub enum BakeCommand {
     /// from +u toward +v, four per map), and the basis textures that weight
     /// them for a light direction, PREFIX-basis0.png and PREFIX-basis1.png.
     Horizon(BakeHorizonArgs),
+    /// Relaxed cone map (Policarpo & Oliveira 2007) as the `cone` technique
+    /// reads it: R = √(cone ratio), the ratio in map widths of radius per
+    /// unit of depth; G and B = the depth (1 − height) in 16 bits, high byte
+    /// then low byte.
+    Cone(BakeConeArgs),
+    /// Per-vertex quadrics of curved relief mapping (Oliveira & Policarpo
+    /// 2005), as `relief-curved` fits them at load: for every mesh of the
+    /// model, z = a·x² + b·y² in each vertex's tangent frame, as JSON.
+    Quadric(BakeQuadricArgs),
+}
+
+#[derive(clap::Args, Debug)]
+pub struct BakeQuadricArgs {
+    /// A glTF/GLB model, a .toml scene file or a built-in scene name.
+    #[arg(long)]
+    pub model: String,
+    /// Output JSON: {"meshes": [{"instance", "material", "vertices",
+    /// "quadrics": [[a, b], …]}]}, a and b in 1 / model units.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct BakeConeArgs {
+    /// Height map: 8- or 16-bit PNG, JPEG, TGA or float EXR.
+    #[arg(long = "in")]
+    pub input: PathBuf,
+    /// The input is a depth map (white = deep), as Godot's and Bevy's are.
+    #[arg(long)]
+    pub depth_map: bool,
+    /// Height of white, in units of the map's width: cones are then no wider
+    /// than 4 × S (about 76° from the vertical), which bakes faster; without
+    /// it they reach one map width per unit of depth.
+    #[arg(long, value_parser = crate::args::parse_scale)]
+    pub scale: Option<f32>,
+    /// Exits are sought only up to the border instead of around the wrap of a
+    /// tiling map.
+    #[arg(long)]
+    pub clamp: bool,
+    /// Output PNG.
+    #[arg(long)]
+    pub out: PathBuf,
 }
 
 #[derive(clap::Args, Debug)]
@@ -136,7 +178,62 @@ pub fn run(c: BakeCommand) -> Result<()> {
     match c {
         BakeCommand::Normal(a) => run_normal(a),
         BakeCommand::Horizon(a) => run_horizon(a),
+        BakeCommand::Cone(a) => run_cone(a),
+        BakeCommand::Quadric(a) => run_quadric(a),
     }
+}
+
+fn run_quadric(a: BakeQuadricArgs) -> Result<()> {
+    crate::args::check_output(&a.out)?;
+    let scene = crate::args::load_scene(&a.model, &Default::default())?;
+    let start = Instant::now();
+    let meshes: Vec<serde_json::Value> = scene
+        .instances
+        .iter()
+        .enumerate()
+        .map(|(i, inst)| {
+            let mut mesh = (*inst.mesh).clone();
+            mesh.ensure_curvatures();
+            serde_json::json!({
+                "instance": i,
+                "material": scene.materials.get(inst.material).map(|m| m.name.clone()),
+                "vertices": mesh.vertex_count(),
+                "quadrics": mesh.curvatures,
+            })
+        })
+        .collect();
+    let count = meshes.len();
+    let doc = serde_json::json!({ "meshes": meshes });
+    texmap::image_io::write_atomic(&a.out, serde_json::to_string(&doc)?.as_bytes())?;
+    eprintln!(
+        "wrote {} ({count} meshes, {:.2} s)",
+        a.out.display(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+fn run_cone(a: BakeConeArgs) -> Result<()> {
+    use texmap::bake::{cone, Edges};
+    if let Some(s) = a.scale.filter(|&s| s <= 0.0) {
+        bail!("invalid scale: {s} must be > 0");
+    }
+    crate::args::check_output(&a.out)?;
+    let height = texmap::image_io::load_height_map(&a.input, convention(a.depth_map))?;
+    let edges = if a.clamp { Edges::Clamp } else { Edges::Wrap };
+    let bar = DelayedBar::new("baking the cone map");
+    let progress = |done: u64, total: u64| bar.update(done, total);
+    let map = cone::bake(&height, a.scale.unwrap_or(0.0), edges, Some(&progress))?;
+    let seconds = bar.finish();
+    crate::args::save_png(&a.out, &map.to_image())?;
+    let mean = map.ratios.iter().sum::<f32>() / map.ratios.len().max(1) as f32;
+    eprintln!(
+        "wrote {} ({}x{}, mean cone ratio {mean:.3}, {seconds:.2} s)",
+        a.out.display(),
+        map.width,
+        map.height
+    );
+    Ok(())
 }
 
 fn convention(depth_map: bool) -> HeightConvention {

@@ -352,6 +352,7 @@ fn run_surface(a: SurfaceArgs) -> Result<()> {
         }
         c.params.validate()?;
     }
+    let builtin = a.height.is_none();
     let sources = match &a.height {
         Some(path) => {
             let convention = if a.depth_map {
@@ -392,13 +393,72 @@ fn run_surface(a: SurfaceArgs) -> Result<()> {
             bar.inc(1);
         })?);
     }
+    // Curved silhouettes on sphere and torus, for the built-in fields.
+    let silhouettes = if builtin {
+        silhouette_rows(&ctx, &settings.candidates, &bar)?
+    } else {
+        Vec::new()
+    };
     bar.finish_and_clear();
     if a.json {
-        super::print_json(&ctx.summary, serde_json::to_value(&rows)?);
+        let mut extra = serde_json::Map::new();
+        if builtin {
+            extra.insert("silhouettes".into(), serde_json::to_value(&silhouettes)?);
+        }
+        super::print_json_with(&ctx.summary, serde_json::to_value(&rows)?, extra);
     } else {
         print!("{}", surface_table(&rows));
+        if builtin {
+            print!("\n{}", silhouette_table(&silhouettes));
+        }
     }
     Ok(())
+}
+
+/// `eval::silhouette` for the displacing candidates among `candidates`.
+pub fn silhouette_rows(
+    ctx: &texmap::gpu::GpuContext,
+    candidates: &[texmap::eval::surface::Candidate],
+    bar: &indicatif::ProgressBar,
+) -> Result<Vec<texmap::eval::silhouette::SilhouetteRow>> {
+    use texmap::eval::silhouette::{evaluate, SilhouetteEval};
+    let settings = SilhouetteEval {
+        candidates: candidates
+            .iter()
+            .filter(|c| c.technique.displaces())
+            .cloned()
+            .collect(),
+        ..SilhouetteEval::default()
+    };
+    if settings.candidates.is_empty() {
+        return Ok(Vec::new());
+    }
+    bar.inc_length(
+        (settings.scenes.len()
+            * (settings.elevations_deg.len() * (settings.candidates.len() + 1) + 1)) as u64,
+    );
+    Ok(evaluate(ctx, &settings, |m| {
+        bar.set_message(m.to_string());
+        bar.inc(1);
+    })?)
+}
+
+/// Silhouette rows as a Markdown table.
+pub fn silhouette_table(rows: &[texmap::eval::silhouette::SilhouetteRow]) -> String {
+    let mut t = String::from("| scene | technique | preset | camera elevation | silhouette IoU | extra px | missing px |\n|---|---|---|---|---|---|---|\n");
+    for r in rows {
+        t.push_str(&format!(
+            "| {} | {} | {} | {}° | {:.4} | {} | {} |\n",
+            r.scene,
+            r.technique,
+            r.preset.as_deref().unwrap_or("-"),
+            r.elevation_deg,
+            r.silhouette_iou,
+            r.extra_pixels,
+            r.missing_pixels
+        ));
+    }
+    t
 }
 
 /// The rows as a Markdown table.

@@ -92,12 +92,24 @@ pub fn run(a: GalleryArgs) -> Result<()> {
     }
     bar.finish_and_clear();
     let surface_rows = surface_eval(&ctx)?;
+    let silhouettes = {
+        let bar = ProgressBar::new(0);
+        let rows = super::eval::silhouette_rows(
+            &ctx,
+            &texmap::eval::surface::Candidate::defaults(),
+            &bar,
+        )?;
+        bar.finish_and_clear();
+        rows
+    };
     let (shadow_html, shadow_md) = shadow_section(&ctx, &mut renderer, &a.out, (w, h))?;
     let mut html = index_html(&entries, &ctx.summary.to_string());
     html = html.replace("</body></html>", &format!("{shadow_html}</body></html>"));
     write_atomic(&a.out.join("index.html"), html.as_bytes())?;
     let mut report = report_md(&entries, &agreement, &ctx.summary.to_string(), (w, h));
     report.push_str(&surface_report(&surface_rows));
+    report.push_str("\n## Curved silhouettes against the displaced object\n\n`texmap eval surface` (with the built-in fields): covered pixels of `sphere` and `torus` against the object tessellated 8× finer and really displaced, seen from three elevations; `relief-curved` discards the rays that leave the relief.\n\n");
+    report.push_str(&super::eval::silhouette_table(&silhouettes));
     report.push_str(&shadow_md);
     write_atomic(&a.out.join("report.md"), report.as_bytes())?;
     eprintln!(

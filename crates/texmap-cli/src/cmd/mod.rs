@@ -17,7 +17,19 @@ pub struct GpuArgs {
 
 /// Prints `{"adapter": …, "results": […]}` on stdout.
 pub fn print_json(adapter: &texmap::gpu::AdapterSummary, results: serde_json::Value) {
-    let doc = serde_json::json!({ "adapter": adapter.to_string(), "adapter_info": adapter, "results": results });
+    print_json_with(adapter, results, serde_json::Map::new());
+}
+
+/// [`print_json`] with more top-level fields beside `results`.
+pub fn print_json_with(
+    adapter: &texmap::gpu::AdapterSummary,
+    results: serde_json::Value,
+    extra: serde_json::Map<String, serde_json::Value>,
+) {
+    let mut doc = serde_json::json!({ "adapter": adapter.to_string(), "adapter_info": adapter, "results": results });
+    if let Some(m) = doc.as_object_mut() {
+        m.extend(extra);
+    }
     // A closed stdout (`| head`) is not an error worth a panic.
     use std::io::Write;
     let _ = writeln!(

@@ -20,6 +20,7 @@
 //! the reference the tests and the benchmark compare with.
 
 use super::normal::Progress;
+pub use super::Edges;
 use crate::scene::{HeightMap, RgbaImage};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -28,16 +29,6 @@ use std::sync::atomic::{AtomicU64, Ordering};
 pub const DIRECTION_COUNTS: [u32; 2] = [4, 8];
 /// Side of the basis textures.
 pub const BASIS_SIZE: u32 = 64;
-
-/// Where a ray that reaches the edge of the map goes.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Edges {
-    /// Around the wrap: the map tiles.
-    #[default]
-    Wrap,
-    /// The ray ends at the border.
-    Clamp,
-}
 
 /// Horizon elevations, radians, `directions` per texel (texel-major):
 /// `angles[(y * width + x) * directions + k]`. −π/2 where nothing lies

@@ -2,6 +2,7 @@
 
 pub mod aliasing;
 pub mod shadow;
+pub mod silhouette;
 pub mod surface;
 pub mod tangents;
 pub mod timing;

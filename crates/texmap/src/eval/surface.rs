@@ -119,6 +119,8 @@ pub struct SurfaceRow {
     /// Largest UV offset from the polygon's own UV, in units of the height
     /// scale (offset limiting keeps it at most 1).
     pub max_offset_over_scale: f64,
+    /// Median GPU time of a colour-only frame of the view, the view's
+    /// candidates timed in turn ([`TIMING_ROUNDS`] rounds).
     pub gpu_ms: Option<f64>,
 }
 
@@ -162,6 +164,7 @@ pub fn evaluate(
         )?;
         for direction in light_directions(settings) {
             let light = Light::sun(direction, 2.5);
+            let first = rows.len();
             let ref_shadow = reference_shadows(source, &reference.0, -direction.normalize());
             for c in &settings.candidates {
                 progress(&format!("{}: {} at {angle}°", source.name, c.label()));
@@ -188,9 +191,41 @@ pub fn evaluate(
                 row.gpu_ms = gpu_ms;
                 rows.push(row);
             }
+            progress(&format!("{}: timing at {angle}°", source.name));
+            let frames: Vec<RenderSettings> = settings
+                .candidates
+                .iter()
+                .map(|c| frame_settings(camera, light, settings.size, Some(c)))
+                .collect();
+            let costs =
+                super::timing::interleaved(ctx, &mut renderer, &test_gpu, &frames, TIMING_ROUNDS)?;
+            for (row, cost) in rows[first..].iter_mut().zip(costs.into_iter().flatten()) {
+                row.gpu_ms = Some(cost.gpu_ms);
+            }
         }
     }
     Ok(rows)
+}
+
+/// Rounds of the interleaved timing of each view's candidates.
+pub const TIMING_ROUNDS: u32 = 3;
+
+/// The frame a candidate (or the flat reference, `None`) draws of a view.
+fn frame_settings(
+    camera: Camera,
+    light: Light,
+    size: u32,
+    candidate: Option<&Candidate>,
+) -> RenderSettings {
+    let technique = candidate
+        .map(|c| c.technique)
+        .unwrap_or(SurfaceTechnique::FLAT);
+    let mut s = RenderSettings::new(size, size, technique, camera);
+    if let Some(c) = candidate {
+        s.surface = c.params;
+    }
+    s.lights = vec![light];
+    s
 }
 
 /// The light directions scored: `light_direction` at each of
@@ -342,6 +377,7 @@ fn reference_scene(source: &HeightSource, margin: f32) -> Scene {
         normals: vec![[0.0, 0.0, 1.0]; n],
         uvs,
         tangents: vec![[1.0, 0.0, 0.0, 1.0]; n],
+        curvatures: vec![[0.0, 0.0]; n],
         indices,
     };
     let material = Material {
@@ -377,14 +413,7 @@ fn render_aux(
     size: u32,
     candidate: Option<&Candidate>,
 ) -> Result<(AuxImages, Option<f64>)> {
-    let technique = candidate
-        .map(|c| c.technique)
-        .unwrap_or(SurfaceTechnique::FLAT);
-    let mut s = RenderSettings::new(size, size, technique, camera);
-    if let Some(c) = candidate {
-        s.surface = c.params;
-    }
-    s.lights = vec![light];
+    let mut s = frame_settings(camera, light, size, candidate);
     s.aux = true;
     s.timing = candidate.is_some();
     let out = renderer.render(ctx, scene, &s)?;

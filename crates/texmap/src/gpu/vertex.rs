@@ -13,10 +13,13 @@ pub struct GpuVertex {
     pub uv: [f32; 2],
     /// MikkTSpace tangent, handedness in w.
     pub tangent: [f32; 4],
+    /// Quadric (a, b) of curved relief mapping, 1 / model units.
+    pub curvature: [f32; 2],
 }
 
-const ATTRIBUTES: [wgpu::VertexAttribute; 4] =
-    wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2, 3 => Float32x4];
+const ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_array![
+    0 => Float32x3, 1 => Float32x3, 2 => Float32x2, 3 => Float32x4, 4 => Float32x2
+];
 
 impl GpuVertex {
     /// The buffer layout of every pipeline that draws scene geometry.

@@ -21,6 +21,8 @@ struct VertexOut {
     @location(1) normal: vec3<f32>,
     @location(2) uv: vec2<f32>,
     @location(3) tangent: vec4<f32>,
+    // Quadric (a, b) in 1 / world units.
+    @location(4) curvature: vec2<f32>,
 }
 
 @vertex
@@ -32,6 +34,12 @@ fn vs_main(v: VertexIn) -> VertexOut {
     out.normal = world_normal(object, v);
     out.tangent = vec4((object.model_to_world * vec4(v.tangent.xyz, 0.0)).xyz, v.tangent.w);
     out.uv = v.uv * material.uv_scale;
+    // Lengths along the tangent and bitangent scale by the model's scale
+    // there, and z = a x² scales as 1 / length.
+    let t_len = length(out.tangent.xyz) / max(length(v.tangent.xyz), 1e-12);
+    let b_model = cross(v.normal, v.tangent.xyz);
+    let b_len = length((object.model_to_world * vec4(b_model, 0.0)).xyz) / max(length(b_model), 1e-12);
+    out.curvature = v.curvature / vec2(max(t_len, 1e-12), max(b_len, 1e-12));
     return out;
 }
 
@@ -58,6 +66,9 @@ struct SurfaceInput {
     grad_v: vec3<f32>,
     // Mip level for height reads inside loops.
     height_lod: f32,
+    // The surface's quadric z = a x² + b y² in the tangent frame (x along
+    // the tangent, y along the bitangent), 1 / world units, interpolated.
+    curvature: vec2<f32>,
 }
 
 // What a surface technique returns.
@@ -71,6 +82,9 @@ struct SurfaceOutput {
     depth: f32,
     // 1 = lit, 0 = self-shadowed, for the first light.
     self_shadow: f32,
+    // False where the view ray leaves the relief without meeting it (the
+    // pixel is discarded: curved silhouettes).
+    covered: bool,
 }
 
 // Height-map reads of this invocation, reported by `eval`.
@@ -82,6 +96,7 @@ fn surface_unchanged(s: SurfaceInput) -> SurfaceOutput {
     out.normal = s.normal;
     out.depth = 0.0;
     out.self_shadow = 1.0;
+    out.covered = true;
     return out;
 }
 
@@ -226,6 +241,7 @@ fn surface_input(in: VertexOut, front: bool) -> SurfaceInput {
         }
     }
     s.height_lod = height_lod_from(s.duvdx, s.duvdy);
+    s.curvature = in.curvature;
     return s;
 }
 
@@ -280,6 +296,9 @@ struct ColorOut {
 @fragment
 fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> ColorOut {
     let sh = shade(in, front);
+    if !sh.surface.covered {
+        discard;
+    }
     var out: ColorOut;
     out.color = vec4(sh.color, 1.0);
 #ifdef WRITE_DEPTH
@@ -304,6 +323,9 @@ struct AuxOut {
 @fragment
 fn fs_aux(in: VertexOut, @builtin(front_facing) front: bool) -> AuxOut {
     let sh = shade(in, front);
+    if !sh.surface.covered {
+        discard;
+    }
     var out: AuxOut;
     out.color = vec4(sh.color, 1.0);
     out.surface = bitcast<vec4<u32>>(vec4(sh.surface.uv, height_reads, sh.surface.self_shadow));

@@ -53,7 +53,8 @@ struct SurfaceParamsUniform {
     flags: u32,
     shadow_softness: f32,
     shadow_steps: u32,
-    _pad: [u32; 2],
+    cone_steps: u32,
+    _pad: u32,
 }
 
 impl From<&SurfaceParams> for SurfaceParamsUniform {
@@ -65,7 +66,8 @@ impl From<&SurfaceParams> for SurfaceParamsUniform {
             flags: p.depth_bias as u32 | (p.self_shadow as u32) << 1,
             shadow_softness: p.shadow_softness,
             shadow_steps: p.shadow_steps,
-            _pad: [0; 2],
+            cone_steps: p.cone_steps,
+            _pad: 0,
         }
     }
 }
@@ -1278,12 +1280,20 @@ impl GpuScene {
 fn upload_mesh(ctx: &GpuContext, mesh: &crate::scene::Mesh) -> Result<GpuMesh> {
     mesh.validate()?;
     let mut owned;
-    let mesh = if mesh.tangents.len() != mesh.positions.len() {
+    let n = mesh.positions.len();
+    let mesh = if mesh.tangents.len() != n {
         owned = mesh.clone();
         owned.ensure_tangents();
         &owned
     } else {
         mesh
+    };
+    let fitted;
+    let curvatures = if mesh.curvatures.len() == n {
+        &mesh.curvatures
+    } else {
+        fitted = crate::scene::curvature::fit(mesh);
+        &fitted
     };
     let vertices: Vec<GpuVertex> = (0..mesh.positions.len())
         .map(|i| GpuVertex {
@@ -1291,6 +1301,7 @@ fn upload_mesh(ctx: &GpuContext, mesh: &crate::scene::Mesh) -> Result<GpuMesh> {
             normal: mesh.normals[i],
             uv: mesh.uvs[i],
             tangent: mesh.tangents[i],
+            curvature: curvatures[i],
         })
         .collect();
     let label = "mesh";

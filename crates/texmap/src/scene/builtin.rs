@@ -177,6 +177,50 @@ impl BuiltinScene {
     }
 }
 
+impl BuiltinScene {
+    /// The `sphere` or `torus` object as true geometry, the reference for
+    /// curved silhouettes: the same surface tessellated `detail` times more
+    /// finely in each direction, every vertex moved along its normal by
+    /// (h − 1) × the height scale (so the top of the relief stays on the
+    /// surface), with a material without height map. `None` for the other
+    /// scenes.
+    pub fn displaced_geometry(self, params: &BuiltinParams, detail: u32) -> Option<Scene> {
+        let detail = detail.max(1);
+        let (mut mesh, uv_repeat) = match self {
+            BuiltinScene::Sphere => (
+                procedural::uv_sphere(
+                    SPHERE_RADIUS,
+                    procedural::SPHERE_SEGMENTS * detail,
+                    procedural::SPHERE_RINGS * detail,
+                ),
+                SPHERE_UV_REPEAT,
+            ),
+            BuiltinScene::Torus => (
+                procedural::torus(TORUS_MAJOR, TORUS_MINOR, 128 * detail, 48 * detail),
+                TORUS_UV_REPEAT,
+            ),
+            _ => return None,
+        };
+        let mut scene = self.build(params);
+        let material = &mut scene.materials[0];
+        let height = material.height_map.take()?;
+        let scale = material.height_scale;
+        material.normal_texture = None;
+        for i in 0..mesh.positions.len() {
+            let uv = &mut mesh.uvs[i];
+            uv[0] *= uv_repeat.x;
+            uv[1] *= uv_repeat.y;
+            let h = height.sample_bilinear(uv[0], uv[1]);
+            let n = Vec3::from(mesh.normals[i]);
+            let p = Vec3::from(mesh.positions[i]) + n * (h - 1.0) * scale;
+            mesh.positions[i] = p.into();
+        }
+        scene.instances[0].mesh = Arc::new(mesh);
+        scene.name = format!("{} (displaced geometry)", self.name());
+        Some(scene)
+    }
+}
+
 impl std::fmt::Display for BuiltinScene {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.name())

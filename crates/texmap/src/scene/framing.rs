@@ -229,6 +229,7 @@ mod tests {
             normals: vec![[0.0, 1.0, 0.0]; 4],
             uvs: vec![[0.0, 0.0]; 4],
             tangents: vec![[1.0, 0.0, 0.0, 1.0]; 4],
+            curvatures: Vec::new(),
             indices: vec![0, 2, 1, 0, 3, 2],
             positions,
         }

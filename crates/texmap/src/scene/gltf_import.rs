@@ -934,6 +934,7 @@ fn build_primitive(
         normals,
         uvs,
         tangents: supplied_tangents.unwrap_or_default(),
+        curvatures: Vec::new(),
         indices,
     };
     if mesh.tangents.is_empty() {

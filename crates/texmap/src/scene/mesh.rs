@@ -1,4 +1,4 @@
-//! Triangle meshes with positions, normals, UVs and tangents.
+//! Triangle meshes with positions, normals, UVs, tangents and quadrics.
 
 use crate::{Error, Result};
 
@@ -12,6 +12,9 @@ pub struct Mesh {
     pub normals: Vec<[f32; 3]>,
     pub uvs: Vec<[f32; 2]>,
     pub tangents: Vec<[f32; 4]>,
+    /// Per-vertex quadric (a, b) of curved relief mapping
+    /// ([`crate::scene::curvature`]); fitted at upload where empty.
+    pub curvatures: Vec<[f32; 2]>,
     pub indices: Vec<u32>,
 }
 
@@ -31,6 +34,9 @@ impl Mesh {
         if !self.tangents.is_empty() && self.tangents.len() != n {
             return bad("tangent array differs in length");
         }
+        if !self.curvatures.is_empty() && self.curvatures.len() != n {
+            return bad("curvature array differs in length");
+        }
         if !self.indices.len().is_multiple_of(3) {
             return bad("index count is not a multiple of 3");
         }
@@ -40,7 +46,8 @@ impl Mesh {
         let finite = self.positions.iter().flatten().all(|v| v.is_finite())
             && self.normals.iter().flatten().all(|v| v.is_finite())
             && self.uvs.iter().flatten().all(|v| v.is_finite())
-            && self.tangents.iter().flatten().all(|v| v.is_finite());
+            && self.tangents.iter().flatten().all(|v| v.is_finite())
+            && self.curvatures.iter().flatten().all(|v| v.is_finite());
         if !finite {
             return bad("non-finite vertex attribute");
         }

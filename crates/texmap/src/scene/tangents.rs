@@ -246,6 +246,7 @@ mod tests {
             normals: vec![[0.0, 0.0, 1.0]; 4],
             uvs: uvs.to_vec(),
             tangents: Vec::new(),
+            curvatures: Vec::new(),
             indices: vec![0, 1, 2, 0, 2, 3],
         }
     }
@@ -340,6 +341,7 @@ mod tests {
             positions,
             uvs,
             tangents: Vec::new(),
+            curvatures: Vec::new(),
             indices: vec![0, 1, 4, 0, 4, 3, 1, 2, 5, 1, 5, 4],
         };
         generate(&mut m);
@@ -389,6 +391,7 @@ mod tests {
             ],
             uvs: vec![[0.0, 0.0], [0.5, 0.5], [1.0, 1.0], [0.3, 0.3]],
             tangents: Vec::new(),
+            curvatures: Vec::new(),
             indices: vec![0, 1, 2, 3, 3, 3, 0, 0, 1],
         };
         generate(&mut m);

@@ -65,8 +65,8 @@ struct SurfaceParams {
     flags: u32,
     shadow_softness: f32,
     shadow_steps: u32,
-    pad_a: u32,
-    pad_b: u32,
+    cone_steps: u32,
+    pad: u32,
 }
 
 struct Frame {
@@ -105,6 +105,8 @@ struct VertexIn {
     @location(1) normal: vec3<f32>,
     @location(2) uv: vec2<f32>,
     @location(3) tangent: vec4<f32>,
+    // Quadric (a, b) of curved relief mapping, 1 / model units.
+    @location(4) curvature: vec2<f32>,
 }
 
 fn world_position(o: Object, v: VertexIn) -> vec3<f32> {

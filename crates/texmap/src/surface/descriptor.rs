@@ -97,6 +97,8 @@ pub enum VertexAttribute {
     Uv,
     /// MikkTSpace tangent with handedness in w (generated where missing).
     Tangent,
+    /// Quadric (a, b) of curved relief mapping (fitted where missing).
+    Curvature,
 }
 
 /// What a technique needs from the material and the scene.

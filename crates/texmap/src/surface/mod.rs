@@ -19,8 +19,11 @@
 //! | `steep` | ≤ max_steps | stair-stepping, missed thin features | linear search baseline |
 //! | `relief` | ≤ max_steps + binary_steps (+ shadow) | thin features missed | Policarpo et al. 2005 |
 //! | `pom` | ≤ max_steps (+ 8 for shadow) | rounded corners | Tatarchuk 2006 |
+//! | `relief-curved` | relief's | thin features missed; quadric without xy term | Oliveira & Policarpo 2005 |
+//! | `cone` | 1 a step, ≤ cone_steps, + binary_steps (+ shadow; baked cone map) | sub-texel features stepped over | Policarpo & Oliveira 2007 |
 
 mod bump;
+pub mod cone;
 pub mod descriptor;
 mod flat;
 pub mod horizon;
@@ -30,6 +33,7 @@ mod parallax_limited;
 pub mod params;
 mod pom;
 mod relief;
+mod relief_curved;
 mod steep;
 
 pub use descriptor::{
@@ -56,6 +60,8 @@ impl SurfaceTechnique {
     pub const STEEP: SurfaceTechnique = SurfaceTechnique(&steep::STEEP);
     pub const RELIEF: SurfaceTechnique = SurfaceTechnique(&relief::RELIEF);
     pub const POM: SurfaceTechnique = SurfaceTechnique(&pom::POM);
+    pub const CONE: SurfaceTechnique = SurfaceTechnique(&cone::CONE);
+    pub const RELIEF_CURVED: SurfaceTechnique = SurfaceTechnique(&relief_curved::RELIEF_CURVED);
 
     /// Every built-in technique, in presentation order.
     pub const ALL: &'static [SurfaceTechnique] = &[
@@ -68,12 +74,14 @@ impl SurfaceTechnique {
         Self::STEEP,
         Self::RELIEF,
         Self::POM,
+        Self::CONE,
+        Self::RELIEF_CURVED,
     ];
 
     /// Names of every technique planned by the command-line contract that is
     /// not implemented yet, so the CLI can say "not implemented" rather than
     /// "unknown".
-    pub const PLANNED: &'static [&'static str] = &["cone", "relief-curved"];
+    pub const PLANNED: &'static [&'static str] = &[];
 
     /// A technique described outside this crate.
     pub const fn custom(descriptor: &'static SurfaceDescriptor) -> SurfaceTechnique {
@@ -293,10 +301,6 @@ mod tests {
                 t.descriptor().entry
             );
         }
-        assert!(matches!(
-            "cone".parse::<SurfaceTechnique>(),
-            Err(Error::Unsupported(_))
-        ));
         assert!(matches!(
             "nope".parse::<SurfaceTechnique>(),
             Err(Error::InvalidParam { .. })

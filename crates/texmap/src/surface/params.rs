@@ -21,6 +21,8 @@ pub struct SurfaceParams {
     pub self_shadow: bool,
     /// Steps of `relief`'s shadow ray. Default 16.
     pub shadow_steps: u32,
+    /// Most cone steps of `cone` before its binary search. Default 32.
+    pub cone_steps: u32,
     /// Depth (in units of the height scale) over which `pom`'s shadow goes
     /// from lit to dark; larger is softer. Default 0.01.
     pub shadow_softness: f32,
@@ -38,6 +40,7 @@ impl Default for SurfaceParams {
             depth_bias: false,
             self_shadow: true,
             shadow_steps: 16,
+            cone_steps: 32,
             shadow_softness: 0.01,
             write_depth: true,
         }
@@ -91,7 +94,7 @@ param!(
         max: SurfaceParams::MAX_STEPS
     },
     U32,
-    "Binary-search steps after relief's linear search."
+    "Binary-search steps after relief's linear search and cone's stepping."
 );
 param!(
     DEPTH_BIAS,
@@ -115,7 +118,15 @@ param!(
     shadow_steps,
     STEPS,
     U32,
-    "Steps of relief's shadow ray."
+    "Steps of the hard shadow ray (relief, cone)."
+);
+param!(
+    CONE_STEPS,
+    "cone-steps",
+    cone_steps,
+    STEPS,
+    U32,
+    "Most relaxed-cone steps before cone's binary search."
 );
 param!(
     SOFTNESS,
@@ -145,6 +156,7 @@ pub static ALL_PARAMS: &[&Param] = &[
     &DEPTH_BIAS,
     &SELF_SHADOW,
     &SHADOW_STEPS,
+    &CONE_STEPS,
     &SOFTNESS,
     &DEPTH_WRITE,
 ];

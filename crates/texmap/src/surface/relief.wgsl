@@ -48,21 +48,3 @@ fn surface_relief(s: SurfaceInput) -> SurfaceOutput {
     }
     return out;
 }
-
-// 0 if any sample on the way from (uv, depth d) up to the polygon toward the
-// light lies below the height field, else 1.
-fn relief_hard_shadow(s: SurfaceInput, uv: vec2<f32>, d: f32) -> f32 {
-    if d <= 0.0 {
-        return 1.0;
-    }
-    let rise = light_uv_per_rise(s);
-    let n = max(frame.surface.shadow_steps, 1u);
-    for (var i = 1u; i < n; i = i + 1u) {
-        let ray = d * (1.0 - f32(i) / f32(n));
-        let surf = depth_at(uv + rise * (d - ray), s.height_lod);
-        if surf < ray - 1e-3 {
-            return 0.0;
-        }
-    }
-    return 1.0;
-}
