@@ -84,24 +84,25 @@ pub fn bake(
     let (w, h) = (height.width as usize, height.height as usize);
     let m = directions as usize;
     let mut angles = vec![0f32; w * h * m];
-    let per_direction: Vec<Vec<Vec<usize>>> = (0..directions)
-        .map(|k| scan_lines(w, h, direction_step(k, directions), edges))
+    let per_direction: Vec<Vec<usize>> = (0..directions)
+        .map(|k| line_starts(w, h, direction_step(k, directions), edges))
         .collect();
     let total: u64 = per_direction.iter().map(|l| l.len() as u64).sum();
     let done = AtomicU64::new(0);
-    for (k, lines) in per_direction.iter().enumerate() {
-        let (dx, dy) = direction_step(k as u32, directions);
-        let spacing = ((dx * dx + dy * dy) as f32).sqrt() / w as f32;
-        let swept: Vec<Vec<f32>> = lines
+    for (k, starts) in per_direction.iter().enumerate() {
+        let step = direction_step(k as u32, directions);
+        let spacing = ((step.0 * step.0 + step.1 * step.1) as f32).sqrt() / w as f32;
+        let swept: Vec<(Vec<usize>, Vec<f32>)> = starts
             .par_iter()
-            .map(|line| {
-                let out = sweep_line(&height.values, line, spacing, scale, edges);
+            .map(|&start| {
+                let line = trace_line(w, h, step, edges, start);
+                let out = sweep_line(&height.values, &line, spacing, scale, edges);
                 report(progress, &done, total);
-                out
+                (line, out)
             })
             .collect();
-        for (line, out) in lines.iter().zip(swept) {
-            for (&texel, a) in line.iter().zip(out) {
+        for (line, out) in swept {
+            for (texel, a) in line.into_iter().zip(out) {
                 angles[texel * m + k] = a;
             }
         }
@@ -126,54 +127,66 @@ fn report(progress: Option<Progress>, done: &AtomicU64, total: u64) {
     }
 }
 
-/// The texels of every scan line of step `(dx, dy)`, in ray order. With
-/// wrap each line is a whole cycle of the torus; with clamp it runs from
-/// border to border.
-fn scan_lines(w: usize, h: usize, (dx, dy): (i64, i64), edges: Edges) -> Vec<Vec<usize>> {
-    let (wi, hi) = (w as i64, h as i64);
-    let mut lines = Vec::new();
+/// The first texel of every scan line of step `(dx, dy)`. With wrap each
+/// line is a whole cycle of the torus: a row or a column for axis steps,
+/// and for diagonal ones the gcd(w, h) cycles through (0, j), on each of
+/// which y − x (or y + x) is constant modulo gcd(w, h). With clamp a line
+/// starts at every texel whose predecessor is off the map.
+fn line_starts(w: usize, h: usize, (dx, dy): (i64, i64), edges: Edges) -> Vec<usize> {
     match edges {
-        Edges::Wrap => {
-            let mut seen = vec![false; w * h];
-            for start in 0..w * h {
-                if seen[start] {
-                    continue;
-                }
-                let mut line = Vec::new();
-                let (mut x, mut y) = ((start % w) as i64, (start / w) as i64);
-                loop {
-                    let t = (y * wi + x) as usize;
-                    if seen[t] {
-                        break;
-                    }
-                    seen[t] = true;
-                    line.push(t);
-                    x = (x + dx).rem_euclid(wi);
-                    y = (y + dy).rem_euclid(hi);
-                }
-                lines.push(line);
-            }
-        }
+        Edges::Wrap if dy == 0 => (0..h).map(|y| y * w).collect(),
+        Edges::Wrap if dx == 0 => (0..w).collect(),
+        Edges::Wrap => (0..gcd(w as i64, h as i64) as usize)
+            .map(|j| j * w)
+            .collect(),
         Edges::Clamp => {
-            // A line starts at every texel whose predecessor is off the map.
-            for start in 0..w * h {
-                let (x, y) = ((start % w) as i64, (start / w) as i64);
-                let (px, py) = (x - dx, y - dy);
-                if px >= 0 && py >= 0 && px < wi && py < hi {
-                    continue;
-                }
-                let mut line = Vec::new();
-                let (mut x, mut y) = (x, y);
-                while x >= 0 && y >= 0 && x < wi && y < hi {
-                    line.push((y * wi + x) as usize);
-                    x += dx;
-                    y += dy;
-                }
-                lines.push(line);
-            }
+            let (wi, hi) = (w as i64, h as i64);
+            (0..w * h)
+                .filter(|&t| {
+                    let (px, py) = ((t % w) as i64 - dx, (t / w) as i64 - dy);
+                    !(px >= 0 && py >= 0 && px < wi && py < hi)
+                })
+                .collect()
         }
     }
-    lines
+}
+
+/// The texels of the scan line of step `(dx, dy)` from `start`, in ray
+/// order: one cycle with wrap, border to border with clamp.
+fn trace_line(w: usize, h: usize, (dx, dy): (i64, i64), edges: Edges, start: usize) -> Vec<usize> {
+    let (wi, hi) = (w as i64, h as i64);
+    let (mut x, mut y) = ((start % w) as i64, (start / w) as i64);
+    match edges {
+        Edges::Wrap => {
+            let len = cycle_length(wi, hi, dx, dy) as usize;
+            let mut line = Vec::with_capacity(len);
+            for _ in 0..len {
+                line.push((y * wi + x) as usize);
+                x += dx;
+                y += dy;
+                if x < 0 {
+                    x += wi;
+                } else if x >= wi {
+                    x -= wi;
+                }
+                if y < 0 {
+                    y += hi;
+                } else if y >= hi {
+                    y -= hi;
+                }
+            }
+            line
+        }
+        Edges::Clamp => {
+            let mut line = Vec::new();
+            while x >= 0 && y >= 0 && x < wi && y < hi {
+                line.push((y * wi + x) as usize);
+                x += dx;
+                y += dy;
+            }
+            line
+        }
+    }
 }
 
 /// Horizon angles along one scan line (`spacing` map widths between
@@ -186,9 +199,13 @@ fn sweep_line(values: &[f32], line: &[usize], spacing: f32, scale: f32, edges: E
         Edges::Wrap => 2 * n,
         Edges::Clamp => n,
     };
-    let z = |i: usize| f64::from(scale) * f64::from(values[line[i % n]]);
-    let pos = |i: usize| i as f64 * f64::from(spacing);
-    let slope = |from: usize, to: usize| (z(to) - z(from)) / (pos(to) - pos(from));
+    // Heights in units of the sample spacing, so that a slope is a
+    // difference over an index difference.
+    let per_spacing = f64::from(scale) / f64::from(spacing);
+    let z: Vec<f64> = (0..steps)
+        .map(|i| per_spacing * f64::from(values[line[if i < n { i } else { i - n }]]))
+        .collect();
+    let slope = |from: usize, to: usize| (z[to] - z[from]) / (to - from) as f64;
     let mut out = vec![-std::f32::consts::FRAC_PI_2; n];
     // Upper hull of the samples ahead, nearest last.
     let mut hull: Vec<usize> = Vec::with_capacity(64);
