@@ -207,6 +207,67 @@ fn self_shadows_agree_with_the_exact_reference() {
     }
 }
 
+/// Every real height map in the assets folder, with its source's scale.
+fn real_maps() -> Vec<HeightSource> {
+    let Some(assets) = common::assets() else {
+        return Vec::new();
+    };
+    [
+        ("godot-materials/texture_rock_depth.png", 0.08),
+        ("godot-materials/texture_bricks_depth.jpg", 0.06),
+        ("godot-materials/texture_cheese_depth.png", 0.08),
+        ("bevy/textures/parallax_example/cube_depth.png", 0.09),
+    ]
+    .into_iter()
+    .map(|(path, scale)| {
+        let height = texmap::image_io::load_height_map(&assets.join(path), HeightConvention::Depth)
+            .expect("height map loads");
+        HeightSource {
+            name: path.to_string(),
+            height: Arc::new(height),
+            scale,
+        }
+    })
+    .collect()
+}
+
+/// POM and relief, with every preset: self-shadows within 95% of the
+/// exact ones at 60° on every real height map, and at 75° on `wall`.
+#[test]
+fn pom_and_relief_shadows_hold_on_real_maps_and_on_wall_at_75_degrees() {
+    let candidates = || {
+        let mut v = Vec::new();
+        for t in [SurfaceTechnique::POM, SurfaceTechnique::RELIEF] {
+            v.push(Candidate::new(t, None));
+            for &p in Preset::ALL {
+                v.push(Candidate::new(t, Some(p)));
+            }
+        }
+        v
+    };
+    let wall = builtin_sources()
+        .into_iter()
+        .find(|s| s.name == "wall")
+        .unwrap();
+    let mut cases: Vec<(HeightSource, f32)> = vec![(wall, 75.0)];
+    cases.extend(real_maps().into_iter().map(|m| (m, 60.0)));
+    for (source, angle) in cases {
+        let Some(rows) = run(&source, &[angle], candidates()) else {
+            return;
+        };
+        for r in rows {
+            let a = r.shadow_agreement_pct.unwrap();
+            assert!(
+                a >= 95.0,
+                "{} {}@{:?} at {angle}°: {a:.2}% < 95%",
+                source.name,
+                r.technique,
+                r.preset
+            );
+        }
+    }
+}
+
 #[test]
 fn self_shadows_agree_on_the_rock_depth_map() {
     if let Some(rock) = rock() {

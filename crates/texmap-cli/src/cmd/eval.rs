@@ -276,7 +276,7 @@ pub struct SurfaceArgs {
     /// Only these techniques (comma-separated names; `relief@bevy` picks a preset).
     #[arg(long)]
     pub techniques: Option<String>,
-    /// Softness of pom's shadows for every candidate (default 0.01).
+    /// Softness of pom's shadows for every candidate (default 0.004).
     #[arg(long)]
     pub softness: Option<f32>,
     /// Steps of relief's shadow ray for every candidate (default 16).

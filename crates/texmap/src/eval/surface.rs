@@ -114,6 +114,10 @@ pub struct SurfaceRow {
     /// For self-shadowing techniques: pixels whose lit/shadowed state (the
     /// technique's shadow thresholded at 0.5) matches the exact reference.
     pub shadow_agreement_pct: Option<f64>,
+    /// Of the same pixels: lit by the technique, shadowed in the reference.
+    pub shadow_false_lit_pct: Option<f64>,
+    /// Of the same pixels: shadowed by the technique, lit in the reference.
+    pub shadow_false_shadow_pct: Option<f64>,
     /// Mean height-map reads per covered pixel, counted in the shader.
     pub samples_per_pixel: f64,
     /// Largest UV offset from the polygon's own UV, in units of the height
@@ -499,6 +503,7 @@ fn compare(
     let (mut mismatch, mut any) = (0usize, 0usize);
     let (mut reads, mut covered) = (0f64, 0usize);
     let (mut agree, mut shadow_n) = (0usize, 0usize);
+    let (mut false_lit, mut false_shadow) = (0usize, 0usize);
     let mut max_offset = 0f64;
     for i in 0..test.surface.len() {
         // Only pixels whose polygon point lies on the central tile count, so
@@ -535,13 +540,17 @@ fn compare(
         ));
         if let Some(lit) = ref_shadow[i] {
             shadow_n += 1;
-            if (ts[3] >= 0.5) == lit {
-                agree += 1;
+            match (ts[3] >= 0.5, lit) {
+                (a, b) if a == b => agree += 1,
+                (true, false) => false_lit += 1,
+                _ => false_shadow += 1,
             }
         }
     }
     errors.sort_by(f32::total_cmp);
     let mean = errors.iter().map(|&e| e as f64).sum::<f64>() / errors.len().max(1) as f64;
+    let shadows = candidate.technique.self_shadows() && candidate.params.self_shadow;
+    let pct = |n: usize| 100.0 * n as f64 / shadow_n.max(1) as f64;
     SurfaceRow {
         height_field: source.name.clone(),
         technique: candidate.technique.name().to_string(),
@@ -551,8 +560,9 @@ fn compare(
         mean_uv_error_texels: mean,
         p95_uv_error_texels: percentile(&errors, 0.95),
         coverage_mismatch_pct: 100.0 * mismatch as f64 / any.max(1) as f64,
-        shadow_agreement_pct: (candidate.technique.self_shadows() && candidate.params.self_shadow)
-            .then(|| 100.0 * agree as f64 / shadow_n.max(1) as f64),
+        shadow_agreement_pct: shadows.then(|| pct(agree)),
+        shadow_false_lit_pct: shadows.then(|| pct(false_lit)),
+        shadow_false_shadow_pct: shadows.then(|| pct(false_shadow)),
         samples_per_pixel: reads / covered.max(1) as f64,
         max_offset_over_scale: max_offset,
         gpu_ms: None,

@@ -18,7 +18,7 @@
 //! | `parallax-limited` | 1 | relief too flat at oblique angles | Welsh 2004 |
 //! | `steep` | ≤ max_steps | stair-stepping, missed thin features | linear search baseline |
 //! | `relief` | ≤ max_steps + binary_steps (+ shadow) | thin features missed | Policarpo et al. 2005 |
-//! | `pom` | ≤ max_steps (+ 8 for shadow) | rounded corners | Tatarchuk 2006 |
+//! | `pom` | ≤ max_steps (+ 10 for shadow) | rounded corners | Tatarchuk 2006 |
 //! | `relief-curved` | relief's | thin features missed; quadric without xy term | Oliveira & Policarpo 2005 |
 //! | `cone` | 1 a step, ≤ cone_steps, + binary_steps (+ shadow; baked cone map) | sub-texel features stepped over | Policarpo & Oliveira 2007 |
 

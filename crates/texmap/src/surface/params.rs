@@ -24,7 +24,10 @@ pub struct SurfaceParams {
     /// Most cone steps of `cone` before its binary search. Default 32.
     pub cone_steps: u32,
     /// Depth (in units of the height scale) over which `pom`'s shadow goes
-    /// from lit to dark; larger is softer. Default 0.01.
+    /// from lit to dark; larger is softer. Default 0.004: the penumbra lies
+    /// inside the exact shadow, and at this width the shadow thresholded
+    /// at one half agrees with the exact one on at least 95% of the pixels
+    /// of every real height map measured (`eval surface`).
     pub shadow_softness: f32,
     /// Write the displaced depth (frag_depth) so relief surfaces intersect
     /// other geometry correctly. Default on.
@@ -41,7 +44,7 @@ impl Default for SurfaceParams {
             self_shadow: true,
             shadow_steps: 16,
             cone_steps: 32,
-            shadow_softness: 0.01,
+            shadow_softness: 0.004,
             write_depth: true,
         }
     }

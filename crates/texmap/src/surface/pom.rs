@@ -9,7 +9,7 @@ pub static POM: SurfaceDescriptor = SurfaceDescriptor {
         name: "pom",
         description: "linear search + line intersection, soft self-shadows",
         citation: "Tatarchuk 2006",
-        cost: "≤ max_steps height reads (+ 8 for the shadow)",
+        cost: "≤ max_steps height reads (+ 10 for the shadow)",
         artifacts: "the linear fit rounds sharp corners; thin features can be missed",
     },
     wgsl: include_str!("pom.wgsl"),

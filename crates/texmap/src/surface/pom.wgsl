@@ -4,10 +4,20 @@
 // intersection of the view ray with the line through the last two height
 // samples, with no binary search. Soft self-shadowing: 8 height samples along
 // the light ray, each weighted by its distance from the hit; the largest sets
-// the amount of shadow, spread over `shadow_softness`.
-// Cost: up to max_steps reads plus 8 for the shadow.
+// the amount of shadow, spread over `shadow_softness`. The light ray starts
+// from two more line fits (regula falsi) inside the last linear step, not
+// from the displayed hit, which often lies inside the relief beside a steep
+// edge and would shadow itself; its samples read full-resolution heights,
+// since the blurred levels the view ray reads at a distance lower narrow
+// occluders (`wall` at 75° with the bevy preset: 95.7% agreement with the
+// exact shadows, from 92.3%; Godot's rock map at 60°: 95.4%, from 94.3%).
+// Cost: up to max_steps reads plus 10 for the shadow.
 // Artifacts: the linear fit rounds sharp corners; thin features can be
 // missed between samples.
+
+// Line fits that place the light ray's start (one height read each).
+const POM_SHADOW_FITS: u32 = 2u;
+
 fn surface_pom(s: SurfaceInput) -> SurfaceOutput {
     if material.has_height == 0u {
         return surface_unchanged(s);
@@ -15,17 +25,46 @@ fn surface_pom(s: SurfaceInput) -> SurfaceOutput {
     let uv_per_d = view_uv_per_depth(s);
     let m = linear_march(s.uv, uv_per_d, steps_for_angle(s), s.height_lod);
     var d = m.ray;
+    var shadow_d = d;
     if m.hit && m.ray > m.ray_prev {
-        let before = m.ray_prev - m.surf_prev;
-        let after = m.ray - m.surf;
-        let t = clamp(before / min(before - after, -1e-6), 0.0, 1.0);
-        d = m.ray_prev + (m.ray - m.ray_prev) * t;
+        d = line_fit(m.ray_prev, m.surf_prev, m.ray, m.surf);
+        shadow_d = d;
+        if faces_light(s) {
+            // The light ray starts from POM_SHADOW_FITS more fits, each on
+            // the side of the last that brackets the hit (regula falsi):
+            // from the first, often inside the relief beside a steep
+            // edge, it would shadow itself.
+            var a = m.ray_prev;
+            var surf_a = m.surf_prev;
+            var b = m.ray;
+            var surf_b = m.surf;
+            for (var i = 0u; i < POM_SHADOW_FITS; i = i + 1u) {
+                let surf_d = depth_at(s.uv + uv_per_d * shadow_d, s.height_lod);
+                if shadow_d >= surf_d {
+                    b = shadow_d;
+                    surf_b = surf_d;
+                } else {
+                    a = shadow_d;
+                    surf_a = surf_d;
+                }
+                shadow_d = line_fit(a, surf_a, b, surf_b);
+            }
+        }
     }
     var out = displaced(s, s.uv + uv_per_d * d, d);
     if faces_light(s) {
-        out.self_shadow = pom_soft_shadow(s, out.uv, d);
+        out.self_shadow = pom_soft_shadow(s, s.uv + uv_per_d * shadow_d, shadow_d);
     }
     return out;
+}
+
+// Where the ray meets the line through the surface samples at ray depths
+// a (above the surface there) and b (below).
+fn line_fit(a: f32, surf_a: f32, b: f32, surf_b: f32) -> f32 {
+    let before = a - surf_a;
+    let after = b - surf_b;
+    let t = clamp(before / min(before - after, -1e-6), 0.0, 1.0);
+    return a + (b - a) * t;
 }
 
 fn pom_soft_shadow(s: SurfaceInput, uv: vec2<f32>, d: f32) -> f32 {
@@ -38,7 +77,7 @@ fn pom_soft_shadow(s: SurfaceInput, uv: vec2<f32>, d: f32) -> f32 {
     for (var i = 1u; i <= n; i = i + 1u) {
         let f = f32(i) / f32(n);
         let ray = d * (1.0 - f);
-        let surf = depth_at(uv + rise * (d - ray), s.height_lod);
+        let surf = depth_at(uv + rise * (d - ray), 0.0);
         // How far the surface rises above the ray, fading with distance.
         occlusion = max(occlusion, (ray - surf) * (1.0 - 0.5 * f));
     }
