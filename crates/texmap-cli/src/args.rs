@@ -190,21 +190,7 @@ pub fn load_scene(spec: &str, params: &BuiltinParams) -> Result<Scene> {
 /// The camera from `--camera`, else the scene's, else one that frames it.
 pub fn pick_camera(scene: &Scene, flag: Option<(Vec3, Vec3)>, aspect: f32) -> Camera {
     match flag {
-        Some((eye, target)) => {
-            let base = scene.opening_camera(aspect);
-            let dist = (target - eye).length();
-            let b = scene.bounds();
-            let far = if b.is_empty() {
-                base.far
-            } else {
-                (dist + b.extent().length() * 2.0).max(base.far)
-            };
-            Camera {
-                fov_y: base.fov_y,
-                ..Camera::look_at(eye, target)
-            }
-            .with_depth_range(base.near.min(dist * 0.05).max(1e-3), far)
-        }
+        Some((eye, target)) => scene.camera_at(eye, target, aspect),
         None => scene.opening_camera(aspect),
     }
 }

@@ -85,6 +85,59 @@ fn splits_pay_on_city() {
     );
 }
 
+/// Splits do not spoil moment maps: pssm+vsm and pssm+evsm misclassify no
+/// more than vsm on `city` and on the truck town's scored view. With the
+/// mips of non-power-of-two moment maps drifting from their footprints
+/// (3 splits of 1182² at the 2048² budget) the town read 24.6% against
+/// vsm's 8.4%; with aligned mips 4.7%.
+#[test]
+fn pssm_moment_maps_beat_one_moment_map() {
+    let Some((ctx, _guard)) = common::gpu() else {
+        return;
+    };
+    let settings = ShadowEval {
+        width: 960,
+        height: 540,
+        budget: 2048,
+        techniques: vec![
+            technique("vsm"),
+            technique("pssm+vsm"),
+            technique("pssm+evsm"),
+        ],
+        repeats: 1,
+        ..Default::default()
+    };
+    let city = BuiltinScene::City.build(&BuiltinParams::default());
+    let mut views = vec![(city.clone(), city.camera.unwrap(), city.lights[0])];
+    if let Some(assets) = common::assets() {
+        let town = texmap::scene::gltf_import::load(
+            &assets.join("godot-truck-town/model/town_model_jpg.gltf"),
+        )
+        .unwrap();
+        let (eye, target) = texmap::eval::shadow::TRUCK_TOWN_VIEW;
+        let camera = town.camera_at(eye, target, 960.0 / 540.0);
+        let sun = Light::sun(texmap::eval::shadow::TRUCK_TOWN_SUN, 3.0);
+        views.push((town, camera, sun));
+    }
+    for (scene, camera, light) in views {
+        let rows = evaluate(ctx, &scene, camera, light, &settings, |_| {}).unwrap();
+        let vsm = rows[0].misclassified_pct;
+        for r in &rows[1..] {
+            println!(
+                "{}: {} {:.2}% (vsm {vsm:.2}%)",
+                scene.name, r.technique, r.misclassified_pct
+            );
+            assert!(
+                r.misclassified_pct <= vsm,
+                "{}: {} misclassifies {:.2}%, more than vsm's {vsm:.2}%",
+                scene.name,
+                r.technique,
+                r.misclassified_pct
+            );
+        }
+    }
+}
+
 /// The default bias leaves an unoccluded wall lit at a grazing light: no acne.
 #[test]
 fn default_bias_gives_no_acne_on_the_wall() {

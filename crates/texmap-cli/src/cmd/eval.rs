@@ -81,9 +81,7 @@ type ShadowCase = (texmap::scene::Scene, Option<(Vec3, Vec3)>, Option<Vec3>);
 /// (the first of [`default_shadow_scenes`]).
 pub const DEFAULT_SHADOW_SCENE: &str = "city";
 
-/// The truck town's scored view (eye, target) and sun direction.
-pub const TRUCK_TOWN_VIEW: (Vec3, Vec3) = (Vec3::new(-70.0, 20.0, 30.0), Vec3::new(10.0, 4.0, 0.0));
-pub const TRUCK_TOWN_SUN: Vec3 = Vec3::new(-0.8, -0.35, 0.5);
+pub use texmap::eval::shadow::{TRUCK_TOWN_SUN, TRUCK_TOWN_VIEW};
 
 /// The scenes `eval shadow` runs on by default, with their cameras and suns.
 pub fn default_shadow_scenes(params: &texmap::scene::BuiltinParams) -> Result<Vec<ShadowCase>> {

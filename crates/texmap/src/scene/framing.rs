@@ -75,6 +75,25 @@ impl Scene {
         content
     }
 
+    /// A camera at `eye` looking at `target`, with the opening camera's
+    /// field of view and a depth range that holds the whole scene from
+    /// there (what `--camera EYE:TARGET` gives).
+    pub fn camera_at(&self, eye: Vec3, target: Vec3, aspect: f32) -> Camera {
+        let base = self.opening_camera(aspect);
+        let dist = (target - eye).length();
+        let b = self.bounds();
+        let far = if b.is_empty() {
+            base.far
+        } else {
+            (dist + b.extent().length() * 2.0).max(base.far)
+        };
+        Camera {
+            fov_y: base.fov_y,
+            ..Camera::look_at(eye, target)
+        }
+        .with_depth_range(base.near.min(dist * 0.05).max(1e-3), far)
+    }
+
     /// The view the scene opens with: its own camera (a glTF's first, a
     /// scene file's `[camera]`, a built-in scene's view), else
     /// [`Scene::framing_camera`].

@@ -61,11 +61,21 @@ fn fs_blur(@builtin(position) pixel: vec4<f32>) -> @location(0) vec4<f32> {
     return store(sum);
 }
 
-// A texel of the next level: one bilinear fetch at the corner its four
-// source texels share, their average.
+// A texel of the next level (floor(size / 2) a side): four bilinear
+// fetches a quarter of its width from its centre, in UV. On even sizes they
+// land on its four source texels' centres, their exact average; on odd
+// sizes the level is not half the one below, and fetching at source texel
+// corners instead (2i + 1) would drift from the texel's footprint by up to
+// a texel per level across the map, so that the lookup's mips read moments
+// from elsewhere (pssm splits of 1182² had 20% false shadows on sloped
+// ground from the third level on).
 @fragment
 fn fs_downsample(@builtin(position) pixel: vec4<f32>) -> @location(0) vec4<f32> {
     let size = vec2<f32>(textureDimensions(src).xy);
-    let corner = min(floor(pixel.xy) * 2.0 + 1.0, size - 0.5);
-    return store(fetch(corner / size));
+    let dst = max(floor(size * 0.5), vec2(1.0));
+    let centre = (floor(pixel.xy) + 0.5) / dst;
+    let q = 0.25 / dst;
+    let sum = fetch(centre + vec2(-q.x, -q.y)) + fetch(centre + vec2(q.x, -q.y))
+        + fetch(centre + vec2(-q.x, q.y)) + fetch(centre + vec2(q.x, q.y));
+    return store(0.25 * sum);
 }
