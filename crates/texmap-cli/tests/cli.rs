@@ -162,6 +162,26 @@ struct Case<'a> {
 /// inputs (written by `setup`): once with no file at the output path `out`,
 /// once with a sentinel there. Both times the directory must be exactly as
 /// it was: nothing created, nothing changed, no temporary file left.
+/// [`check_case`] for each (what, args, exit code, needles).
+fn check_cases(
+    cases: Vec<(&str, Vec<String>, i32, &[&str])>,
+    out: Option<&str>,
+    setup: &dyn Fn(&Path),
+) {
+    for (what, args, code, needles) in cases {
+        check_case(
+            &Case {
+                what,
+                args,
+                code,
+                needles,
+            },
+            out,
+            setup,
+        );
+    }
+}
+
 fn check_case(c: &Case, out: Option<&str>, setup: &dyn Fn(&Path)) -> String {
     let mut line = String::new();
     for with_existing in [false, true] {
@@ -840,15 +860,7 @@ fn bake_horizon_writes_four_maps_or_none() {
             &["nowhere", "does not exist"],
         ),
     ];
-    for (what, a, code, needles) in cases {
-        let c = Case {
-            what,
-            args: a,
-            code,
-            needles,
-        };
-        check_case(&c, Some("p-horizon0.png"), &setup);
-    }
+    check_cases(cases, Some("p-horizon0.png"), &setup);
 }
 
 #[test]
@@ -897,15 +909,7 @@ fn bake_cone_writes_a_map_or_nothing() {
             &["nowhere", "does not exist"],
         ),
     ];
-    for (what, a, code, needles) in cases {
-        let c = Case {
-            what,
-            args: a,
-            code,
-            needles,
-        };
-        check_case(&c, Some("c.png"), &setup);
-    }
+    check_cases(cases, Some("c.png"), &setup);
 }
 
 #[test]
@@ -948,15 +952,7 @@ fn bake_quadric_writes_the_fitted_quadrics() {
             &["nowhere", "does not exist"],
         ),
     ];
-    for (what, a, code, needles) in cases {
-        let c = Case {
-            what,
-            args: a,
-            code,
-            needles,
-        };
-        check_case(&c, Some("q.json"), &no_setup);
-    }
+    check_cases(cases, Some("q.json"), &no_setup);
 }
 
 #[test]
