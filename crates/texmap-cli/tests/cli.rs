@@ -1682,6 +1682,47 @@ fn eval_shadow_sun_sweep_tags_rows_with_their_azimuth() {
     assert_error("sweep with a fixed light", &bad, 2, &["--sun-azimuths"]);
 }
 
+/// `eval aliasing --setting fig22` reports Lloyd et al.'s normalised error
+/// beside the analytic bounds, and refuses a scene, camera or light of its
+/// own.
+#[test]
+fn eval_aliasing_fig22_reports_the_analytic_bounds() {
+    let d = TempDir::new("aliasing-fig22");
+    let o = texmap(&d.0, &["eval", "aliasing", "--setting", "fig22", "--json"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
+    let b = &v["bounds"];
+    assert!((b["uniform"].as_f64().unwrap() - 99.0).abs() < 1e-3, "{b}");
+    assert!((b["lispsm"].as_f64().unwrap() - 9.9).abs() < 1e-3, "{b}");
+    let max = |t: &str| {
+        v["results"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|r| r["technique"] == t)
+            .unwrap()["max_error"]
+            .as_f64()
+            .unwrap()
+    };
+    assert!((max("basic") / 99.0 - 1.0).abs() < 0.05, "{v}");
+    assert!((max("lispsm") / 9.9 - 1.0).abs() < 0.25, "{v}");
+    for (args, needle) in [
+        (vec!["--scene", "city"], "--setting fig22"),
+        (vec!["--camera", "0,1,5:0,0,0"], "--setting fig22"),
+        (vec!["--light", "0,-1,0"], "--setting fig22"),
+    ] {
+        let mut a = vec!["eval", "aliasing", "--setting", "fig22"];
+        a.extend(args);
+        let o = texmap(&d.0, &a);
+        assert_eq!(o.status.code(), Some(1), "{a:?}");
+        let e = text(&o.stderr);
+        assert!(
+            e.contains(needle) && e.trim().lines().last().unwrap().starts_with("error:"),
+            "{e}"
+        );
+    }
+}
+
 /// `eval aliasing` needs no GPU: its rows carry the contract's fields, the
 /// curve runs from near to far, and bad input is one line.
 #[test]

@@ -42,6 +42,13 @@ pub struct AliasingArgs {
     /// View depths sampled, spaced logarithmically.
     #[arg(long, default_value_t = 32, value_parser = clap::value_parser!(u32).range(2..=1024))]
     pub depths: u32,
+    /// `fig22`: the survey's Fig. 22 setting (after Lloyd et al. 2006) in
+    /// place of a scene: near : far = 1 : 100, the light overhead,
+    /// perpendicular to the view, one map of --shadow-res per technique
+    /// (per split), and the error as Lloyd et al. normalise dp/ds,
+    /// (dz/ds) / z, printed beside the analytic bounds.
+    #[arg(long, value_parser = ["fig22"])]
+    pub setting: Option<String>,
     /// Print one JSON object on stdout (rows carry the whole curve).
     #[arg(long)]
     pub json: bool,
@@ -550,15 +557,36 @@ fn run_aliasing(a: AliasingArgs) -> Result<()> {
             );
         }
     }
-    let scene = a.setup.scene.load_or(DEFAULT_SHADOW_SCENE)?;
-    let camera = a.setup.view.camera(&scene);
-    let light = a.setup.lights.sun(&scene, None);
+    let fig22 = a.setting.is_some();
+    let (scene, camera, light) = if fig22 {
+        let s = &a.setup;
+        if s.scene.scene.is_some()
+            || s.scene.sun.is_some()
+            || s.view.camera.is_some()
+            || s.lights.light.is_some()
+            || s.lights.punctual()
+        {
+            anyhow::bail!(
+                "invalid arguments: --setting fig22 sets its own scene, camera and light (drop --scene, --sun, --camera and the light flags)"
+            );
+        }
+        settings.measure = texmap::eval::aliasing::Measure::Lloyd;
+        texmap::eval::aliasing::fig22_view(s.view.aspect())
+    } else {
+        let scene = a.setup.scene.load_or(DEFAULT_SHADOW_SCENE)?;
+        let camera = a.setup.view.camera(&scene);
+        let light = a.setup.lights.sun(&scene, None);
+        (scene, camera, light)
+    };
     eprintln!(
         "{}: aliasing of {} techniques",
         scene.name,
         settings.techniques.len()
     );
     let rows = evaluate(&scene, camera, light, &settings)?;
+    let bounds = fig22
+        .then(texmap::eval::aliasing::Fig22Bounds::new)
+        .transpose()?;
     if a.json {
         let cpu = texmap::gpu::AdapterSummary {
             name: "none".into(),
@@ -567,9 +595,19 @@ fn run_aliasing(a: AliasingArgs) -> Result<()> {
             driver: "no GPU used: the renderer's matrices, evaluated on the CPU".into(),
             driver_info: String::new(),
         };
-        super::print_json(&cpu, serde_json::to_value(&rows)?);
+        let mut extra = serde_json::Map::new();
+        if let Some(b) = &bounds {
+            extra.insert("bounds".into(), serde_json::to_value(b)?);
+        }
+        super::print_json_with(&cpu, serde_json::to_value(&rows)?, extra);
     } else {
         print!("{}", aliasing_table(&rows));
+        if let Some(b) = &bounds {
+            println!(
+                "\nanalytic maxima (Lloyd et al. 2006): uniform {:.1}, lispsm {:.1}, pssm {:.1}, pssm+lispsm {:.2}, logarithmic ideal {:.2}",
+                b.uniform, b.lispsm, b.pssm, b.pssm_lispsm, b.logarithmic
+            );
+        }
     }
     Ok(())
 }

@@ -17,11 +17,12 @@
 //! map. The matrices are the renderer's own ([`crate::shadow::pass::plan_maps`]),
 //! so no GPU is needed.
 
-use crate::scene::{Camera, Light, Scene};
+use crate::scene::{Camera, Instance, Light, Material, Scene};
 use crate::shadow::pass::plan_maps;
-use crate::shadow::{LightFrustum, ShadowSettings, ShadowTechnique};
+use crate::shadow::{LightFrustum, ShadowSettings, ShadowTechnique, SplitScheme};
 use crate::{Error, Result};
 use glam::{Mat4, Vec3};
+use std::sync::Arc;
 
 /// One technique's row.
 #[derive(Clone, Debug, serde::Serialize)]
@@ -51,6 +52,22 @@ pub struct AliasingEval {
     pub depths: u32,
     /// Lattice points per image axis at each depth.
     pub grid: u32,
+    /// How the error is measured.
+    pub measure: Measure,
+}
+
+/// The error a curve plots.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Measure {
+    /// Texel width over pixel width, both in world units at the point,
+    /// with the texel budget shared between splits.
+    #[default]
+    TexelsPerPixel,
+    /// Lloyd et al. 2006's normalisation of dp/ds: (dz/ds) / z, the view
+    /// depth one unit of a map's coordinate s spans along the view
+    /// direction, over the view depth, for maps of one resolution each.
+    /// One uniform map fitted to the view scores (z_f − z_n) / z.
+    Lloyd,
 }
 
 impl Default for AliasingEval {
@@ -62,6 +79,7 @@ impl Default for AliasingEval {
             techniques: default_techniques(),
             depths: 32,
             grid: 65,
+            measure: Measure::TexelsPerPixel,
         }
     }
 }
@@ -94,6 +112,98 @@ pub fn texel_width(frustum: &LightFrustum, resolution: u32, p: Vec3) -> Option<f
     (g > 0.0 && g.is_finite()).then(|| 2.0 / (resolution as f32 * g))
 }
 
+/// dz/ds at `p`: the world distance along the unit view direction
+/// `forward` over which the map's coordinate s (in [0, 1] across the map)
+/// changes by one, or `None` where `p` is off the map.
+pub fn depth_per_map_unit(frustum: &LightFrustum, p: Vec3, forward: Vec3) -> Option<f32> {
+    let m: Mat4 = frustum.world_to_clip;
+    let q = m * p.extend(1.0);
+    if q.w == 0.0 || q.w.is_nan() {
+        return None;
+    }
+    let ndc = q.truncate() / q.w;
+    if ndc.x.abs() > 1.0 || ndc.y.abs() > 1.0 || !(0.0..=1.0).contains(&ndc.z) {
+        return None;
+    }
+    let dq = m * forward.extend(0.0);
+    // d(ndc)/dt along p + t·forward; s = ndc / 2 + 1/2.
+    let dx = (dq.x - ndc.x * dq.w) / q.w;
+    let dy = (dq.y - ndc.y * dq.w) / q.w;
+    let ds = 0.5 * (dx * dx + dy * dy).sqrt();
+    (ds > 0.0 && ds.is_finite()).then(|| 1.0 / ds)
+}
+
+/// The survey's Fig. 22 setting (after Lloyd et al. 2006): near : far =
+/// 1 : 100, the light overhead, perpendicular to the view direction.
+pub const FIG22_NEAR: f32 = 1.0;
+pub const FIG22_FAR: f32 = 100.0;
+
+/// The Fig. 22 scene, camera and light: a camera at the origin looking
+/// along −Z with a 60° vertical field of view and depth range
+/// [`FIG22_NEAR`, `FIG22_FAR`], a box that holds its view frustum (the
+/// receivers and casters), and a sun travelling straight down.
+pub fn fig22_view(aspect: f32) -> (Scene, Camera, Light) {
+    let camera = Camera {
+        fov_y: 60f32.to_radians(),
+        ..Camera::look_at(Vec3::ZERO, Vec3::NEG_Z)
+    }
+    .with_depth_range(FIG22_NEAR, FIG22_FAR);
+    let half_h = FIG22_FAR * (camera.fov_y * 0.5).tan();
+    let half_w = half_h * aspect.max(1e-3);
+    let size = Vec3::new(2.0 * half_w, 2.0 * half_h, FIG22_FAR - FIG22_NEAR);
+    let centre = Vec3::new(0.0, 0.0, -(FIG22_NEAR + FIG22_FAR) * 0.5);
+    let scene = Scene {
+        name: "fig22".into(),
+        instances: vec![Instance {
+            mesh: Arc::new(crate::scene::procedural::box_mesh(size)),
+            material: 0,
+            model_to_world: Mat4::from_translation(centre),
+        }],
+        materials: vec![Material::default()],
+        ..Scene::default()
+    };
+    (scene, camera, Light::sun(Vec3::NEG_Y, 1.0))
+}
+
+/// The analytic maximum errors of Fig. 22's setting under [`Measure::Lloyd`]
+/// (Lloyd et al. 2006; Wimmer et al. 2004; Zhang et al. 2006).
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Fig22Bounds {
+    /// One uniform map: (z_f − z_n) / z_n.
+    pub uniform: f32,
+    /// LiSPSM with n_opt: (z_f − z_n) / √(z_n z_f).
+    pub lispsm: f32,
+    /// 3 practical splits (λ = 0.5), each uniform: the largest
+    /// (C_i+1 − C_i) / C_i.
+    pub pssm: f32,
+    /// The same splits, each warped: the largest (C_i+1 − C_i) / √(C_i C_i+1).
+    pub pssm_lispsm: f32,
+    /// The logarithmic ideal, ln(z_f / z_n).
+    pub logarithmic: f32,
+}
+
+impl Fig22Bounds {
+    pub fn new() -> Result<Self> {
+        let (n, f) = (FIG22_NEAR, FIG22_FAR);
+        let cuts = crate::shadow::splits::split_distances(
+            n,
+            f,
+            3,
+            SplitScheme::Practical { lambda: 0.5 },
+        )?;
+        let worst = |g: &dyn Fn(f32, f32) -> f32| {
+            cuts.windows(2).map(|c| g(c[0], c[1])).fold(0.0, f32::max)
+        };
+        Ok(Fig22Bounds {
+            uniform: (f - n) / n,
+            lispsm: (f - n) / (n * f).sqrt(),
+            pssm: worst(&|a, b| (b - a) / a),
+            pssm_lispsm: worst(&|a, b| (b - a) / (a * b).sqrt()),
+            logarithmic: (f / n).ln(),
+        })
+    }
+}
+
 pub fn evaluate(
     scene: &Scene,
     camera: Camera,
@@ -122,8 +232,18 @@ pub fn evaluate(
     let tan_y = (camera.fov_y * 0.5).tan();
     let tan_x = tan_y * aspect;
     let mut rows = Vec::new();
+    let forward = (camera.target - camera.eye).normalize_or(Vec3::NEG_Z);
     for t in &settings.techniques {
-        let sh = ShadowSettings::with_light_budget(*t, settings.budget, &light);
+        let sh = match settings.measure {
+            Measure::TexelsPerPixel => {
+                ShadowSettings::with_light_budget(*t, settings.budget, &light)
+            }
+            Measure::Lloyd => {
+                let mut s = ShadowSettings::new(*t);
+                s.resolution = settings.budget;
+                s
+            }
+        };
         sh.validate(u32::MAX)?;
         let plan = plan_maps(&sh, &camera, aspect, &bounds, &objects, &light)?;
         let (near, far) = (plan.cuts[0], *plan.cuts.last().expect("two cuts"));
@@ -156,8 +276,13 @@ pub fn evaluate(
                         2 => &plan.frusta[crate::shadow::focus::cube_face(p - plan.perspective.0)],
                         _ => &plan.frusta[layer.min(plan.frusta.len() - 1)],
                     };
-                    if let Some(w) = texel_width(frustum, sh.resolution, p) {
-                        let e = w / pixel;
+                    let e = match settings.measure {
+                        Measure::TexelsPerPixel => {
+                            texel_width(frustum, sh.resolution, p).map(|w| w / pixel)
+                        }
+                        Measure::Lloyd => depth_per_map_unit(frustum, p, forward).map(|d| d / z),
+                    };
+                    if let Some(e) = e {
                         worst = Some(worst.map_or(e, |x: f32| x.max(e)));
                     }
                 }
@@ -258,6 +383,67 @@ mod tests {
             assert!(r.curve.windows(2).all(|w| w[0][0] < w[1][0]));
             assert!(r.mean_error <= r.max_error);
         }
+    }
+
+    fn fig22_rows() -> Vec<AliasingRow> {
+        let settings = AliasingEval {
+            measure: Measure::Lloyd,
+            ..AliasingEval::default()
+        };
+        let (scene, camera, light) = fig22_view(settings.width as f32 / settings.height as f32);
+        let rows = evaluate(&scene, camera, light, &settings).unwrap();
+        for r in &rows {
+            println!(
+                "{}: max {:.2} mean {:.2}",
+                r.technique, r.max_error, r.mean_error
+            );
+        }
+        rows
+    }
+
+    /// Under Fig. 22's setting the measured maxima meet the analytic ones:
+    /// one uniform map (z_f − z_n) / z_n, LiSPSM within 25% of its bound and
+    /// at most a fifth of uniform's, splits of warped maps below plain
+    /// splits.
+    #[test]
+    fn fig22_errors_meet_the_analytic_bounds() {
+        let rows = fig22_rows();
+        let b = Fig22Bounds::new().unwrap();
+        let max = |t: &str| rows.iter().find(|r| r.technique == t).unwrap().max_error;
+        assert!(
+            (max("basic") / b.uniform - 1.0).abs() < 0.05,
+            "basic {} vs {}",
+            max("basic"),
+            b.uniform
+        );
+        assert!(
+            (max("lispsm") / b.lispsm - 1.0).abs() <= 0.25,
+            "lispsm {} vs {}",
+            max("lispsm"),
+            b.lispsm
+        );
+        assert!(
+            max("lispsm") * 5.0 <= max("basic"),
+            "lispsm {} vs basic {}",
+            max("lispsm"),
+            max("basic")
+        );
+        assert!(
+            (max("pssm") / b.pssm - 1.0).abs() < 0.1,
+            "pssm {} vs {}",
+            max("pssm"),
+            b.pssm
+        );
+        assert!(
+            max("pssm+lispsm") < max("pssm"),
+            "{} vs {}",
+            max("pssm+lispsm"),
+            max("pssm")
+        );
+        assert!(
+            (b.lispsm - 9.9).abs() < 0.01 && (b.pssm_lispsm - 4.2).abs() < 0.1,
+            "{b:?}"
+        );
     }
 
     #[test]
