@@ -463,6 +463,7 @@ fn shadow_section(
     md.push_str(&super::eval::shadow_table(&table_rows));
     let sweep = sun_sweep_md(ctx, &city, &settings, &mut md)?;
     md.push_str(&aliasing_chart(&city, out, &mut html)?);
+    md.push_str(&fig22_chart(out, &mut html)?);
     md.push_str(&punctual_md(ctx, &city, &settings)?);
     md.push_str(&cost_md(ctx, &city)?);
     md.push_str(&bleeding_md(ctx, &rows)?);
@@ -531,6 +532,52 @@ fn aliasing_chart(city: &Scene, out: &Path, html: &mut String) -> Result<String>
     Ok(format!(
         "\n### Perspective aliasing\n\n`texmap eval aliasing --scene city`: a shadow-map texel's width over a screen pixel's at each view depth (the worst over a 65×65 lattice across the image at that depth), the same texel budget for each; 1 is a texel per pixel.\n\n![aliasing](aliasing.svg)\n\n{}",
         super::eval::aliasing_table(&aliasing)
+    ))
+}
+
+/// The parameterisations under the survey's Fig. 22 setting against their
+/// analytic maxima: writes `aliasing-fig22.svg`, shows it in `html` and
+/// returns the report's part.
+fn fig22_chart(out: &Path, html: &mut String) -> Result<String> {
+    use texmap::eval::aliasing::{self, AliasingEval, Fig22Bounds, Measure, FIG22_FAR, FIG22_NEAR};
+    let settings = AliasingEval {
+        measure: Measure::Lloyd,
+        ..AliasingEval::default()
+    };
+    let (scene, camera, light) =
+        aliasing::fig22_view(settings.width as f32 / settings.height as f32);
+    let rows = aliasing::evaluate(&scene, camera, light, &settings)?;
+    let b = Fig22Bounds::new()?;
+    let mut series: Vec<super::chart::Series> = rows
+        .iter()
+        .map(|r| super::chart::Series {
+            name: r.technique.clone(),
+            points: r.curve.clone(),
+        })
+        .collect();
+    for (name, v) in [
+        ("bound: uniform", b.uniform),
+        ("bound: pssm", b.pssm),
+        ("bound: lispsm", b.lispsm),
+        ("bound: pssm+lispsm", b.pssm_lispsm),
+    ] {
+        series.push(super::chart::Series {
+            name: format!("{name} {v:.1}"),
+            points: vec![[FIG22_NEAR, v], [FIG22_FAR, v]],
+        });
+    }
+    let svg = super::chart::log_log(
+        "Fig. 22 setting: (dz/ds) / z against analytic maxima",
+        "view depth (near = 1, far = 100)",
+        "(dz/ds) / z",
+        &series,
+    );
+    write_atomic(&out.join("aliasing-fig22.svg"), svg.as_bytes())?;
+    html.push_str("<h2>Perspective aliasing in the survey's Fig. 22 setting</h2><img src=\"aliasing-fig22.svg\">");
+    Ok(format!(
+        "\n### The survey's Fig. 22 setting\n\n`texmap eval aliasing --setting fig22` (after Lloyd et al. 2006): near : far = 1 : 100, the light overhead and perpendicular to the view, one map per technique and split, the error as (dz/ds) / z; the flat lines are the analytic maxima (the logarithmic ideal is {:.2}).\n\n![fig22](aliasing-fig22.svg)\n\n{}",
+        b.logarithmic,
+        super::eval::aliasing_table(&rows)
     ))
 }
 
