@@ -38,7 +38,10 @@ fn run(
         candidates,
         ..SurfaceEval::default()
     };
-    let rows = evaluate(ctx, source, &settings, |_| {}).expect("evaluation runs");
+    let mut calls = 0u64;
+    let rows = evaluate(ctx, source, &settings, |_| calls += 1).expect("evaluation runs");
+    // The command line sizes its progress bar by this count.
+    assert_eq!(calls, settings.progress_steps());
     for r in &rows {
         println!(
             "{} {} {:?} {}°: mean {:.3} p95 {:.3} texels, shadow {:?}, {:.1} reads/px, offset/scale {:.2}",

@@ -37,14 +37,33 @@ pub struct BakeQuadricArgs {
     pub out: PathBuf,
 }
 
+/// `--in FILE [--depth-map]`: the height map every baker reads.
 #[derive(clap::Args, Debug)]
-pub struct BakeConeArgs {
+pub struct HeightInput {
     /// Height map: 8- or 16-bit PNG, JPEG, TGA or float EXR.
     #[arg(long = "in")]
     pub input: PathBuf,
     /// The input is a depth map (white = deep), as Godot's and Bevy's are.
     #[arg(long)]
     pub depth_map: bool,
+}
+
+impl HeightInput {
+    /// The heights, white = high.
+    fn load(&self) -> Result<texmap::scene::HeightMap> {
+        let convention = if self.depth_map {
+            HeightConvention::Depth
+        } else {
+            HeightConvention::Height
+        };
+        Ok(texmap::image_io::load_height_map(&self.input, convention)?)
+    }
+}
+
+#[derive(clap::Args, Debug)]
+pub struct BakeConeArgs {
+    #[command(flatten)]
+    pub height: HeightInput,
     /// Height of white, in units of the map's width: cones are then no wider
     /// than 4 × S (about 76° from the vertical), which bakes faster; without
     /// it they reach one map width per unit of depth.
@@ -61,12 +80,8 @@ pub struct BakeConeArgs {
 
 #[derive(clap::Args, Debug)]
 pub struct BakeHorizonArgs {
-    /// Height map: 8- or 16-bit PNG, JPEG, TGA or float EXR.
-    #[arg(long = "in")]
-    pub input: PathBuf,
-    /// The input is a depth map (white = deep), as Godot's and Bevy's are.
-    #[arg(long)]
-    pub depth_map: bool,
+    #[command(flatten)]
+    pub height: HeightInput,
     /// Height of white, in units of the map's width.
     #[arg(long, value_parser = crate::args::parse_scale)]
     pub scale: f32,
@@ -83,12 +98,8 @@ pub struct BakeHorizonArgs {
 
 #[derive(clap::Args, Debug)]
 pub struct BakeNormalArgs {
-    /// Height map: 8- or 16-bit PNG, JPEG, TGA or float EXR.
-    #[arg(long = "in")]
-    pub input: PathBuf,
-    /// The input is a depth map (white = deep), as Godot's and Bevy's are.
-    #[arg(long)]
-    pub depth_map: bool,
+    #[command(flatten)]
+    pub height: HeightInput,
     /// Height of white, in units of the map's width.
     #[arg(long, value_parser = crate::args::parse_scale)]
     pub scale: f32,
@@ -219,7 +230,7 @@ fn run_cone(a: BakeConeArgs) -> Result<()> {
         bail!("invalid scale: {s} must be > 0");
     }
     crate::args::check_output(&a.out)?;
-    let height = texmap::image_io::load_height_map(&a.input, convention(a.depth_map))?;
+    let height = a.height.load()?;
     let edges = if a.clamp { Edges::Clamp } else { Edges::Wrap };
     let bar = DelayedBar::new("baking the cone map");
     let progress = |done: u64, total: u64| bar.update(done, total);
@@ -234,14 +245,6 @@ fn run_cone(a: BakeConeArgs) -> Result<()> {
         map.height
     );
     Ok(())
-}
-
-fn convention(depth_map: bool) -> HeightConvention {
-    if depth_map {
-        HeightConvention::Depth
-    } else {
-        HeightConvention::Height
-    }
 }
 
 fn run_horizon(a: BakeHorizonArgs) -> Result<()> {
@@ -263,7 +266,7 @@ fn run_horizon(a: BakeHorizonArgs) -> Result<()> {
     };
     let path = |what: &str| a.out.with_file_name(format!("{name}-{what}.png"));
     crate::args::check_output(&path("horizon0"))?;
-    let height = texmap::image_io::load_height_map(&a.input, convention(a.depth_map))?;
+    let height = a.height.load()?;
     let edges = if a.clamp { Edges::Clamp } else { Edges::Wrap };
     let bar = DelayedBar::new("baking horizon maps");
     let progress = |done: u64, total: u64| bar.update(done, total);
@@ -307,7 +310,7 @@ fn run_normal(a: BakeNormalArgs) -> Result<()> {
         bail!("invalid scale: {} must be > 0", a.scale);
     }
     crate::args::check_output(&a.out)?;
-    let height = texmap::image_io::load_height_map(&a.input, convention(a.depth_map))?;
+    let height = a.height.load()?;
     let bar = DelayedBar::new("baking normal map");
     let progress = |done: u64, total: u64| bar.update(done, total);
     let normal = texmap::bake::normal::height_to_normal_map(&height, a.scale, Some(&progress));

@@ -383,9 +383,7 @@ fn run_surface(a: SurfaceArgs) -> Result<()> {
         }
     };
     let ctx = crate::args::open_gpu(a.gpu.backend)?;
-    let lights = settings.light_elevations.as_ref().map_or(1, Vec::len);
-    let total =
-        (sources.len() * settings.angles.len() * (lights * settings.candidates.len() + 1)) as u64;
+    let total = sources.len() as u64 * settings.progress_steps();
     let bar = indicatif::ProgressBar::new(total);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{msg:40} [{bar:30}] {pos}/{len} {elapsed}")

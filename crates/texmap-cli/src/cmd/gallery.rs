@@ -237,9 +237,7 @@ fn surface_eval(ctx: &texmap::gpu::GpuContext) -> Result<Vec<texmap::eval::surfa
         angles: vec![60.0, 85.0],
         ..SurfaceEval::default()
     };
-    let bar = ProgressBar::new(
-        (sources.len() * settings.angles.len() * (settings.candidates.len() + 1)) as u64,
-    );
+    let bar = ProgressBar::new(sources.len() as u64 * settings.progress_steps());
     bar.set_style(
         ProgressStyle::with_template("{msg:40} [{bar:30}] {pos}/{len} {elapsed}")
             .unwrap()

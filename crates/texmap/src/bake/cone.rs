@@ -153,12 +153,6 @@ fn window_minima(f: &Field, size: usize) -> Vec<f32> {
         .collect()
 }
 
-/// Distance from the origin to the square [x, x + size] × [y, y + size].
-fn box_distance(x: i64, y: i64, size: i64) -> f32 {
-    let (dx, dy) = (nearest(x, size) as f32, nearest(y, size) as f32);
-    (dx * dx + dy * dy).sqrt()
-}
-
 fn check(height: &HeightMap) -> crate::Result<()> {
     if height.width == 0 || height.height == 0 {
         return Err(crate::Error::param("height map", "is empty".to_string()));
@@ -275,7 +269,7 @@ fn visit(
         if top >= d_t {
             return;
         }
-        let near = box_distance(ox, oy, size) / f.w as f32;
+        let near = box_distance((ox as f32, oy as f32), size as f32) / f.w as f32;
         if near >= *r * (d_t - top) {
             return;
         }
@@ -317,7 +311,7 @@ fn cell_bound(f: &Field, t: (i64, i64), (ox, oy): (i64, i64), d_t: f32, r: &mut 
         return;
     }
     let reach = *r * (d_t - top) * f.w as f32;
-    let (nx, ny) = (nearest(ox, 1) as f32, nearest(oy, 1) as f32);
+    let (nx, ny) = (axis_gap(ox as f32, 1.0), axis_gap(oy as f32, 1.0));
     if nx * nx + ny * ny >= reach * reach {
         return;
     }
@@ -345,20 +339,20 @@ fn cell_bound(f: &Field, t: (i64, i64), (ox, oy): (i64, i64), d_t: f32, r: &mut 
             let at = (x + i as f32 * side, y + j as f32 * side);
             if may_narrow(&sub, at, side, d_t, *r, f.w as f32) {
                 let top = sub.iter().copied().fold(f32::MAX, f32::min);
-                *r = box_distance_f(at, side) / f.w as f32 / (d_t - top);
+                *r = box_distance(at, side) / f.w as f32 / (d_t - top);
             }
         }
     }
 }
 
 /// Distance along one axis from 0 to the interval [a, a + size].
-fn nearest(a: i64, size: i64) -> i64 {
-    if a > 0 {
+fn axis_gap(a: f32, size: f32) -> f32 {
+    if a > 0.0 {
         a
-    } else if a + size < 0 {
+    } else if a + size < 0.0 {
         -(a + size)
     } else {
-        0
+        0.0
     }
 }
 
@@ -372,22 +366,13 @@ fn may_narrow(c: &[f32; 4], at: (f32, f32), side: f32, d_t: f32, r: f32, width: 
     if top >= d_t {
         return false;
     }
-    let near = box_distance_f(at, side) / width;
+    let near = box_distance(at, side) / width;
     near < r * (d_t - top) && may_exit(c, at, side)
 }
 
 /// Distance from the origin to the square [x, x + side] × [y, y + side].
-fn box_distance_f((x, y): (f32, f32), side: f32) -> f32 {
-    let axis = |a: f32| {
-        if a > 0.0 {
-            a
-        } else if a + side < 0.0 {
-            -(a + side)
-        } else {
-            0.0
-        }
-    };
-    let (dx, dy) = (axis(x), axis(y));
+fn box_distance((x, y): (f32, f32), side: f32) -> f32 {
+    let (dx, dy) = (axis_gap(x, side), axis_gap(y, side));
     (dx * dx + dy * dy).sqrt()
 }
 

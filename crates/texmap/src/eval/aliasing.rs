@@ -96,15 +96,7 @@ pub fn default_techniques() -> Vec<ShadowTechnique> {
 /// The world width of the larger side of a texel of `frustum` (a map of
 /// `resolution` texels) at `p`, or `None` where `p` is off the map.
 pub fn texel_width(frustum: &LightFrustum, resolution: u32, p: Vec3) -> Option<f32> {
-    let m: Mat4 = frustum.world_to_clip;
-    let q = m * p.extend(1.0);
-    if q.w == 0.0 || q.w.is_nan() {
-        return None;
-    }
-    let ndc = q.truncate() / q.w;
-    if ndc.x.abs() > 1.0 || ndc.y.abs() > 1.0 || !(0.0..=1.0).contains(&ndc.z) {
-        return None;
-    }
+    let (m, q, ndc) = on_map(frustum, p)?;
     let row = |i: usize| Vec3::new(m.x_axis[i], m.y_axis[i], m.z_axis[i]);
     let gx = (row(0) - ndc.x * row(3)).length() / q.w.abs();
     let gy = (row(1) - ndc.y * row(3)).length() / q.w.abs();
@@ -112,10 +104,9 @@ pub fn texel_width(frustum: &LightFrustum, resolution: u32, p: Vec3) -> Option<f
     (g > 0.0 && g.is_finite()).then(|| 2.0 / (resolution as f32 * g))
 }
 
-/// dz/ds at `p`: the world distance along the unit view direction
-/// `forward` over which the map's coordinate s (in [0, 1] across the map)
-/// changes by one, or `None` where `p` is off the map.
-pub fn depth_per_map_unit(frustum: &LightFrustum, p: Vec3, forward: Vec3) -> Option<f32> {
+/// The map's projection, `p` in its clip space and in NDC, or `None` where
+/// `p` is off the map.
+fn on_map(frustum: &LightFrustum, p: Vec3) -> Option<(Mat4, glam::Vec4, Vec3)> {
     let m: Mat4 = frustum.world_to_clip;
     let q = m * p.extend(1.0);
     if q.w == 0.0 || q.w.is_nan() {
@@ -125,6 +116,14 @@ pub fn depth_per_map_unit(frustum: &LightFrustum, p: Vec3, forward: Vec3) -> Opt
     if ndc.x.abs() > 1.0 || ndc.y.abs() > 1.0 || !(0.0..=1.0).contains(&ndc.z) {
         return None;
     }
+    Some((m, q, ndc))
+}
+
+/// dz/ds at `p`: the world distance along the unit view direction
+/// `forward` over which the map's coordinate s (in [0, 1] across the map)
+/// changes by one, or `None` where `p` is off the map.
+pub fn depth_per_map_unit(frustum: &LightFrustum, p: Vec3, forward: Vec3) -> Option<f32> {
+    let (m, q, ndc) = on_map(frustum, p)?;
     let dq = m * forward.extend(0.0);
     // d(ndc)/dt along p + t·forward; s = ndc / 2 + 1/2.
     let dx = (dq.x - ndc.x * dq.w) / q.w;

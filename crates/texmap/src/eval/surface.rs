@@ -87,6 +87,16 @@ pub struct SurfaceEval {
     pub candidates: Vec<Candidate>,
 }
 
+impl SurfaceEval {
+    /// How many times [`evaluate`] calls its progress callback for one
+    /// height field: the reference geometry, then per angle the reference
+    /// view and per light each candidate and the timing.
+    pub fn progress_steps(&self) -> u64 {
+        let lights = self.light_elevations.as_ref().map_or(1, Vec::len);
+        (1 + self.angles.len() * (1 + lights * (self.candidates.len() + 1))) as u64
+    }
+}
+
 impl Default for SurfaceEval {
     fn default() -> Self {
         SurfaceEval {
@@ -169,10 +179,10 @@ pub fn evaluate(
         for direction in light_directions(settings) {
             let light = Light::sun(direction, 2.5);
             let first = rows.len();
-            let ref_shadow = reference_shadows(source, &reference.0, -direction.normalize());
+            let ref_shadow = reference_shadows(source, &reference, -direction.normalize());
             for c in &settings.candidates {
                 progress(&format!("{}: {} at {angle}°", source.name, c.label()));
-                let (aux, gpu_ms) = render_aux(
+                let aux = render_aux(
                     ctx,
                     &mut renderer,
                     &test_gpu,
@@ -183,7 +193,7 @@ pub fn evaluate(
                 )?;
                 let mut row = compare(
                     source,
-                    &reference.0,
+                    &reference,
                     &aux,
                     &ref_shadow,
                     c,
@@ -192,7 +202,6 @@ pub fn evaluate(
                 );
                 row.angle_deg = angle;
                 row.light_elevation_deg = elevation_deg(direction);
-                row.gpu_ms = gpu_ms;
                 rows.push(row);
             }
             progress(&format!("{}: timing at {angle}°", source.name));
@@ -416,12 +425,11 @@ fn render_aux(
     light: Light,
     size: u32,
     candidate: Option<&Candidate>,
-) -> Result<(AuxImages, Option<f64>)> {
+) -> Result<AuxImages> {
     let mut s = frame_settings(camera, light, size, candidate);
     s.aux = true;
-    s.timing = candidate.is_some();
     let out = renderer.render(ctx, scene, &s)?;
-    Ok((out.aux.expect("aux requested"), out.gpu_ms))
+    Ok(out.aux.expect("aux requested"))
 }
 
 /// The exact lit state of the point the reference shows at each pixel.
