@@ -134,6 +134,14 @@ pub fn parse_scale(s: &str) -> Result<f32, String> {
     }
 }
 
+/// A positive finite number.
+pub fn parse_positive(s: &str) -> Result<f32, String> {
+    match s.parse::<f32>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err(format!("'{s}' must be a finite number > 0")),
+    }
+}
+
 /// `ELEVATION,AZIMUTH` in degrees.
 pub fn parse_sun(s: &str) -> Result<(f32, f32), String> {
     let (e, a) = s

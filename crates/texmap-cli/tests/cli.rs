@@ -1737,7 +1737,7 @@ fn eval_aliasing_rows_carry_technique_errors_and_curve() {
         .iter()
         .filter_map(|r| r["technique"].as_str())
         .collect();
-    assert_eq!(names, ["basic", "pssm", "lispsm", "pssm+lispsm"]);
+    assert_eq!(names, ["basic", "psm", "pssm", "lispsm", "pssm+lispsm"]);
     for r in rows {
         let (max, mean) = (
             r["max_error"].as_f64().unwrap(),
@@ -1779,6 +1779,75 @@ fn eval_aliasing_rows_carry_technique_errors_and_curve() {
             vec!["eval", "aliasing", "--point-light", "0,5,0"],
             1,
             "pssm with a point or spot light",
+        ),
+    ] {
+        assert_error(what, &texmap(&d.0, &args), code, &[needle]);
+    }
+}
+
+/// `eval stability`: one JSON object whose rows carry the contract's
+/// fields, a row per technique, stabilisation and motion (warped maps only
+/// unstabilised), and bad input is one line.
+#[test]
+fn eval_stability_rows_carry_flicker_and_edge_shift() {
+    let d = TempDir::new("stability");
+    let o = texmap(
+        &d.0,
+        &[
+            "eval",
+            "stability",
+            "--size",
+            "160x90",
+            "--frames",
+            "3",
+            "--techniques",
+            "pssm,lispsm",
+            "--shadow-res",
+            "512",
+            "--json",
+        ],
+    );
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
+    let rows = v["results"].as_array().expect("results");
+    let keys: Vec<(String, bool, String)> = rows
+        .iter()
+        .map(|r| {
+            assert!(r["flicker_pct"].as_f64().unwrap() >= 0.0, "{r}");
+            assert!(r["edge_shift_px"].as_f64().unwrap() >= 0.0, "{r}");
+            (
+                r["technique"].as_str().unwrap().to_string(),
+                r["stabilize"].as_bool().unwrap(),
+                r["motion"].as_str().unwrap().to_string(),
+            )
+        })
+        .collect();
+    let want: Vec<(String, bool, String)> = ["dolly", "yaw"]
+        .iter()
+        .flat_map(|m| {
+            [("pssm", false), ("pssm", true), ("lispsm", false)]
+                .map(|(t, s)| (t.to_string(), s, m.to_string()))
+        })
+        .collect();
+    assert_eq!(keys, want);
+    for (what, args, code, needle) in [
+        (
+            "one frame",
+            vec!["eval", "stability", "--frames", "1"],
+            2,
+            "--frames",
+        ),
+        (
+            "zero step",
+            vec!["eval", "stability", "--step", "0"],
+            2,
+            "--step",
+        ),
+        (
+            "no shadow",
+            vec!["eval", "stability", "--techniques", "none"],
+            1,
+            "none",
         ),
     ] {
         assert_error(what, &texmap(&d.0, &args), code, &[needle]);

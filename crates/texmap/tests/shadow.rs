@@ -3,6 +3,7 @@
 
 mod common;
 
+use glam::Vec3;
 use texmap::eval::shadow::{evaluate, mean_misclassified, sun_sweep, ShadowEval};
 use texmap::reference::golden;
 use texmap::render::{GpuScene, RenderSettings, Renderer};
@@ -85,6 +86,234 @@ fn splits_pay_on_city() {
     );
 }
 
+/// psm (Stamminger & Drettakis 2002) misclassifies no more than basic at
+/// equal texels on city: in the scene's view and on average over eight sun
+/// azimuths at 30°; and psm+pcf, psm+vsm and psm+evsm no more than pcf,
+/// vsm and evsm on one map. Measured: 0.18% against 4.18%, a mean of 0.54%
+/// against 10.66%.
+#[test]
+fn psm_beats_basic_on_city() {
+    let Some((ctx, _guard)) = common::gpu() else {
+        return;
+    };
+    let scene = BuiltinScene::City.build(&BuiltinParams {
+        sun_elevation_deg: 30.0,
+        ..BuiltinParams::default()
+    });
+    let names = [
+        "basic", "psm", "pcf", "psm+pcf", "vsm", "psm+vsm", "evsm", "psm+evsm",
+    ];
+    let settings = ShadowEval {
+        width: 960,
+        height: 540,
+        budget: 2048,
+        techniques: names.map(technique).to_vec(),
+        repeats: 1,
+        ..Default::default()
+    };
+    let camera = scene.camera.unwrap();
+    let rows = evaluate(ctx, &scene, camera, scene.lights[0], &settings, |_| {}).unwrap();
+    for pair in rows.chunks(2) {
+        let (plain, warped) = (&pair[0], &pair[1]);
+        println!(
+            "{} {:.2}% (fallbacks {}), {} {:.2}%",
+            warped.technique,
+            warped.misclassified_pct,
+            warped.warp_fallbacks,
+            plain.technique,
+            plain.misclassified_pct
+        );
+        assert_eq!(warped.texels, plain.texels);
+        assert_eq!(warped.warp_fallbacks, 0, "{}", warped.technique);
+        assert!(
+            warped.misclassified_pct <= plain.misclassified_pct,
+            "{} misclassifies {:.2}%, more than {}'s {:.2}%",
+            warped.technique,
+            warped.misclassified_pct,
+            plain.technique,
+            plain.misclassified_pct
+        );
+    }
+    let settings = ShadowEval {
+        techniques: vec![ShadowTechnique::BASIC, technique("psm")],
+        ..settings
+    };
+    let sweep = sun_sweep(ctx, &scene, camera, 30.0, 8, &settings, |_| {}).unwrap();
+    let (b, p) = (
+        mean_misclassified(&sweep, "basic").unwrap(),
+        mean_misclassified(&sweep, "psm").unwrap(),
+    );
+    let fallbacks: u32 = sweep.iter().map(|r| r.warp_fallbacks).sum();
+    println!("over 8 sun azimuths: basic {b:.2}%, psm {p:.2}%, {fallbacks} fallbacks");
+    assert!(p <= b, "mean psm {p:.2}% is more than basic's {b:.2}%");
+}
+
+/// Every post-perspective light case of psm renders as its golden on city
+/// and is the case the plan says: a sun in front of the camera (a point
+/// light in post-perspective space), one behind it (an inverted point
+/// light), one parallel to the image plane (still directional), and spot
+/// lights on the camera plane (directional) and ahead of it (a point);
+/// and in each it misclassifies no more than basic against the ray-traced
+/// reference, and under 1% (measured: 0.17, 0.29, 0.23, 0.24 and 0.59%
+/// against basic's 0.36, 0.43, 0.36, 0.57 and 1.83%).
+#[test]
+fn golden_psm_light_cases_city() {
+    use texmap::shadow::focus::WarpOutcome;
+    let Some((ctx, _guard)) = common::gpu() else {
+        return;
+    };
+    let scene = BuiltinScene::City.build(&BuiltinParams {
+        texture_size: 256,
+        ..BuiltinParams::default()
+    });
+    // Over the street from 80 m up, so no caster ahead of the camera needs
+    // a slide and its plane stays where it is.
+    let camera =
+        texmap::scene::Camera::look_at(Vec3::new(0.0, 80.0, 60.0), Vec3::new(0.0, 0.0, -60.0))
+            .with_fov_deg(60.0)
+            .with_depth_range(20.0, 400.0);
+    let mut renderer = Renderer::new(ctx);
+    let gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();
+    let mut failures = Vec::new();
+    for (name, light, case) in psm_light_cases(&camera) {
+        let mut sh = ShadowSettings::new(technique("psm"));
+        sh.resolution = 1024;
+        let plan = texmap::shadow::pass::plan_maps(
+            &sh,
+            &camera,
+            1.0,
+            &scene.bounds(),
+            &scene.instance_bounds(),
+            &light,
+        )
+        .unwrap();
+        assert_eq!(plan.warps, vec![WarpOutcome::Psm(case)], "{name}");
+        let eval = ShadowEval {
+            width: 480,
+            height: 480,
+            techniques: vec![ShadowTechnique::BASIC, technique("psm")],
+            repeats: 1,
+            ..Default::default()
+        };
+        let rows = evaluate(ctx, &scene, camera, light, &eval, |_| {}).unwrap();
+        let (basic, psm) = (&rows[0], &rows[1]);
+        println!(
+            "{name}: psm {:.2}%, basic {:.2}% (reference shadows {:.1}%)",
+            psm.misclassified_pct, basic.misclassified_pct, psm.reference_shadowed_pct
+        );
+        assert!(
+            psm.misclassified_pct <= basic.misclassified_pct && psm.misclassified_pct < 1.0,
+            "{name}: psm misclassifies {:.2}% (basic {:.2}%)",
+            psm.misclassified_pct,
+            basic.misclassified_pct
+        );
+        let mut s = RenderSettings::new(256, 256, SurfaceTechnique::FLAT, camera);
+        s.lights = vec![light];
+        s.ambient = scene.ambient;
+        s.msaa = 4;
+        s.shadow = Some(sh);
+        let img = renderer.render(ctx, &gpu, &s).unwrap().color;
+        let file = format!("shadow-city-psm-{name}");
+        match golden::check(&golden::default_dir(), &file, &img, GOLDEN_FLIP) {
+            Ok(p) => println!("{file}: mean FLIP {:.4}", p.mean_flip),
+            Err(e) => failures.push(e),
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The lights of [`golden_psm_light_cases_city`], with the case each is in
+/// post-perspective space.
+fn psm_light_cases(
+    camera: &texmap::scene::Camera,
+) -> Vec<(&'static str, Light, texmap::shadow::psm::LightCase)> {
+    use texmap::shadow::psm::LightCase;
+    let forward = camera.forward();
+    let right = forward.cross(Vec3::Y).normalize();
+    let up = right.cross(forward);
+    let level = Vec3::new(forward.x, 0.0, forward.z).normalize();
+    let sun = |travel: Vec3| Light::Directional {
+        direction: travel.normalize(),
+        color: Vec3::splat(3.0),
+    };
+    let spot =
+        |position: Vec3, target: Vec3| Light::spot_at(position, target, 60.0, 250.0 * 40.0, 600.0);
+    vec![
+        (
+            "front",
+            sun(-level + right * 0.6 - Vec3::Y),
+            LightCase::Point,
+        ),
+        (
+            "behind",
+            sun(level + right * 0.6 - Vec3::Y),
+            LightCase::InvertedPoint,
+        ),
+        ("parallel", sun(right - up * 1.5), LightCase::Directional),
+        (
+            "spot-camera-plane",
+            spot(camera.eye + right * 40.0, camera.target),
+            LightCase::Directional,
+        ),
+        (
+            "spot-ahead",
+            spot(Vec3::new(250.0, 60.0, -100.0), Vec3::new(0.0, 0.0, -60.0)),
+            LightCase::Point,
+        ),
+    ]
+}
+
+/// Stabilised splits do not swim: under 16 frames of a sub-texel dolly
+/// (and of yaw), pssm with `--stabilize` flickers on at most a tenth as
+/// many pixels as without. Measured on city at 640×360: 0.000% against
+/// 1.73% (dolly) and 0.000% against 1.23% (yaw).
+#[test]
+fn stabilised_pssm_does_not_swim() {
+    use texmap::eval::stability::{evaluate as stability, Motion, StabilityEval};
+    let Some((ctx, _guard)) = common::gpu() else {
+        return;
+    };
+    let scene = BuiltinScene::City.build(&BuiltinParams::default());
+    let settings = StabilityEval {
+        techniques: vec![technique("pssm")],
+        ..Default::default()
+    };
+    let camera = scene.camera.unwrap();
+    let rows = stability(ctx, &scene, camera, scene.lights[0], &settings, |_| {}).unwrap();
+    assert_eq!(rows.len(), 4);
+    for motion in Motion::ALL {
+        let of = |stabilize: bool| {
+            rows.iter()
+                .find(|r| r.motion == motion && r.stabilize == stabilize)
+                .unwrap()
+        };
+        let (plain, stable) = (of(false), of(true));
+        println!(
+            "{}: flicker {:.4}% -> {:.4}%, edge shift {:.3} -> {:.3} px (step {:.4})",
+            motion.name(),
+            plain.flicker_pct,
+            stable.flicker_pct,
+            plain.edge_shift_px,
+            stable.edge_shift_px,
+            plain.step
+        );
+        assert!(
+            plain.flicker_pct > 0.2,
+            "{}: refitted splits should swim ({:.3}%)",
+            motion.name(),
+            plain.flicker_pct
+        );
+        assert!(
+            stable.flicker_pct * 10.0 <= plain.flicker_pct,
+            "{}: stabilised {:.3}% against {:.3}%",
+            motion.name(),
+            stable.flicker_pct,
+            plain.flicker_pct
+        );
+        assert!(stable.edge_shift_px < plain.edge_shift_px);
+    }
+}
+
 /// Splits do not spoil moment maps: pssm+vsm and pssm+evsm misclassify no
 /// more than vsm on `city` and on the truck town's scored view. With the
 /// mips of non-power-of-two moment maps drifting from their footprints
@@ -158,6 +387,9 @@ fn default_bias_gives_no_acne_on_the_wall() {
         "evsm",
         "lispsm",
         "pssm+lispsm",
+        "psm",
+        "psm+pcf",
+        "psm+vsm",
     ] {
         let mut s = RenderSettings::new(256, 256, SurfaceTechnique::FLAT, scene.camera.unwrap());
         s.lights = scene.lights.clone();
@@ -197,6 +429,9 @@ fn golden(kind: BuiltinScene, surface: SurfaceTechnique) {
         "pssm+evsm",
         "lispsm",
         "pssm+lispsm",
+        "psm",
+        "psm+pcf",
+        "psm+vsm",
     ] {
         let mut s = RenderSettings::new(256, 256, surface, scene.camera.unwrap());
         s.lights = scene.lights.clone();

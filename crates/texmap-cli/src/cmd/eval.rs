@@ -29,13 +29,37 @@ pub enum EvalCommand {
     Shadow(ShadowEvalArgs),
     /// Shadow-map texels against screen pixels, by view depth (no GPU needed).
     Aliasing(AliasingArgs),
+    /// Whether shadows swim as the camera moves in sub-texel steps.
+    Stability(StabilityArgs),
+}
+
+#[derive(clap::Args, Debug)]
+pub struct StabilityArgs {
+    #[command(flatten)]
+    pub setup: ShadowSetupArgs,
+    /// Shadow techniques, comma-separated (default: every one eval shadow
+    /// runs); each runs without and, unless warped, with --stabilize.
+    #[arg(long)]
+    pub techniques: Option<String>,
+    /// Frames per motion (16 along a dolly, 16 of yaw by default).
+    #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u32).range(2..=256))]
+    pub frames: u32,
+    /// World distance the camera (dolly) or its target (yaw) moves a frame
+    /// [default: a quarter of the finest shadow-map texel in the first frame].
+    #[arg(long, value_parser = crate::args::parse_positive)]
+    pub step: Option<f32>,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub gpu: GpuArgs,
 }
 
 #[derive(clap::Args, Debug)]
 pub struct AliasingArgs {
     #[command(flatten)]
     pub setup: ShadowSetupArgs,
-    /// Shadow techniques, comma-separated (default: basic, pssm, lispsm,
+    /// Shadow techniques, comma-separated (default: basic, psm, pssm, lispsm,
     /// pssm+lispsm).
     #[arg(long)]
     pub techniques: Option<String>,
@@ -162,7 +186,7 @@ pub fn shadow_table(rows: &[texmap::eval::shadow::ShadowRow]) -> String {
     } else {
         ("", "")
     };
-    let mut t = format!("{head}| scene | technique | texels | reference shadowed % | misclassified % | false lit % | false shadow % | umbra bleeding % | GPU ms |\n{rule}|---|---|---|---|---|---|---|---|---|\n");
+    let mut t = format!("{head}| scene | technique | texels | reference shadowed % | misclassified % | false lit % | false shadow % | umbra bleeding % | warp fallbacks | GPU ms |\n{rule}|---|---|---|---|---|---|---|---|---|---|\n");
     for r in rows {
         if sweep {
             t.push_str(&format!("| {}° ", r.sun_azimuth_deg.unwrap_or(f32::NAN)));
@@ -182,13 +206,14 @@ pub fn shadow_table(rows: &[texmap::eval::shadow::ShadowRow]) -> String {
         })
         .join(" | ");
         t.push_str(&format!(
-            "| {} | {} | {} ({}x {}²) | {:.1} | {scores} | {} |\n",
+            "| {} | {} | {} ({}x {}²) | {:.1} | {scores} | {} | {} |\n",
             r.scene,
             r.technique,
             r.texels,
             r.layers,
             r.resolution,
             r.reference_shadowed_pct,
+            r.warp_fallbacks,
             r.gpu_ms
                 .map(|v| format!("{v:.2}"))
                 .unwrap_or_else(|| "-".into()),
@@ -222,7 +247,7 @@ pub fn warn_vacuous(rows: &[texmap::eval::shadow::ShadowRow]) {
 pub fn mean_table(rows: &[texmap::eval::shadow::ShadowRow]) -> String {
     use texmap::eval::shadow::mean_misclassified;
     let mut t = String::from(
-        "| scene | technique | suns | mean misclassified % | to basic |\n|---|---|---|---|---|\n",
+        "| scene | technique | suns | mean misclassified % | to basic | suns with warp fallbacks |\n|---|---|---|---|---|---|\n",
     );
     let mut seen = Vec::new();
     for r in rows {
@@ -241,7 +266,7 @@ pub fn mean_table(rows: &[texmap::eval::shadow::ShadowRow]) -> String {
             .count();
         let Some(mean) = mean_misclassified(&of_scene, &r.technique) else {
             t.push_str(&format!(
-                "| {} | {} | {suns} | — | — |\n",
+                "| {} | {} | {suns} | — | — | — |\n",
                 r.scene, r.technique
             ));
             continue;
@@ -249,8 +274,12 @@ pub fn mean_table(rows: &[texmap::eval::shadow::ShadowRow]) -> String {
         let ratio = mean_misclassified(&of_scene, "basic")
             .map(|b| format!("{:.3}", mean / b.max(1e-9)))
             .unwrap_or_else(|| "-".into());
+        let fell_back = of_scene
+            .iter()
+            .filter(|x| x.technique == r.technique && x.warp_fallbacks > 0)
+            .count();
         t.push_str(&format!(
-            "| {} | {} | {suns} | {mean:.2} | {ratio} |\n",
+            "| {} | {} | {suns} | {mean:.2} | {ratio} | {fell_back} |\n",
             r.scene, r.technique
         ));
     }
@@ -521,7 +550,66 @@ pub fn run(c: EvalCommand) -> Result<()> {
         EvalCommand::Surface(a) => run_surface(a),
         EvalCommand::Shadow(a) => run_shadow(a),
         EvalCommand::Aliasing(a) => run_aliasing(a),
+        EvalCommand::Stability(a) => run_stability(a),
     }
+}
+
+/// `--techniques a,b,c`: each a shadow technique other than `none`.
+fn parse_techniques(list: &str) -> Result<Vec<texmap::shadow::ShadowTechnique>> {
+    list.split(',')
+        .map(|n| {
+            texmap::shadow::ShadowTechnique::parse(n)?.ok_or_else(|| {
+                texmap::Error::param("shadow technique", "'none' casts no shadows to measure")
+                    .into()
+            })
+        })
+        .collect()
+}
+
+fn run_stability(a: StabilityArgs) -> Result<()> {
+    use texmap::eval::stability::{evaluate, StabilityEval};
+    let mut settings = StabilityEval {
+        width: a.setup.view.size.0,
+        height: a.setup.view.size.1,
+        budget: a.setup.res.resolution()?,
+        frames: a.frames,
+        step: a.step,
+        ..StabilityEval::default()
+    };
+    if let Some(list) = &a.techniques {
+        settings.techniques = parse_techniques(list)?;
+    }
+    let scene = a.setup.scene.load_or(DEFAULT_SHADOW_SCENE)?;
+    let camera = a.setup.view.camera(&scene);
+    let light = a.setup.lights.sun(&scene, None);
+    let ctx = crate::args::open_gpu(a.gpu.backend)?;
+    let rows = evaluate(&ctx, &scene, camera, light, &settings, |m| {
+        eprintln!("{}: {m}", scene.name)
+    })?;
+    if a.json {
+        super::print_json(&ctx.summary, serde_json::to_value(&rows)?);
+    } else {
+        print!("{}", stability_table(&rows));
+    }
+    Ok(())
+}
+
+/// The rows as a Markdown table.
+pub fn stability_table(rows: &[texmap::eval::stability::StabilityRow]) -> String {
+    let mut t = String::from("| scene | motion | technique | stabilize | flicker % | edge shift px | step |\n|---|---|---|---|---|---|---|\n");
+    for r in rows {
+        t.push_str(&format!(
+            "| {} | {} | {} | {} | {:.3} | {:.3} | {:.4} |\n",
+            r.scene,
+            r.motion.name(),
+            r.technique,
+            r.stabilize,
+            r.flicker_pct,
+            r.edge_shift_px,
+            r.step
+        ));
+    }
+    t
 }
 
 fn run_aliasing(a: AliasingArgs) -> Result<()> {
@@ -534,14 +622,7 @@ fn run_aliasing(a: AliasingArgs) -> Result<()> {
         ..AliasingEval::default()
     };
     if let Some(list) = &a.techniques {
-        settings.techniques = list
-            .split(',')
-            .map(|n| {
-                texmap::shadow::ShadowTechnique::parse(n)?.ok_or_else(|| {
-                    texmap::Error::param("shadow technique", "'none' casts no shadows to measure")
-                })
-            })
-            .collect::<std::result::Result<_, _>>()?;
+        settings.techniques = parse_techniques(list)?;
     }
     if a.setup.lights.punctual() {
         if let Some(t) = settings

@@ -74,6 +74,8 @@ pub struct ShadowArgs {
     pub split_scheme: Option<String>,
     #[arg(long, help = shadow_help(&sd::SPLIT_BLEND))]
     pub split_blend: Option<f32>,
+    #[arg(long, help = shadow_help(&sd::PSM_NEAR))]
+    pub psm_near: Option<f32>,
     #[arg(long, help = shadow_help(&sd::STABILIZE))]
     pub stabilize: bool,
     #[arg(long, help = shadow_help(&sd::DEBUG_SPLITS))]
@@ -144,6 +146,12 @@ impl ShadowArgs {
                 anyhow::bail!("invalid arguments: --split-blend needs a pssm technique");
             }
             s.split_blend = b;
+        }
+        if let Some(k) = self.psm_near {
+            if t.warp != texmap::shadow::ShadowWarp::Psm {
+                anyhow::bail!("invalid arguments: --psm-near needs a psm technique");
+            }
+            s.psm.near_ratio = k;
         }
         s.stabilize = self.stabilize;
         s.debug_splits = self.debug_splits;

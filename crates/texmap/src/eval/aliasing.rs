@@ -84,10 +84,10 @@ impl Default for AliasingEval {
     }
 }
 
-/// basic, pssm (3 practical splits, λ = 0.5), lispsm and pssm+lispsm: the
+/// basic, psm, pssm (3 practical splits, λ = 0.5), lispsm and pssm+lispsm: the
 /// filters share these maps, so only the parameterisations are listed.
 pub fn default_techniques() -> Vec<ShadowTechnique> {
-    ["basic", "pssm", "lispsm", "pssm+lispsm"]
+    ["basic", "psm", "pssm", "lispsm", "pssm+lispsm"]
         .iter()
         .map(|n| ShadowTechnique::parse(n).unwrap().unwrap())
         .collect()
@@ -442,6 +442,15 @@ mod tests {
         assert!(
             (b.lispsm - 9.9).abs() < 0.01 && (b.pssm_lispsm - 4.2).abs() < 0.1,
             "{b:?}"
+        );
+        // psm crowds its texels at the near end: its near-field error is
+        // far below uniform's there (measured 0.99 against 99.2).
+        let near = |t: &str| rows.iter().find(|r| r.technique == t).unwrap().curve[0][1];
+        assert!(
+            near("psm") * 10.0 < near("basic"),
+            "psm {} vs basic {} at z_n",
+            near("psm"),
+            near("basic")
         );
     }
 

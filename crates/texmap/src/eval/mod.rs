@@ -3,6 +3,7 @@
 pub mod aliasing;
 pub mod shadow;
 pub mod silhouette;
+pub mod stability;
 pub mod surface;
 pub mod tangents;
 pub mod timing;

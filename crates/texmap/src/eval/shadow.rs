@@ -33,7 +33,7 @@ pub const VACUOUS_PCT: f64 = 1.0;
 
 /// The least cosine between the GPU's and the reference's normals at a
 /// pixel for both to be taken as seeing the same surface.
-const SAME_SURFACE_COS: f32 = 0.8;
+pub const SAME_SURFACE_COS: f32 = 0.8;
 
 /// One technique's row.
 #[derive(Clone, Debug, serde::Serialize)]
@@ -62,6 +62,9 @@ pub struct ShadowRow {
     /// Median GPU time of a whole frame (shadow passes, prefiltering and
     /// the forward pass), from timestamp queries.
     pub gpu_ms: Option<f64>,
+    /// Maps whose warp (lispsm, psm) degenerated for this view and light
+    /// and fell back to the orthographic fit.
+    pub warp_fallbacks: u32,
     /// The sun's azimuth (degrees clockwise from −Z) in a [`sun_sweep`].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sun_azimuth_deg: Option<f32>,
@@ -101,7 +104,7 @@ impl Default for ShadowEval {
 }
 
 /// basic, pcf 3/5/7, pssm (3 practical splits, λ = 0.5), pssm+pcf, vsm,
-/// evsm, pssm+vsm and pssm+evsm (5×5 blur), lispsm and pssm+lispsm: every
+/// evsm, pssm+vsm and pssm+evsm (5×5 blur), psm, lispsm and pssm+lispsm: every
 /// technique of [`NAMES`] with its defaults, the unwarped depth maps first
 /// (single-map pcf at three kernels), then the moment maps and the warped
 /// ones, each group in `NAMES`'s order.
@@ -151,7 +154,17 @@ pub fn reference_visibility(
     width: u32,
     height: u32,
 ) -> Vec<Option<(bool, Vec3)>> {
-    let bvh = Bvh::build(scene);
+    reference_visibility_in(&Bvh::build(scene), camera, light, width, height)
+}
+
+/// [`reference_visibility`] in a BVH built once for many frames.
+pub fn reference_visibility_in(
+    bvh: &Bvh,
+    camera: &Camera,
+    light: &Light,
+    width: u32,
+    height: u32,
+) -> Vec<Option<(bool, Vec3)>> {
     let aspect = width as f32 / height as f32;
     let clip_to_world = camera.world_to_clip(aspect).inverse();
     (0..width * height)
@@ -318,6 +331,7 @@ pub fn evaluate(
         row.resolution = sh.resolution;
         row.layers = (row.texels / (sh.resolution as u64).pow(2)) as u32;
         row.gpu_ms = out.gpu_ms;
+        row.warp_fallbacks = out.shadow.as_ref().map_or(0, |i| i.warp_fallbacks);
         rows.push(row);
     }
     Ok(rows)
@@ -382,6 +396,7 @@ fn score(
         false_shadow_pct: pct(false_shadow, n),
         umbra_bleeding_pct: pct(bleed, umbra_n),
         gpu_ms: None,
+        warp_fallbacks: 0,
         sun_azimuth_deg: None,
     }
 }
@@ -508,7 +523,7 @@ mod tests {
         assert_eq!(
             names.join(", "),
             "basic, pcf 3x3, pcf 5x5, pcf 7x7, pssm, pssm+pcf 5x5, vsm 5x5, evsm 5x5, \
-             pssm+vsm 5x5, pssm+evsm 5x5, lispsm, pssm+lispsm"
+             pssm+vsm 5x5, pssm+evsm 5x5, psm, lispsm, pssm+lispsm"
         );
         let pssm = Some((3, crate::shadow::SplitScheme::Practical { lambda: 0.5 }));
         for t in &v {

@@ -256,14 +256,13 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
     // The point seen, displaced below the polygon along the view ray.
     let down = max(dot(s.to_eye, s.normal), 1e-4);
     let seen = in.world_pos - s.to_eye * (surf.depth * height_scale() / down);
-    let view_depth = -(frame.world_to_view * vec4(seen, 1.0)).z;
     if shadow.debug_splits != 0u {
-        albedo = albedo * split_tint(view_depth);
+        albedo = albedo * split_tint(seen);
     }
     // The first light is the shadow-mapped one (when it is directional).
     var light0 = surf.self_shadow;
     if frame.light_count > 0u {
-        light0 = light0 * shadow_visibility(seen, s.normal, view_depth);
+        light0 = light0 * shadow_visibility(seen, s.normal);
     }
     var color = frame.ambient.rgb * albedo;
     for (var i = 0u; i < min(frame.light_count, MAX_LIGHTS); i = i + 1u) {

@@ -216,6 +216,10 @@ pub struct RenderSettings {
     pub timing: bool,
     /// Shadow mapping for the first light (directional lights only).
     pub shadow: Option<crate::shadow::ShadowSettings>,
+    /// The camera the shadow maps are fitted to and split for (default:
+    /// `camera`). `eval stability` draws one fixed view with maps fitted
+    /// to a moving camera, so every pixel keeps its surface point.
+    pub shadow_camera: Option<Camera>,
 }
 
 impl RenderSettings {
@@ -235,6 +239,7 @@ impl RenderSettings {
             clear: [0.02, 0.02, 0.03, 1.0],
             timing: false,
             shadow: None,
+            shadow_camera: None,
         }
     }
 
@@ -709,7 +714,7 @@ impl Renderer {
             .map(|(_, w)| w);
         let draw = |pass: &mut wgpu::RenderPass<'_>| scene.draw_geometry(pass);
         let view = crate::shadow::pass::ShadowView {
-            camera: &settings.camera,
+            camera: settings.shadow_camera.as_ref().unwrap_or(&settings.camera),
             aspect: settings.width as f32 / settings.height as f32,
             bounds: &scene.bounds,
             objects: &scene.instance_bounds,

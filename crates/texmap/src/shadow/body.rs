@@ -133,6 +133,94 @@ pub fn slice_box_body(slice: &[Vec3; 8], object: &Aabb) -> Vec<Vec3> {
     out
 }
 
+/// The vertices of the caster region of `slice ∩ scene`: every point of
+/// `scene` on the way from that body toward `light` (homogeneous: the way
+/// toward a directional light with w = 0, a point light's position with
+/// w = 1), so its hull holds every caster that can shadow the body.
+///
+/// The region is (B ⊕ rays toward the light) ∩ scene. With B given by
+/// planes nᵢ·x ≤ dᵢ, a point x = b + u·(L − w·b) … lies in the extrusion
+/// iff some u in [0, 1] (u ≥ 0 for w = 0) meets every nᵢ·x − dᵢ ≤ u·cᵢ,
+/// cᵢ = nᵢ·L − w·dᵢ; eliminating u (Fourier–Motzkin) keeps the planes that
+/// face away from the light (cᵢ < 0) and those along it (cᵢ = 0), caps a
+/// point light's side by the planes through L parallel to those facing it,
+/// and adds one plane per edge where a face toward the light meets one
+/// away from it: the extrusion's silhouette.
+pub fn caster_region(slice: &[Vec3; 8], scene: &Aabb, light: glam::Vec4) -> Vec<Vec3> {
+    let body = slice_box_body(slice, scene);
+    if body.is_empty() || !light.is_finite() {
+        return Vec::new();
+    }
+    let mut faces = slice_planes(slice);
+    faces.extend(box_planes(scene));
+    let (l, w) = (light.truncate().as_dvec3(), f64::from(light.w));
+    let scale = body
+        .iter()
+        .map(|p| p.abs().max_element())
+        .fold(1.0f32, f32::max);
+    let tolerance = 1e-6 * f64::from(scale);
+    let body: Vec<DVec3> = body.iter().map(|p| p.as_dvec3()).collect();
+    // B's faces (and, for a flat body, its edges' planes): planes that two
+    // or more of its vertices lie on; the others add nothing to B.
+    let on = |pl: &Plane| {
+        body.iter()
+            .filter(|p| pl.excess(**p).abs() <= tolerance)
+            .count()
+    };
+    faces.retain(|f| on(f) >= 2);
+    let c: Vec<f64> = faces
+        .iter()
+        .map(|f| f.normal.dot(l) - w * f.offset)
+        .collect();
+    let reach = l.length().max(1.0) * 1e-9;
+    let mut planes: Vec<Plane> = Vec::new();
+    for (i, f) in faces.iter().enumerate() {
+        if c[i] <= reach {
+            planes.push(*f);
+        } else if w != 0.0 {
+            planes.push(Plane {
+                normal: f.normal,
+                offset: f.normal.dot(l / w),
+            });
+        }
+    }
+    for (i, fi) in faces.iter().enumerate().filter(|(i, _)| c[*i] > reach) {
+        for (j, fj) in faces.iter().enumerate().filter(|(j, _)| c[*j] < -reach) {
+            // Only faces that share an edge make a silhouette plane.
+            let shared = body
+                .iter()
+                .filter(|p| fi.excess(**p).abs() <= tolerance && fj.excess(**p).abs() <= tolerance)
+                .count();
+            if shared < 2 {
+                continue;
+            }
+            let n = fi.normal * -c[j] + fj.normal * c[i];
+            let len = n.length();
+            if len > 0.0 && len.is_finite() {
+                planes.push(Plane {
+                    normal: n / len,
+                    offset: (fi.offset * -c[j] + fj.offset * c[i]) / len,
+                });
+            }
+        }
+    }
+    planes.extend(box_planes(scene));
+    let mut out = Vec::new();
+    for i in 0..planes.len() {
+        for j in i + 1..planes.len() {
+            for k in j + 1..planes.len() {
+                let Some(p) = meet(&planes[i], &planes[j], &planes[k]) else {
+                    continue;
+                };
+                if planes.iter().all(|pl| pl.excess(p) <= tolerance * 4.0) {
+                    out.push(p.as_vec3());
+                }
+            }
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

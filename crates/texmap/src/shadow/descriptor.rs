@@ -118,6 +118,14 @@ pub static DEBUG_SPLITS: ShadowParam = ShadowParam {
     doc: "Colour pixels by split.",
 };
 
+pub static PSM_NEAR: ShadowParam = ShadowParam {
+    flag: "psm-near",
+    kind: "f32",
+    default: "0.1",
+    range: "[0.001, 1)",
+    doc: "psm: the virtual camera's nearest caster depth over its farthest receiver depth, at least; the camera slides back to reach it (Kozlov 2004). Smaller warps harder.",
+};
+
 /// The parameters of vsm and evsm.
 const MOMENT_PARAMS: &[&ShadowParam] = &[
     &SHADOW_RES,
@@ -209,8 +217,21 @@ pub static LISPSM: ShadowDescriptor = ShadowDescriptor {
     params: &[],
 };
 
+pub static PSM: ShadowDescriptor = ShadowDescriptor {
+    about: About {
+        name: "psm",
+        description: "perspective shadow maps: the map drawn in the camera's post-perspective space",
+        citation: "Stamminger & Drettakis 2002; virtual camera shift after Kozlov 2004",
+        cost: "as basic; the fit projects the light through the camera",
+        artifacts: "little gain for lights from behind; falls back to basic where the light's vanishing point nears the image",
+    },
+    part: ShadowPart::Warp(ShadowWarp::Psm),
+    needs_directional_light: false,
+    params: &[&PSM_NEAR],
+};
+
 /// Every part, in the order names are written: splits, warp, filter.
-pub static PARTS: &[&ShadowDescriptor] = &[&PSSM, &LISPSM, &BASIC, &PCF, &VSM, &EVSM];
+pub static PARTS: &[&ShadowDescriptor] = &[&PSSM, &LISPSM, &PSM, &BASIC, &PCF, &VSM, &EVSM];
 
 /// The descriptor of a filter.
 pub fn filter_descriptor(filter: ShadowFilter) -> &'static ShadowDescriptor {
@@ -224,8 +245,10 @@ pub fn parts_of(t: &ShadowTechnique) -> Vec<&'static ShadowDescriptor> {
     if t.splits.is_some() {
         v.push(&PSSM);
     }
-    if t.warp == ShadowWarp::Lispsm {
-        v.push(&LISPSM);
+    match t.warp {
+        ShadowWarp::Lispsm => v.push(&LISPSM),
+        ShadowWarp::Psm => v.push(&PSM),
+        ShadowWarp::None => {}
     }
     v.push(filter_descriptor(t.filter));
     v

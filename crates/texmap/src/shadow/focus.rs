@@ -217,7 +217,7 @@ pub fn focus_split(
 pub fn focus_split_on(
     camera: &Camera,
     aspect: f32,
-    (split_near, split_far): (f32, f32),
+    slice: (f32, f32),
     scene_bounds: &Aabb,
     objects: &[Aabb],
     direction: Vec3,
@@ -225,6 +225,46 @@ pub fn focus_split_on(
     stabilize: bool,
     warp: ShadowWarp,
 ) -> LightFrustum {
+    focus_split_warped(
+        camera,
+        aspect,
+        slice,
+        scene_bounds,
+        objects,
+        direction,
+        resolution,
+        stabilize,
+        (warp, Default::default()),
+    )
+    .0
+}
+
+/// What became of the warp a map asked for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WarpOutcome {
+    /// None was asked for (or the map is stabilised).
+    Unwarped,
+    Lispsm,
+    /// A perspective shadow map, with the light's post-perspective case.
+    Psm(super::psm::LightCase),
+    /// The warp degenerated for this view and light; the map is the
+    /// orthographic fit.
+    FellBack,
+}
+
+/// [`focus_split_on`], and what became of the warp.
+#[allow(clippy::too_many_arguments)]
+pub fn focus_split_warped(
+    camera: &Camera,
+    aspect: f32,
+    (split_near, split_far): (f32, f32),
+    scene_bounds: &Aabb,
+    objects: &[Aabb],
+    direction: Vec3,
+    resolution: u32,
+    stabilize: bool,
+    (warp, psm): (ShadowWarp, super::psm::PsmParams),
+) -> (LightFrustum, WarpOutcome) {
     let world_to_light = if stabilize {
         directional_world_to_light(direction)
     } else {
@@ -240,7 +280,7 @@ pub fn focus_split_on(
         slice_world.grow(*c);
     }
     let slice_world = padded(slice_world);
-    let warped = warp == ShadowWarp::Lispsm && !stabilize;
+    let warped = warp != ShadowWarp::None && !stabilize;
     let mut in_slice = Aabb::EMPTY;
     let mut body_points = Vec::new();
     // Objects whose box misses the slice's box are skipped before the
@@ -260,15 +300,25 @@ pub fn focus_split_on(
         }
     }
     if warped {
-        if let Some(f) = warped_fit(
-            camera,
-            world_to_light,
-            direction,
-            &body_points,
-            &scene_ls,
-            resolution,
-        ) {
-            return f;
+        let fitted = match warp {
+            ShadowWarp::Lispsm => warped_fit(
+                camera,
+                world_to_light,
+                direction,
+                &body_points,
+                &scene_ls,
+                resolution,
+            )
+            .map(|f| (f, WarpOutcome::Lispsm)),
+            _ => {
+                let light = super::psm::homogeneous_light(Some(-light_direction(direction)), None);
+                let casters = super::body::caster_region(&slice, &padded(*scene_bounds), light);
+                super::psm::fit(camera, &body_points, &casters, light, resolution, psm)
+                    .map(|f| (f.frustum, WarpOutcome::Psm(f.case)))
+            }
+        };
+        if let Some(fitted) = fitted {
+            return fitted;
         }
     }
     let receivers_ls = if is_valid(&in_slice) {
@@ -291,7 +341,53 @@ pub fn focus_split_on(
         resolution,
         stable_side,
     );
-    finite_or_fallback(fitted, resolution)
+    let outcome = if warped {
+        WarpOutcome::FellBack
+    } else {
+        WarpOutcome::Unwarped
+    };
+    (finite_or_fallback(fitted, resolution), outcome)
+}
+
+/// The focus body of the view slice `near..far` (clamped to the scene's
+/// depth range): the corners of the parts of `objects` (world boxes) inside
+/// it ([`super::body::slice_box_body`]), or of the slice ∩ scene where no
+/// object reaches into it.
+pub fn view_body(
+    camera: &Camera,
+    aspect: f32,
+    (near, far): (f32, f32),
+    scene_bounds: &Aabb,
+    objects: &[Aabb],
+) -> Vec<Vec3> {
+    let slice = view_slice(camera, aspect, (near, far), scene_bounds);
+    let mut slice_world = Aabb::EMPTY;
+    for c in slice.iter().filter(|c| c.is_finite()) {
+        slice_world.grow(*c);
+    }
+    let slice_world = padded(slice_world);
+    let body: Vec<Vec3> = objects
+        .iter()
+        .filter(|o| is_valid(o) && is_valid(&intersection(o, &slice_world)))
+        .flat_map(|o| super::body::slice_box_body(&slice, &padded(*o)))
+        .collect();
+    if body.is_empty() && is_valid(scene_bounds) {
+        return super::body::slice_box_body(&slice, &padded(*scene_bounds));
+    }
+    body
+}
+
+/// The corners of the view slice `near..far` clamped to the scene's depth
+/// range, in the order of [`frustum_corners_world`].
+pub fn view_slice(
+    camera: &Camera,
+    aspect: f32,
+    (near, far): (f32, f32),
+    scene_bounds: &Aabb,
+) -> [Vec3; 8] {
+    let (near, far) = sane_slice(near, far);
+    let (near, far) = clamp_slice_to_scene(camera, near, far, scene_bounds);
+    frustum_corners_world(camera, aspect, near, far)
 }
 
 /// The LiSPSM map around the world-space `body` points, or `None` where the

@@ -33,9 +33,13 @@ struct ShadowParams {
     light: vec4<f32>,
     // Share of each split's depth range over which it fades into the next.
     split_blend: f32,
-    pad_b: f32,
+    // 1: a point or spot light's map drawn in the camera's post-perspective
+    // space (psm): texel from the Jacobian, map depth compared.
+    projective: u32,
     pad_c: f32,
     pad_d: f32,
+    // World point -> view depth of the camera the splits were cut for.
+    split_depth: vec4<f32>,
 }
 
 @group(3) @binding(0) var<uniform> shadow: ShadowParams;
@@ -96,10 +100,10 @@ struct ShadowCoord {
     inside: bool,
 }
 
-// The world-space width of the larger side of the texel of directional
-// map `m` at `p`: from the rows of the projection's Jacobian, exact for
-// orthographic and warped (lispsm) maps alike.
-fn directional_texel(m: mat4x4<f32>, p: vec3<f32>) -> f32 {
+// The world-space width of the larger side of the texel of map `m` at
+// `p`: from the rows of the projection's Jacobian, exact for orthographic
+// and warped (lispsm, psm) maps alike.
+fn projected_texel(m: mat4x4<f32>, p: vec3<f32>) -> f32 {
     let q = m * vec4(p, 1.0);
     let row_x = vec3(m[0].x, m[1].x, m[2].x);
     let row_y = vec3(m[0].y, m[1].y, m[2].y);
@@ -113,11 +117,13 @@ fn shadow_coord(p: vec3<f32>, n: vec3<f32>, layer: u32, kind: u32) -> ShadowCoor
     var texel: f32;
     var to_light = shadow.light.xyz;
     if kind != SHADOW_LIGHT_DIRECTIONAL {
+        to_light = normalize(shadow.light.xyz - p);
+    }
+    if kind != SHADOW_LIGHT_DIRECTIONAL && shadow.projective == 0u {
         // Perspective maps store texel width at distance 1.
         texel = shadow.texel_world[layer / 4u][layer % 4u] * distance(p, shadow.light.xyz);
-        to_light = normalize(shadow.light.xyz - p);
     } else {
-        texel = directional_texel(shadow.world_to_clip[layer], p);
+        texel = projected_texel(shadow.world_to_clip[layer], p);
     }
     // Normal-offset bias (Holbert 2011), scaled by 1 - N.L: none on
     // surfaces facing the light, where there is no acne to fight, full at
@@ -130,7 +136,7 @@ fn shadow_coord(p: vec3<f32>, n: vec3<f32>, layer: u32, kind: u32) -> ShadowCoor
     c.uv = vec2(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
     c.inside = all(c.uv >= vec2(0.0)) && all(c.uv <= vec2(1.0)) && ndc.z <= 1.0;
     c.depth = ndc.z;
-    if shadow.mode >= SHADOW_VSM && kind != SHADOW_LIGHT_DIRECTIONAL {
+    if shadow.mode >= SHADOW_VSM && kind != SHADOW_LIGHT_DIRECTIONAL && shadow.projective == 0u {
         c.depth = distance(offset_p, shadow.light.xyz) / shadow.light_far;
     }
     return c;
@@ -170,18 +176,20 @@ fn layer_visibility(c: ShadowCoord, layer: u32, duvdx: vec2<f32>, duvdy: vec2<f3
 
 // Visibility of the shadow-mapped light at `p` (1 = lit). The receiver is
 // moved along its normal by `normal_offset` texels first (normal-offset
-// bias). Splits pick their layer by view depth and, with `split_blend`,
-// fade into the next split over the last part of their depth range; point
-// lights pick the cube face of the direction (`focus::cube_face`).
-fn shadow_visibility(p: vec3<f32>, n: vec3<f32>, view_depth: f32) -> f32 {
+// bias). Splits pick their layer by view depth (in the camera the splits
+// were cut for) and, with `split_blend`, fade into the next split over the
+// last part of their depth range; point lights pick the cube face of the
+// direction (`focus::cube_face`).
+fn shadow_visibility(p: vec3<f32>, n: vec3<f32>) -> f32 {
     if shadow.mode == SHADOW_NONE {
         return 1.0;
     }
+    let view_depth = dot(shadow.split_depth, vec4(p, 1.0));
     let kind = u32(shadow.light.w);
     var layer = 0u;
     if kind == SHADOW_LIGHT_DIRECTIONAL {
         layer = shadow_layer(view_depth);
-    } else if kind == SHADOW_LIGHT_POINT {
+    } else if kind == SHADOW_LIGHT_POINT && shadow.projective == 0u {
         layer = cube_face(p - shadow.light.xyz);
     }
     let c = shadow_coord(p, n, layer, kind);
@@ -219,7 +227,8 @@ fn cube_face(d: vec3<f32>) -> u32 {
     return select(5u, 4u, d.z > 0.0);
 }
 
-fn split_tint(view_depth: f32) -> vec3<f32> {
+fn split_tint(p: vec3<f32>) -> vec3<f32> {
+    let view_depth = dot(shadow.split_depth, vec4(p, 1.0));
     let colors = array<vec3<f32>, 8>(
         vec3(1.0, 0.35, 0.35), vec3(0.35, 1.0, 0.35), vec3(0.35, 0.5, 1.0), vec3(1.0, 1.0, 0.35),
         vec3(1.0, 0.35, 1.0), vec3(0.35, 1.0, 1.0), vec3(1.0, 0.7, 0.3), vec3(0.7, 0.7, 0.7));

@@ -18,6 +18,7 @@ pub mod focus;
 pub mod lispsm;
 pub mod moments;
 pub mod pass;
+pub mod psm;
 pub mod splits;
 pub mod technique;
 pub mod vsm;
@@ -40,9 +41,9 @@ pub mod modes {
 mod proptests;
 
 pub use focus::{
-    directional_world_to_light, focus_directional, focus_split, focus_split_on,
+    directional_world_to_light, focus_directional, focus_split, focus_split_on, focus_split_warped,
     frustum_corners_world, perspective_light, point_light_faces, uniform_directional,
-    view_aligned_world_to_light, LightFrustum,
+    view_aligned_world_to_light, LightFrustum, WarpOutcome,
 };
 pub use splits::{split_distances, SplitScheme};
 pub use technique::{

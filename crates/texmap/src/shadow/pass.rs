@@ -62,7 +62,12 @@ pub struct ShadowUniform {
     /// lights: the unit direction toward the light, and 0.
     light: [f32; 4],
     split_blend: f32,
-    _pad: [f32; 3],
+    /// 1 where a point or spot light's map is a projective (psm) one: the
+    /// lookup takes its texel from the Jacobian and compares map depth.
+    projective: u32,
+    _pad: [f32; 2],
+    /// World point → view depth of the camera the splits were cut for.
+    split_depth: [f32; 4],
 }
 
 impl ShadowUniform {
@@ -80,6 +85,8 @@ pub struct ShadowFrameInfo {
     /// View depths where the splits end (one per layer).
     pub split_far: Vec<f32>,
     pub texels: u64,
+    /// Maps whose warp degenerated and fell back to the unwarped fit.
+    pub warp_fallbacks: u32,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, Hash)]
@@ -445,7 +452,7 @@ impl ShadowPass {
         )?;
         let layers = plan.frusta.len() as u32;
         let filter = FilterSetup::new(ctx, settings)?;
-        self.write_uniforms(ctx, settings, &plan, &filter, view.light);
+        self.write_uniforms(ctx, settings, &plan, &filter, view);
         let map = self.map_texture(ctx, res, layers);
         // Moment techniques rasterise their own depth in the moment pass.
         if filter.moment_format.is_none() {
@@ -454,6 +461,7 @@ impl ShadowPass {
         let info = ShadowFrameInfo {
             split_far: plan.cuts[1..].to_vec(),
             texels: res as u64 * res as u64 * layers as u64,
+            warp_fallbacks: plan.warp_fallbacks,
         };
         let Some(format) = filter.moment_format else {
             let dummy = self.dummy_moments.clone();
@@ -474,8 +482,9 @@ impl ShadowPass {
         settings: &ShadowSettings,
         plan: &MapPlan,
         filter: &FilterSetup,
-        light: &Light,
+        view: &ShadowView<'_>,
     ) {
+        let light = view.light;
         let perspective = plan.perspective;
         let mut u = ShadowUniform::none();
         u.mode = filter.mode;
@@ -492,13 +501,16 @@ impl ShadowPass {
         };
         u.light = [towards.x, towards.y, towards.z, perspective.2 as f32];
         u.light_far = perspective.1;
+        u.projective = plan.projective as u32;
+        let forward = view.camera.forward();
+        u.split_depth = forward.extend(-forward.dot(view.camera.eye)).to_array();
         u.split_blend = settings.split_blend;
         u.debug_splits = settings.debug_splits as u32;
         u.normal_offset = settings.bias.normal_offset;
         u.resolution = settings.resolution as f32;
         // The moment pass stores distance / far for perspective lights.
         let p = perspective.0;
-        let inv_far = if perspective.2 == modes::LIGHT_DIRECTIONAL {
+        let inv_far = if perspective.2 == modes::LIGHT_DIRECTIONAL || plan.projective {
             0.0
         } else {
             1.0 / perspective.1
@@ -695,6 +707,13 @@ pub struct MapPlan {
     /// (position, far, kind) of a perspective light; kind is one of
     /// [`modes`]' `LIGHT_*`.
     pub perspective: (Vec3, f32, u32),
+    /// A point or spot light's one map drawn in the camera's
+    /// post-perspective space (psm), compared in map depth.
+    pub projective: bool,
+    /// Maps whose warp degenerated and fell back to the unwarped fit.
+    pub warp_fallbacks: u32,
+    /// What became of each map's warp.
+    pub warps: Vec<focus::WarpOutcome>,
 }
 
 /// The [`MapPlan`] of `settings` for `camera` (image aspect `aspect`) over a
@@ -723,10 +742,34 @@ pub fn plan_maps(
         )));
     }
     let mut perspective = (Vec3::ZERO, 0.0, modes::LIGHT_DIRECTIONAL);
+    let mut warps = Vec::new();
+    if let (super::ShadowWarp::Psm, Some(position)) = (t.warp, light.position()) {
+        let (_, far) = focus::perspective_range(position, light_range(light), bounds);
+        let kind = match light {
+            Light::Point { .. } => modes::LIGHT_POINT,
+            _ => modes::LIGHT_SPOT,
+        };
+        let body = focus::view_body(camera, aspect, (cuts[0], cuts[1]), bounds, objects);
+        let homogeneous = super::psm::homogeneous_light(None, Some(position));
+        let slice = focus::view_slice(camera, aspect, (cuts[0], cuts[1]), bounds);
+        let casters = super::body::caster_region(&slice, bounds, homogeneous);
+        if let Some(fit) = super::psm::fit(camera, &body, &casters, homogeneous, res, settings.psm)
+        {
+            return Ok(MapPlan {
+                cuts,
+                frusta: vec![fit.frustum],
+                perspective: (position, far, kind),
+                projective: true,
+                warp_fallbacks: 0,
+                warps: vec![focus::WarpOutcome::Psm(fit.case)],
+            });
+        }
+        warps.push(focus::WarpOutcome::FellBack);
+    }
     let frusta: Vec<focus::LightFrustum> = match *light {
         Light::Directional { direction, .. } => (0..t.layers() as usize)
             .map(|i| {
-                focus::focus_split_on(
+                let (frustum, outcome) = focus::focus_split_warped(
                     camera,
                     aspect,
                     (cuts[i], cuts[i + 1]),
@@ -735,8 +778,10 @@ pub fn plan_maps(
                     direction,
                     res,
                     settings.stabilize,
-                    t.warp,
-                )
+                    (t.warp, settings.psm),
+                );
+                warps.push(outcome);
+                frustum
             })
             .collect(),
         Light::Spot {
@@ -766,7 +811,20 @@ pub fn plan_maps(
         cuts,
         frusta,
         perspective,
+        projective: false,
+        warp_fallbacks: warps
+            .iter()
+            .filter(|w| **w == focus::WarpOutcome::FellBack)
+            .count() as u32,
+        warps,
     })
+}
+
+fn light_range(light: &Light) -> f32 {
+    match *light {
+        Light::Point { range, .. } | Light::Spot { range, .. } => range,
+        Light::Directional { .. } => f32::INFINITY,
+    }
 }
 
 /// The camera's depth range clamped to the scene: splits are placed over the
@@ -816,6 +874,8 @@ mod layout_tests {
                 light_far,
                 light,
                 split_blend,
+                projective,
+                split_depth,
             ]
         );
         let depth = depth_shader().unwrap();

@@ -1,7 +1,10 @@
 //! Property tests of the shadow math: random cameras, lights and scenes
-//! (including lights parallel to the view, axis-aligned lights, single-point
-//! and empty scenes) always give finite matrices, and every receiver point
-//! inside both the scene bounds and the split slice lands inside its map.
+//! (including lights parallel and anti-parallel to the view, lights behind
+//! the camera, axis-aligned lights, near planes from 0.01 to 10,
+//! single-point and empty scenes) always give finite matrices, every
+//! receiver point inside both the scene bounds and the split slice lands
+//! inside its map, and, for every warp, so does every caster between such
+//! a receiver and the light.
 
 use super::focus::{
     focus_directional, focus_split, focus_split_on, perspective_light, point_light_faces,
@@ -93,6 +96,10 @@ enum LightChoice {
     Any(Vec3),
     AlongView,
     AgainstView,
+    /// Perpendicular to the view: parallel to the image plane.
+    Across(f32),
+    /// From behind the camera (travelling along the view), `tilt` off it.
+    Behind(Vec3),
 }
 
 fn light() -> impl Strategy<Value = LightChoice> {
@@ -101,14 +108,23 @@ fn light() -> impl Strategy<Value = LightChoice> {
         1 => axis().prop_map(LightChoice::Any),
         1 => Just(LightChoice::AlongView),
         1 => Just(LightChoice::AgainstView),
+        1 => (0f32..std::f32::consts::TAU).prop_map(LightChoice::Across),
+        1 => vec3_in(0.9).prop_map(LightChoice::Behind),
     ]
 }
 
 fn light_direction(choice: LightChoice, camera: &Camera) -> Vec3 {
+    let view = (camera.target - camera.eye).normalize_or(Vec3::NEG_Z);
     match choice {
         LightChoice::Any(d) => d,
         LightChoice::AlongView => camera.target - camera.eye,
         LightChoice::AgainstView => camera.eye - camera.target,
+        LightChoice::Across(angle) => {
+            let a = view.any_orthonormal_vector();
+            let b = view.cross(a);
+            a * angle.cos() + b * angle.sin()
+        }
+        LightChoice::Behind(tilt) => view + (tilt - view * tilt.dot(view)),
     }
 }
 
@@ -233,6 +249,66 @@ fn check_receivers(
     Ok(())
 }
 
+/// Every point on the way from each sampled receiver (in the slice and the
+/// scene) toward the light, inside the scene, projects inside `frustum`:
+/// whatever can shadow a visible receiver is drawn into the map.
+#[allow(clippy::too_many_arguments)]
+fn check_casters(
+    frustum: &LightFrustum,
+    camera: &Camera,
+    aspect: f32,
+    (near, far): (f32, f32),
+    scene: &Aabb,
+    direction: Vec3,
+    samples: &[Uvw],
+) -> Result<(), TestCaseError> {
+    let toward = -direction.normalize_or(Vec3::NEG_Y);
+    for &uvw in samples {
+        let p = point_in_slice(camera, aspect, near, far, uvw);
+        if !(in_box(scene, p) && in_slice(camera, aspect, near, far, p)) {
+            continue;
+        }
+        let exit = (0..3)
+            .filter(|&i| toward[i] != 0.0)
+            .map(|i| {
+                let wall = if toward[i] > 0.0 {
+                    scene.max[i]
+                } else {
+                    scene.min[i]
+                };
+                (wall - p[i]) / toward[i]
+            })
+            .fold(f32::INFINITY, f32::min)
+            .max(0.0);
+        for k in 1..=4 {
+            let q = p + toward * (exit * k as f32 / 4.0);
+            let h = frustum.world_to_clip * q.extend(1.0);
+            let c = h.truncate() / h.w;
+            // Relative slack: the casters' clip coordinates carry the f32
+            // rounding of points up to the scene's size away.
+            let slack = EPS * 10.0;
+            prop_assert!(
+                h.w > 0.0
+                    && c.x.abs() <= 1.0 + slack
+                    && c.y.abs() <= 1.0 + slack
+                    && c.z >= -slack
+                    && c.z <= 1.0 + slack,
+                "caster {} of receiver {} projects to {} (w {}) with {:?}",
+                q,
+                p,
+                c,
+                h.w,
+                frustum
+            );
+        }
+    }
+    Ok(())
+}
+
+fn warp() -> impl Strategy<Value = ShadowWarp> {
+    prop::sample::select(vec![ShadowWarp::None, ShadowWarp::Lispsm, ShadowWarp::Psm])
+}
+
 fn scheme() -> impl Strategy<Value = SplitScheme> {
     prop_oneof![
         Just(SplitScheme::Uniform),
@@ -294,6 +370,38 @@ proptest! {
             );
             check_finite(&frustum)?;
             check_receivers(&frustum, &camera, aspect, pair[0], pair[1], &bounds, &samples)?;
+        }
+    }
+
+    #[test]
+    fn warped_maps_hold_receivers_and_their_casters(
+        (camera, aspect) in camera(),
+        light in light(),
+        scene in scene(),
+        count in 1u32..=3,
+        warp in warp(),
+        resolution in prop::sample::select(vec![64u32, 1024, 4096]),
+        samples in prop::collection::vec(unit_cube(), SAMPLES),
+    ) {
+        let bounds = scene_bounds(scene, &camera, aspect);
+        let direction = light_direction(light, &camera);
+        let splits =
+            split_distances(camera.near, camera.far, count, SplitScheme::default()).unwrap();
+        for pair in splits.windows(2) {
+            let frustum = focus_split_on(
+                &camera,
+                aspect,
+                (pair[0], pair[1]),
+                &bounds,
+                std::slice::from_ref(&bounds),
+                direction,
+                resolution,
+                false,
+                warp,
+            );
+            check_finite(&frustum)?;
+            check_receivers(&frustum, &camera, aspect, pair[0], pair[1], &bounds, &samples)?;
+            check_casters(&frustum, &camera, aspect, (pair[0], pair[1]), &bounds, direction, &samples)?;
         }
     }
 

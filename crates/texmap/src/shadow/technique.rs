@@ -8,6 +8,7 @@
 //! | `vsm` | moment pass, one prefilter pass (9 bilinear fetches for 5×5) and mips, 1 trilinear tap | light bleeding where occluders overlap | Donnelly & Lauritzen 2006 |
 //! | `evsm` | as `vsm` with 4 moments | far less bleeding; overflow limits the exponents | Lauritzen & McCool 2008 |
 //! | `lispsm` | as `basic`; the fit warps the map with a perspective in light space | texel density varies across the map; degenerates to `basic` when the view looks along the light | Wimmer et al. 2004 |
+//! | `psm` | as `basic`; the map is drawn in the camera's post-perspective space | little gain for lights from behind; falls back to `basic` where the light's vanishing point nears the image | Stamminger & Drettakis 2002 |
 
 use super::splits::SplitScheme;
 use crate::{Error, Result};
@@ -39,6 +40,9 @@ pub enum ShadowWarp {
     /// perspective along the view direction projected onto the map, with
     /// its near plane at n_opt ([`super::lispsm`]).
     Lispsm,
+    /// Perspective shadow maps (Stamminger & Drettakis 2002): the map is
+    /// drawn in the camera's post-perspective space ([`super::psm`]).
+    Psm,
 }
 
 /// A shadow technique: a filter, optionally on parallel splits, optionally
@@ -66,12 +70,13 @@ pub const NAMES: &[&str] = &[
     "pssm+pcf",
     "pssm+vsm",
     "pssm+evsm",
+    "psm",
     "lispsm",
     "pssm+lispsm",
 ];
 
 /// Names the contract plans that are not implemented yet.
-pub const PLANNED: &[&str] = &["psm"];
+pub const PLANNED: &[&str] = &[];
 
 impl ShadowTechnique {
     pub const BASIC: ShadowTechnique = ShadowTechnique {
@@ -89,13 +94,13 @@ impl ShadowTechnique {
         }
     }
 
-    /// Parses `none`, or `[pssm+][lispsm+]filter` where the filter is
+    /// Parses `none`, or `[pssm+][lispsm+|psm+]filter` where the filter is
     /// `basic` (left out after a prefix), `pcf`, `vsm` or `evsm`: `pssm`,
     /// `pssm+pcf`, `lispsm`, `pssm+lispsm`, `lispsm+vsm`, … `None` means no
     /// shadows.
     pub fn parse(s: &str) -> Result<Option<ShadowTechnique>> {
         let parts: Vec<&str> = s.split('+').map(str::trim).collect();
-        let known = "none, basic, pcf, vsm, evsm, pssm, lispsm, pssm+lispsm, and [pssm+][lispsm+] before pcf, vsm or evsm";
+        let known = "none, basic, pcf, vsm, evsm, pssm, psm, lispsm, pssm+lispsm, and [pssm+][lispsm+|psm+] before pcf, vsm or evsm";
         if parts == ["none"] {
             return Ok(None);
         }
@@ -105,9 +110,16 @@ impl ShadowTechnique {
             t.splits = Some((3, SplitScheme::default()));
             rest = tail;
         }
-        if let ["lispsm", tail @ ..] = rest {
-            t.warp = ShadowWarp::Lispsm;
-            rest = tail;
+        match rest {
+            ["lispsm", tail @ ..] => {
+                t.warp = ShadowWarp::Lispsm;
+                rest = tail;
+            }
+            ["psm", tail @ ..] => {
+                t.warp = ShadowWarp::Psm;
+                rest = tail;
+            }
+            _ => {}
         }
         let prefixed = t.splits.is_some() || t.warp != ShadowWarp::None;
         let filter = |name: &str| {
@@ -131,7 +143,7 @@ impl ShadowTechnique {
             _ => {
                 return Err(Error::param(
                     "shadow technique",
-                    format!("'{s}' is not one of {known}, or a planned psm"),
+                    format!("'{s}' is not one of {known}"),
                 ))
             }
         };
@@ -241,6 +253,8 @@ pub struct ShadowSettings {
     /// taps (1, 2, 4, 8 or 16; default 1, trilinear only). Sharper shadows
     /// at grazing angles, for up to that many trilinear fetches per lookup.
     pub vsm_anisotropy: u16,
+    /// psm: the virtual camera's slide ([`super::psm::PsmParams`]).
+    pub psm: super::psm::PsmParams,
 }
 
 /// How variance shadow maps store their moments.
@@ -284,6 +298,7 @@ impl ShadowSettings {
             moment_precision: MomentPrecision::Auto,
             split_blend: 0.0,
             vsm_anisotropy: 1,
+            psm: Default::default(),
         }
     }
 
@@ -357,6 +372,13 @@ impl ShadowSettings {
                 format!("{} is not in [0, 0.5]", self.split_blend),
             ));
         }
+        let near = self.psm.near_ratio;
+        if !(0.001..1.0).contains(&near) {
+            return Err(Error::param(
+                "psm near ratio",
+                format!("{near} is not in [0.001, 1)"),
+            ));
+        }
         if let Some((n, scheme)) = self.technique.splits {
             super::splits::split_distances(1.0, 2.0, n, scheme)?;
         }
@@ -406,6 +428,11 @@ mod tests {
             "pssm+lispsm",
             "lispsm+pcf",
             "pssm+lispsm+vsm",
+            "psm",
+            "psm+pcf",
+            "psm+vsm",
+            "psm+evsm",
+            "pssm+psm",
         ] {
             assert_eq!(ShadowTechnique::parse(n).unwrap().unwrap().name(), n);
         }
@@ -416,17 +443,14 @@ mod tests {
                 .name(),
             "pssm"
         );
-        for planned in ["psm", "pssm+psm", "psm+pcf"] {
-            assert!(
-                matches!(ShadowTechnique::parse(planned), Err(Error::Unsupported(_))),
-                "{planned}"
-            );
-        }
         for bad in [
             "lispsm+pssm",
             "pcf+pssm",
             "pssm+pssm",
             "lispsm+lispsm",
+            "lispsm+psm",
+            "psm+lispsm",
+            "psm+pssm",
             "pcf+vsm",
             "",
         ] {
