@@ -1918,13 +1918,20 @@ fn gallery_writes_every_scene_and_technique() {
             want.push(file);
         }
     }
-    // Beside them only other images the index shows (shadow renders and
-    // the aliasing chart), and no temporary file.
-    let chart = std::fs::read_to_string(g.join("aliasing.svg")).expect("aliasing chart");
-    assert!(
-        chart.starts_with("<svg") && chart.contains("<polyline"),
-        "{chart}"
-    );
+    // Beside them only other images the index shows or links (shadow
+    // renders and the aliasing charts, SVG and PNG), and no temporary file.
+    for stem in ["aliasing", "aliasing-fig22"] {
+        let chart = std::fs::read_to_string(g.join(format!("{stem}.svg"))).expect("chart");
+        assert!(
+            chart.starts_with("<svg") && chart.contains("<polyline"),
+            "{chart}"
+        );
+        assert_eq!(
+            png_size(&g.join(format!("{stem}.png"))),
+            (1440, 800),
+            "{stem}"
+        );
+    }
     for e in std::fs::read_dir(&g).unwrap() {
         let name = e.unwrap().file_name().to_string_lossy().into_owned();
         if want.contains(&name) {
@@ -1935,7 +1942,7 @@ fn gallery_writes_every_scene_and_technique() {
             "unexpected {name}"
         );
         assert!(
-            html.contains(&format!("src=\"{name}\"")),
+            html.contains(&format!("src=\"{name}\"")) || html.contains(&format!("href=\"{name}\"")),
             "{name} not in index.html"
         );
     }

@@ -1,5 +1,6 @@
-//! Small SVG line charts for reports (no dependencies, text a browser or a
-//! Markdown viewer shows as is).
+//! Small SVG line charts for reports (text a browser or a Markdown viewer
+//! shows as is), and their PNG rasterisation (resvg) for viewers that show
+//! no SVG.
 
 use std::fmt::{Display, Write};
 
@@ -7,12 +8,15 @@ use std::fmt::{Display, Write};
 pub struct Series {
     pub name: String,
     pub points: Vec<[f32; 2]>,
+    /// Drawn dashed: a reference line. One named `bound: NAME …` takes the
+    /// colour of the series named NAME; others are grey.
+    pub dashed: bool,
 }
 
 /// The image's width and height.
-const SIZE: [f32; 2] = [640.0, 400.0];
+const SIZE: [f32; 2] = [720.0, 400.0];
 /// Margins around the plot: left, right, top, bottom.
-const MARGINS: [f32; 4] = [64.0, 150.0, 36.0, 48.0];
+const MARGINS: [f32; 4] = [64.0, 230.0, 36.0, 48.0];
 const COLOURS: [&str; 8] = [
     "#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf",
 ];
@@ -67,8 +71,27 @@ pub fn log_log(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> 
         (top + h - bottom) / 2.0,
         escape(y_label)
     );
+    let solid: Vec<&Series> = series.iter().filter(|s| !s.dashed).collect();
+    let colour_of = |s: &Series| -> &str {
+        let own = |i: usize| COLOURS[i % COLOURS.len()];
+        if !s.dashed {
+            return own(solid.iter().position(|x| std::ptr::eq(*x, s)).unwrap_or(0));
+        }
+        let bounded = s
+            .name
+            .strip_prefix("bound: ")
+            .and_then(|r| r.split(' ').next());
+        bounded
+            .and_then(|b| solid.iter().position(|x| x.name == b))
+            .map_or("#777777", own)
+    };
     for (i, s) in series.iter().enumerate() {
-        let colour = COLOURS[i % COLOURS.len()];
+        let colour = colour_of(s);
+        let dash = if s.dashed {
+            " stroke-dasharray=\"6 4\""
+        } else {
+            ""
+        };
         let line: Vec<String> = s
             .points
             .iter()
@@ -77,7 +100,7 @@ pub fn log_log(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> 
             .collect();
         let _ = writeln!(
             svg,
-            "<polyline fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\" points=\"{}\"/>\n<text x=\"{}\" y=\"{}\" fill=\"{colour}\">{}</text>",
+            "<polyline fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\"{dash} points=\"{}\"/>\n<text x=\"{}\" y=\"{}\" fill=\"{colour}\">{}</text>",
             line.join(" "),
             w - right + 10.0,
             top + 16.0 * (i as f32 + 1.0),
@@ -126,9 +149,86 @@ pub fn escape(s: &str) -> String {
         .replace('>', "&gt;")
 }
 
+/// `svg` rasterised at `scale` pixels per SVG unit on white, as PNG bytes.
+/// Text uses the system's fonts (none found: the lines alone).
+pub fn png(svg: &str, scale: f32) -> anyhow::Result<Vec<u8>> {
+    use resvg::{tiny_skia, usvg};
+    let mut options = usvg::Options::default();
+    let fonts = options.fontdb_mut();
+    fonts.load_system_fonts();
+    // The charts ask for sans-serif; fontdb maps it to Arial, which Linux
+    // rarely has, so take the first common sans family installed.
+    let installed = |name: &str| {
+        fonts
+            .faces()
+            .any(|f| f.families.iter().any(|(family, _)| family == name))
+    };
+    let sans = [
+        "DejaVu Sans",
+        "Liberation Sans",
+        "Noto Sans",
+        "Arial",
+        "Helvetica",
+    ]
+    .into_iter()
+    .find(|n| installed(n));
+    if let Some(name) = sans {
+        fonts.set_sans_serif_family(name);
+        options.font_family = name.to_string();
+    }
+    let tree = usvg::Tree::from_str(svg, &options)?;
+    let size = tree.size();
+    let (w, h) = (
+        (size.width() * scale).ceil() as u32,
+        (size.height() * scale).ceil() as u32,
+    );
+    let mut pixmap =
+        tiny_skia::Pixmap::new(w, h).ok_or_else(|| anyhow::anyhow!("chart of {w}x{h} pixels"))?;
+    pixmap.fill(tiny_skia::Color::WHITE);
+    resvg::render(
+        &tree,
+        tiny_skia::Transform::from_scale(scale, scale),
+        &mut pixmap.as_mut(),
+    );
+    Ok(pixmap.encode_png()?)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The PNG is the SVG's size times the scale, white with the first
+    /// series' colour along its line.
+    #[test]
+    fn png_draws_the_lines() {
+        let svg = log_log(
+            "t",
+            "x",
+            "y",
+            &[Series {
+                name: "a".into(),
+                points: vec![[1.0, 1.0], [100.0, 100.0]],
+                dashed: false,
+            }],
+        );
+        let bytes = png(&svg, 2.0).unwrap();
+        let img = resvg::tiny_skia::Pixmap::decode_png(&bytes).unwrap();
+        assert_eq!(
+            (img.width(), img.height()),
+            (SIZE[0] as u32 * 2, SIZE[1] as u32 * 2)
+        );
+        let blue = img
+            .pixels()
+            .iter()
+            .filter(|p| p.blue() > 150 && p.red() < 80 && p.green() < 160)
+            .count();
+        assert!(blue > 500, "{blue} pixels of the line's colour");
+        let corner = img.pixel(1, 1).unwrap();
+        assert_eq!(
+            (corner.red(), corner.green(), corner.blue()),
+            (255, 255, 255)
+        );
+    }
 
     #[test]
     fn chart_has_a_line_per_series_and_skips_bad_points() {
@@ -140,10 +240,12 @@ mod tests {
                 Series {
                     name: "a".into(),
                     points: vec![[1.0, 10.0], [10.0, 1.0], [0.0, 5.0], [f32::NAN, 1.0]],
+                    dashed: false,
                 },
                 Series {
                     name: "b & c".into(),
                     points: vec![[2.0, 3.0]],
+                    dashed: false,
                 },
             ],
         );

@@ -504,7 +504,8 @@ fn sun_sweep_md(
 }
 
 /// Perspective aliasing of the parameterisations on city: writes
-/// `aliasing.svg`, shows it in `html` and returns the report's part.
+/// `aliasing.svg` and `.png`, shows it in `html` and returns the report's
+/// part.
 fn aliasing_chart(city: &Scene, out: &Path, html: &mut String) -> Result<String> {
     let aliasing = texmap::eval::aliasing::evaluate(
         city,
@@ -517,6 +518,7 @@ fn aliasing_chart(city: &Scene, out: &Path, html: &mut String) -> Result<String>
         .map(|r| super::chart::Series {
             name: r.technique.clone(),
             points: r.curve.clone(),
+            dashed: false,
         })
         .collect();
     let svg = super::chart::log_log(
@@ -525,17 +527,25 @@ fn aliasing_chart(city: &Scene, out: &Path, html: &mut String) -> Result<String>
         "texel width / pixel width",
         &series,
     );
-    write_atomic(&out.join("aliasing.svg"), svg.as_bytes())?;
-    html.push_str("<h2>Perspective aliasing</h2><img src=\"aliasing.svg\">");
+    write_chart(out, "aliasing", &svg)?;
+    html.push_str("<h2>Perspective aliasing</h2><a href=\"aliasing.svg\"><img src=\"aliasing.png\" width=\"720\"></a>");
     Ok(format!(
-        "\n### Perspective aliasing\n\n`texmap eval aliasing --scene city`: a shadow-map texel's width over a screen pixel's at each view depth (the worst over a 65×65 lattice across the image at that depth), the same texel budget for each; 1 is a texel per pixel.\n\n![aliasing](aliasing.svg)\n\n{}",
+        "\n### Perspective aliasing\n\n`texmap eval aliasing --scene city`: a shadow-map texel's width over a screen pixel's at each view depth (the worst over a 65×65 lattice across the image at that depth), the same texel budget for each; 1 is a texel per pixel.\n\n![aliasing](aliasing.png) ([SVG](aliasing.svg))\n\n{}",
         super::eval::aliasing_table(&aliasing)
     ))
 }
 
+/// `STEM.svg` and its rasterisation `STEM.png` (2 pixels per SVG unit).
+fn write_chart(out: &Path, stem: &str, svg: &str) -> Result<()> {
+    write_atomic(&out.join(format!("{stem}.svg")), svg.as_bytes())?;
+    let png = super::chart::png(svg, 2.0)?;
+    write_atomic(&out.join(format!("{stem}.png")), &png)?;
+    Ok(())
+}
+
 /// The parameterisations under the survey's Fig. 22 setting against their
-/// analytic maxima: writes `aliasing-fig22.svg`, shows it in `html` and
-/// returns the report's part.
+/// analytic maxima: writes `aliasing-fig22.svg` and `.png`, shows it in
+/// `html` and returns the report's part.
 fn fig22_chart(out: &Path, html: &mut String) -> Result<String> {
     use texmap::eval::aliasing::{self, AliasingEval, Fig22Bounds, Measure, FIG22_FAR, FIG22_NEAR};
     let settings = AliasingEval {
@@ -551,17 +561,20 @@ fn fig22_chart(out: &Path, html: &mut String) -> Result<String> {
         .map(|r| super::chart::Series {
             name: r.technique.clone(),
             points: r.curve.clone(),
+            dashed: false,
         })
         .collect();
     for (name, v) in [
-        ("bound: uniform", b.uniform),
+        ("bound: basic (uniform)", b.uniform),
         ("bound: pssm", b.pssm),
         ("bound: lispsm", b.lispsm),
         ("bound: pssm+lispsm", b.pssm_lispsm),
+        ("ideal: logarithmic", b.logarithmic),
     ] {
         series.push(super::chart::Series {
             name: format!("{name} {v:.1}"),
             points: vec![[FIG22_NEAR, v], [FIG22_FAR, v]],
+            dashed: true,
         });
     }
     let svg = super::chart::log_log(
@@ -570,10 +583,10 @@ fn fig22_chart(out: &Path, html: &mut String) -> Result<String> {
         "(dz/ds) / z",
         &series,
     );
-    write_atomic(&out.join("aliasing-fig22.svg"), svg.as_bytes())?;
-    html.push_str("<h2>Perspective aliasing in the survey's Fig. 22 setting</h2><img src=\"aliasing-fig22.svg\">");
+    write_chart(out, "aliasing-fig22", &svg)?;
+    html.push_str("<h2>Perspective aliasing in the survey's Fig. 22 setting</h2><a href=\"aliasing-fig22.svg\"><img src=\"aliasing-fig22.png\" width=\"720\"></a>");
     Ok(format!(
-        "\n### The survey's Fig. 22 setting\n\n`texmap eval aliasing --setting fig22` (after Lloyd et al. 2006): near : far = 1 : 100, the light overhead and perpendicular to the view, one map per technique and split, the error as (dz/ds) / z; the flat lines are the analytic maxima (the logarithmic ideal is {:.2}).\n\n![fig22](aliasing-fig22.svg)\n\n{}",
+        "\n### The survey's Fig. 22 setting\n\n`texmap eval aliasing --setting fig22` (after Lloyd et al. 2006): near : far = 1 : 100, the light overhead and perpendicular to the view, one map per technique and split, the error as (dz/ds) / z; the flat lines are the analytic maxima and the logarithmic ideal ({:.2}).\n\n![fig22](aliasing-fig22.png) ([SVG](aliasing-fig22.svg))\n\n{}",
         b.logarithmic,
         super::eval::aliasing_table(&rows)
     ))
