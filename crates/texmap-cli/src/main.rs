@@ -34,6 +34,9 @@ enum Command {
     /// CPU bakers.
     #[command(subcommand)]
     Bake(cmd::bake::BakeCommand),
+    /// Frame cost pass by pass (GPU timestamps), two configurations
+    /// interleaved, and the bakers' times.
+    Bench(cmd::bench::BenchArgs),
 }
 
 fn main() -> ExitCode {
@@ -67,6 +70,7 @@ fn main() -> ExitCode {
         Command::Eval(c) => cmd::eval::run(c),
         Command::Info(a) => cmd::info::run(a),
         Command::Bake(c) => cmd::bake::run(c),
+        Command::Bench(a) => cmd::bench::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

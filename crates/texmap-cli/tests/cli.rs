@@ -1854,6 +1854,109 @@ fn eval_stability_rows_carry_flicker_and_edge_shift() {
     }
 }
 
+/// `bench --json --frames 2` at a small size: one JSON object with the
+/// size, a row for every surface technique (and preset) and every shadow
+/// technique, each with its passes and spread, and the four bakers; bad
+/// input is one line.
+#[test]
+fn bench_json_is_complete_for_every_technique() {
+    let d = TempDir::new("bench");
+    let o = texmap(
+        &d.0,
+        &[
+            "bench", "--size", "48x32", "--frames", "2", "--warmup", "0", "--json",
+        ],
+    );
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
+    assert!(v["adapter"].is_string(), "{v}");
+    assert_eq!(v["size"], serde_json::json!([48, 32]));
+    let rows = v["results"].as_array().expect("results");
+    for r in rows {
+        for key in ["scene", "surface", "shadow", "preset"] {
+            assert!(r[key].is_string(), "{key} in {r}");
+        }
+        let (total, p10, p90) = (
+            r["total_ms"].as_f64().unwrap(),
+            r["p10_ms"].as_f64().unwrap(),
+            r["p90_ms"].as_f64().unwrap(),
+        );
+        assert!(total > 0.0 && p10 <= total && total <= p90, "{r}");
+        assert_eq!(r["frames"], 2, "{r}");
+        assert!(r["pass_ms"]["main"].as_f64().unwrap() > 0.0, "{r}");
+        let shadowed = r["shadow"] != "none";
+        assert_eq!(r["pass_ms"].get("shadow").is_some(), shadowed, "{r}");
+    }
+    let has = |key: &str, name: &str| rows.iter().any(|r| r[key] == name);
+    for t in texmap::surface::SurfaceTechnique::ALL {
+        assert!(has("surface", t.name()), "no row for {}", t.name());
+    }
+    for p in texmap::surface::Preset::ALL {
+        assert!(has("preset", p.name()), "no row for preset {}", p.name());
+    }
+    for n in texmap::shadow::technique::NAMES {
+        assert!(has("shadow", n), "no row for shadow {n}");
+    }
+    assert!(rows.iter().any(|r| r["pass_ms"].get("moments").is_some()));
+    let bakers: Vec<&str> = v["bakers"]
+        .as_array()
+        .expect("bakers")
+        .iter()
+        .map(|b| b["baker"].as_str().unwrap())
+        .collect();
+    assert_eq!(bakers, ["normal", "horizon", "cone", "quadric"]);
+    let o = texmap(
+        &d.0,
+        &[
+            "bench",
+            "--size",
+            "48x32",
+            "--frames",
+            "3",
+            "--warmup",
+            "0",
+            "--compare",
+            "pom",
+            "relief/pcf",
+            "--json",
+        ],
+    );
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
+    assert_eq!(v["results"].as_array().unwrap().len(), 2);
+    assert_eq!(v["ratio"]["rounds"], 3);
+    assert!(v["ratio"]["median"].as_f64().unwrap() > 0.0);
+    for (what, args, code, needle) in [
+        ("zero frames", vec!["bench", "--frames", "0"], 2, "--frames"),
+        (
+            "one side",
+            vec!["bench", "--compare", "pom"],
+            2,
+            "--compare",
+        ),
+        (
+            "unknown preset",
+            vec!["bench", "--surface", "pom", "--preset", "fast"],
+            1,
+            "fast",
+        ),
+        (
+            "unknown surface",
+            vec!["bench", "--surface", "wobble"],
+            1,
+            "wobble",
+        ),
+        (
+            "compare and surface",
+            vec!["bench", "--compare", "pom", "relief", "--surface", "pom"],
+            1,
+            "--compare",
+        ),
+    ] {
+        assert_error(what, &texmap(&d.0, &args), code, &[needle]);
+    }
+}
+
 /// The built-in scenes as the README lists them ("Built-in scenes
 /// (`--scene`): `wall`, `shapes`, …; or any …").
 fn readme_scenes() -> Vec<String> {

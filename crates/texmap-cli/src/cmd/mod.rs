@@ -1,4 +1,5 @@
 pub mod bake;
+pub mod bench;
 pub mod chart;
 pub mod eval;
 pub mod gallery;

@@ -93,13 +93,23 @@ impl clap::FromArgMatches for SurfaceArgs {
 }
 
 impl SurfaceArgs {
+    /// Whether no preset and no parameter flag was given.
+    pub fn is_empty(&self) -> bool {
+        self.preset.is_none() && self.values.is_empty()
+    }
+
     /// The preset's (or the default) parameters with the given flags on
     /// top, checked against the descriptors' ranges.
     pub fn params(&self) -> anyhow::Result<SurfaceParams> {
-        let mut p = match &self.preset {
+        let base = match &self.preset {
             Some(name) => name.parse::<Preset>()?.params(),
             None => SurfaceParams::default(),
         };
+        self.over(base)
+    }
+
+    /// `base` with the given flags (not the preset) on top, checked.
+    pub fn over(&self, mut p: SurfaceParams) -> anyhow::Result<SurfaceParams> {
         for (param, v) in &self.values {
             (param.set)(&mut p, *v);
         }

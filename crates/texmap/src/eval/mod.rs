@@ -1,6 +1,7 @@
 //! Evaluations that score techniques against ground truth.
 
 pub mod aliasing;
+pub mod bench;
 pub mod shadow;
 pub mod silhouette;
 pub mod stability;

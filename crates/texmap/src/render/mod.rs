@@ -386,6 +386,9 @@ fn attachment_key(s: &RenderSettings, format: wgpu::TextureFormat) -> Attachment
 pub struct EncodedFrame {
     timer: Option<crate::gpu::timestamps::GpuTimer>,
     whole_frame: bool,
+    /// With marks inside the encoder: the pass each interval between
+    /// consecutive marks timed (`shadow`, `moments`, `main`).
+    intervals: Vec<&'static str>,
     /// Split placement and texel count when shadows were drawn.
     pub shadow: Option<crate::shadow::pass::ShadowFrameInfo>,
 }
@@ -647,12 +650,19 @@ impl Renderer {
         let whole_frame = ctx.features.timestamp_query_inside_encoders;
         let mut timer = (settings.timing && ctx.features.timestamp_query)
             .then(|| crate::gpu::timestamps::GpuTimer::new(ctx, 2));
+        let mut intervals = Vec::new();
         if whole_frame {
             timer.as_mut().map(|t| t.mark(enc));
         }
-        let (shadow_bg, shadow) = self.encode_shadows(ctx, enc, scene, settings, &mut timer)?;
-        if whole_frame {
-            timer.as_mut().map(|t| t.mark(enc));
+        let (shadow_bg, shadow) =
+            self.encode_shadows(ctx, enc, scene, settings, &mut timer, &mut intervals)?;
+        // No shadows: the first interval is the main pass.
+        if whole_frame && shadow.is_some() && timer.as_mut().is_some_and(|t| t.mark(enc)) {
+            intervals.push(if intervals.is_empty() {
+                "shadow"
+            } else {
+                "moments"
+            });
         }
         {
             let writes = timer
@@ -678,14 +688,15 @@ impl Renderer {
             }
         }
         if let Some(t) = timer.as_mut() {
-            if whole_frame {
-                t.mark(enc);
+            if whole_frame && t.mark(enc) {
+                intervals.push("main");
             }
             t.resolve(enc);
         }
         Ok(EncodedFrame {
             timer,
             whole_frame,
+            intervals,
             shadow,
         })
     }
@@ -699,6 +710,7 @@ impl Renderer {
         scene: &GpuScene,
         settings: &RenderSettings,
         timer: &mut Option<crate::gpu::timestamps::GpuTimer>,
+        intervals: &mut Vec<&'static str>,
     ) -> Result<(
         wgpu::BindGroup,
         Option<crate::shadow::pass::ShadowFrameInfo>,
@@ -707,11 +719,6 @@ impl Renderer {
             return Ok((self.shadow.disabled(ctx), None));
         };
         scene.set_shadow_offsets(ctx, settings.technique, settings.height_scale);
-        let writes = timer
-            .as_mut()
-            .filter(|_| !ctx.features.timestamp_query_inside_encoders)
-            .and_then(|t| t.pass_writes())
-            .map(|(_, w)| w);
         let draw = |pass: &mut wgpu::RenderPass<'_>| scene.draw_geometry(pass);
         let view = crate::shadow::pass::ShadowView {
             camera: settings.shadow_camera.as_ref().unwrap_or(&settings.camera),
@@ -720,7 +727,20 @@ impl Renderer {
             objects: &scene.instance_bounds,
             light,
         };
-        let (bg, info) = self.shadow.prepare(ctx, enc, &sh, &view, writes, &draw)?;
+        let (bg, info) = if ctx.features.timestamp_query_inside_encoders {
+            // A mark between moment rasterising and filtering.
+            let mut between = |enc: &mut wgpu::CommandEncoder| {
+                if timer.as_mut().is_some_and(|t| t.mark(enc)) {
+                    intervals.push("shadow");
+                }
+            };
+            self.shadow
+                .prepare(ctx, enc, &sh, &view, None, &draw, &mut between)?
+        } else {
+            let writes = timer.as_mut().and_then(|t| t.pass_writes()).map(|(_, w)| w);
+            self.shadow
+                .prepare(ctx, enc, &sh, &view, writes, &draw, &mut |_| {})?
+        };
         Ok((bg, Some(info)))
     }
 
@@ -740,12 +760,38 @@ impl Renderer {
             t.read_ms(ctx)?
         };
         let total = (!ms.is_empty()).then(|| ms.iter().sum());
-        let shadow = if frame.whole_frame && frame.shadow.is_some() {
-            ms.first().copied()
-        } else {
-            None
-        };
+        let shadow = (frame.whole_frame && frame.shadow.is_some()).then(|| {
+            Self::passes(frame, &ms)
+                .iter()
+                .filter(|(pass, _)| *pass != "main")
+                .map(|(_, v)| v)
+                .sum()
+        });
         Ok((total, shadow))
+    }
+
+    /// GPU time of each pass of a submitted frame, where timestamps can be
+    /// written between passes: `shadow` (depth or moment rasterising),
+    /// `moments` (their blur and mips, for vsm and evsm) and `main`, in ms;
+    /// empty otherwise. Waits for the frame.
+    pub fn pass_times(
+        &self,
+        ctx: &GpuContext,
+        frame: &EncodedFrame,
+    ) -> Result<Vec<(&'static str, f64)>> {
+        match &frame.timer {
+            Some(t) if frame.whole_frame => Ok(Self::passes(frame, &t.read_intervals_ms(ctx)?)),
+            _ => Ok(Vec::new()),
+        }
+    }
+
+    fn passes(frame: &EncodedFrame, intervals_ms: &[f64]) -> Vec<(&'static str, f64)> {
+        frame
+            .intervals
+            .iter()
+            .copied()
+            .zip(intervals_ms.iter().copied())
+            .collect()
     }
 
     /// Renders `scene` into a texture of its own and reads the image (and

@@ -299,7 +299,9 @@ impl MomentPipelines {
         }
     }
 
-    /// Renders moments of every layer, blurs them and builds their mips.
+    /// Renders moments of every layer, blurs them and builds their mips;
+    /// `between` runs on `enc` after the moment passes, before the blur
+    /// (a timestamp there splits rasterising from filtering).
     #[allow(clippy::too_many_arguments)]
     pub fn record(
         &mut self,
@@ -312,6 +314,7 @@ impl MomentPipelines {
         evsm: Option<(f32, f32)>,
         blur_radius: u32,
         draw: &dyn Fn(&mut wgpu::RenderPass<'_>),
+        between: &mut dyn FnMut(&mut wgpu::CommandEncoder),
     ) {
         let p = MomentParams {
             exponents: evsm.map(|(a, b)| [a, b]).unwrap_or([0.0; 2]),
@@ -363,6 +366,7 @@ impl MomentPipelines {
             pass.set_bind_group(2, &self.params_bg, &[]);
             draw(&mut pass);
         }
+        between(enc);
         let blur = self.blur_pipeline(ctx, blur_radius.min(4)).clone();
         let run = |enc: &mut wgpu::CommandEncoder,
                    pipeline: &wgpu::RenderPipeline,

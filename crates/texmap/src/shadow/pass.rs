@@ -431,6 +431,9 @@ impl ShadowPass {
 
     /// Fits the light frusta, records the depth (or moment) passes into
     /// `enc` (drawing with `draw`) and returns the lookup bind group.
+    /// `timestamp_writes` time the depth passes; `between_moments` runs on
+    /// `enc` after moment rasterisation, before its filtering.
+    #[allow(clippy::too_many_arguments)]
     pub fn prepare(
         &mut self,
         ctx: &GpuContext,
@@ -439,6 +442,7 @@ impl ShadowPass {
         view: &ShadowView<'_>,
         timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
         draw: &dyn Fn(&mut wgpu::RenderPass<'_>),
+        between_moments: &mut dyn FnMut(&mut wgpu::CommandEncoder),
     ) -> Result<(wgpu::BindGroup, ShadowFrameInfo)> {
         settings.validate(ctx.max_texture_dim())?;
         let res = settings.resolution;
@@ -467,7 +471,16 @@ impl ShadowPass {
             let dummy = self.dummy_moments.clone();
             return Ok((self.bind_group(ctx, &map, &dummy, 1), info));
         };
-        let moments = self.encode_moments(ctx, enc, settings, &filter, format, &map, layers, draw);
+        let moments = self.encode_moments(
+            ctx,
+            enc,
+            settings,
+            &filter,
+            format,
+            &map,
+            (layers, draw),
+            between_moments,
+        );
         let anisotropy = settings.vsm_anisotropy;
         self.moment_samplers
             .entry(anisotropy)
@@ -599,8 +612,8 @@ impl ShadowPass {
         filter: &FilterSetup,
         format: wgpu::TextureFormat,
         map: &wgpu::Texture,
-        layers: u32,
-        draw: &dyn Fn(&mut wgpu::RenderPass<'_>),
+        (layers, draw): (u32, &dyn Fn(&mut wgpu::RenderPass<'_>)),
+        between: &mut dyn FnMut(&mut wgpu::CommandEncoder),
     ) -> wgpu::Texture {
         let res = settings.resolution;
         let pipelines = self
@@ -632,6 +645,7 @@ impl ShadowPass {
             filter.evsm.then_some(filter.exponents),
             filter.kernel / 2,
             draw,
+            between,
         );
         targets.moments.clone()
     }

@@ -1,0 +1,400 @@
+//! `texmap bench`: frame cost pass by pass, alone or two configurations
+//! interleaved, and the bakers' times ([`texmap::eval::bench`]).
+
+use super::groups::SceneArgs;
+use super::GpuArgs;
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use texmap::eval::bench::{BakeRow, Bench, BenchRow, Ratio};
+use texmap::render::{GpuScene, RenderSettings, Renderer};
+use texmap::scene::Scene;
+use texmap::shadow::{ShadowSettings, ShadowTechnique};
+use texmap::surface::{Preset, SurfaceTechnique};
+
+#[derive(clap::Args, Debug)]
+pub struct BenchArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Frame size.
+    #[arg(long, default_value = "1920x1080", value_parser = crate::args::parse_size)]
+    pub size: (u32, u32),
+    /// Timed frames per configuration (after the warm-up).
+    #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=10000))]
+    pub frames: u32,
+    /// Untimed frames first (pipelines, shadow maps and targets are built).
+    #[arg(long, default_value_t = 3)]
+    pub warmup: u32,
+    /// One surface technique (with --shadow and --preset: one configuration).
+    #[arg(long)]
+    pub surface: Option<String>,
+    /// One shadow technique.
+    #[arg(long)]
+    pub shadow: Option<String>,
+    /// `--preset` and every surface parameter flag of `render` (with them:
+    /// one configuration).
+    #[command(flatten)]
+    pub params: super::SurfaceArgs,
+    /// Two configurations SURFACE[/SHADOW][@PRESET] drawn alternately,
+    /// frame by frame, with the per-round ratio of B to A (parameter flags
+    /// apply to both).
+    #[arg(long, num_args = 2, value_names = ["A", "B"])]
+    pub compare: Option<Vec<String>>,
+    /// Skip the bakers (run without flags, bench times them too).
+    #[arg(long)]
+    pub no_bakers: bool,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub gpu: GpuArgs,
+}
+
+/// One configuration to time.
+struct Config {
+    scene: String,
+    surface: SurfaceTechnique,
+    shadow: Option<ShadowSettings>,
+    preset: Option<Preset>,
+    /// Parameters given by flags (replacing the preset's).
+    params: Option<texmap::surface::SurfaceParams>,
+    /// Replaces the scene's lights (city's point and spot lights).
+    light: Option<(String, texmap::scene::Light)>,
+}
+
+impl Config {
+    fn new(scene: &str, surface: SurfaceTechnique) -> Self {
+        Config {
+            scene: scene.into(),
+            surface,
+            shadow: None,
+            preset: None,
+            params: None,
+            light: None,
+        }
+    }
+
+    fn settings(&self, scene: &Scene, (w, h): (u32, u32)) -> Result<RenderSettings> {
+        let camera = scene
+            .camera
+            .unwrap_or_else(|| scene.framing_camera(w as f32 / h as f32));
+        let mut s = RenderSettings::new(w, h, self.surface, camera);
+        s.lights = match &self.light {
+            Some((_, l)) => vec![*l],
+            None => scene.lights.clone(),
+        };
+        s.ambient = scene.ambient;
+        s.shadow = self.shadow;
+        if let Some(p) = self.preset {
+            s.surface = p.params();
+        }
+        if let Some(p) = self.params {
+            s.surface = p;
+        }
+        Ok(s)
+    }
+
+    fn shadow_name(&self) -> String {
+        let name = self
+            .shadow
+            .map_or("none".to_string(), |s| s.technique.name());
+        match &self.light {
+            Some((light, _)) => format!("{name} ({light} light)"),
+            None => name,
+        }
+    }
+}
+
+fn preset(name: &str) -> Result<Preset> {
+    Preset::ALL
+        .iter()
+        .copied()
+        .find(|p| p.name() == name)
+        .ok_or_else(|| {
+            let names: Vec<&str> = Preset::ALL.iter().map(|p| p.name()).collect();
+            anyhow::anyhow!(
+                "invalid preset: '{name}' is not one of {}",
+                names.join(", ")
+            )
+        })
+}
+
+fn shadow(name: &str) -> Result<Option<ShadowSettings>> {
+    Ok(ShadowTechnique::parse(name)?.map(ShadowSettings::new))
+}
+
+/// `SURFACE[/SHADOW][@PRESET]`.
+fn parse_config(spec: &str, scene: &str) -> Result<Config> {
+    let (rest, preset_name) = match spec.split_once('@') {
+        Some((r, p)) => (r, Some(p)),
+        None => (spec, None),
+    };
+    let (surface, shadow_name) = match rest.split_once('/') {
+        Some((s, sh)) => (s, Some(sh)),
+        None => (rest, None),
+    };
+    let mut c = Config::new(scene, surface.parse::<SurfaceTechnique>()?);
+    c.shadow = shadow_name.map(shadow).transpose()?.flatten();
+    c.preset = preset_name.map(preset).transpose()?;
+    Ok(c)
+}
+
+/// Every technique at its defaults, and those with parameters at each
+/// preset too, on `scene`.
+fn surface_sweep(scene: &str) -> Vec<Config> {
+    let mut v = Vec::new();
+    for &t in SurfaceTechnique::ALL {
+        v.push(Config::new(scene, t));
+        if !t.params().is_empty() {
+            for &p in Preset::ALL {
+                v.push(Config {
+                    preset: Some(p),
+                    ..Config::new(scene, t)
+                });
+            }
+        }
+    }
+    v
+}
+
+/// Every shadow technique on city, flat, under its sun; those that take
+/// them under its point and spot lights; and the gallery's wall row:
+/// relief under every shadow technique.
+fn shadow_sweep() -> Result<Vec<Config>> {
+    let mut v = Vec::new();
+    for name in texmap::shadow::technique::NAMES {
+        let Some(sh) = shadow(name)? else { continue };
+        v.push(Config {
+            shadow: Some(sh),
+            ..Config::new("city", SurfaceTechnique::FLAT)
+        });
+    }
+    for (light_name, light) in texmap::scene::builtin::city_punctual_lights() {
+        for name in texmap::shadow::technique::NAMES {
+            let Some(sh) = shadow(name)? else { continue };
+            if sh.technique.needs_directional_light() {
+                continue;
+            }
+            v.push(Config {
+                shadow: Some(ShadowSettings::with_light_budget(
+                    sh.technique,
+                    2048,
+                    &light,
+                )),
+                light: Some((light_name.to_string(), light)),
+                ..Config::new("city", SurfaceTechnique::FLAT)
+            });
+        }
+    }
+    for name in texmap::shadow::technique::NAMES {
+        v.push(Config {
+            shadow: shadow(name)?,
+            ..Config::new("wall", SurfaceTechnique::RELIEF)
+        });
+    }
+    Ok(v)
+}
+
+/// The configurations the flags ask for.
+fn configs(a: &BenchArgs) -> Result<Vec<Config>> {
+    let scene = a.scene.scene.as_deref();
+    if a.surface.is_some() || a.shadow.is_some() || !a.params.is_empty() {
+        let mut c = Config::new(
+            scene.unwrap_or(SceneArgs::DEFAULT),
+            a.surface
+                .as_deref()
+                .map(str::parse::<SurfaceTechnique>)
+                .transpose()?
+                .unwrap_or(SurfaceTechnique::FLAT),
+        );
+        c.shadow = a.shadow.as_deref().map(shadow).transpose()?.flatten();
+        c.preset = a.params.preset.as_deref().map(preset).transpose()?;
+        c.params = Some(a.params.params()?);
+        return Ok(vec![c]);
+    }
+    if let Some(name) = scene {
+        return Ok(surface_sweep(name));
+    }
+    let mut v = surface_sweep("wall");
+    v.extend(surface_sweep("shapes"));
+    v.extend(shadow_sweep()?);
+    Ok(v)
+}
+
+fn bar(len: u64) -> ProgressBar {
+    let bar = ProgressBar::new(len);
+    bar.set_style(
+        ProgressStyle::with_template("{msg:40} [{bar:30}] {pos}/{len} {elapsed}")
+            .expect("valid template"),
+    );
+    bar
+}
+
+pub fn run(a: BenchArgs) -> Result<()> {
+    let ctx = crate::args::open_gpu(a.gpu.backend)?;
+    if let Some(pair) = &a.compare {
+        return run_compare(&a, &ctx, pair);
+    }
+    let configs = configs(&a)?;
+    let bakers = !a.no_bakers
+        && a.scene.scene.is_none()
+        && a.surface.is_none()
+        && a.shadow.is_none()
+        && a.params.is_empty();
+    let bar = bar(configs.len() as u64 * u64::from(a.frames) + if bakers { 4 } else { 0 });
+    let mut rows: Vec<BenchRow> = Vec::new();
+    let mut by_scene: Vec<(String, Vec<&Config>)> = Vec::new();
+    for c in &configs {
+        match by_scene.iter_mut().find(|(n, _)| *n == c.scene) {
+            Some((_, v)) => v.push(c),
+            None => by_scene.push((c.scene.clone(), vec![c])),
+        }
+    }
+    for (name, group) in by_scene {
+        let mut scene = crate::args::load_scene(&name, &a.scene.params())?;
+        for c in &group {
+            super::bake::bake_for(&mut scene, c.surface)?;
+        }
+        let scene = &scene;
+        let renderer = Renderer::new(&ctx);
+        let gpu = GpuScene::upload(&ctx, &renderer, scene)?;
+        let mut bench = Bench::new(&ctx, renderer, &gpu);
+        for c in group {
+            let s = c.settings(scene, a.size)?;
+            let label = format!("{} {} / {}", scene.name, c.surface.name(), c.shadow_name());
+            bar.set_message(label.clone());
+            let samples = bench
+                .measure(&s, a.warmup, a.frames, || bar.inc(1))
+                .with_context(|| label.clone())?;
+            rows.push(samples.row(
+                &scene.name,
+                c.surface.name(),
+                &c.shadow_name(),
+                c.preset.map_or("default", |p| p.name()),
+            ));
+        }
+    }
+    let bakes = if bakers { bake_rows(&bar)? } else { Vec::new() };
+    bar.finish_and_clear();
+    if let Some(r) = rows
+        .first()
+        .filter(|r| r.timing != texmap::eval::bench::TIMING_GPU)
+    {
+        eprintln!(
+            "note: this adapter has no timestamp queries; frame times are {}",
+            r.timing
+        );
+    }
+    if a.json {
+        let mut extra = serde_json::Map::new();
+        extra.insert("size".into(), serde_json::json!([a.size.0, a.size.1]));
+        if bakers {
+            extra.insert("bakers".into(), serde_json::to_value(&bakes)?);
+        }
+        super::print_json_with(&ctx.summary, serde_json::to_value(&rows)?, extra);
+    } else {
+        print!("{}", table(&rows));
+        if bakers {
+            print!("\n{}", bake_table(&bakes));
+        }
+    }
+    Ok(())
+}
+
+fn run_compare(a: &BenchArgs, ctx: &texmap::gpu::GpuContext, pair: &[String]) -> Result<()> {
+    if a.surface.is_some() || a.shadow.is_some() || a.params.preset.is_some() {
+        anyhow::bail!(
+            "invalid arguments: --compare takes SURFACE[/SHADOW][@PRESET] pairs in place of --surface, --shadow and --preset"
+        );
+    }
+    let name = a.scene.scene.as_deref().unwrap_or(SceneArgs::DEFAULT);
+    let (mut ca, mut cb) = (parse_config(&pair[0], name)?, parse_config(&pair[1], name)?);
+    // Parameter flags apply to both sides, over each one's preset.
+    for c in [&mut ca, &mut cb] {
+        let base = c.preset.map_or_else(Default::default, |p| p.params());
+        c.params = Some(a.params.over(base)?);
+    }
+    let mut scene = crate::args::load_scene(name, &a.scene.params())?;
+    super::bake::bake_for(&mut scene, ca.surface)?;
+    super::bake::bake_for(&mut scene, cb.surface)?;
+    let renderer = Renderer::new(ctx);
+    let gpu = GpuScene::upload(ctx, &renderer, &scene)?;
+    let mut bench = Bench::new(ctx, renderer, &gpu);
+    let (sa, sb) = (ca.settings(&scene, a.size)?, cb.settings(&scene, a.size)?);
+    let bar = bar(u64::from(a.frames));
+    bar.set_message(format!("{} against {}", pair[1], pair[0]));
+    let (ra, rb, ratios) = bench.compare((&sa, &sb), a.warmup, a.frames, || bar.inc(1))?;
+    bar.finish_and_clear();
+    let preset = |c: &Config| c.preset.map_or("default", |p| p.name());
+    let rows = vec![
+        ra.row(
+            &scene.name,
+            ca.surface.name(),
+            &ca.shadow_name(),
+            preset(&ca),
+        ),
+        rb.row(
+            &scene.name,
+            cb.surface.name(),
+            &cb.shadow_name(),
+            preset(&cb),
+        ),
+    ];
+    let ratio = Ratio::of(&ratios);
+    if a.json {
+        let mut extra = serde_json::Map::new();
+        extra.insert("size".into(), serde_json::json!([a.size.0, a.size.1]));
+        extra.insert("ratio".into(), serde_json::to_value(&ratio)?);
+        super::print_json_with(&ctx.summary, serde_json::to_value(&rows)?, extra);
+    } else {
+        print!("{}", table(&rows));
+        println!(
+            "\n{} / {}: {:.3} (p10 {:.3}, p90 {:.3}) over {} interleaved rounds",
+            pair[1], pair[0], ratio.median, ratio.p10, ratio.p90, ratio.rounds
+        );
+    }
+    Ok(())
+}
+
+fn bake_rows(bar: &ProgressBar) -> Result<Vec<BakeRow>> {
+    Ok(texmap::eval::bench::bakers(|m| {
+        bar.set_message(m.to_string());
+        bar.inc(1);
+    })?)
+}
+
+/// The rows as a Markdown table.
+fn table(rows: &[BenchRow]) -> String {
+    let mut t = String::from("| scene | surface | shadow | preset | shadow ms | moments ms | main ms | total ms | p10–p90 ms | CPU ms | wall ms | frames |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    let pass = |r: &BenchRow, p: &str| {
+        r.pass_ms
+            .get(p)
+            .map_or("—".to_string(), |v| format!("{v:.2}"))
+    };
+    for r in rows {
+        t.push_str(&format!(
+            "| {} | {} | {} | {} | {} | {} | {} | {:.2} | {:.2}–{:.2} | {:.2} | {:.2} | {} |\n",
+            r.scene,
+            r.surface,
+            r.shadow,
+            r.preset,
+            pass(r, "shadow"),
+            pass(r, "moments"),
+            pass(r, "main"),
+            r.total_ms,
+            r.p10_ms,
+            r.p90_ms,
+            r.cpu_ms,
+            r.wall_ms,
+            r.frames
+        ));
+    }
+    t
+}
+
+fn bake_table(rows: &[BakeRow]) -> String {
+    let mut t = String::from("| baker | input | ms (median of 3) |\n|---|---|---|\n");
+    for r in rows {
+        t.push_str(&format!("| {} | {} | {:.1} |\n", r.baker, r.input, r.ms));
+    }
+    t
+}

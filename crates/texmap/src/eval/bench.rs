@@ -1,0 +1,353 @@
+//! `texmap bench`: what a frame costs, pass by pass.
+//!
+//! A configuration is drawn `warmup` times (pipelines, shadow maps and
+//! moment targets are built then), then `frames` times. Each frame is
+//! recorded, submitted and waited for on its own; the GPU time of each pass
+//! comes from timestamp queries ([`Renderer::pass_times`]): `shadow` (depth
+//! or moment rasterising), `moments` (their blur and mips) and `main`.
+//! Beside them: the CPU time to record and submit, and the wall time from
+//! recording to the GPU's finish. Where the adapter has no timestamps the
+//! frame's time is that wall time, and [`BenchRow::timing`] says so.
+//!
+//! [`compare`] runs two configurations alternately, frame by frame, so a
+//! shared, noisy machine slows both alike, and reports the per-round ratio
+//! with its spread: the only way the README's cost claims are measured.
+
+use crate::gpu::GpuContext;
+use crate::render::{GpuScene, RenderSettings, Renderer};
+use crate::Result;
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+/// How frame times were taken.
+pub const TIMING_GPU: &str = "gpu-timestamps";
+/// See [`TIMING_GPU`]: wall time around a submitted frame.
+pub const TIMING_WALL: &str = "wall-clock (no timestamp queries)";
+
+/// One configuration's figures over its timed frames.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct BenchRow {
+    pub scene: String,
+    pub surface: String,
+    pub shadow: String,
+    pub preset: String,
+    /// Median GPU ms of each pass (`shadow`, `moments`, `main`).
+    pub pass_ms: BTreeMap<String, f64>,
+    /// Median frame time (GPU, or wall where [`BenchRow::timing`] says so).
+    pub total_ms: f64,
+    pub p10_ms: f64,
+    pub p90_ms: f64,
+    pub frames: u32,
+    /// Median CPU time to record and submit a frame.
+    pub cpu_ms: f64,
+    /// Median wall time from recording to the GPU's finish.
+    pub wall_ms: f64,
+    pub timing: &'static str,
+}
+
+/// What [`measure`] and [`compare`] report of a configuration, before the
+/// caller names it.
+#[derive(Clone, Debug, Default)]
+pub struct Samples {
+    pub total: Vec<f64>,
+    pub passes: BTreeMap<&'static str, Vec<f64>>,
+    pub cpu: Vec<f64>,
+    pub wall: Vec<f64>,
+    pub gpu_timed: bool,
+}
+
+impl Samples {
+    /// The row of these samples, named.
+    pub fn row(&self, scene: &str, surface: &str, shadow: &str, preset: &str) -> BenchRow {
+        let pct = |v: &[f64], p: f64| percentile(v, p).unwrap_or(0.0);
+        BenchRow {
+            scene: scene.into(),
+            surface: surface.into(),
+            shadow: shadow.into(),
+            preset: preset.into(),
+            pass_ms: self
+                .passes
+                .iter()
+                .map(|(k, v)| (k.to_string(), pct(v, 0.5)))
+                .collect(),
+            total_ms: pct(&self.total, 0.5),
+            p10_ms: pct(&self.total, 0.1),
+            p90_ms: pct(&self.total, 0.9),
+            frames: self.total.len() as u32,
+            cpu_ms: pct(&self.cpu, 0.5),
+            wall_ms: pct(&self.wall, 0.5),
+            timing: if self.gpu_timed {
+                TIMING_GPU
+            } else {
+                TIMING_WALL
+            },
+        }
+    }
+}
+
+/// The `p` quantile (0..1, nearest rank) of `v`; `None` when empty.
+pub fn percentile(v: &[f64], p: f64) -> Option<f64> {
+    let mut s: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
+    if s.is_empty() {
+        return None;
+    }
+    s.sort_by(f64::total_cmp);
+    let i = ((s.len() - 1) as f64 * p.clamp(0.0, 1.0)).round() as usize;
+    Some(s[i])
+}
+
+/// A frame drawer: the renderer, scene and an offscreen target.
+pub struct Bench<'a> {
+    ctx: &'a GpuContext,
+    renderer: Renderer,
+    scene: &'a GpuScene,
+    target: Option<(u32, u32, wgpu::Texture)>,
+}
+
+const FORMAT: wgpu::TextureFormat = crate::render::COLOR_FORMAT;
+
+impl<'a> Bench<'a> {
+    pub fn new(ctx: &'a GpuContext, renderer: Renderer, scene: &'a GpuScene) -> Self {
+        Bench {
+            ctx,
+            renderer,
+            scene,
+            target: None,
+        }
+    }
+
+    fn view(&mut self, w: u32, h: u32) -> wgpu::TextureView {
+        if !matches!(&self.target, Some((tw, th, _)) if *tw == w && *th == h) {
+            let t = self.ctx.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some("bench target"),
+                size: wgpu::Extent3d {
+                    width: w,
+                    height: h,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: FORMAT,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+                view_formats: &[],
+            });
+            self.target = Some((w, h, t));
+        }
+        let (_, _, t) = self.target.as_ref().expect("just made");
+        t.create_view(&Default::default())
+    }
+
+    /// Draws one frame of `settings` and adds its times to `samples`.
+    pub fn frame(&mut self, settings: &RenderSettings, samples: &mut Samples) -> Result<()> {
+        let ctx = self.ctx;
+        let s = RenderSettings {
+            timing: true,
+            ..settings.clone()
+        };
+        self.renderer.prepare(ctx, self.scene, &s, FORMAT)?;
+        let view = self.view(s.width, s.height);
+        let start = Instant::now();
+        let mut enc = ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("bench frame"),
+            });
+        let frame = self
+            .renderer
+            .encode(ctx, &mut enc, self.scene, &s, &view, FORMAT)?;
+        ctx.queue.submit([enc.finish()]);
+        let submitted = Instant::now();
+        ctx.check()?;
+        let done = Instant::now();
+        let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
+        samples.cpu.push(ms(start, submitted));
+        samples.wall.push(ms(start, done));
+        let passes = self.renderer.pass_times(ctx, &frame)?;
+        let (gpu, _) = self.renderer.frame_times(ctx, &frame)?;
+        match gpu {
+            Some(total) => {
+                samples.gpu_timed = true;
+                samples.total.push(total);
+                for (pass, v) in passes {
+                    samples.passes.entry(pass).or_default().push(v);
+                }
+            }
+            None => samples.total.push(ms(start, done)),
+        }
+        Ok(())
+    }
+
+    /// `warmup` untimed frames, then `frames` timed ones.
+    pub fn measure(
+        &mut self,
+        settings: &RenderSettings,
+        warmup: u32,
+        frames: u32,
+        mut progress: impl FnMut(),
+    ) -> Result<Samples> {
+        let mut discard = Samples::default();
+        for _ in 0..warmup {
+            self.frame(settings, &mut discard)?;
+        }
+        let mut samples = Samples::default();
+        for _ in 0..frames.max(1) {
+            self.frame(settings, &mut samples)?;
+            progress();
+        }
+        Ok(samples)
+    }
+
+    /// `a` and `b` drawn alternately for `rounds` rounds after `warmup`
+    /// rounds: each one's samples and the per-round ratios b / a.
+    pub fn compare(
+        &mut self,
+        (a, b): (&RenderSettings, &RenderSettings),
+        warmup: u32,
+        rounds: u32,
+        mut progress: impl FnMut(),
+    ) -> Result<(Samples, Samples, Vec<f64>)> {
+        let mut discard = Samples::default();
+        for _ in 0..warmup {
+            self.frame(a, &mut discard)?;
+            self.frame(b, &mut discard)?;
+        }
+        let (mut sa, mut sb) = (Samples::default(), Samples::default());
+        let mut ratios = Vec::new();
+        for _ in 0..rounds.max(1) {
+            self.frame(a, &mut sa)?;
+            self.frame(b, &mut sb)?;
+            let (ta, tb) = (sa.total.last(), sb.total.last());
+            if let (Some(ta), Some(tb)) = (ta, tb) {
+                ratios.push(tb / ta.max(1e-9));
+            }
+            progress();
+        }
+        Ok((sa, sb, ratios))
+    }
+}
+
+/// The ratio of an interleaved comparison: its median and spread.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Ratio {
+    pub median: f64,
+    pub p10: f64,
+    pub p90: f64,
+    pub rounds: u32,
+}
+
+impl Ratio {
+    pub fn of(ratios: &[f64]) -> Ratio {
+        let q = |p| percentile(ratios, p).unwrap_or(f64::NAN);
+        Ratio {
+            median: q(0.5),
+            p10: q(0.1),
+            p90: q(0.9),
+            rounds: ratios.len() as u32,
+        }
+    }
+}
+
+/// One baker's time.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct BakeRow {
+    pub baker: &'static str,
+    pub input: String,
+    /// Median of three runs.
+    pub ms: f64,
+}
+
+/// One baker run, as [`bakers`] times it.
+type BakeJob<'a> = Box<dyn Fn() -> Result<()> + 'a>;
+
+/// The bakers timed: normal, horizon (8 directions) and relaxed cone maps
+/// of the shapes height field at 512², and the per-vertex quadric fit of
+/// the torus; each the median of three runs. `progress` gets each baker's
+/// name as it starts.
+pub fn bakers(mut progress: impl FnMut(&str)) -> Result<Vec<BakeRow>> {
+    use crate::bake::{cone, horizon, normal, Edges};
+    let n = 512;
+    let height = crate::scene::procedural::shapes_height(n);
+    let torus = crate::scene::BuiltinScene::Torus.build(&Default::default());
+    let mesh = torus.instances[0].mesh.clone();
+    let field = format!("shapes height {n}²");
+    let scale = 0.08;
+    let jobs: [(&'static str, String, BakeJob<'_>); 4] = [
+        (
+            "normal",
+            field.clone(),
+            Box::new(|| {
+                normal::height_to_normal_map(&height, scale, None);
+                Ok(())
+            }),
+        ),
+        (
+            "horizon",
+            format!("{field}, 8 directions"),
+            Box::new(|| horizon::bake(&height, scale, 8, Edges::Wrap, None).map(|_| ())),
+        ),
+        (
+            "cone",
+            field.clone(),
+            Box::new(|| cone::bake(&height, scale, Edges::Wrap, None).map(|_| ())),
+        ),
+        (
+            "quadric",
+            format!("torus, {} vertices", mesh.positions.len()),
+            Box::new(|| {
+                crate::scene::curvature::fit(&mesh);
+                Ok(())
+            }),
+        ),
+    ];
+    let mut rows = Vec::new();
+    for (baker, input, job) in jobs {
+        progress(baker);
+        let mut v = Vec::new();
+        for _ in 0..3 {
+            let t = Instant::now();
+            job()?;
+            v.push(t.elapsed().as_secs_f64() * 1e3);
+        }
+        rows.push(BakeRow {
+            baker,
+            input,
+            ms: percentile(&v, 0.5).unwrap_or(0.0),
+        });
+    }
+    Ok(rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn percentiles_take_the_nearest_rank() {
+        let v = [5.0, 1.0, 3.0, 2.0, 4.0, f64::NAN];
+        assert_eq!(percentile(&v, 0.5), Some(3.0));
+        assert_eq!(percentile(&v, 0.0), Some(1.0));
+        assert_eq!(percentile(&v, 1.0), Some(5.0));
+        assert_eq!(percentile(&v, 0.1), Some(1.0));
+        assert_eq!(percentile(&[], 0.5), None);
+        let r = Ratio::of(&[1.0, 2.0, 3.0]);
+        assert_eq!((r.median, r.rounds), (2.0, 3));
+    }
+
+    #[test]
+    fn rows_report_medians_and_spread() {
+        let mut s = Samples {
+            total: (1..=10).map(f64::from).collect(),
+            gpu_timed: true,
+            ..Default::default()
+        };
+        s.passes.insert("main", vec![2.0, 4.0, 6.0]);
+        let r = s.row("wall", "pom", "none", "default");
+        assert_eq!(
+            (r.total_ms, r.p10_ms, r.p90_ms, r.frames),
+            (6.0, 2.0, 9.0, 10)
+        );
+        assert_eq!(r.pass_ms["main"], 4.0);
+        assert_eq!(r.timing, TIMING_GPU);
+    }
+}
