@@ -2023,6 +2023,18 @@ fn gallery_writes_every_scene_and_technique() {
     }
     // Beside them only other images the index shows or links (shadow
     // renders and the aliasing charts, SVG and PNG), and no temporary file.
+    // Every table of report.md is in index.html too, as HTML.
+    let report = std::fs::read_to_string(g.join("report.md")).expect("report");
+    let md_tables = report
+        .lines()
+        .filter(|l| l.trim_start().starts_with("|---"))
+        .count();
+    assert!(md_tables > 5, "{md_tables} tables in report.md");
+    assert_eq!(
+        html.matches("<table class=\"data\">").count(),
+        md_tables,
+        "index.html lacks some of report.md's tables"
+    );
     for stem in ["aliasing", "aliasing-fig22"] {
         let chart = std::fs::read_to_string(g.join(format!("{stem}.svg"))).expect("chart");
         assert!(

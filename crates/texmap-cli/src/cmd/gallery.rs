@@ -103,15 +103,21 @@ pub fn run(a: GalleryArgs) -> Result<()> {
         rows
     };
     let (shadow_html, shadow_md) = shadow_section(&ctx, &mut renderer, &a.out, (w, h))?;
-    let mut html = index_html(&entries, &ctx.summary.to_string());
-    html = html.replace("</body></html>", &format!("{shadow_html}</body></html>"));
-    write_atomic(&a.out.join("index.html"), html.as_bytes())?;
     let mut report = report_md(&entries, &agreement, &ctx.summary.to_string(), (w, h));
     report.push_str(&surface_report(&surface_rows));
     report.push_str("\n## Curved silhouettes against the displaced object\n\n`texmap eval surface` (with the built-in fields): covered pixels of `sphere` and `torus` against the object tessellated 8× finer and really displaced, seen from three elevations; `relief-curved` discards the rays that leave the relief.\n\n");
     report.push_str(&super::eval::silhouette_table(&silhouettes));
     report.push_str(&shadow_md);
     write_atomic(&a.out.join("report.md"), report.as_bytes())?;
+    // The index carries the report too, tables in HTML, so nobody has to
+    // open report.md.
+    let mut html = index_html(&entries, &ctx.summary.to_string());
+    let figures = super::markdown::to_html(&report);
+    html = html.replace(
+        "</body></html>",
+        &format!("{shadow_html}\n{figures}</body></html>"),
+    );
+    write_atomic(&a.out.join("index.html"), html.as_bytes())?;
     eprintln!(
         "gallery: {} images in {:.1} s; open {}",
         entries.len(),
@@ -127,6 +133,7 @@ fn index_html(entries: &[Entry], adapter: &str) -> String {
         "<!doctype html><html><head><meta charset=\"utf-8\"><title>texmap gallery</title><style>",
     );
     h.push_str("body{font-family:sans-serif;background:#1b1b1f;color:#ddd;margin:2em}table{border-collapse:collapse}");
+    h.push_str("table.data td,table.data th{border:1px solid #444;text-align:right;font-size:90%}table.data th{background:#2a2a30}code{color:#9cf}a{color:#9cf}");
     h.push_str("td,th{padding:6px;text-align:center;vertical-align:top}img{width:256px;image-rendering:auto;border:1px solid #444}");
     h.push_str("th{font-weight:600}small{color:#999}</style></head><body>");
     let _ = write!(

@@ -5,6 +5,7 @@ pub mod eval;
 pub mod gallery;
 pub mod groups;
 pub mod info;
+pub mod markdown;
 pub mod render;
 mod surface_args;
 
