@@ -116,21 +116,7 @@ pub fn slice_box_body(slice: &[Vec3; 8], object: &Aabb) -> Vec<Vec3> {
         .chain([object.min, object.max].iter())
         .map(|p| p.abs().max_element())
         .fold(1.0f32, f32::max);
-    let tolerance = 1e-6 * f64::from(scale);
-    let mut out = Vec::new();
-    for i in 0..planes.len() {
-        for j in i + 1..planes.len() {
-            for k in j + 1..planes.len() {
-                let Some(p) = meet(&planes[i], &planes[j], &planes[k]) else {
-                    continue;
-                };
-                if planes.iter().all(|pl| pl.excess(p) <= tolerance) {
-                    out.push(p.as_vec3());
-                }
-            }
-        }
-    }
-    out
+    vertices(&planes, 1e-6 * f64::from(scale))
 }
 
 /// The vertices of the caster region of `slice ∩ scene`: every point of
@@ -205,6 +191,12 @@ pub fn caster_region(slice: &[Vec3; 8], scene: &Aabb, light: glam::Vec4) -> Vec<
         }
     }
     planes.extend(box_planes(scene));
+    vertices(&planes, tolerance * 4.0)
+}
+
+/// The vertices of the intersection of `planes`' half-spaces: where three
+/// of them meet, inside all of them to within `tolerance`.
+fn vertices(planes: &[Plane], tolerance: f64) -> Vec<Vec3> {
     let mut out = Vec::new();
     for i in 0..planes.len() {
         for j in i + 1..planes.len() {
@@ -212,7 +204,7 @@ pub fn caster_region(slice: &[Vec3; 8], scene: &Aabb, light: glam::Vec4) -> Vec<
                 let Some(p) = meet(&planes[i], &planes[j], &planes[k]) else {
                     continue;
                 };
-                if planes.iter().all(|pl| pl.excess(p) <= tolerance * 4.0) {
+                if planes.iter().all(|pl| pl.excess(p) <= tolerance) {
                     out.push(p.as_vec3());
                 }
             }

@@ -344,43 +344,13 @@ proptest! {
     }
 
     #[test]
-    fn lispsm_maps_hold_their_receivers(
-        (camera, aspect) in camera(),
-        light in light(),
-        scene in scene(),
-        count in 1u32..=4,
-        resolution in prop::sample::select(vec![1u32, 64, 1024, 4096]),
-        samples in prop::collection::vec(unit_cube(), SAMPLES),
-    ) {
-        let bounds = scene_bounds(scene, &camera, aspect);
-        let direction = light_direction(light, &camera);
-        let splits =
-            split_distances(camera.near, camera.far, count, SplitScheme::default()).unwrap();
-        for pair in splits.windows(2) {
-            let frustum = focus_split_on(
-                &camera,
-                aspect,
-                (pair[0], pair[1]),
-                &bounds,
-                std::slice::from_ref(&bounds),
-                direction,
-                resolution,
-                false,
-                ShadowWarp::Lispsm,
-            );
-            check_finite(&frustum)?;
-            check_receivers(&frustum, &camera, aspect, pair[0], pair[1], &bounds, &samples)?;
-        }
-    }
-
-    #[test]
     fn warped_maps_hold_receivers_and_their_casters(
         (camera, aspect) in camera(),
         light in light(),
         scene in scene(),
-        count in 1u32..=3,
+        count in 1u32..=4,
         warp in warp(),
-        resolution in prop::sample::select(vec![64u32, 1024, 4096]),
+        resolution in prop::sample::select(vec![1u32, 64, 1024, 4096]),
         samples in prop::collection::vec(unit_cube(), SAMPLES),
     ) {
         let bounds = scene_bounds(scene, &camera, aspect);
