@@ -104,20 +104,6 @@ impl Config {
     }
 }
 
-fn preset(name: &str) -> Result<Preset> {
-    Preset::ALL
-        .iter()
-        .copied()
-        .find(|p| p.name() == name)
-        .ok_or_else(|| {
-            let names: Vec<&str> = Preset::ALL.iter().map(|p| p.name()).collect();
-            anyhow::anyhow!(
-                "invalid preset: '{name}' is not one of {}",
-                names.join(", ")
-            )
-        })
-}
-
 fn shadow(name: &str) -> Result<Option<ShadowSettings>> {
     Ok(ShadowTechnique::parse(name)?.map(ShadowSettings::new))
 }
@@ -134,7 +120,7 @@ fn parse_config(spec: &str, scene: &str) -> Result<Config> {
     };
     let mut c = Config::new(scene, surface.parse::<SurfaceTechnique>()?);
     c.shadow = shadow_name.map(shadow).transpose()?.flatten();
-    c.preset = preset_name.map(preset).transpose()?;
+    c.preset = preset_name.map(str::parse::<Preset>).transpose()?;
     Ok(c)
 }
 
@@ -207,7 +193,12 @@ fn configs(a: &BenchArgs) -> Result<Vec<Config>> {
                 .unwrap_or(SurfaceTechnique::FLAT),
         );
         c.shadow = a.shadow.as_deref().map(shadow).transpose()?.flatten();
-        c.preset = a.params.preset.as_deref().map(preset).transpose()?;
+        c.preset = a
+            .params
+            .preset
+            .as_deref()
+            .map(str::parse::<Preset>)
+            .transpose()?;
         c.params = Some(a.params.params()?);
         return Ok(vec![c]);
     }

@@ -520,14 +520,7 @@ fn aliasing_chart(city: &Scene, out: &Path, html: &mut String) -> Result<String>
         city.lights[0],
         &texmap::eval::aliasing::AliasingEval::default(),
     )?;
-    let series: Vec<super::chart::Series> = aliasing
-        .iter()
-        .map(|r| super::chart::Series {
-            name: r.technique.clone(),
-            points: r.curve.clone(),
-            dashed: false,
-        })
-        .collect();
+    let series = curves(&aliasing);
     let svg = super::chart::log_log(
         "Shadow-map texels per screen pixel on city (eval aliasing)",
         "view depth (m)",
@@ -540,6 +533,17 @@ fn aliasing_chart(city: &Scene, out: &Path, html: &mut String) -> Result<String>
         "\n### Perspective aliasing\n\n`texmap eval aliasing --scene city`: a shadow-map texel's width over a screen pixel's at each view depth (the worst over a 65×65 lattice across the image at that depth), the same texel budget for each; 1 is a texel per pixel.\n\n![aliasing](aliasing.png) ([SVG](aliasing.svg))\n\n{}",
         super::eval::aliasing_table(&aliasing)
     ))
+}
+
+/// Each aliasing row's curve as a solid chart line.
+fn curves(rows: &[texmap::eval::aliasing::AliasingRow]) -> Vec<super::chart::Series> {
+    rows.iter()
+        .map(|r| super::chart::Series {
+            name: r.technique.clone(),
+            points: r.curve.clone(),
+            dashed: false,
+        })
+        .collect()
 }
 
 /// `STEM.svg` and its rasterisation `STEM.png` (2 pixels per SVG unit).
@@ -563,14 +567,7 @@ fn fig22_chart(out: &Path, html: &mut String) -> Result<String> {
         aliasing::fig22_view(settings.width as f32 / settings.height as f32);
     let rows = aliasing::evaluate(&scene, camera, light, &settings)?;
     let b = Fig22Bounds::new()?;
-    let mut series: Vec<super::chart::Series> = rows
-        .iter()
-        .map(|r| super::chart::Series {
-            name: r.technique.clone(),
-            points: r.curve.clone(),
-            dashed: false,
-        })
-        .collect();
+    let mut series = curves(&rows);
     for (name, v) in [
         ("bound: basic (uniform)", b.uniform),
         ("bound: pssm", b.pssm),
