@@ -3,6 +3,7 @@
 
 mod args;
 mod cmd;
+mod view;
 
 use clap::{Parser, Subcommand};
 use std::ffi::OsString;
@@ -37,6 +38,9 @@ enum Command {
     /// Frame cost pass by pass (GPU timestamps), two configurations
     /// interleaved, and the bakers' times.
     Bench(cmd::bench::BenchArgs),
+    /// Every technique live in a window: panels, split-screen comparison,
+    /// debug views and per-pass GPU times.
+    View(view::ViewArgs),
 }
 
 fn main() -> ExitCode {
@@ -71,6 +75,7 @@ fn main() -> ExitCode {
         Command::Info(a) => cmd::info::run(a),
         Command::Bake(c) => cmd::bake::run(c),
         Command::Bench(a) => cmd::bench::run(a),
+        Command::View(a) => view::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -78,7 +83,8 @@ fn main() -> ExitCode {
             eprintln!("error: {}", one_line(&e));
             let no_adapter = e
                 .downcast_ref::<texmap::Error>()
-                .is_some_and(|e| matches!(e, texmap::Error::NoAdapter(_)));
+                .is_some_and(|e| matches!(e, texmap::Error::NoAdapter(_)))
+                || e.downcast_ref::<view::NoDisplay>().is_some();
             ExitCode::from(if no_adapter { 2 } else { 1 })
         }
     }

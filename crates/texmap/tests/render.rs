@@ -296,3 +296,88 @@ fn bad_settings_are_refused() {
     );
     ctx.check().unwrap();
 }
+
+/// Each debug view draws the quantity it names: none of them is the shaded
+/// image, the technique views read what a technique without that feature
+/// must show (flat: no UV offset, no height reads; normal: no
+/// self-shadow), and the shadow-map views need a shadow map.
+#[test]
+fn debug_views_draw_what_they_name() {
+    use texmap::render::DebugView;
+    let Some((ctx, _guard)) = common::gpu() else {
+        return;
+    };
+    let mut scene = BuiltinScene::Shapes.build(&small_params());
+    texmap::bake::at_load::bake_missing(&mut scene, SurfaceTechnique::POM, None, &|_, _, _| {})
+        .unwrap();
+    let mut renderer = Renderer::new(ctx);
+    let gpu = GpuScene::upload(ctx, &renderer, &scene).expect("upload");
+    let shadow = texmap::shadow::ShadowTechnique::parse("pssm")
+        .unwrap()
+        .unwrap();
+    let mut draw = |t: SurfaceTechnique, view: DebugView, shadowed: bool| {
+        let mut s = RenderSettings::new(128, 128, t, scene.camera.unwrap());
+        s.lights = scene.lights.clone();
+        s.ambient = scene.ambient;
+        s.debug_view = view;
+        s.clear = [1.0, 0.0, 1.0, 1.0];
+        s.shadow = shadowed.then(|| texmap::shadow::ShadowSettings::new(shadow));
+        renderer.render(ctx, &gpu, &s).expect("render").color
+    };
+    let covered = |p: &image::Rgba<u8>| p.0 != [255, 0, 255, 255];
+    let colours = |img: &image::RgbaImage| -> Vec<[u8; 3]> {
+        let mut v: Vec<[u8; 3]> = img
+            .pixels()
+            .filter(|p| covered(p))
+            .map(|p| [p[0], p[1], p[2]])
+            .collect();
+        v.sort();
+        v.dedup();
+        v
+    };
+    let diff = |a: &image::RgbaImage, b: &image::RgbaImage| -> f64 {
+        a.pixels()
+            .zip(b.pixels())
+            .map(|(p, q)| (0..3).map(|c| p[c].abs_diff(q[c]) as f64).sum::<f64>())
+            .sum::<f64>()
+            / (a.width() * a.height() * 3) as f64
+    };
+    let shaded = draw(SurfaceTechnique::POM, DebugView::Off, true);
+    for v in DebugView::ALL.into_iter().skip(1) {
+        let img = draw(SurfaceTechnique::POM, v, true);
+        assert!(diff(&img, &shaded) > 1.0, "{v} draws the shaded image");
+    }
+    // Techniques without the feature: one colour over every covered pixel.
+    let flat_reads = colours(&draw(SurfaceTechnique::FLAT, DebugView::HeightReads, false));
+    assert_eq!(flat_reads, vec![[0, 0, 255]], "flat reads no heights");
+    let flat_offset = colours(&draw(SurfaceTechnique::FLAT, DebugView::UvOffset, false));
+    assert_eq!(flat_offset.len(), 1, "flat offsets no UV: {flat_offset:?}");
+    let lit = colours(&draw(
+        SurfaceTechnique::NORMAL,
+        DebugView::SelfShadow,
+        false,
+    ));
+    assert_eq!(
+        lit,
+        vec![[255, 255, 255]],
+        "normal mapping casts no self-shadow"
+    );
+    assert!(colours(&draw(SurfaceTechnique::POM, DebugView::HeightReads, false)).len() > 4);
+    // The shadow-map views without a map: the grid draws nothing, the
+    // aliasing view one grey.
+    let plain = draw(SurfaceTechnique::POM, DebugView::Off, false);
+    let grid = draw(SurfaceTechnique::POM, DebugView::TexelGrid, false);
+    assert!(
+        diff(&grid, &plain) < 0.01,
+        "a texel grid without a shadow map"
+    );
+    let alias = colours(&draw(SurfaceTechnique::POM, DebugView::Aliasing, false));
+    assert_eq!(alias.len(), 1, "aliasing without a shadow map: {alias:?}");
+    // Three splits: three tints.
+    let splits = draw(SurfaceTechnique::FLAT, DebugView::Splits, true);
+    let tints = |p: &image::Rgba<u8>| (p[0] > p[2], p[1] > p[2], p[2] > p[0]);
+    let mut seen: Vec<_> = splits.pixels().filter(|p| covered(p)).map(tints).collect();
+    seen.sort();
+    seen.dedup();
+    assert!(seen.len() >= 2, "split colours: {seen:?}");
+}

@@ -40,6 +40,10 @@ pub struct RenderArgs {
     /// Multisampling: 1 or 4.
     #[arg(long, default_value_t = 4)]
     pub msaa: u32,
+    /// Draw one quantity instead of the shaded image: off, normals,
+    /// uv-offset, height-reads, self-shadow, splits, texel-grid, aliasing.
+    #[arg(long, default_value = "off")]
+    pub debug_view: String,
     /// Output PNG.
     #[arg(long)]
     pub out: PathBuf,
@@ -53,6 +57,7 @@ pub struct RenderArgs {
 
 pub fn run(a: RenderArgs) -> Result<()> {
     let technique: SurfaceTechnique = a.surface.parse()?;
+    let debug_view: texmap::render::DebugView = a.debug_view.parse()?;
     let surface_params = a.surface_params.params()?;
     a.shadow_params.res.resolution()?;
     let mut shadow = a.shadow_params.settings(&a.shadow)?;
@@ -105,6 +110,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
     settings.surface = surface_params;
     settings.shadow = shadow;
     settings.msaa = a.msaa;
+    settings.debug_view = debug_view;
     let start = std::time::Instant::now();
     let out = renderer.render(&ctx, &gpu_scene, &settings)?;
     log::info!("rendered in {:.1} ms", start.elapsed().as_secs_f64() * 1e3);

@@ -113,11 +113,31 @@ impl GpuContext {
         desc.backends = backends;
         desc.flags = wgpu::InstanceFlags::VALIDATION.with_env();
         let instance = wgpu::Instance::new(desc);
+        Self::open_with(&instance, None, backends).await
+    }
+
+    /// Opens a device on `instance` that can present to `surface` (a
+    /// window's), with the features and error capture of
+    /// [`GpuContext::new`].
+    pub fn for_surface(instance: &wgpu::Instance, surface: &wgpu::Surface<'_>) -> Result<Self> {
+        pollster::block_on(Self::open_with(
+            instance,
+            Some(surface),
+            wgpu::Backends::all(),
+        ))
+        .map_err(|e| Error::NoAdapter(format!("{e}; {INSTALL_HINT}")))
+    }
+
+    async fn open_with(
+        instance: &wgpu::Instance,
+        surface: Option<&wgpu::Surface<'_>>,
+        backends: wgpu::Backends,
+    ) -> std::result::Result<Self, String> {
         let adapter = instance
             .request_adapter(&wgpu::RequestAdapterOptions {
                 power_preference: wgpu::PowerPreference::HighPerformance,
                 force_fallback_adapter: false,
-                compatible_surface: None,
+                compatible_surface: surface,
                 apply_limit_buckets: false,
             })
             .await

@@ -5,7 +5,7 @@
 // displaced depth.
 
 #import texmap::shared::{Object, Frame, GpuLight, MaterialParams, VertexIn, MAX_LIGHTS, FLAG_DEPTH_BIAS, FLAG_SELF_SHADOW, LIGHT_DIRECTIONAL, LIGHT_SPOT, world_position, world_normal}
-#import texmap::shadow_lookup::{shadow, shadow_visibility, split_tint}
+#import texmap::shadow_lookup::{shadow, shadow_visibility, split_tint, shadow_texel_at}
 
 @group(0) @binding(0) var<uniform> frame: Frame;
 @group(1) @binding(0) var<uniform> object: Object;
@@ -205,6 +205,9 @@ fn light_direction(l: GpuLight, p: vec3<f32>) -> vec3<f32> {
 struct Shaded {
     color: vec3<f32>,
     surface: SurfaceOutput,
+    // The technique's self-shadow term alone (surface.self_shadow also
+    // holds the shadow map's).
+    technique_shadow: f32,
     // Position of the point seen (displaced by height-field techniques).
     world_pos: vec3<f32>,
 }
@@ -275,6 +278,7 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
     var out: Shaded;
     out.color = color;
     out.surface = surf;
+    out.technique_shadow = surf.self_shadow;
     out.surface.self_shadow = light0;
     out.world_pos = seen;
     return out;
@@ -292,14 +296,70 @@ struct ColorOut {
 #endif
 }
 
+// Blue (0), cyan, green, yellow, red (1).
+fn heat(t: f32) -> vec3<f32> {
+    let x = clamp(t, 0.0, 1.0) * 4.0;
+    return clamp(vec3(x - 2.0, min(x, 4.0 - x), 2.0 - x), vec3(0.0), vec3(1.0));
+}
+
+// The colour of debug view `frame.debug_view` (render::DebugView, not 0).
+// Called in uniform control flow: the shadow-map views take derivatives.
+fn debug_color(in: VertexOut, sh: Shaded) -> vec3<f32> {
+    let t = shadow_texel_at(sh.world_pos);
+    let texels_per_pixel = fwidth(t.xy);
+    let pixel = max(length(dpdx(sh.world_pos)), length(dpdy(sh.world_pos)));
+    switch frame.debug_view {
+        case 1u: {
+            return sh.surface.normal * 0.5 + 0.5;
+        }
+        case 2u: {
+            return vec3(clamp(0.5 + 10.0 * (sh.surface.uv - in.uv), vec2(0.0), vec2(1.0)), 0.5);
+        }
+        case 3u: {
+            return heat(height_reads / 64.0);
+        }
+        case 4u: {
+            return vec3(sh.technique_shadow);
+        }
+        case 5u: {
+            return sh.color * split_tint(sh.world_pos);
+        }
+        case 6u: {
+            // Texel edges; where texels are under 4 pixels wide, the edges
+            // of 2^k-texel blocks that are not (yellow for texels, toward
+            // cyan as k grows). d: distance to the nearest edge in pixels.
+            let tpp = max(max(texels_per_pixel.x, texels_per_pixel.y), 1e-6);
+            let k = max(ceil(log2(tpp * 4.0)), 0.0);
+            let block = exp2(k);
+            let d = abs(fract(t.xy / block + 0.5) - 0.5) / max(texels_per_pixel / block, vec2(1e-6));
+            let line = (1.0 - clamp(min(d.x, d.y), 0.0, 1.0)) * t.w;
+            let ink = mix(vec3(1.0, 0.85, 0.1), vec3(0.1, 0.9, 1.0), clamp(k / 6.0, 0.0, 1.0));
+            return mix(sh.color, ink, line);
+        }
+        case 7u: {
+            if t.w == 0.0 {
+                return vec3(0.25);
+            }
+            return heat(log2(t.z / max(pixel, 1e-12)) / 6.0 + 0.5);
+        }
+        default: {
+            return sh.color;
+        }
+    }
+}
+
 @fragment
 fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> ColorOut {
     let sh = shade(in, front);
+    var color = sh.color;
+    if frame.debug_view != 0u {
+        color = debug_color(in, sh);
+    }
     if !sh.surface.covered {
         discard;
     }
     var out: ColorOut;
-    out.color = vec4(sh.color, 1.0);
+    out.color = vec4(color, 1.0);
 #ifdef WRITE_DEPTH
     out.depth = clip_depth(sh.world_pos);
 #endif

@@ -5,7 +5,10 @@
 //! offscreen target and reads the result back. Pipelines are built once per
 //! (technique, outputs, sample count, culling) and cached.
 
+mod debug_view;
 mod textures;
+
+pub use debug_view::DebugView;
 
 use crate::gpu::vertex::GpuVertex;
 use crate::gpu::{readback, GpuContext};
@@ -80,7 +83,8 @@ struct FrameUniform {
     eye: [f32; 4],
     ambient: [f32; 4],
     light_count: u32,
-    _pad: [u32; 3],
+    debug_view: u32,
+    _pad: [u32; 2],
     lights: [GpuLight; MAX_LIGHTS],
     surface: SurfaceParamsUniform,
 }
@@ -220,6 +224,9 @@ pub struct RenderSettings {
     /// `camera`). `eval stability` draws one fixed view with maps fitted
     /// to a moving camera, so every pixel keeps its surface point.
     pub shadow_camera: Option<Camera>,
+    /// Draw one quantity in place of the shaded colour (not in `aux`'s
+    /// colour target, which stays shaded).
+    pub debug_view: DebugView,
 }
 
 impl RenderSettings {
@@ -240,6 +247,7 @@ impl RenderSettings {
             timing: false,
             shadow: None,
             shadow_camera: None,
+            debug_view: DebugView::Off,
         }
     }
 
@@ -744,6 +752,11 @@ impl Renderer {
         Ok((bg, Some(info)))
     }
 
+    /// The shadow maps the last encoded frame looks up, for display.
+    pub fn shadow_maps(&self) -> Option<&crate::shadow::pass::ShadowMaps> {
+        self.shadow.last_maps()
+    }
+
     /// GPU time of an encoded frame once its commands were submitted (waits
     /// for them): (whole frame, shadow maps), in ms, where timestamps allow.
     pub fn frame_times(
@@ -966,7 +979,8 @@ fn frame_uniform(s: &RenderSettings) -> FrameUniform {
         eye: eye_uniform(&s.camera),
         ambient: s.ambient.extend(0.0).to_array(),
         light_count: s.lights.len().min(MAX_LIGHTS) as u32,
-        _pad: [0; 3],
+        debug_view: s.debug_view.id(),
+        _pad: [0; 2],
         lights,
         surface: (&s.surface).into(),
     }
@@ -1192,8 +1206,8 @@ impl GpuScene {
     }
 
     /// Fails, in one line, when a drawn material lacks a map `technique`
-    /// requires.
-    fn check_needs(&self, technique: SurfaceTechnique) -> Result<()> {
+    /// requires (bake them with `bake::at_load` and upload again).
+    pub fn check_needs(&self, technique: SurfaceTechnique) -> Result<()> {
         for inst in &self.instances {
             self.materials[inst.material].check_needs(technique)?;
         }

@@ -119,30 +119,36 @@ impl Scene {
     /// fields). A height map given without a normal map replaces each
     /// material's normal map with one baked from it ([`Scene::bake_normal_map`]).
     pub fn apply_overrides(&mut self, o: &TextureOverrides) {
-        for m in &mut self.materials {
-            if let Some(img) = &o.base_color {
-                m.base_color_texture = Some(img.clone());
-                m.base_color = m.base_color.with_x(1.0).with_y(1.0).with_z(1.0);
-            }
-            if let Some(img) = &o.normal_map {
-                m.normal_texture = Some(img.clone());
-                m.normal_scale = 1.0;
-            }
-            if let Some(h) = &o.height_map {
-                m.height_map = Some(h.clone());
-                m.height_convention = HeightConvention::Height;
-            }
-            if let Some(s) = o.height_scale {
-                m.height_scale = s;
-            }
+        for i in 0..self.materials.len() {
+            self.apply_overrides_to(o, i);
+        }
+    }
+
+    /// [`Scene::apply_overrides`] on material `material` alone (the viewer
+    /// puts a dropped image on the selected material); nothing when there
+    /// is no such material.
+    pub fn apply_overrides_to(&mut self, o: &TextureOverrides, material: usize) {
+        let Some(m) = self.materials.get_mut(material) else {
+            return;
+        };
+        if let Some(img) = &o.base_color {
+            m.base_color_texture = Some(img.clone());
+            m.base_color = m.base_color.with_x(1.0).with_y(1.0).with_z(1.0);
+        }
+        if let Some(img) = &o.normal_map {
+            m.normal_texture = Some(img.clone());
+            m.normal_scale = 1.0;
+        }
+        if let Some(h) = &o.height_map {
+            m.height_map = Some(h.clone());
+            m.height_convention = HeightConvention::Height;
+        }
+        if let Some(s) = o.height_scale {
+            m.height_scale = s;
         }
         if o.height_map.is_some() && o.normal_map.is_none() {
-            let baked: Vec<Option<RgbaImage>> = (0..self.materials.len())
-                .map(|i| self.bake_normal_map(i))
-                .collect();
-            for (m, n) in self.materials.iter_mut().zip(baked) {
-                m.normal_texture = n.map(Arc::new);
-            }
+            let baked = self.bake_normal_map(material);
+            self.materials[material].normal_texture = baked.map(Arc::new);
         }
     }
 }

@@ -76,7 +76,8 @@ struct Frame {
     eye: vec4<f32>,
     ambient: vec4<f32>,
     light_count: u32,
-    pad_a: u32,
+    // render::DebugView: 0 shades, others draw one quantity.
+    debug_view: u32,
     pad_b: u32,
     pad_c: u32,
     lights: array<GpuLight, 4>,

@@ -186,12 +186,7 @@ fn shadow_visibility(p: vec3<f32>, n: vec3<f32>) -> f32 {
     }
     let view_depth = dot(shadow.split_depth, vec4(p, 1.0));
     let kind = u32(shadow.light.w);
-    var layer = 0u;
-    if kind == SHADOW_LIGHT_DIRECTIONAL {
-        layer = shadow_layer(view_depth);
-    } else if kind == SHADOW_LIGHT_POINT && shadow.projective == 0u {
-        layer = cube_face(p - shadow.light.xyz);
-    }
+    let layer = layer_at(p);
     let c = shadow_coord(p, n, layer, kind);
     // Gradients taken while control flow is still uniform.
     let duvdx = dpdx(c.uv);
@@ -216,6 +211,37 @@ fn shadow_visibility(p: vec3<f32>, n: vec3<f32>) -> f32 {
     return v;
 }
 
+// The map layer the receiver at `p` reads: its split under a directional
+// light, its cube face under a point light, else 0.
+fn layer_at(p: vec3<f32>) -> u32 {
+    let kind = u32(shadow.light.w);
+    if kind == SHADOW_LIGHT_DIRECTIONAL {
+        return shadow_layer(dot(shadow.split_depth, vec4(p, 1.0)));
+    } else if kind == SHADOW_LIGHT_POINT && shadow.projective == 0u {
+        return cube_face(p - shadow.light.xyz);
+    }
+    return 0u;
+}
+
+// For the debug views: where `p` falls in its map, in texels (x, y), the
+// world width of that texel (z), and 1 in w inside the map (0 outside or
+// without shadows). Call in uniform control flow.
+fn shadow_texel_at(p: vec3<f32>) -> vec4<f32> {
+    if shadow.mode == SHADOW_NONE {
+        return vec4(0.0);
+    }
+    let kind = u32(shadow.light.w);
+    let layer = layer_at(p);
+    let c = shadow_coord(p, vec3(0.0), layer, kind);
+    var texel: f32;
+    if kind != SHADOW_LIGHT_DIRECTIONAL && shadow.projective == 0u {
+        texel = shadow.texel_world[layer / 4u][layer % 4u] * distance(p, shadow.light.xyz);
+    } else {
+        texel = projected_texel(shadow.world_to_clip[layer], p);
+    }
+    return vec4(c.uv * shadow.resolution, texel, select(0.0, 1.0, c.inside));
+}
+
 fn cube_face(d: vec3<f32>) -> u32 {
     let a = abs(d);
     if a.x >= a.y && a.x >= a.z {
@@ -228,10 +254,9 @@ fn cube_face(d: vec3<f32>) -> u32 {
 }
 
 fn split_tint(p: vec3<f32>) -> vec3<f32> {
-    let view_depth = dot(shadow.split_depth, vec4(p, 1.0));
     let colors = array<vec3<f32>, 8>(
         vec3(1.0, 0.35, 0.35), vec3(0.35, 1.0, 0.35), vec3(0.35, 0.5, 1.0), vec3(1.0, 1.0, 0.35),
         vec3(1.0, 0.35, 1.0), vec3(0.35, 1.0, 1.0), vec3(1.0, 0.7, 0.3), vec3(0.7, 0.7, 0.7));
-    return colors[shadow_layer(view_depth)];
+    return colors[layer_at(p) % 8u];
 }
 

@@ -17,6 +17,7 @@ pub mod descriptor;
 pub mod focus;
 pub mod lispsm;
 pub mod moments;
+mod param_values;
 pub mod pass;
 pub mod psm;
 pub mod splits;

@@ -112,6 +112,22 @@ pub struct ShadowPass {
     moment_targets: Option<super::moments::MomentTargets>,
     /// The last lookup bind group, by (depth map, moment map, anisotropy).
     lookup: Option<((wgpu::Texture, wgpu::Texture, u16), wgpu::BindGroup)>,
+    /// The maps the last prepared frame looks up, for display.
+    last_maps: Option<ShadowMaps>,
+}
+
+/// The maps a frame's lookup reads (a viewer shows them).
+#[derive(Clone, Debug)]
+pub enum ShadowMaps {
+    /// Depth maps, one layer per split or cube face (Depth32Float array).
+    Depth(wgpu::Texture),
+    /// vsm's or evsm's filtered moment maps (a float array with mips):
+    /// vsm keeps depth in x (split f16 moments: x + y), evsm exp(c·depth).
+    Moments {
+        texture: wgpu::Texture,
+        evsm: bool,
+        split: bool,
+    },
 }
 
 /// Group 3 of the forward pass: the lookup uniform, the depth maps, their
@@ -302,6 +318,7 @@ impl ShadowPass {
             view_layout,
             moment_pipelines: HashMap::new(),
             moment_targets: None,
+            last_maps: None,
             lookup: None,
             compare_linear: compare_sampler(
                 ctx,
@@ -360,7 +377,14 @@ impl ShadowPass {
     }
 
     /// The lookup bind group with no shadows.
+    /// The maps the last prepared frame looks up; `None` after a frame
+    /// without shadows.
+    pub fn last_maps(&self) -> Option<&ShadowMaps> {
+        self.last_maps.as_ref()
+    }
+
     pub fn disabled(&mut self, ctx: &GpuContext) -> wgpu::BindGroup {
+        self.last_maps = None;
         ctx.queue
             .write_buffer(&self.uniform, 0, bytemuck::bytes_of(&ShadowUniform::none()));
         let (map, moments) = (self.dummy.clone(), self.dummy_moments.clone());
@@ -469,6 +493,7 @@ impl ShadowPass {
         };
         let Some(format) = filter.moment_format else {
             let dummy = self.dummy_moments.clone();
+            self.last_maps = Some(ShadowMaps::Depth(map.clone()));
             return Ok((self.bind_group(ctx, &map, &dummy, 1), info));
         };
         let moments = self.encode_moments(
@@ -481,6 +506,12 @@ impl ShadowPass {
             (layers, draw),
             between_moments,
         );
+        self.last_maps = Some(ShadowMaps::Moments {
+            texture: moments.clone(),
+            evsm: matches!(settings.technique.filter, super::ShadowFilter::Evsm { .. }),
+            split: format != wgpu::TextureFormat::Rg32Float
+                && matches!(settings.technique.filter, super::ShadowFilter::Vsm { .. }),
+        });
         let anisotropy = settings.vsm_anisotropy;
         self.moment_samplers
             .entry(anisotropy)

@@ -1,0 +1,1124 @@
+//! The window: winit events, the GPU objects, and one frame (the scene's
+//! halves through `texmap::render::Renderer`, the composite, egui on top).
+
+use super::camera::{CameraRig, MoveKeys, RigMode};
+use super::compose::{ComposeInput, Composer};
+use super::panels::{self, Config};
+use super::script::{self, Script};
+use super::{NoDisplay, PanelChoice, Start};
+use anyhow::{anyhow, Result};
+use std::path::PathBuf;
+use std::sync::{mpsc, Arc, Mutex};
+use std::time::Instant;
+use texmap::gpu::GpuContext;
+use texmap::render::{DebugView, GpuScene, RenderSettings, Renderer};
+use texmap::scene::{Light, Scene};
+use winit::application::ApplicationHandler;
+use winit::event::{ElementState, MouseButton, MouseScrollDelta, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::keyboard::{KeyCode, ModifiersState, PhysicalKey};
+use winit::window::{Window, WindowId};
+
+/// The format the scene's halves are drawn in (then composited).
+const SCENE_FORMAT: wgpu::TextureFormat = texmap::render::COLOR_FORMAT;
+/// Frame times kept for the overlay's medians.
+const HISTORY: usize = 60;
+
+pub fn run(start: Start) -> Result<()> {
+    let event_loop = EventLoop::new().map_err(|e| NoDisplay(first_line(&e.to_string())))?;
+    event_loop.set_control_flow(ControlFlow::Wait);
+    let mut app = App {
+        start: Some(start),
+        view: None,
+        result: Ok(()),
+    };
+    event_loop
+        .run_app(&mut app)
+        .map_err(|e| anyhow!("event loop: {e}"))?;
+    app.result
+}
+
+fn first_line(s: &str) -> String {
+    // winit's messages carry a source path before the reason.
+    let s = s.rsplit(": ").next().unwrap_or(s);
+    s.lines().next().unwrap_or(s).trim().to_string()
+}
+
+struct App {
+    start: Option<Start>,
+    view: Option<View>,
+    result: Result<()>,
+}
+
+/// Background work the UI shows progress for instead of freezing.
+enum Job {
+    /// Baking the maps a technique needs; the scene comes back with them.
+    Bake {
+        what: String,
+        progress: Arc<Mutex<f32>>,
+        done: mpsc::Receiver<std::result::Result<Scene, String>>,
+    },
+}
+
+/// The GPU side of the window.
+struct Gpu {
+    window: Arc<Window>,
+    instance: wgpu::Instance,
+    surface: wgpu::Surface<'static>,
+    config: wgpu::SurfaceConfiguration,
+    ctx: GpuContext,
+    egui: egui::Context,
+    egui_state: egui_winit::State,
+    egui_renderer: egui_wgpu::Renderer,
+    composer: Composer,
+    renderers: [Renderer; 2],
+    scene: GpuScene,
+    /// The halves' images at the window's size.
+    images: Option<((u32, u32), [wgpu::Texture; 2])>,
+}
+
+/// Measured costs, for the overlay.
+#[derive(Default)]
+struct Stats {
+    frame_ms: Vec<f64>,
+    /// egui's CPU time: layout, tessellation, uploads.
+    ui_ms: Vec<f64>,
+    /// GPU time of the composite and of egui's pass, where timestamps can
+    /// be written inside encoders.
+    compose_gpu_ms: Vec<f64>,
+    ui_gpu_ms: Vec<f64>,
+    /// Per half: the last frame's GPU ms by pass.
+    passes: [Vec<(&'static str, f64)>; 2],
+    timestamps: bool,
+}
+
+impl Stats {
+    fn push(v: &mut Vec<f64>, x: f64) {
+        if v.len() == HISTORY {
+            v.remove(0);
+        }
+        v.push(x);
+    }
+}
+
+/// What the user controls.
+pub struct State {
+    pub scene: Scene,
+    pub configs: [Config; 2],
+    pub compare: bool,
+    /// Divider position, a share of the width.
+    pub divider: f32,
+    pub rig: CameraRig,
+    pub lights: Vec<Light>,
+    pub shadowed: bool,
+    pub height_scale: Option<f32>,
+    pub msaa: u32,
+    pub debug_view: DebugView,
+    pub show_shadow_maps: bool,
+    pub panel: PanelChoice,
+    /// The panel Tab brings back.
+    pub hidden_panel: PanelChoice,
+    pub overlay: bool,
+    /// Material a dropped image goes on.
+    pub material: usize,
+    /// A dropped image waiting to be told what it is.
+    pub dropped_image: Option<PathBuf>,
+    /// The last error, shown until the next one or a fix.
+    pub message: Option<String>,
+    /// The last notice (a file written).
+    pub note: Option<String>,
+    /// `scene` changed (a dropped image): upload it again.
+    pub scene_dirty: bool,
+    pub bare_size: (u32, u32),
+    pub want_window_shot: bool,
+    pub want_bare_shot: bool,
+}
+
+struct View {
+    gpu: Gpu,
+    state: State,
+    stats: Stats,
+    job: Option<Job>,
+    script: Option<Script>,
+    frames: u32,
+    last_frame: Instant,
+    keys: MoveKeys,
+    modifiers: ModifiersState,
+    cursor: Option<(f32, f32)>,
+    buttons: [bool; 3],
+    dragging_divider: bool,
+    /// Not minimised or occluded: frames are worth drawing.
+    visible: bool,
+}
+
+impl ApplicationHandler for App {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        let Some(start) = self.start.take() else {
+            return;
+        };
+        match View::new(event_loop, start) {
+            Ok(v) => {
+                v.gpu.window.request_redraw();
+                self.view = Some(v);
+            }
+            Err(e) => {
+                self.result = Err(e);
+                event_loop.exit();
+            }
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        let Some(view) = self.view.as_mut() else {
+            return;
+        };
+        match view.on_event(event_loop, event) {
+            Ok(true) => {}
+            Ok(false) => event_loop.exit(),
+            Err(e) => {
+                self.result = Err(e);
+                event_loop.exit();
+            }
+        }
+    }
+
+    fn about_to_wait(&mut self, _event_loop: &ActiveEventLoop) {
+        // Draw continuously while visible (the overlay's frame time is the
+        // point); minimised or occluded, wait for events without spinning.
+        if let Some(v) = &self.view {
+            if v.visible {
+                v.gpu.window.request_redraw();
+            }
+        }
+    }
+}
+
+impl Gpu {
+    fn new(event_loop: &ActiveEventLoop, start: &Start) -> Result<Gpu> {
+        let attrs = Window::default_attributes()
+            .with_title("texmap view")
+            .with_inner_size(winit::dpi::PhysicalSize::new(start.size.0, start.size.1));
+        let window = Arc::new(
+            event_loop
+                .create_window(attrs)
+                .map_err(|e| NoDisplay(first_line(&e.to_string())))?,
+        );
+        let mut desc = wgpu::InstanceDescriptor::new_with_display_handle(Box::new(
+            event_loop.owned_display_handle(),
+        ));
+        desc.backends = match start.backend {
+            texmap::gpu::BackendChoice::Vulkan => wgpu::Backends::VULKAN,
+            texmap::gpu::BackendChoice::Gl => wgpu::Backends::GL,
+            texmap::gpu::BackendChoice::Auto => {
+                wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN | wgpu::Backends::GL)
+            }
+        };
+        desc.flags = wgpu::InstanceFlags::VALIDATION.with_env();
+        let instance = wgpu::Instance::new(desc);
+        let surface = instance.create_surface(window.clone())?;
+        let ctx = GpuContext::for_surface(&instance, &surface)?;
+        log::info!("adapter: {}", ctx.summary);
+        let size = window.inner_size();
+        let caps = surface.get_capabilities(&ctx.adapter);
+        let format = egui_wgpu::preferred_framebuffer_format(&caps.formats)
+            .map_err(|e| anyhow!("surface: {e}"))?;
+        let mut config = surface
+            .get_default_config(&ctx.adapter, size.width.max(1), size.height.max(1))
+            .ok_or_else(|| anyhow!("surface: the adapter cannot present to this window"))?;
+        config.format = format;
+        config.usage = wgpu::TextureUsages::RENDER_ATTACHMENT;
+        config.present_mode = wgpu::PresentMode::AutoNoVsync;
+        surface.configure(&ctx.device, &config);
+        let egui = egui::Context::default();
+        let egui_state = egui_winit::State::new(
+            egui.clone(),
+            egui::ViewportId::ROOT,
+            &window,
+            Some(window.scale_factor() as f32),
+            window.theme(),
+            Some(ctx.max_texture_dim() as usize),
+        );
+        let egui_renderer =
+            egui_wgpu::Renderer::new(&ctx.device, format, egui_wgpu::RendererOptions::default());
+        let composer = Composer::new(&ctx, format);
+        let renderers = [Renderer::new(&ctx), Renderer::new(&ctx)];
+        let scene = GpuScene::upload(&ctx, &renderers[0], &start.scene)?;
+        Ok(Gpu {
+            window,
+            instance,
+            surface,
+            config,
+            ctx,
+            egui,
+            egui_state,
+            egui_renderer,
+            composer,
+            renderers,
+            scene,
+            images: None,
+        })
+    }
+
+    fn size(&self) -> (u32, u32) {
+        (self.config.width, self.config.height)
+    }
+
+    fn resize(&mut self, w: u32, h: u32) {
+        if w == 0 || h == 0 {
+            return;
+        }
+        self.config.width = w;
+        self.config.height = h;
+        self.surface.configure(&self.ctx.device, &self.config);
+    }
+
+    /// A lost surface is made again from the window.
+    fn recreate_surface(&mut self) -> Result<()> {
+        self.surface = self.instance.create_surface(self.window.clone())?;
+        self.surface.configure(&self.ctx.device, &self.config);
+        Ok(())
+    }
+
+    fn images(&mut self) -> [wgpu::TextureView; 2] {
+        let size = self.size();
+        if self.images.as_ref().map(|i| i.0) != Some(size) {
+            let make = |label| {
+                self.ctx.device.create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size: wgpu::Extent3d {
+                        width: size.0,
+                        height: size.1,
+                        depth_or_array_layers: 1,
+                    },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format: SCENE_FORMAT,
+                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                        | wgpu::TextureUsages::TEXTURE_BINDING,
+                    view_formats: &[],
+                })
+            };
+            self.images = Some((
+                size,
+                [make("viewer left image"), make("viewer right image")],
+            ));
+        }
+        let imgs = &self.images.as_ref().expect("just made").1;
+        [0, 1].map(|i| imgs[i].create_view(&Default::default()))
+    }
+}
+
+impl State {
+    fn new(start: &Start) -> State {
+        State {
+            scene: start.scene.clone(),
+            configs: start.configs.clone(),
+            compare: start.compare,
+            divider: 0.5,
+            rig: CameraRig::new(start.camera),
+            lights: start.lights.clone(),
+            shadowed: start.shadowed,
+            height_scale: start.height_scale,
+            msaa: start.msaa,
+            debug_view: start.debug_view,
+            show_shadow_maps: false,
+            panel: start.panel,
+            hidden_panel: PanelChoice::Surface,
+            overlay: start.overlay,
+            material: 0,
+            dropped_image: None,
+            message: None,
+            note: None,
+            scene_dirty: false,
+            bare_size: (1920, 1080),
+            want_window_shot: false,
+            want_bare_shot: false,
+        }
+    }
+
+    /// The renderer's settings for half `i` at `size`.
+    pub fn settings(&self, i: usize, size: (u32, u32), timing: bool) -> RenderSettings {
+        let c = &self.configs[i];
+        let mut s = RenderSettings::new(size.0, size.1, c.surface, self.rig.camera());
+        s.surface = c.params;
+        s.lights = self.lights.clone();
+        s.ambient = self.scene.ambient;
+        s.height_scale = self.height_scale;
+        s.msaa = self.msaa;
+        s.shadow = c.shadow.filter(|_| self.shadowed);
+        s.debug_view = self.debug_view;
+        s.timing = timing;
+        s
+    }
+}
+
+impl View {
+    fn new(event_loop: &ActiveEventLoop, mut start: Start) -> Result<View> {
+        let gpu = Gpu::new(event_loop, &start)?;
+        let script = start.script.take();
+        Ok(View {
+            state: State::new(&start),
+            gpu,
+            stats: Stats::default(),
+            job: None,
+            script,
+            frames: 0,
+            last_frame: Instant::now(),
+            keys: MoveKeys::default(),
+            modifiers: ModifiersState::empty(),
+            cursor: None,
+            buttons: [false; 3],
+            dragging_divider: false,
+            visible: true,
+        })
+    }
+
+    /// Handles one event; `Ok(false)` closes the window.
+    fn on_event(&mut self, event_loop: &ActiveEventLoop, event: WindowEvent) -> Result<bool> {
+        let response = self
+            .gpu
+            .egui_state
+            .on_window_event(&self.gpu.window, &event);
+        let ui_has_pointer = self.gpu.egui.egui_wants_pointer_input() || response.consumed;
+        let ui_has_keys = self.gpu.egui.egui_wants_keyboard_input();
+        match event {
+            WindowEvent::CloseRequested => return Ok(false),
+            WindowEvent::Resized(size) => {
+                self.visible = size.width > 0 && size.height > 0;
+                self.gpu.resize(size.width, size.height);
+            }
+            WindowEvent::Occluded(occluded) => self.visible = !occluded,
+            WindowEvent::DroppedFile(path) => self.on_drop(path),
+            WindowEvent::ModifiersChanged(m) => self.modifiers = m.state(),
+            WindowEvent::KeyboardInput { event, .. } if !ui_has_keys => {
+                let down = event.state == ElementState::Pressed;
+                if let PhysicalKey::Code(code) = event.physical_key {
+                    self.on_key(code, down);
+                }
+            }
+            WindowEvent::MouseInput { state, button, .. } => {
+                let i = match button {
+                    MouseButton::Left => 0,
+                    MouseButton::Right => 1,
+                    MouseButton::Middle => 2,
+                    _ => return Ok(true),
+                };
+                let down = state == ElementState::Pressed;
+                if down && ui_has_pointer {
+                    return Ok(true);
+                }
+                self.buttons[i] = down;
+                self.dragging_divider = down && i == 0 && self.near_divider();
+            }
+            WindowEvent::CursorMoved { position, .. } => {
+                let p = (position.x as f32, position.y as f32);
+                if let Some(last) = self.cursor {
+                    self.on_drag(p.0 - last.0, p.1 - last.1, p.0);
+                }
+                self.cursor = Some(p);
+            }
+            WindowEvent::CursorLeft { .. } => self.cursor = None,
+            WindowEvent::MouseWheel { delta, .. } if !ui_has_pointer => {
+                let notches = match delta {
+                    MouseScrollDelta::LineDelta(_, y) => y,
+                    MouseScrollDelta::PixelDelta(p) => p.y as f32 / 40.0,
+                };
+                self.state.rig.zoom(notches);
+            }
+            WindowEvent::RedrawRequested => {
+                if !self.visible {
+                    return Ok(true);
+                }
+                return self.frame(event_loop);
+            }
+            _ => {}
+        }
+        Ok(true)
+    }
+
+    fn near_divider(&self) -> bool {
+        let Some((x, _)) = self.cursor else {
+            return false;
+        };
+        self.state.compare && (x - self.state.divider * self.gpu.size().0 as f32).abs() < 8.0
+    }
+
+    fn on_drag(&mut self, dx: f32, dy: f32, x: f32) {
+        let h = self.gpu.size().1 as f32;
+        if self.dragging_divider {
+            self.state.divider = (x / self.gpu.size().0.max(1) as f32).clamp(0.0, 1.0);
+        } else if self.buttons[0] && self.modifiers.control_key() {
+            let camera = self.state.rig.camera();
+            if let Some(l) = self.state.lights.first_mut() {
+                super::light::drag(l, dx, dy, &camera, h);
+            }
+        } else if self.buttons[1]
+            || self.buttons[2]
+            || (self.buttons[0] && self.modifiers.shift_key())
+        {
+            self.state.rig.pan(dx, dy, h);
+        } else if self.buttons[0] {
+            self.state.rig.turn(dx, dy);
+        }
+    }
+
+    fn on_key(&mut self, code: KeyCode, down: bool) {
+        let k = &mut self.keys;
+        match code {
+            KeyCode::KeyW => k.forward = down,
+            KeyCode::KeyS => k.back = down,
+            KeyCode::KeyA => k.left = down,
+            KeyCode::KeyD => k.right = down,
+            KeyCode::KeyQ => k.down = down,
+            KeyCode::KeyE => k.up = down,
+            KeyCode::KeyR if down => self.state.rig.reset(),
+            KeyCode::KeyF if down => {
+                let mode = match self.state.rig.mode {
+                    RigMode::Orbit => RigMode::Fly,
+                    RigMode::Fly => RigMode::Orbit,
+                };
+                self.state.rig.set_mode(mode);
+            }
+            KeyCode::F12 if down => self.state.want_window_shot = true,
+            KeyCode::Tab if down => {
+                let s = &mut self.state;
+                (s.panel, s.hidden_panel) = match s.panel {
+                    PanelChoice::None => (s.hidden_panel, PanelChoice::None),
+                    open => (PanelChoice::None, open),
+                };
+            }
+            _ => {}
+        }
+    }
+
+    fn on_drop(&mut self, path: PathBuf) {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .unwrap_or_default();
+        match ext.as_str() {
+            "gltf" | "glb" | "toml" => {
+                match crate::args::load_scene(&path.to_string_lossy(), &Default::default()) {
+                    Ok(scene) => self.replace_scene(scene, true),
+                    Err(e) => self.state.message = Some(format!("{}: {e}", path.display())),
+                }
+            }
+            "png" | "jpg" | "jpeg" | "tga" | "exr" => self.state.dropped_image = Some(path),
+            _ => {
+                self.state.message = Some(format!(
+                    "{}: not a .gltf, .glb, .toml or image file",
+                    path.display()
+                ))
+            }
+        }
+    }
+
+    /// Puts `scene` on the GPU; `reframe` also moves the camera to it.
+    fn replace_scene(&mut self, scene: Scene, reframe: bool) {
+        match GpuScene::upload(&self.gpu.ctx, &self.gpu.renderers[0], &scene) {
+            Ok(g) => {
+                self.gpu.scene = g;
+                if reframe {
+                    let (w, h) = self.gpu.size();
+                    self.state.rig =
+                        CameraRig::new(scene.opening_camera(w as f32 / h.max(1) as f32));
+                    self.state.lights = if scene.lights.is_empty() {
+                        vec![Light::default_sun()]
+                    } else {
+                        scene.lights.clone()
+                    };
+                    self.state.material = 0;
+                }
+                self.state.scene = scene;
+                self.state.message = None;
+            }
+            Err(e) => self.state.message = Some(format!("upload: {e}")),
+        }
+    }
+
+    /// Starts baking what a configuration's technique needs, if the scene
+    /// lacks it and no bake is running.
+    fn bake_if_needed(&mut self) {
+        if self.job.is_some() {
+            return;
+        }
+        let halves = if self.state.compare { 2 } else { 1 };
+        for i in 0..halves {
+            let t = self.state.configs[i].surface;
+            if self.gpu.scene.check_needs(t).is_ok() {
+                continue;
+            }
+            let mut scene = self.state.scene.clone();
+            let progress = Arc::new(Mutex::new(0.0f32));
+            let shared = progress.clone();
+            let (tx, rx) = mpsc::channel();
+            std::thread::spawn(move || {
+                let report = |_: &str, done: u64, total: u64| {
+                    *shared.lock().unwrap_or_else(|e| e.into_inner()) =
+                        done as f32 / total.max(1) as f32;
+                };
+                let cache = texmap::bake::at_load::cache_dir();
+                let r =
+                    texmap::bake::at_load::bake_missing(&mut scene, t, cache.as_deref(), &report)
+                        .map(|_| scene)
+                        .map_err(|e| e.to_string());
+                let _ = tx.send(r);
+            });
+            self.job = Some(Job::Bake {
+                what: format!("baking {} maps", t.name()),
+                progress,
+                done: rx,
+            });
+            return;
+        }
+    }
+
+    fn poll_job(&mut self) {
+        let Some(Job::Bake { done, .. }) = &self.job else {
+            return;
+        };
+        match done.try_recv() {
+            Ok(Ok(scene)) => {
+                self.job = None;
+                self.replace_scene(scene, false);
+            }
+            Ok(Err(e)) => {
+                self.job = None;
+                self.state.message = Some(e);
+            }
+            Err(mpsc::TryRecvError::Empty) => {}
+            Err(mpsc::TryRecvError::Disconnected) => {
+                self.job = None;
+                self.state.message = Some("the bake stopped without a result".into());
+            }
+        }
+    }
+
+    /// Draws half `i` into `target`; its GPU time by pass.
+    fn draw_half(
+        &mut self,
+        i: usize,
+        target: &wgpu::TextureView,
+    ) -> Result<Vec<(&'static str, f64)>> {
+        let gpu = &mut self.gpu;
+        let ctx = &gpu.ctx;
+        let mut s = self
+            .state
+            .settings(i, gpu.size(), ctx.features.timestamp_query);
+        if gpu.scene.check_needs(s.technique).is_err() {
+            // Drawn with normal mapping until its bake arrives.
+            s.technique = texmap::surface::SurfaceTechnique::NORMAL;
+        }
+        let r = &mut gpu.renderers[i];
+        r.prepare(ctx, &gpu.scene, &s, SCENE_FORMAT)?;
+        let mut enc = ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("viewer scene"),
+            });
+        let frame = r.encode(ctx, &mut enc, &gpu.scene, &s, target, SCENE_FORMAT)?;
+        ctx.queue.submit([enc.finish()]);
+        let passes = r.pass_times(ctx, &frame)?;
+        if passes.is_empty() && s.timing {
+            // Timestamps only at pass boundaries: the whole frame.
+            if let (Some(total), shadow) = r.frame_times(ctx, &frame)? {
+                let mut v = vec![("main", total - shadow.unwrap_or(0.0))];
+                if let Some(sh) = shadow {
+                    v.insert(0, ("shadow", sh));
+                }
+                return Ok(v);
+            }
+        }
+        Ok(passes)
+    }
+
+    fn frame(&mut self, event_loop: &ActiveEventLoop) -> Result<bool> {
+        let now = Instant::now();
+        let dt = (now - self.last_frame).as_secs_f32().min(0.25);
+        self.last_frame = now;
+        self.state.rig.fly(self.keys, dt);
+        self.poll_job();
+        if self.state.scene_dirty {
+            self.state.scene_dirty = false;
+            self.replace_scene(self.state.scene.clone(), false);
+        }
+        self.bake_if_needed();
+        let size = self.gpu.size();
+        let views = self.gpu.images();
+        let halves = if self.state.compare { 2 } else { 1 };
+        for (i, view) in views.iter().enumerate().take(halves) {
+            match self.draw_half(i, view) {
+                Ok(p) => self.stats.passes[i] = p,
+                Err(e) => {
+                    self.state.message = Some(format!("{}: {e}", self.state.configs[i].label()))
+                }
+            }
+        }
+        self.stats.timestamps = self.gpu.ctx.features.timestamp_query;
+        if let Err(e) = self.gpu.ctx.take_errors() {
+            self.state.message = Some(e.to_string());
+        }
+        if self.state.want_bare_shot {
+            self.state.want_bare_shot = false;
+            self.bare_screenshot();
+        }
+
+        // The UI.
+        let ui_start = Instant::now();
+        let raw = self.gpu.egui_state.take_egui_input(&self.gpu.window);
+        let max_dim = self.gpu.ctx.max_texture_dim();
+        let progress = self.job.as_ref().map(|Job::Bake { what, progress, .. }| {
+            (
+                what.clone(),
+                *progress.lock().unwrap_or_else(|e| e.into_inner()),
+            )
+        });
+        let overlay = self.overlay_lines();
+        let state = &mut self.state;
+        let full = self.gpu.egui.run_ui(raw, |ui| {
+            draw_ui(ui, state, max_dim, progress.as_ref(), &overlay);
+        });
+        self.gpu
+            .egui_state
+            .handle_platform_output(&self.gpu.window, full.platform_output);
+        let jobs = self.gpu.egui.tessellate(full.shapes, full.pixels_per_point);
+        let mut textures = full.textures_delta;
+        for (id, deltas) in textures.set.drain() {
+            for d in &deltas {
+                self.gpu.egui_renderer.update_texture(
+                    &self.gpu.ctx.device,
+                    &self.gpu.ctx.queue,
+                    id,
+                    d,
+                );
+            }
+        }
+        let screen = egui_wgpu::ScreenDescriptor {
+            size_in_pixels: [size.0, size.1],
+            pixels_per_point: full.pixels_per_point,
+        };
+
+        let surface_texture = match self.gpu.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(t)
+            | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
+            wgpu::CurrentSurfaceTexture::Outdated => {
+                let s = self.gpu.window.inner_size();
+                self.gpu.resize(s.width, s.height);
+                return Ok(true);
+            }
+            wgpu::CurrentSurfaceTexture::Lost => {
+                self.gpu.recreate_surface()?;
+                return Ok(true);
+            }
+            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => {
+                return Ok(true)
+            }
+            wgpu::CurrentSurfaceTexture::Validation => {
+                return Err(anyhow!("surface: validation error acquiring the frame"))
+            }
+        };
+        let target = surface_texture.texture.create_view(&Default::default());
+        let script_done = self
+            .script
+            .as_ref()
+            .is_some_and(|s| self.frames + 1 >= s.frames);
+        let capture = (self.state.want_window_shot || script_done)
+            .then(|| script::capture_target(&self.gpu.ctx, self.gpu.config.format, size));
+        let mut enc = self
+            .gpu
+            .ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("viewer window"),
+            });
+        let user = self.gpu.egui_renderer.update_buffers(
+            &self.gpu.ctx.device,
+            &self.gpu.ctx.queue,
+            &mut enc,
+            &jobs,
+            &screen,
+        );
+        let ui_cpu_ms = ui_start.elapsed().as_secs_f64() * 1e3;
+        let mut timer = self
+            .gpu
+            .ctx
+            .features
+            .timestamp_query_inside_encoders
+            .then(|| texmap::gpu::timestamps::GpuTimer::new(&self.gpu.ctx, 2));
+        let inset = if self.state.show_shadow_maps {
+            self.gpu.renderers[0].shadow_maps()
+        } else {
+            None
+        };
+        let input = ComposeInput {
+            left: &views[0],
+            right: self
+                .state
+                .compare
+                .then(|| (&views[1], self.state.divider * size.0 as f32)),
+            inset,
+            size,
+        };
+        let capture_view = capture.as_ref().map(|t| t.create_view(&Default::default()));
+        for (k, t) in std::iter::once(&target)
+            .chain(capture_view.as_ref())
+            .enumerate()
+        {
+            let timed = k == 0;
+            if timed {
+                timer.as_mut().map(|t| t.mark(&mut enc));
+            }
+            self.gpu.composer.draw(&self.gpu.ctx, &mut enc, t, &input);
+            if timed {
+                timer.as_mut().map(|t| t.mark(&mut enc));
+            }
+            let mut pass = enc
+                .begin_render_pass(&wgpu::RenderPassDescriptor {
+                    label: Some("viewer ui pass"),
+                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                        view: t,
+                        depth_slice: None,
+                        resolve_target: None,
+                        ops: wgpu::Operations {
+                            load: wgpu::LoadOp::Load,
+                            store: wgpu::StoreOp::Store,
+                        },
+                    })],
+                    depth_stencil_attachment: None,
+                    timestamp_writes: None,
+                    occlusion_query_set: None,
+                    multiview_mask: None,
+                })
+                .forget_lifetime();
+            self.gpu.egui_renderer.render(&mut pass, &jobs, &screen);
+            drop(pass);
+            if timed {
+                timer.as_mut().map(|t| t.mark(&mut enc));
+            }
+        }
+        if let Some(t) = &timer {
+            t.resolve(&mut enc);
+        }
+        self.gpu
+            .ctx
+            .queue
+            .submit(user.into_iter().chain(std::iter::once(enc.finish())));
+        for id in textures.free.drain() {
+            self.gpu.egui_renderer.free_texture(&id);
+        }
+        self.gpu.window.pre_present_notify();
+        self.gpu.ctx.queue.present(surface_texture);
+        Stats::push(&mut self.stats.ui_ms, ui_cpu_ms);
+        if let Some(t) = &timer {
+            if let Ok(&[compose, ui]) = t.read_intervals_ms(&self.gpu.ctx).as_deref() {
+                Stats::push(&mut self.stats.compose_gpu_ms, compose);
+                Stats::push(&mut self.stats.ui_gpu_ms, ui);
+            }
+        }
+        Stats::push(&mut self.stats.frame_ms, now.elapsed().as_secs_f64() * 1e3);
+        self.frames += 1;
+
+        if let Some(t) = capture {
+            self.state.want_window_shot = false;
+            let img = script::read_capture(&self.gpu.ctx, &t)?;
+            let path = match &self.script {
+                Some(s) if script_done => s.path.clone(),
+                _ => script::default_path("window"),
+            };
+            match crate::args::save_png(&path, &img) {
+                Ok(()) => {
+                    eprintln!("wrote {}", path.display());
+                    self.state.note = Some(format!("wrote {}", path.display()));
+                }
+                Err(e) if script_done => return Err(e),
+                Err(e) => self.state.message = Some(e.to_string()),
+            }
+        }
+        if script_done {
+            self.report_script();
+            if let Some(m) = &self.state.message {
+                return Err(anyhow!("{m}"));
+            }
+            event_loop.exit();
+            return Ok(false);
+        }
+        Ok(true)
+    }
+
+    /// Renders half 0 at the bare-screenshot size, without UI, and saves it.
+    fn bare_screenshot(&mut self) {
+        let gpu = &mut self.gpu;
+        let s = self.state.settings(0, self.state.bare_size, false);
+        let path = script::default_path("view");
+        let r = gpu.renderers[0]
+            .render(&gpu.ctx, &gpu.scene, &s)
+            .map_err(anyhow::Error::from)
+            .and_then(|out| crate::args::save_png(&path, &out.color));
+        match r {
+            Ok(()) => self.state.note = Some(format!("wrote {}", path.display())),
+            Err(e) => self.state.message = Some(format!("screenshot: {e}")),
+        }
+    }
+
+    /// The overlay's lines: frame time, UI time, GPU time per pass.
+    fn overlay_lines(&self) -> Vec<String> {
+        let s = &self.stats;
+        let frame = script::median(&s.frame_ms);
+        let mut lines = vec![format!(
+            "frame {frame:.1} ms ({:.1} fps)",
+            1e3 / frame.max(1e-3)
+        )];
+        let mut ui = format!("UI: CPU {:.1} ms", script::median(&s.ui_ms));
+        if !s.ui_gpu_ms.is_empty() {
+            ui += &format!(
+                ", GPU {:.2} ms (+ composite {:.2} ms)",
+                script::median(&s.ui_gpu_ms),
+                script::median(&s.compose_gpu_ms)
+            );
+        }
+        lines.push(ui);
+        let halves = if self.state.compare { 2 } else { 1 };
+        for i in 0..halves {
+            let label = self.state.configs[i].label();
+            if !s.timestamps {
+                lines.push(format!(
+                    "{label}: no GPU timestamps on this adapter (frame time only)"
+                ));
+                continue;
+            }
+            let passes: Vec<String> = s.passes[i]
+                .iter()
+                .map(|(p, ms)| format!("{p} {ms:.2}"))
+                .collect();
+            let total: f64 = s.passes[i].iter().map(|p| p.1).sum();
+            lines.push(format!(
+                "{label}: GPU {total:.2} ms ({})",
+                passes.join(", ")
+            ));
+        }
+        lines
+    }
+
+    /// A scripted run's summary on stderr.
+    fn report_script(&self) {
+        let s = &self.stats;
+        eprintln!(
+            "view: {} frames, median frame {:.1} ms; UI CPU {:.2} ms, GPU {:.2} ms; composite GPU {:.2} ms",
+            self.frames,
+            script::median(&s.frame_ms),
+            script::median(&s.ui_ms),
+            script::median(&s.ui_gpu_ms),
+            script::median(&s.compose_gpu_ms)
+        );
+    }
+}
+
+/// The whole UI for one frame.
+fn draw_ui(
+    ui: &mut egui::Ui,
+    state: &mut State,
+    max_dim: u32,
+    progress: Option<&(String, f32)>,
+    overlay: &[String],
+) {
+    let ctx = ui.ctx().clone();
+    if state.panel != PanelChoice::None {
+        egui::Panel::left("texmap panel")
+            .resizable(false)
+            .default_size(260.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| side_panel(ui, state, max_dim));
+            });
+    }
+    if state.overlay {
+        egui::Area::new(egui::Id::unique("texmap overlay"))
+            .anchor(egui::Align2::RIGHT_TOP, egui::vec2(-8.0, 8.0))
+            .show(&ctx, |ui| {
+                egui::Frame::popup(ui.style()).show(ui, |ui| {
+                    for l in overlay {
+                        ui.add(
+                            egui::Label::new(egui::RichText::new(l).monospace())
+                                .wrap_mode(egui::TextWrapMode::Extend),
+                        );
+                    }
+                    if let Some((what, p)) = progress {
+                        ui.add(egui::ProgressBar::new(*p).text(what.as_str()));
+                    }
+                    if let Some(m) = &state.message {
+                        ui.colored_label(egui::Color32::LIGHT_RED, m);
+                    }
+                    if let Some(n) = &state.note {
+                        ui.label(n);
+                    }
+                });
+            });
+    }
+    if let Some(path) = state.dropped_image.clone() {
+        dropped_image_dialog(&ctx, state, &path);
+    }
+}
+
+fn side_panel(ui: &mut egui::Ui, state: &mut State, max_dim: u32) {
+    ui.horizontal(|ui| {
+        ui.selectable_value(&mut state.panel, PanelChoice::Surface, "Surface");
+        ui.selectable_value(&mut state.panel, PanelChoice::Shadow, "Shadow");
+        if ui.button("Hide (Tab)").clicked() {
+            state.hidden_panel = state.panel;
+            state.panel = PanelChoice::None;
+        }
+    });
+    ui.separator();
+    ui.checkbox(&mut state.compare, "Compare (split screen)");
+    let halves = if state.compare { 2 } else { 1 };
+    let directional = matches!(state.lights.first(), Some(Light::Directional { .. }));
+    let mut error = None;
+    for i in 0..halves {
+        let id = if i == 0 { "left" } else { "right" };
+        if state.compare {
+            ui.strong(if i == 0 { "Left" } else { "Right" });
+        }
+        match state.panel {
+            PanelChoice::Surface => {
+                panels::surface_panel(ui, id, &mut state.configs[i]);
+            }
+            PanelChoice::Shadow => {
+                panels::shadow_panel(
+                    ui,
+                    id,
+                    &mut state.configs[i],
+                    max_dim,
+                    directional,
+                    &mut error,
+                );
+            }
+            PanelChoice::None => {}
+        }
+        ui.separator();
+    }
+    if let Some(e) = error {
+        state.message = Some(e);
+    }
+    light_controls(ui, state);
+    ui.separator();
+    egui::ComboBox::from_label("debug view")
+        .selected_text(state.debug_view.name())
+        .show_ui(ui, |ui| {
+            for v in DebugView::ALL {
+                ui.selectable_value(&mut state.debug_view, v, v.name())
+                    .on_hover_text(v.doc());
+            }
+        });
+    ui.checkbox(&mut state.show_shadow_maps, "show shadow maps");
+    ui.checkbox(&mut state.overlay, "timings overlay");
+    ui.separator();
+    ui.label("Drag turns, shift- or right-drag pans, the wheel zooms; F flies (WASD, Q/E), R resets the view; ctrl-drag moves the light; Tab hides the panel; drop a glTF, scene file or image on the window.");
+    if ui.button("Screenshot window (F12)").clicked() {
+        state.want_window_shot = true;
+    }
+    ui.horizontal(|ui| {
+        ui.add(egui::DragValue::new(&mut state.bare_size.0).range(16..=max_dim));
+        ui.label("×");
+        ui.add(egui::DragValue::new(&mut state.bare_size.1).range(16..=max_dim));
+        if ui.button("Save 3D view").clicked() {
+            state.want_bare_shot = true;
+        }
+    });
+}
+
+fn light_controls(ui: &mut egui::Ui, state: &mut State) {
+    let Some(light) = state.lights.first_mut() else {
+        return;
+    };
+    match light {
+        Light::Directional { direction, .. } => {
+            let (mut e, mut a) = super::light::sun_angles(*direction);
+            let (lo, hi) = super::light::ELEVATION_RANGE;
+            let changed = ui
+                .add(egui::Slider::new(&mut e, lo..=hi).text("sun elevation °"))
+                .changed()
+                | ui.add(egui::Slider::new(&mut a, 0.0..=360.0).text("sun azimuth °"))
+                    .changed();
+            if changed {
+                super::light::set_sun_angles(light, e, a);
+            }
+        }
+        Light::Point { position, .. } | Light::Spot { position, .. } => {
+            ui.label("light position");
+            ui.horizontal(|ui| {
+                for c in 0..3 {
+                    ui.add(egui::DragValue::new(&mut position[c]).speed(0.05));
+                }
+            });
+        }
+    }
+}
+
+fn dropped_image_dialog(ctx: &egui::Context, state: &mut State, path: &std::path::Path) {
+    use texmap::scene::{HeightConvention, TextureOverrides};
+    let mut choice = None;
+    egui::Window::new("Dropped image")
+        .collapsible(false)
+        .show(ctx, |ui| {
+            ui.label(path.display().to_string());
+            let names: Vec<String> = state
+                .scene
+                .materials
+                .iter()
+                .map(|m| m.name.clone())
+                .collect();
+            egui::ComboBox::from_label("material")
+                .selected_text(names.get(state.material).cloned().unwrap_or_default())
+                .show_ui(ui, |ui| {
+                    for (i, n) in names.iter().enumerate() {
+                        ui.selectable_value(&mut state.material, i, n);
+                    }
+                });
+            ui.label("It is a:");
+            for (label, kind) in [
+                ("height map (white = high)", 0),
+                ("depth map (white = deep)", 1),
+                ("normal map", 2),
+                ("base colour", 3),
+            ] {
+                if ui.button(label).clicked() {
+                    choice = Some(kind);
+                }
+            }
+            if ui.button("Cancel").clicked() {
+                choice = Some(-1);
+            }
+        });
+    let Some(kind) = choice else {
+        return;
+    };
+    state.dropped_image = None;
+    let convention = if kind == 1 {
+        HeightConvention::Depth
+    } else {
+        HeightConvention::Height
+    };
+    let p = Some(path);
+    let loaded = match kind {
+        0 | 1 => TextureOverrides::load(None, None, p, convention, None),
+        2 => TextureOverrides::load(None, p, None, convention, None),
+        3 => TextureOverrides::load(p, None, None, convention, None),
+        _ => return,
+    };
+    match loaded {
+        Ok(o) => {
+            state.scene.apply_overrides_to(&o, state.material);
+            let Some(m) = state.scene.materials.get_mut(state.material) else {
+                return;
+            };
+            // Maps baked from the old heights no longer hold.
+            if kind <= 1 {
+                m.baked.clear();
+            }
+            state.note = Some(format!("{} on {}", path.display(), m.name));
+            state.scene_dirty = true;
+        }
+        Err(e) => state.message = Some(e.to_string()),
+    }
+}

@@ -1,0 +1,377 @@
+//! The side panels, generated from the technique descriptors: a technique
+//! added to `texmap::surface` or `texmap::shadow::descriptor` appears here,
+//! with its parameters, without viewer code.
+
+use texmap::shadow::descriptor::{self as sd, ShadowParam, ShadowPart};
+use texmap::shadow::{ShadowSettings, ShadowTechnique};
+use texmap::surface::{Param, ParamKind, ParamValue, Preset, SurfaceParams, SurfaceTechnique};
+
+/// One technique configuration: what one half of the split screen draws.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Config {
+    pub surface: SurfaceTechnique,
+    pub preset: Option<Preset>,
+    pub params: SurfaceParams,
+    pub shadow: Option<ShadowSettings>,
+}
+
+impl Config {
+    /// `surface[@preset] / shadow`, as `bench --compare` writes it.
+    pub fn label(&self) -> String {
+        let preset = self
+            .preset
+            .map(|p| format!("@{}", p.name()))
+            .unwrap_or_default();
+        let shadow = self
+            .shadow
+            .map(|s| s.technique.name())
+            .unwrap_or_else(|| "none".into());
+        format!("{}{preset} / {shadow}", self.surface.name())
+    }
+}
+
+/// The control a shadow parameter gets, read from its descriptor's kind and
+/// range text.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Control {
+    Check,
+    /// One of these values.
+    Choice(Vec<String>),
+    /// A whole number in [min, max].
+    Whole(u32, u32),
+    /// A power of two from `min` to the device's limit.
+    PowerOfTwo(u32),
+    /// A number in [min, max].
+    Number(f32, f32),
+}
+
+impl Control {
+    /// `u32` with "1, 3, 5, 7" is a choice, with "1 to 8" a slider, with
+    /// "16 to the device's texture limit" powers of two; `f32` with
+    /// "[0, 0.5]" or "[0, 1)" a slider (an open end stops short of it);
+    /// `name` with "auto, f32, f16" a choice of its plain words.
+    pub fn of(p: &ShadowParam) -> Control {
+        let words: Vec<&str> = p.range.split(',').map(str::trim).collect();
+        match p.kind {
+            "bool" => Control::Check,
+            "u32" => {
+                if let Some((lo, hi)) = p.range.split_once(" to ") {
+                    let lo = lo.trim().parse().unwrap_or(1);
+                    match hi.trim().parse() {
+                        Ok(hi) => Control::Whole(lo, hi),
+                        Err(_) => Control::PowerOfTwo(lo),
+                    }
+                } else {
+                    Control::Choice(words.iter().map(|w| w.to_string()).collect())
+                }
+            }
+            "f32" => {
+                let inner = p.range.trim_matches(|c| "[]()".contains(c));
+                let (lo, hi) = inner.split_once(',').unwrap_or(("0", "1"));
+                let lo: f32 = lo.trim().parse().unwrap_or(0.0);
+                let mut hi: f32 = hi.trim().parse().unwrap_or(1.0);
+                if p.range.ends_with(')') {
+                    hi -= (hi - lo) * 1e-3;
+                }
+                Control::Number(lo, hi)
+            }
+            _ => Control::Choice(
+                words
+                    .iter()
+                    .filter(|w| {
+                        w.chars()
+                            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit())
+                    })
+                    .map(|w| w.to_string())
+                    .collect(),
+            ),
+        }
+    }
+}
+
+/// The surface panel: technique, preset and the technique's parameters.
+/// Returns whether anything changed.
+pub fn surface_panel(ui: &mut egui::Ui, id: &str, c: &mut Config) -> bool {
+    let before = c.clone();
+    egui::ComboBox::from_id_salt(format!("{id} surface"))
+        .selected_text(c.surface.name())
+        .show_ui(ui, |ui| {
+            for &t in SurfaceTechnique::ALL {
+                ui.selectable_value(&mut c.surface, t, t.name())
+                    .on_hover_text(format!("{} ({})", t.description(), t.citation()));
+            }
+        });
+    ui.label(egui::RichText::new(c.surface.description()).small());
+    ui.label(egui::RichText::new(c.surface.citation()).small().italics());
+    if c.surface.takes_presets() {
+        let mut preset = c.preset;
+        egui::ComboBox::from_id_salt(format!("{id} preset"))
+            .selected_text(preset.map(|p| p.name()).unwrap_or("defaults"))
+            .show_ui(ui, |ui| {
+                ui.selectable_value(&mut preset, None, "defaults");
+                for &p in Preset::ALL {
+                    ui.selectable_value(&mut preset, Some(p), p.name());
+                }
+            });
+        if preset != c.preset {
+            c.preset = preset;
+            c.params = preset.map(|p| p.params()).unwrap_or_default();
+        }
+    }
+    for &p in c.surface.params() {
+        surface_param(ui, p, &mut c.params);
+    }
+    *c != before
+}
+
+fn surface_param(ui: &mut egui::Ui, p: &'static Param, params: &mut SurfaceParams) {
+    let value = (p.get)(params);
+    let new = match (p.kind, value) {
+        (ParamKind::Bool, ParamValue::Bool(mut b)) => {
+            ui.checkbox(&mut b, p.name).on_hover_text(p.doc);
+            ParamValue::Bool(b)
+        }
+        (ParamKind::U32 { min, max }, ParamValue::U32(mut v)) => {
+            ui.add(egui::Slider::new(&mut v, min..=max.min(256)).text(p.name))
+                .on_hover_text(p.doc);
+            ParamValue::U32(v)
+        }
+        (ParamKind::F32 { min, max }, ParamValue::F32(mut v)) => {
+            ui.add(
+                egui::Slider::new(&mut v, min.max(1e-4)..=max)
+                    .logarithmic(true)
+                    .text(p.name),
+            )
+            .on_hover_text(p.doc);
+            ParamValue::F32(v)
+        }
+        _ => value,
+    };
+    if new != value && p.check(new).is_ok() {
+        (p.set)(params, new);
+    }
+}
+
+/// The names of the shadow parts of one kind, from the descriptors.
+fn parts(kind: fn(&ShadowPart) -> bool) -> Vec<&'static str> {
+    sd::PARTS
+        .iter()
+        .filter(|d| kind(&d.part))
+        .map(|d| d.about.name)
+        .collect()
+}
+
+/// The shadow panel: filter, splits and warp (composed into a technique
+/// name the command line takes), then the technique's parameters. Returns
+/// whether anything changed; `error` gets the last refused value's reason.
+pub fn shadow_panel(
+    ui: &mut egui::Ui,
+    id: &str,
+    c: &mut Config,
+    max_dim: u32,
+    directional: bool,
+    error: &mut Option<String>,
+) -> bool {
+    let before = c.shadow;
+    let current = c.shadow.map(|s| s.technique);
+    let filter_of = |t: &ShadowTechnique| sd::filter_descriptor(t.filter).about.name;
+    let mut filter = current.as_ref().map(filter_of).unwrap_or("none");
+    let mut split = current.is_some_and(|t| t.splits.is_some());
+    let mut warp = current
+        .and_then(|t| {
+            sd::parts_of(&t)
+                .into_iter()
+                .find(|d| matches!(d.part, ShadowPart::Warp(_)))
+        })
+        .map(|d| d.about.name)
+        .unwrap_or("none");
+    egui::ComboBox::from_id_salt(format!("{id} filter"))
+        .selected_text(filter)
+        .show_ui(ui, |ui| {
+            ui.selectable_value(&mut filter, "none", "none");
+            for name in parts(|p| matches!(p, ShadowPart::Filter(_))) {
+                ui.selectable_value(&mut filter, name, name);
+            }
+        });
+    if filter != "none" {
+        for name in parts(|p| matches!(p, ShadowPart::Splits)) {
+            ui.add_enabled(directional, egui::Checkbox::new(&mut split, name))
+                .on_disabled_hover_text("splits follow a directional light");
+        }
+        egui::ComboBox::from_id_salt(format!("{id} warp"))
+            .selected_text(format!("warp: {warp}"))
+            .show_ui(ui, |ui| {
+                ui.selectable_value(&mut warp, "none", "none");
+                for name in parts(|p| matches!(p, ShadowPart::Warp(_))) {
+                    let needs_sun = sd::PARTS
+                        .iter()
+                        .any(|d| d.about.name == name && d.needs_directional_light);
+                    ui.add_enabled_ui(directional || !needs_sun, |ui| {
+                        ui.selectable_value(&mut warp, name, name);
+                    });
+                }
+            });
+    }
+    let name = compose_name(filter, split, warp);
+    let wanted = ShadowTechnique::parse(&name).ok().flatten();
+    if wanted != current {
+        c.shadow = wanted.map(|t| {
+            let mut s = ShadowSettings::new(t);
+            if let Some(old) = c.shadow {
+                s.resolution = old.resolution;
+            }
+            s
+        });
+    }
+    if let Some(s) = &mut c.shadow {
+        let t = s.technique;
+        for d in sd::parts_of(&t) {
+            ui.label(
+                egui::RichText::new(format!("{}: {}", d.about.name, d.about.citation))
+                    .small()
+                    .italics(),
+            );
+        }
+        for p in s.params() {
+            if let Err(e) = shadow_param(ui, id, p, s, max_dim) {
+                *error = Some(e);
+            }
+        }
+    }
+    c.shadow != before
+}
+
+/// `[pssm+][warp+]filter`, the form `ShadowTechnique::parse` reads.
+pub fn compose_name(filter: &str, split: bool, warp: &str) -> String {
+    if filter == "none" {
+        return "none".into();
+    }
+    let mut parts = Vec::new();
+    if split {
+        parts.push("pssm");
+    }
+    if warp != "none" {
+        parts.push(warp);
+    }
+    parts.push(filter);
+    parts.join("+")
+}
+
+fn shadow_param(
+    ui: &mut egui::Ui,
+    id: &str,
+    p: &'static ShadowParam,
+    s: &mut ShadowSettings,
+    max_dim: u32,
+) -> Result<(), String> {
+    let Some(value) = s.param_value(p) else {
+        return Ok(());
+    };
+    let mut text = value.clone();
+    match Control::of(p) {
+        Control::Check => {
+            let mut b = value == "true";
+            ui.checkbox(&mut b, p.flag).on_hover_text(p.doc);
+            text = b.to_string();
+        }
+        Control::Choice(options) => {
+            egui::ComboBox::from_id_salt(format!("{id} {}", p.flag))
+                .selected_text(format!("{}: {value}", p.flag))
+                .show_ui(ui, |ui| {
+                    for o in options {
+                        ui.selectable_value(&mut text, o.clone(), o);
+                    }
+                })
+                .response
+                .on_hover_text(p.doc);
+        }
+        Control::Whole(lo, hi) => {
+            let mut v: u32 = value.parse().unwrap_or(lo);
+            ui.add(egui::Slider::new(&mut v, lo..=hi).text(p.flag))
+                .on_hover_text(p.doc);
+            text = v.to_string();
+        }
+        Control::PowerOfTwo(lo) => {
+            let mut v: u32 = value.parse().unwrap_or(lo);
+            egui::ComboBox::from_id_salt(format!("{id} {}", p.flag))
+                .selected_text(format!("{}: {v}", p.flag))
+                .show_ui(ui, |ui| {
+                    let mut size = lo.next_power_of_two().max(256);
+                    while size <= max_dim.min(8192) {
+                        ui.selectable_value(&mut v, size, size.to_string());
+                        size *= 2;
+                    }
+                })
+                .response
+                .on_hover_text(p.doc);
+            text = v.to_string();
+        }
+        Control::Number(lo, hi) => {
+            let mut v: f32 = value.parse().unwrap_or(lo);
+            ui.add(egui::Slider::new(&mut v, lo..=hi).text(p.flag))
+                .on_hover_text(p.doc);
+            text = v.to_string();
+        }
+    }
+    if text != value {
+        s.set_param(p, &text, max_dim).map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every shadow parameter of every part gets a control that can show
+    /// its default, and every composed name parses.
+    #[test]
+    fn every_shadow_parameter_gets_a_control_holding_its_default() {
+        for d in sd::PARTS {
+            for p in d.params {
+                match Control::of(p) {
+                    Control::Check => assert!(["true", "false"].contains(&p.default)),
+                    Control::Choice(o) => {
+                        let plain = p.default.split(':').next().unwrap();
+                        assert!(o.iter().any(|v| v == plain), "--{}: {o:?}", p.flag)
+                    }
+                    Control::Whole(lo, hi) => {
+                        let v: u32 = p.default.parse().unwrap();
+                        assert!(lo <= v && v <= hi, "--{}", p.flag);
+                    }
+                    Control::PowerOfTwo(lo) => assert!(p.default.parse::<u32>().unwrap() >= lo),
+                    Control::Number(lo, hi) => {
+                        let v: f32 = p.default.parse().unwrap();
+                        assert!(lo <= v && v <= hi, "--{}: {v} not in {lo}..{hi}", p.flag);
+                    }
+                }
+            }
+        }
+        for filter in parts(|p| matches!(p, ShadowPart::Filter(_))) {
+            for split in [false, true] {
+                for warp in ["none", "lispsm", "psm"] {
+                    let name = compose_name(filter, split, warp);
+                    assert!(ShadowTechnique::parse(&name).unwrap().is_some(), "{name}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn ranges_read_as_the_controls_they_describe() {
+        assert_eq!(
+            Control::of(&sd::PCF_KERNEL),
+            Control::Choice(vec!["1".into(), "3".into(), "5".into(), "7".into()])
+        );
+        assert_eq!(Control::of(&sd::SPLITS), Control::Whole(1, 8));
+        assert_eq!(Control::of(&sd::SHADOW_RES), Control::PowerOfTwo(16));
+        assert_eq!(Control::of(&sd::SPLIT_BLEND), Control::Number(0.0, 0.5));
+        assert!(
+            matches!(Control::of(&sd::BLEED), Control::Number(lo, hi) if lo == 0.0 && hi < 1.0)
+        );
+        assert_eq!(
+            Control::of(&sd::SPLIT_SCHEME),
+            Control::Choice(vec!["uniform".into(), "log".into(), "practical".into()])
+        );
+    }
+}

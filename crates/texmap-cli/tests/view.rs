@@ -1,0 +1,265 @@
+//! `texmap view` in a virtual X server (`xvfb-run`): scripted runs save a
+//! screenshot of what a user sees, which is compared with `render`'s image
+//! of the same settings. Without `xvfb-run` the window tests print one
+//! "skipped" line, or fail where `CI` or `TEXMAP_REQUIRE_GPU=1` is set
+//! (`.ci/run` installs it). Without a display the viewer exits with 2.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use texmap::scene::RgbaImage;
+
+const BIN: &str = env!("CARGO_BIN_EXE_texmap");
+
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(tag: &str) -> TempDir {
+        let d = std::env::temp_dir().join(format!("texmap-view-test-{}-{tag}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        TempDir(d)
+    }
+    fn path(&self, name: &str) -> PathBuf {
+        self.0.join(name)
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn xdg_runtime_dir() -> PathBuf {
+    let d = std::env::temp_dir().join("texmap-view-test-xdg");
+    std::fs::create_dir_all(&d).unwrap();
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let _ = std::fs::set_permissions(&d, std::fs::Permissions::from_mode(0o700));
+    }
+    d
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+fn run(mut cmd: Command) -> Output {
+    cmd.env("XDG_RUNTIME_DIR", xdg_runtime_dir())
+        .env_remove("RUST_LOG")
+        .output()
+        .expect("run")
+}
+
+/// `texmap args…` in a virtual X server; panics on a non-zero exit.
+fn in_xvfb(args: &[&str]) -> Output {
+    let mut cmd = Command::new("xvfb-run");
+    cmd.args(["-a", "-s", "-screen 0 1024x768x24", BIN])
+        .args(args);
+    let out = run(cmd);
+    assert!(
+        out.status.success(),
+        "texmap {}: {:?}\n{}",
+        args.join(" "),
+        out.status,
+        text(&out.stderr)
+    );
+    out
+}
+
+fn texmap(args: &[&str]) -> Output {
+    let mut cmd = Command::new(BIN);
+    cmd.args(args);
+    let out = run(cmd);
+    assert!(
+        out.status.success(),
+        "texmap {}: {}",
+        args.join(" "),
+        text(&out.stderr)
+    );
+    out
+}
+
+fn load(p: &Path) -> RgbaImage {
+    texmap::image_io::load_rgba(p).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn crop(img: &RgbaImage, x: u32, y: u32, w: u32, h: u32) -> RgbaImage {
+    image::imageops::crop_imm(img, x, y, w, h).to_image()
+}
+
+fn flip(a: &RgbaImage, b: &RgbaImage) -> f32 {
+    texmap::reference::flip(a, b).unwrap().mean
+}
+
+/// Mean absolute difference of the RGB channels, 0–255.
+fn mean_abs_diff(a: &RgbaImage, b: &RgbaImage) -> f64 {
+    assert_eq!(a.dimensions(), b.dimensions());
+    let sum: u64 = a
+        .pixels()
+        .zip(b.pixels())
+        .map(|(p, q)| (0..3).map(|c| p[c].abs_diff(q[c]) as u64).sum::<u64>())
+        .sum();
+    sum as f64 / (a.width() * a.height() * 3) as f64
+}
+
+/// Whether the window tests can run: `xvfb-run` is installed and an
+/// adapter opens (else one "skipped" line, or a failure in CI).
+fn have_window(what: &str) -> bool {
+    let xvfb = Command::new("xvfb-run").arg("--help").output().is_ok();
+    if !xvfb {
+        texmap::gpu::require::no_adapter(what, "xvfb-run is not installed");
+        return false;
+    }
+    let info = run({
+        let mut c = Command::new(BIN);
+        c.arg("info");
+        c
+    });
+    if info.status.code() == Some(2) {
+        texmap::gpu::require::no_adapter(what, "texmap info exits with 2");
+        return false;
+    }
+    true
+}
+
+const W: u32 = 320;
+const H: u32 = 240;
+
+#[test]
+fn view_without_a_display_exits_2_with_one_line() {
+    let d = TempDir::new("nodisplay");
+    let shot = d.path("shot.png");
+    let mut cmd = Command::new(BIN);
+    cmd.args(["view", "--scene", "wall", "--screenshot"])
+        .arg(&shot)
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY");
+    let out = run(cmd);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
+    let err = text(&out.stderr);
+    let lines: Vec<&str> = err
+        .lines()
+        .filter(|l| !l.contains("XDG_RUNTIME_DIR") && !l.starts_with("MESA"))
+        .collect();
+    assert_eq!(lines.len(), 1, "{err}");
+    assert!(lines[0].starts_with("error: no display"), "{err}");
+    assert!(
+        lines[0].contains("render") && lines[0].contains("gallery"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"));
+    assert!(!shot.exists());
+}
+
+/// The 3D view matches `render`'s image (FLIP ≤ 0.05); each panel shows up
+/// over its region; the split screen draws each technique on its side.
+#[test]
+fn view_screenshots_match_render_and_show_the_ui() {
+    if !have_window("view_screenshots_match_render_and_show_the_ui") {
+        return;
+    }
+    let d = TempDir::new("shots");
+    let size = format!("{W}x{H}");
+    let common = |surface: &str| -> Vec<String> {
+        [
+            "--scene",
+            "shapes",
+            "--size",
+            &size,
+            "--surface",
+            surface,
+            "--shadow",
+            "pcf",
+            "--shadow-res",
+            "1024",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
+    };
+    let render = |surface: &str, name: &str| -> RgbaImage {
+        let out = d.path(name);
+        let mut a = vec!["render".to_string()];
+        a.extend(common(surface));
+        a.extend(["--msaa", "1", "--out"].map(String::from));
+        a.push(out.to_string_lossy().into());
+        texmap(&a.iter().map(String::as_str).collect::<Vec<_>>());
+        load(&out)
+    };
+    let view = |surface: &str, extra: &[&str], name: &str| -> RgbaImage {
+        let out = d.path(name);
+        let mut a = vec!["view".to_string()];
+        a.extend(common(surface));
+        a.extend(extra.iter().map(|s| s.to_string()));
+        a.extend(["--frames", "3", "--screenshot"].map(String::from));
+        a.push(out.to_string_lossy().into());
+        let o = in_xvfb(&a.iter().map(String::as_str).collect::<Vec<_>>());
+        assert!(
+            text(&o.stderr).contains("view: 3 frames"),
+            "{}",
+            text(&o.stderr)
+        );
+        let img = load(&out);
+        assert_eq!(img.dimensions(), (W, H), "the window's size");
+        img
+    };
+
+    let pom = render("pom", "render-pom.png");
+    let flat = render("flat", "render-flat.png");
+    assert!(
+        mean_abs_diff(&pom, &flat) > 1.0,
+        "pom and flat must differ on shapes"
+    );
+
+    // The bare 3D view is render's image.
+    let bare = view("pom", &["--panel", "none", "--no-overlay"], "bare.png");
+    let f = flip(&bare, &pom);
+    assert!(f <= 0.05, "bare view against render: FLIP {f:.4}");
+
+    // Panels: their region differs from the bare view; the rest of the
+    // 3D view (right of the panel, below the overlay) is still render's.
+    let surface = view("pom", &["--panel", "surface"], "surface.png");
+    let shadow = view("pom", &["--panel", "shadow"], "shadow.png");
+    let panel = |img: &RgbaImage| crop(img, 0, 0, 200, H);
+    for (name, img) in [("surface", &surface), ("shadow", &shadow)] {
+        let d = mean_abs_diff(&panel(img), &panel(&bare));
+        assert!(d > 8.0, "{name} panel not drawn: {d:.2}");
+        let rest = |i: &RgbaImage| crop(i, 280, 80, W - 280, H - 80);
+        let f = flip(&rest(img), &rest(&pom));
+        assert!(f <= 0.05, "{name}: 3D view beside the panel: FLIP {f:.4}");
+    }
+    assert!(
+        mean_abs_diff(&panel(&surface), &panel(&shadow)) > 2.0,
+        "the surface and shadow panels look the same"
+    );
+    let overlay = mean_abs_diff(
+        &crop(&surface, W - 100, 0, 100, 30),
+        &crop(&pom, W - 100, 0, 100, 30),
+    );
+    assert!(overlay > 8.0, "no timings overlay: {overlay:.2}");
+
+    // Split screen: pom on the left, flat on the right, a divider between.
+    let split = view(
+        "pom",
+        &["--panel", "none", "--no-overlay", "--compare", "pom,flat"],
+        "compare.png",
+    );
+    let half = W / 2;
+    let left = |i: &RgbaImage| crop(i, 0, 0, half - 4, H);
+    let right = |i: &RgbaImage| crop(i, half + 4, 0, W - half - 4, H);
+    let (fl, fr) = (
+        flip(&left(&split), &left(&pom)),
+        flip(&right(&split), &right(&flat)),
+    );
+    assert!(
+        fl <= 0.05 && fr <= 0.05,
+        "compare halves against render: {fl:.4}, {fr:.4}"
+    );
+    let differ = mean_abs_diff(&right(&split), &right(&pom));
+    assert!(
+        differ > 1.0,
+        "the right half shows pom, not flat: {differ:.2}"
+    );
+}
