@@ -381,3 +381,71 @@ fn debug_views_draw_what_they_name() {
     seen.dedup();
     assert!(seen.len() >= 2, "split colours: {seen:?}");
 }
+
+/// Shader hot reload: shaders read from a copy of the source tree draw as
+/// the built-in ones; a compile error is reported and the last good
+/// shaders keep drawing; a good edit takes effect.
+#[test]
+fn shaders_reload_from_a_directory_and_survive_errors() {
+    let Some((ctx, _guard)) = common::gpu() else {
+        return;
+    };
+    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let dir = std::env::temp_dir().join(format!("texmap-reload-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    for entry in std::fs::read_dir(&src).unwrap().flatten() {
+        let Ok(files) = std::fs::read_dir(entry.path()) else {
+            continue;
+        };
+        for f in files.flatten() {
+            if f.path().extension().is_some_and(|e| e == "wgsl") {
+                let to = dir.join(entry.file_name()).join(f.file_name());
+                std::fs::create_dir_all(to.parent().unwrap()).unwrap();
+                std::fs::copy(f.path(), to).unwrap();
+            }
+        }
+    }
+    let scene = BuiltinScene::Wall.build(&small_params());
+    let built_in = render(ctx, &scene, SurfaceTechnique::FLAT);
+    let mut renderer = Renderer::new(ctx);
+    renderer.set_shader_dir(Some(dir.clone()));
+    let gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();
+    let mut s = RenderSettings::new(SIZE, SIZE, SurfaceTechnique::FLAT, scene.camera.unwrap());
+    s.lights = scene.lights.clone();
+    s.ambient = scene.ambient;
+    s.msaa = 4;
+    let draw = |r: &mut Renderer| r.render(ctx, &gpu, &s).unwrap().color;
+    let first = draw(&mut renderer);
+    assert_eq!(
+        first, built_in,
+        "the copied sources draw as the built-in ones"
+    );
+
+    let flat = dir.join("surface/flat.wgsl");
+    std::fs::write(
+        &flat,
+        "fn surface_flat(s: SurfaceInput) -> SurfaceOutput { return }",
+    )
+    .unwrap();
+    let err = renderer.reload_shaders(ctx).expect_err("a compile error");
+    assert!(err.to_string().contains("shader"), "{err}");
+    assert_eq!(
+        draw(&mut renderer),
+        first,
+        "the last good shader keeps drawing"
+    );
+
+    std::fs::write(
+        &flat,
+        "fn surface_flat(s: SurfaceInput) -> SurfaceOutput {\n    var out = surface_unchanged(s);\n    out.self_shadow = 0.0;\n    return out;\n}\n",
+    )
+    .unwrap();
+    assert!(renderer.reload_shaders(ctx).unwrap() >= 1);
+    let edited = draw(&mut renderer);
+    let mean = |img: &image::RgbaImage| img.pixels().map(|p| p[0] as f64).sum::<f64>();
+    assert!(
+        mean(&edited) < mean(&first) * 0.9,
+        "the edit (no light) took effect"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

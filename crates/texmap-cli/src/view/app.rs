@@ -19,8 +19,11 @@ use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::keyboard::{KeyCode, ModifiersState, PhysicalKey};
 use winit::window::{Window, WindowId};
 
-/// The format the scene's halves are drawn in (then composited).
+/// The format the scene's halves are drawn in where the surface has no sRGB
+/// view (then always composited).
 const SCENE_FORMAT: wgpu::TextureFormat = texmap::render::COLOR_FORMAT;
+/// The timings overlay's width, in points (its lines wrap).
+const OVERLAY_WIDTH: f32 = 380.0;
 /// Frame times kept for the overlay's medians.
 const HISTORY: usize = 60;
 
@@ -71,6 +74,11 @@ struct Gpu {
     egui_state: egui_winit::State,
     egui_renderer: egui_wgpu::Renderer,
     composer: Composer,
+    /// The format the scene is drawn in: the sRGB view of the surface's
+    /// format where the surface offers one, so that a single view is drawn
+    /// straight into the surface without a composite.
+    scene_format: wgpu::TextureFormat,
+    direct: bool,
     renderers: [Renderer; 2],
     scene: GpuScene,
     /// The halves' images at the window's size.
@@ -115,6 +123,8 @@ pub struct State {
     pub msaa: u32,
     pub debug_view: DebugView,
     pub show_shadow_maps: bool,
+    /// Score the left view's shadows against a ray-traced reference.
+    pub live_error: bool,
     pub panel: PanelChoice,
     /// The panel Tab brings back.
     pub hidden_panel: PanelChoice,
@@ -149,6 +159,38 @@ struct View {
     dragging_divider: bool,
     /// Not minimised or occluded: frames are worth drawing.
     visible: bool,
+    live: super::live_error::LiveError,
+    /// Draws the live error's evaluation frames (its own attachments).
+    eval_renderer: Renderer,
+    /// Changes with every scene uploaded (the live error's BVH follows it).
+    scene_id: usize,
+    shaders: Option<ShaderWatch>,
+}
+
+/// `TEXMAP_SHADER_DIR`: the WGSL sources polled for changes.
+struct ShaderWatch {
+    dir: PathBuf,
+    stamp: Option<std::time::SystemTime>,
+    checked: Instant,
+}
+
+impl ShaderWatch {
+    /// Newest modification time of the `.wgsl` files one level under `dir`.
+    fn newest(dir: &std::path::Path) -> Option<std::time::SystemTime> {
+        let mut newest = None;
+        for sub in std::fs::read_dir(dir).ok()?.flatten() {
+            let Ok(files) = std::fs::read_dir(sub.path()) else {
+                continue;
+            };
+            for f in files.flatten() {
+                if f.path().extension().is_some_and(|e| e == "wgsl") {
+                    let t = f.metadata().and_then(|m| m.modified()).ok();
+                    newest = newest.max(t);
+                }
+            }
+        }
+        newest
+    }
 }
 
 impl ApplicationHandler for App {
@@ -227,6 +269,12 @@ impl Gpu {
             .ok_or_else(|| anyhow!("surface: the adapter cannot present to this window"))?;
         config.format = format;
         config.usage = wgpu::TextureUsages::RENDER_ATTACHMENT;
+        let srgb = format.add_srgb_suffix();
+        let direct = srgb != format && ctx.adapter.get_info().backend != wgpu::Backend::Gl;
+        if direct {
+            config.view_formats = vec![srgb];
+        }
+        let scene_format = if direct { srgb } else { SCENE_FORMAT };
         config.present_mode = wgpu::PresentMode::AutoNoVsync;
         surface.configure(&ctx.device, &config);
         let egui = egui::Context::default();
@@ -253,6 +301,8 @@ impl Gpu {
             egui_state,
             egui_renderer,
             composer,
+            scene_format,
+            direct,
             renderers,
             scene,
             images: None,
@@ -293,7 +343,7 @@ impl Gpu {
                     mip_level_count: 1,
                     sample_count: 1,
                     dimension: wgpu::TextureDimension::D2,
-                    format: SCENE_FORMAT,
+                    format: self.scene_format,
                     usage: wgpu::TextureUsages::RENDER_ATTACHMENT
                         | wgpu::TextureUsages::TEXTURE_BINDING,
                     view_formats: &[],
@@ -323,6 +373,7 @@ impl State {
             msaa: start.msaa,
             debug_view: start.debug_view,
             show_shadow_maps: false,
+            live_error: start.live_error,
             panel: start.panel,
             hidden_panel: PanelChoice::Surface,
             overlay: start.overlay,
@@ -355,9 +406,25 @@ impl State {
 
 impl View {
     fn new(event_loop: &ActiveEventLoop, mut start: Start) -> Result<View> {
-        let gpu = Gpu::new(event_loop, &start)?;
+        let mut gpu = Gpu::new(event_loop, &start)?;
         let script = start.script.take();
+        let shaders = std::env::var_os("TEXMAP_SHADER_DIR").map(|d| {
+            let dir = PathBuf::from(d);
+            for r in &mut gpu.renderers {
+                r.set_shader_dir(Some(dir.clone()));
+            }
+            ShaderWatch {
+                stamp: ShaderWatch::newest(&dir),
+                dir,
+                checked: Instant::now(),
+            }
+        });
+        let eval_renderer = Renderer::new(&gpu.ctx);
         Ok(View {
+            live: Default::default(),
+            eval_renderer,
+            scene_id: 0,
+            shaders,
             state: State::new(&start),
             gpu,
             stats: Stats::default(),
@@ -520,6 +587,7 @@ impl View {
         match GpuScene::upload(&self.gpu.ctx, &self.gpu.renderers[0], &scene) {
             Ok(g) => {
                 self.gpu.scene = g;
+                self.scene_id += 1;
                 if reframe {
                     let (w, h) = self.gpu.size();
                     self.state.rig =
@@ -612,13 +680,14 @@ impl View {
             s.technique = texmap::surface::SurfaceTechnique::NORMAL;
         }
         let r = &mut gpu.renderers[i];
-        r.prepare(ctx, &gpu.scene, &s, SCENE_FORMAT)?;
+        let format = gpu.scene_format;
+        r.prepare(ctx, &gpu.scene, &s, format)?;
         let mut enc = ctx
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("viewer scene"),
             });
-        let frame = r.encode(ctx, &mut enc, &gpu.scene, &s, target, SCENE_FORMAT)?;
+        let frame = r.encode(ctx, &mut enc, &gpu.scene, &s, target, format)?;
         ctx.queue.submit([enc.finish()]);
         let passes = r.pass_times(ctx, &frame)?;
         if passes.is_empty() && s.timing {
@@ -645,10 +714,52 @@ impl View {
             self.replace_scene(self.state.scene.clone(), false);
         }
         self.bake_if_needed();
+        self.watch_shaders();
         let size = self.gpu.size();
+        let surface_texture = match self.gpu.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(t)
+            | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
+            wgpu::CurrentSurfaceTexture::Outdated => {
+                let s = self.gpu.window.inner_size();
+                self.gpu.resize(s.width, s.height);
+                return Ok(true);
+            }
+            wgpu::CurrentSurfaceTexture::Lost => {
+                self.gpu.recreate_surface()?;
+                return Ok(true);
+            }
+            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => {
+                return Ok(true)
+            }
+            wgpu::CurrentSurfaceTexture::Validation => {
+                return Err(anyhow!("surface: validation error acquiring the frame"))
+            }
+        };
+        let script_done = self
+            .script
+            .as_ref()
+            .is_some_and(|s| self.frames + 1 >= s.frames);
+        let capture = (self.state.want_window_shot || script_done)
+            .then(|| script::capture_target(&self.gpu.ctx, self.gpu.config.format, size));
+        // One view, no inset, no screenshot: drawn straight into the
+        // surface's sRGB view, with no composite.
+        let direct = self.gpu.direct
+            && !self.state.compare
+            && !self.state.show_shadow_maps
+            && capture.is_none();
+        let direct_view = direct.then(|| {
+            surface_texture
+                .texture
+                .create_view(&wgpu::TextureViewDescriptor {
+                    label: Some("viewer surface sRGB view"),
+                    format: Some(self.gpu.scene_format),
+                    ..Default::default()
+                })
+        });
         let views = self.gpu.images();
         let halves = if self.state.compare { 2 } else { 1 };
         for (i, view) in views.iter().enumerate().take(halves) {
+            let view = direct_view.as_ref().unwrap_or(view);
             match self.draw_half(i, view) {
                 Ok(p) => self.stats.passes[i] = p,
                 Err(e) => {
@@ -659,6 +770,9 @@ impl View {
         self.stats.timestamps = self.gpu.ctx.features.timestamp_query;
         if let Err(e) = self.gpu.ctx.take_errors() {
             self.state.message = Some(e.to_string());
+        }
+        if self.state.live_error {
+            self.update_live_error();
         }
         if self.state.want_bare_shot {
             self.state.want_bare_shot = false;
@@ -700,32 +814,7 @@ impl View {
             pixels_per_point: full.pixels_per_point,
         };
 
-        let surface_texture = match self.gpu.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(t)
-            | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
-            wgpu::CurrentSurfaceTexture::Outdated => {
-                let s = self.gpu.window.inner_size();
-                self.gpu.resize(s.width, s.height);
-                return Ok(true);
-            }
-            wgpu::CurrentSurfaceTexture::Lost => {
-                self.gpu.recreate_surface()?;
-                return Ok(true);
-            }
-            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => {
-                return Ok(true)
-            }
-            wgpu::CurrentSurfaceTexture::Validation => {
-                return Err(anyhow!("surface: validation error acquiring the frame"))
-            }
-        };
         let target = surface_texture.texture.create_view(&Default::default());
-        let script_done = self
-            .script
-            .as_ref()
-            .is_some_and(|s| self.frames + 1 >= s.frames);
-        let capture = (self.state.want_window_shot || script_done)
-            .then(|| script::capture_target(&self.gpu.ctx, self.gpu.config.format, size));
         let mut enc = self
             .gpu
             .ctx
@@ -770,7 +859,9 @@ impl View {
             if timed {
                 timer.as_mut().map(|t| t.mark(&mut enc));
             }
-            self.gpu.composer.draw(&self.gpu.ctx, &mut enc, t, &input);
+            if !direct || !timed {
+                self.gpu.composer.draw(&self.gpu.ctx, &mut enc, t, &input);
+            }
             if timed {
                 timer.as_mut().map(|t| t.mark(&mut enc));
             }
@@ -847,6 +938,77 @@ impl View {
         Ok(true)
     }
 
+    /// Reloads the shaders when a file under `TEXMAP_SHADER_DIR` changed
+    /// (checked twice a second); a compile error is shown and the last good
+    /// pipelines keep drawing.
+    fn watch_shaders(&mut self) {
+        let Some(w) = &mut self.shaders else {
+            return;
+        };
+        if w.checked.elapsed().as_secs_f32() < 0.5 {
+            return;
+        }
+        w.checked = Instant::now();
+        let stamp = ShaderWatch::newest(&w.dir);
+        if stamp == w.stamp {
+            return;
+        }
+        w.stamp = stamp;
+        let mut result: texmap::Result<usize> = Ok(0);
+        for r in &mut self.gpu.renderers {
+            result = result.and_then(|n| Ok(n + r.reload_shaders(&self.gpu.ctx)?));
+        }
+        match result {
+            Ok(n) => {
+                self.state.message = None;
+                self.state.note = Some(format!("reloaded {n} shader variants"));
+            }
+            Err(e) => {
+                self.state.message = Some(format!(
+                    "shader reload failed, keeping the last good shaders: {e}"
+                ))
+            }
+        }
+    }
+
+    /// Traces the reference for the current view on a worker thread, and
+    /// scores the left configuration's shadows once it is there.
+    fn update_live_error(&mut self) {
+        let (w, h) = self.gpu.size();
+        let size = (
+            (w / super::live_error::SCALE).max(16),
+            (h / super::live_error::SCALE).max(16),
+        );
+        let (Some(light), Some(_)) = (self.state.lights.first(), self.state.configs[0].shadow)
+        else {
+            return;
+        };
+        let key = super::live_error::Key {
+            camera: self.state.rig.camera(),
+            light: *light,
+            size,
+            config: self.state.configs[0].label(),
+        };
+        self.live
+            .request(&self.state.scene, self.scene_id, key.clone());
+        let Some((traced, reference)) = self.live.take_ready() else {
+            return;
+        };
+        let mut s = self.state.settings(0, size, false);
+        s.camera = traced.camera;
+        s.lights[0] = traced.light;
+        match texmap::eval::shadow::score_frame(
+            &self.gpu.ctx,
+            &mut self.eval_renderer,
+            &self.gpu.scene,
+            &s,
+            &reference,
+        ) {
+            Ok(row) => self.live.last = Some((traced, row)),
+            Err(e) => self.state.message = Some(format!("live error: {e}")),
+        }
+    }
+
     /// Renders half 0 at the bare-screenshot size, without UI, and saves it.
     fn bare_screenshot(&mut self) {
         let gpu = &mut self.gpu;
@@ -898,7 +1060,28 @@ impl View {
                 passes.join(", ")
             ));
         }
+        if self.state.live_error {
+            lines.push(self.live_error_line());
+        }
         lines
+    }
+
+    fn live_error_line(&self) -> String {
+        match &self.live.last {
+            Some((k, row)) => format!(
+                "shadows vs ray-traced at {}x{}: {:.2}% misclassified (false lit {:.2}%, false shadow {:.2}%){}",
+                k.size.0,
+                k.size.1,
+                row.misclassified_pct,
+                row.false_lit_pct,
+                row.false_shadow_pct,
+                if self.live.busy() { ", updating" } else { "" }
+            ),
+            None if self.state.configs[0].shadow.is_none() => {
+                "live error: no shadow technique".into()
+            }
+            None => "shadows vs ray-traced: tracing the reference…".into(),
+        }
     }
 
     /// A scripted run's summary on stderr.
@@ -937,11 +1120,9 @@ fn draw_ui(
             .anchor(egui::Align2::RIGHT_TOP, egui::vec2(-8.0, 8.0))
             .show(&ctx, |ui| {
                 egui::Frame::popup(ui.style()).show(ui, |ui| {
+                    ui.set_max_width(OVERLAY_WIDTH);
                     for l in overlay {
-                        ui.add(
-                            egui::Label::new(egui::RichText::new(l).monospace())
-                                .wrap_mode(egui::TextWrapMode::Extend),
-                        );
+                        ui.label(egui::RichText::new(l).monospace());
                     }
                     if let Some((what, p)) = progress {
                         ui.add(egui::ProgressBar::new(*p).text(what.as_str()));
@@ -1011,6 +1192,8 @@ fn side_panel(ui: &mut egui::Ui, state: &mut State, max_dim: u32) {
             }
         });
     ui.checkbox(&mut state.show_shadow_maps, "show shadow maps");
+    ui.checkbox(&mut state.live_error, "live shadow error (ray-traced reference)")
+        .on_hover_text("the left view's shadows against a ray-traced reference at a quarter of the size, as eval shadow scores them");
     ui.checkbox(&mut state.overlay, "timings overlay");
     ui.separator();
     ui.label("Drag turns, shift- or right-drag pans, the wheel zooms; F flies (WASD, Q/E), R resets the view; ctrl-drag moves the light; Tab hides the panel; drop a glTF, scene file or image on the window.");

@@ -7,6 +7,7 @@ mod app;
 mod camera;
 mod compose;
 mod light;
+mod live_error;
 mod panels;
 mod script;
 
@@ -62,6 +63,9 @@ pub struct ViewArgs {
     /// Start without the timings overlay.
     #[arg(long)]
     pub no_overlay: bool,
+    /// Start with the live shadow error against a ray-traced reference on.
+    #[arg(long)]
+    pub live_error: bool,
     /// Scripted run: after --frames frames, save the window as this PNG and exit.
     #[arg(long, value_name = "PNG")]
     pub screenshot: Option<PathBuf>,
@@ -105,6 +109,7 @@ pub struct Start {
     pub debug_view: DebugView,
     pub panel: PanelChoice,
     pub overlay: bool,
+    pub live_error: bool,
     pub size: (u32, u32),
     pub script: Option<script::Script>,
     pub backend: texmap::gpu::BackendChoice,
@@ -198,6 +203,7 @@ fn start(a: ViewArgs) -> Result<Start> {
         debug_view,
         panel: a.panel,
         overlay: !a.no_overlay,
+        live_error: a.live_error,
         size: a.view.size,
         script: a.screenshot.map(|path| script::Script {
             path,

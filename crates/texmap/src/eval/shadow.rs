@@ -316,15 +316,7 @@ pub fn evaluate(
             ));
             crate::image_io::save_png_atomic(&file, &img)?;
         }
-        // Pixels where the GPU and the reference see different surfaces (at
-        // silhouettes, where rasterisation and the pixel-centre ray part
-        // ways) are not scored: their normals disagree.
-        let mut row = score(&reference_lit, &umbra, |i| {
-            let (_, normal) = reference[i]?;
-            let gpu_normal = Vec3::from_slice(&aux.normals[i][..3]);
-            (aux.covered(i) && gpu_normal.dot(normal) >= SAME_SURFACE_COS)
-                .then(|| aux.surface[i][3])
-        });
+        let mut row = score_aux(&reference, &reference_lit, &umbra, &aux);
         row.scene = scene.name.clone();
         row.technique = label(t);
         row.texels = out.shadow.as_ref().map_or(sh.texels(), |i| i.texels);
@@ -335,6 +327,57 @@ pub fn evaluate(
         rows.push(row);
     }
     Ok(rows)
+}
+
+/// The row of a frame's evaluation targets against the reference. Pixels
+/// where the GPU and the reference see different surfaces (at silhouettes,
+/// where rasterisation and the pixel-centre ray part ways) are not scored:
+/// their normals disagree.
+fn score_aux(
+    reference: &[Option<(bool, Vec3)>],
+    reference_lit: &[Option<bool>],
+    umbra: &[bool],
+    aux: &crate::render::AuxImages,
+) -> ShadowRow {
+    score(reference_lit, umbra, |i| {
+        let (_, normal) = reference[i]?;
+        let gpu_normal = Vec3::from_slice(&aux.normals[i][..3]);
+        (aux.covered(i) && gpu_normal.dot(normal) >= SAME_SURFACE_COS).then(|| aux.surface[i][3])
+    })
+}
+
+/// One frame's shadows scored against `reference` ([`reference_visibility_in`]
+/// for the same camera, light and size) as [`evaluate`] scores them: drawn
+/// with the evaluation targets and the surfaces flat (a technique's
+/// self-shadows are not the shadow map's). For the viewer's live error.
+pub fn score_frame(
+    ctx: &GpuContext,
+    renderer: &mut Renderer,
+    gpu: &GpuScene,
+    settings: &RenderSettings,
+    reference: &[Option<(bool, Vec3)>],
+) -> Result<ShadowRow> {
+    let mut s = settings.clone();
+    s.aux = true;
+    s.technique = SurfaceTechnique::FLAT;
+    s.debug_view = crate::render::DebugView::Off;
+    if reference.len() != (s.width * s.height) as usize {
+        return Err(Error::param(
+            "reference",
+            format!(
+                "{} pixels for a {}x{} frame",
+                reference.len(),
+                s.width,
+                s.height
+            ),
+        ));
+    }
+    let aux = renderer.render(ctx, gpu, &s)?.aux.expect("aux requested");
+    let lit: Vec<Option<bool>> = reference.iter().map(|r| r.map(|(l, _)| l)).collect();
+    let umbra = deep_umbra(&lit, s.width, s.height);
+    let mut row = score_aux(reference, &lit, &umbra, &aux);
+    row.technique = s.shadow.map(|sh| label(&sh.technique)).unwrap_or_default();
+    Ok(row)
 }
 
 /// Reference-shadowed pixels whose 5×5 neighbourhood is all shadowed.

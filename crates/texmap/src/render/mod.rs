@@ -13,9 +13,7 @@ pub use debug_view::DebugView;
 use crate::gpu::vertex::GpuVertex;
 use crate::gpu::{readback, GpuContext};
 use crate::scene::{Camera, Light, Scene};
-use crate::surface::{
-    compose_variant, FragmentOutputs, ShaderVariant, SurfaceParams, SurfaceTechnique,
-};
+use crate::surface::{FragmentOutputs, ShaderVariant, SurfaceParams, SurfaceTechnique};
 use crate::{Error, Result};
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3};
@@ -415,6 +413,8 @@ pub struct Renderer {
     targets: Option<(AttachmentKey, Targets)>,
     /// [`Renderer::render`]'s colour texture.
     readback: Option<wgpu::Texture>,
+    /// Where shaders are read from instead of the built-in sources.
+    shader_dir: Option<std::path::PathBuf>,
 }
 
 /// Material bind group layouts (group 2: uniform, base colour, normal and
@@ -564,6 +564,7 @@ impl Renderer {
             frame: (frame_buf, frame_bg),
             targets: None,
             readback: None,
+            shader_dir: None,
             object_layout,
             materials,
             modules: HashMap::new(),
@@ -576,7 +577,9 @@ impl Renderer {
     fn pipeline(&mut self, ctx: &GpuContext, key: PipelineKey) -> Result<&wgpu::RenderPipeline> {
         if !self.pipelines.contains_key(&key) {
             if !self.modules.contains_key(&key.variant) {
-                let module = compose_variant(key.variant)?.create(&ctx.device);
+                let module =
+                    crate::surface::compose_variant_from(key.variant, self.shader_dir.as_deref())?
+                        .create(&ctx.device);
                 ctx.check()?;
                 self.modules.insert(key.variant, module);
             }
@@ -588,6 +591,36 @@ impl Renderer {
             self.pipelines.insert(key, pipeline);
         }
         Ok(&self.pipelines[&key])
+    }
+
+    /// Reads the forward shaders from `dir`, the crate's `src/` (see
+    /// [`crate::surface::compose_variant_from`]), from the next
+    /// [`Renderer::reload_shaders`] or new variant on; `None` goes back to
+    /// the built-in sources.
+    pub fn set_shader_dir(&mut self, dir: Option<std::path::PathBuf>) {
+        self.shader_dir = dir;
+    }
+
+    /// Composes and validates again every forward-shader variant built so
+    /// far, from the shader directory; only when all of them pass are they
+    /// replaced (and their pipelines rebuilt at the next frame), so a
+    /// compile error leaves the last good shaders drawing. Returns how many
+    /// variants were reloaded.
+    pub fn reload_shaders(&mut self, ctx: &GpuContext) -> Result<usize> {
+        let dir = self.shader_dir.as_deref();
+        let mut fresh = Vec::new();
+        for &variant in self.modules.keys() {
+            let composed = crate::surface::compose_variant_from(variant, dir)?;
+            composed.validate().map_err(Error::Gpu)?;
+            fresh.push((variant, composed));
+        }
+        let n = fresh.len();
+        for (variant, composed) in fresh {
+            self.modules.insert(variant, composed.create(&ctx.device));
+        }
+        ctx.check()?;
+        self.pipelines.clear();
+        Ok(n)
     }
 
     /// Builds the pipelines `settings` needs for a colour target of

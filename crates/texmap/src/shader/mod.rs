@@ -28,8 +28,33 @@ pub struct Composed {
 /// Composes `source` (its own file name `path`, for messages) with every
 /// shared module; `defs` are naga_oil shader defs (`#ifdef NAME`).
 pub fn compose(path: &str, source: &str, defs: &[&str]) -> Result<Composed> {
+    compose_from(path, source, defs, None)
+}
+
+/// Reads `file` (a path under the crate's `src/`, such as
+/// `render/forward.wgsl`) from `dir` when given, else `built_in`: shader
+/// hot reload points `dir` at the source tree.
+pub fn source(dir: Option<&std::path::Path>, file: &str, built_in: &str) -> Result<String> {
+    match dir {
+        None => Ok(built_in.to_string()),
+        Some(d) => {
+            let p = d.join(file);
+            std::fs::read_to_string(&p).map_err(|e| Error::io(&p, e))
+        }
+    }
+}
+
+/// [`compose`] with the shared modules read from `dir` (see [`source`]).
+pub fn compose_from(
+    path: &str,
+    source_text: &str,
+    defs: &[&str],
+    dir: Option<&std::path::Path>,
+) -> Result<Composed> {
+    let source = source_text;
     let mut composer = Composer::default();
-    for (file, src) in MODULES {
+    for (file, built_in) in MODULES {
+        let src = &self::source(dir, file, built_in)?;
         let added = composer
             .add_composable_module(ComposableModuleDescriptor {
                 source: src,

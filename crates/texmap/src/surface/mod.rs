@@ -246,8 +246,30 @@ impl ShaderVariant {
 /// appended, and each baked map bound (group 2, from binding 5), composed
 /// with the shared modules.
 pub fn compose_variant(variant: ShaderVariant) -> Result<crate::shader::Composed> {
+    compose_variant_from(variant, None)
+}
+
+/// [`compose_variant`] with the WGSL read from `dir`, the crate's `src/`
+/// (shader hot reload): `render/forward.wgsl`, `surface/march.wgsl`, the
+/// technique's `surface/<name>.wgsl` (dashes as underscores; a technique
+/// whose file is not there keeps its descriptor's WGSL) and the shared
+/// modules.
+pub fn compose_variant_from(
+    variant: ShaderVariant,
+    dir: Option<&std::path::Path>,
+) -> Result<crate::shader::Composed> {
+    use crate::shader::source;
     let d = variant.technique.descriptor();
-    let mut src = include_str!("../render/forward.wgsl").to_string();
+    let own = format!("surface/{}.wgsl", d.about.name.replace('-', "_"));
+    let technique_src = match dir {
+        Some(dir) if dir.join(&own).is_file() => source(Some(dir), &own, d.wgsl)?,
+        _ => d.wgsl.to_string(),
+    };
+    let mut src = source(
+        dir,
+        "render/forward.wgsl",
+        include_str!("../render/forward.wgsl"),
+    )?;
     for (i, map) in d.needs.baked_maps.iter().enumerate() {
         src.push_str(&format!(
             "\n@group(2) @binding({}) var {}_tex: texture_2d<f32>;",
@@ -256,8 +278,12 @@ pub fn compose_variant(variant: ShaderVariant) -> Result<crate::shader::Composed
         ));
     }
     src.push('\n');
-    src.push_str(include_str!("march.wgsl"));
-    src.push_str(d.wgsl);
+    src.push_str(&source(
+        dir,
+        "surface/march.wgsl",
+        include_str!("march.wgsl"),
+    )?);
+    src.push_str(&technique_src);
     src.push_str(&format!(
         "\nfn apply_surface(s: SurfaceInput) -> SurfaceOutput {{\n    return {}(s);\n}}\n",
         d.entry
@@ -267,7 +293,7 @@ pub fn compose_variant(variant: ShaderVariant) -> Result<crate::shader::Composed
     } else {
         &[]
     };
-    crate::shader::compose(&format!("forward.wgsl + {}", d.about.name), &src, defs)
+    crate::shader::compose_from(&format!("forward.wgsl + {}", d.about.name), &src, defs, dir)
 }
 
 /// Composes and validates a technique's shader with naga, as the GPU would
