@@ -2061,6 +2061,7 @@ fn gallery_writes_every_scene_and_technique() {
             "{name} not in index.html"
         );
     }
+    check_index_in_chromium(&d.0, "g/new");
 }
 
 #[test]
@@ -2167,4 +2168,94 @@ fn every_command_runs_on_gl() {
     run(&[&["gallery", "--out", "g", "--size", "32x32"][..], &gl].concat());
     let report = std::fs::read_to_string(d.path("g/report.md")).unwrap();
     assert!(report.contains("(gl,"), "{report}");
+}
+
+/// A headless Chromium, when one is installed (`.ci/run` installs it where
+/// it can): `chromium` or `chromium-browser`.
+fn chromium() -> Option<&'static str> {
+    ["chromium", "chromium-browser"].into_iter().find(|c| {
+        Command::new(c)
+            .arg("--version")
+            .output()
+            .is_ok_and(|o| o.status.success())
+    })
+}
+
+/// Opens the gallery's `index.html` in headless Chromium: every image
+/// (the renders and the charts) decodes, and a screenshot of the page is
+/// more than a blank page. Skipped in one line without Chromium.
+fn check_index_in_chromium(parent: &Path, gallery: &str) {
+    let Some(browser) = chromium() else {
+        println!("skipped the Chromium check of index.html: chromium is not installed");
+        return;
+    };
+    let probe = parent.join("probe.html");
+    std::fs::write(
+        &probe,
+        format!(
+            r#"<!doctype html><html><body><iframe id="f" src="{gallery}/index.html" width="1280" height="2000"></iframe>
+<script>
+document.getElementById("f").onload = function () {{
+  var imgs = Array.prototype.slice.call(this.contentDocument.images);
+  var broken = imgs.filter(function (i) {{ return !(i.complete && i.naturalWidth > 0); }})
+    .map(function (i) {{ return i.getAttribute("src"); }});
+  var charts = imgs.filter(function (i) {{ return /aliasing|pareto|samples/.test(i.getAttribute("src")) && i.naturalWidth > 0; }}).length;
+  var out = document.createElement("pre");
+  out.textContent = "RESULT images=" + imgs.length + " charts=" + charts + " broken=" + JSON.stringify(broken);
+  document.body.appendChild(out);
+}};
+</script></body></html>"#
+        ),
+    )
+    .unwrap();
+    let flags = [
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--allow-file-access-from-files",
+    ];
+    let dom = Command::new(browser)
+        .args(flags)
+        .args(["--virtual-time-budget=20000", "--dump-dom"])
+        .arg(format!("file://{}", probe.display()))
+        .output()
+        .expect("run chromium");
+    let dom = text(&dom.stdout);
+    let result = dom
+        .lines()
+        .find_map(|l| l.split("<pre>RESULT ").nth(1))
+        .map(|r| r.split("</pre>").next().unwrap_or(r))
+        .unwrap_or_else(|| panic!("the probe page did not report: {dom}"));
+    let number = |key: &str| -> usize {
+        result
+            .split(key)
+            .nth(1)
+            .and_then(|r| r.split(' ').next())
+            .and_then(|n| n.parse().ok())
+            .unwrap_or(0)
+    };
+    assert!(number("images=") > 20, "{result}");
+    assert!(number("charts=") >= 2, "charts not shown: {result}");
+    assert!(result.ends_with("broken=[]"), "broken images: {result}");
+    let shot = parent.join("index-screenshot.png");
+    let o = Command::new(browser)
+        .args(flags)
+        .arg(format!("--screenshot={}", shot.display()))
+        .args(["--window-size=1280,2400", "--virtual-time-budget=20000"])
+        .arg(format!(
+            "file://{}",
+            parent.join(gallery).join("index.html").display()
+        ))
+        .output()
+        .expect("run chromium");
+    assert!(shot.exists(), "no screenshot: {}", text(&o.stderr));
+    let img = texmap::image_io::load_rgba(&shot).unwrap();
+    let mut colours: Vec<[u8; 3]> = img.pixels().map(|p| [p[0], p[1], p[2]]).collect();
+    colours.sort();
+    colours.dedup();
+    assert!(
+        colours.len() > 1000,
+        "the page looks blank: {} colours",
+        colours.len()
+    );
 }

@@ -262,3 +262,287 @@ mod tests {
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
     }
 }
+
+/// One labelled point of a scatter chart.
+pub struct Point {
+    pub label: String,
+    pub x: f32,
+    pub y: f32,
+}
+
+/// Indices of the points no other point beats on both axes (lower is
+/// better on both), by increasing x: the Pareto front.
+pub fn pareto_front(points: &[Point]) -> Vec<usize> {
+    let beats = |a: &Point, b: &Point| a.x <= b.x && a.y <= b.y && (a.x < b.x || a.y < b.y);
+    let mut front: Vec<usize> = (0..points.len())
+        .filter(|&i| points[i].x.is_finite() && points[i].y.is_finite())
+        .filter(|&i| !points.iter().any(|p| beats(p, &points[i])))
+        .collect();
+    front.sort_by(|&a, &b| points[a].x.total_cmp(&points[b].x));
+    front
+}
+
+/// An axis of [`plot`]: logarithmic (decades marked) or linear (five steps).
+struct Axis {
+    log: bool,
+    lo: f32,
+    hi: f32,
+}
+
+impl Axis {
+    /// Fitted to `values` (positive ones, on a logarithmic axis).
+    fn fit(log: bool, values: impl Iterator<Item = f32>) -> Axis {
+        let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+        for v in values.filter(|v| v.is_finite() && (!log || *v > 0.0)) {
+            let v = if log { v.log10() } else { v };
+            (lo, hi) = (lo.min(v), hi.max(v));
+        }
+        if !lo.is_finite() {
+            (lo, hi) = (0.0, 1.0);
+        }
+        if log {
+            (lo, hi) = (lo.floor(), hi.ceil().max(lo.floor() + 1.0));
+        } else {
+            let pad = ((hi - lo) * 0.08).max(1e-3);
+            (lo, hi) = (lo - pad, hi + pad);
+        }
+        Axis { log, lo, hi }
+    }
+
+    /// Where `v` falls, 0 at `lo` to 1 at `hi`.
+    fn at(&self, v: f32) -> f32 {
+        let v = if self.log { v.log10() } else { v };
+        (v - self.lo) / (self.hi - self.lo)
+    }
+
+    /// Tick values and their labels.
+    fn ticks(&self) -> Vec<(f32, String)> {
+        if self.log {
+            return (self.lo as i32..=self.hi as i32)
+                .map(|d| (10f32.powi(d), decade(d)))
+                .collect();
+        }
+        (0..=5)
+            .map(|i| {
+                let v = self.lo + (self.hi - self.lo) * i as f32 / 5.0;
+                (
+                    v,
+                    format!("{v:.3}")
+                        .trim_end_matches('0')
+                        .trim_end_matches('.')
+                        .to_string(),
+                )
+            })
+            .collect()
+    }
+}
+
+/// A chart of labelled points and lines on linear or logarithmic axes
+/// (`log`: x, y). `front` joins those points (by index) with a step line
+/// and rings them. Non-plottable values are left out.
+fn plot(
+    title: &str,
+    labels: [&str; 2],
+    log: [bool; 2],
+    series: &[Series],
+    points: &[Point],
+    front: &[usize],
+) -> String {
+    let [w, h] = SIZE;
+    let [left, right, top, bottom] = MARGINS;
+    let ok = |v: f32, log: bool| v.is_finite() && (!log || v > 0.0);
+    let xs = series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p[0]))
+        .chain(points.iter().map(|p| p.x));
+    let ys = series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p[1]))
+        .chain(points.iter().map(|p| p.y));
+    let (ax, ay) = (Axis::fit(log[0], xs), Axis::fit(log[1], ys));
+    let px = |x: f32| left + ax.at(x) * (w - left - right);
+    let py = |y: f32| h - bottom - ay.at(y) * (h - top - bottom);
+    let mut svg = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"8\" y=\"20\" font-size=\"14\">{}</text>\n",
+        escape(title)
+    );
+    for (v, label) in ax.ticks() {
+        let x = px(v);
+        let _ = writeln!(svg, "<line x1=\"{x:.1}\" y1=\"{top}\" x2=\"{x:.1}\" y2=\"{}\" stroke=\"#ddd\"/><text x=\"{x:.1}\" y=\"{}\" text-anchor=\"middle\">{label}</text>", h - bottom, h - bottom + 16.0);
+    }
+    for (v, label) in ay.ticks() {
+        let y = py(v);
+        let _ = writeln!(svg, "<line x1=\"{left}\" y1=\"{y:.1}\" x2=\"{}\" y2=\"{y:.1}\" stroke=\"#ddd\"/><text x=\"{}\" y=\"{:.1}\" text-anchor=\"end\">{label}</text>", w - right, left - 6.0, y + 4.0);
+    }
+    let _ = writeln!(
+        svg,
+        "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n<text x=\"16\" y=\"{}\" text-anchor=\"middle\" transform=\"rotate(-90 16 {})\">{}</text>",
+        (left + w - right) / 2.0,
+        h - 10.0,
+        escape(labels[0]),
+        (top + h - bottom) / 2.0,
+        (top + h - bottom) / 2.0,
+        escape(labels[1])
+    );
+    for (i, s) in series.iter().enumerate() {
+        let colour = COLOURS[i % COLOURS.len()];
+        let line: Vec<String> = s
+            .points
+            .iter()
+            .filter(|p| ok(p[0], log[0]) && ok(p[1], log[1]))
+            .map(|p| format!("{:.1},{:.1}", px(p[0]), py(p[1])))
+            .collect();
+        let _ = writeln!(
+            svg,
+            "<polyline fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\" points=\"{}\"/>\n<text x=\"{}\" y=\"{}\" fill=\"{colour}\">{}</text>",
+            line.join(" "),
+            w - right + 10.0,
+            top + 16.0 * (i as f32 + 1.0),
+            escape(&s.name)
+        );
+    }
+    let steps: Vec<String> = front
+        .iter()
+        .map(|&i| &points[i])
+        .filter(|p| ok(p.x, log[0]) && ok(p.y, log[1]))
+        .map(|p| format!("{:.1},{:.1}", px(p.x), py(p.y)))
+        .collect();
+    if steps.len() > 1 {
+        let _ = writeln!(svg, "<polyline fill=\"none\" stroke=\"#2ca02c\" stroke-width=\"2\" stroke-dasharray=\"6 4\" points=\"{}\"/>", steps.join(" "));
+    }
+    let mut placed: Vec<[f32; 4]> = Vec::new();
+    for (i, p) in points.iter().enumerate() {
+        if !(ok(p.x, log[0]) && ok(p.y, log[1])) {
+            continue;
+        }
+        let (x, y) = (px(p.x), py(p.y));
+        let on_front = front.contains(&i);
+        let colour = if on_front { "#2ca02c" } else { "#1f77b4" };
+        let _ = writeln!(
+            svg,
+            "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"4\" fill=\"{colour}\"/>"
+        );
+        if on_front {
+            let _ = writeln!(
+                svg,
+                "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"7\" fill=\"none\" stroke=\"#2ca02c\"/>"
+            );
+        }
+        let (lx, ly, anchor) = label_spot(&mut placed, x, y, &p.label);
+        let _ = writeln!(
+            svg,
+            "<text x=\"{lx:.1}\" y=\"{ly:.1}\" font-size=\"10\" text-anchor=\"{anchor}\">{}</text>",
+            escape(&p.label)
+        );
+    }
+    if !front.is_empty() {
+        let at = w - right + 10.0;
+        let _ = writeln!(svg, "<text x=\"{at}\" y=\"{}\" fill=\"#2ca02c\">ringed, dashed:</text><text x=\"{at}\" y=\"{}\" fill=\"#2ca02c\">the Pareto front</text>", top + 16.0, top + 32.0);
+    }
+    svg.push_str("</svg>\n");
+    svg
+}
+
+/// Where a point's label goes: right or left of it, above or below, the
+/// first spot whose box overlaps no label placed so far (else the first);
+/// the box is remembered. Returns (x, y, text-anchor).
+fn label_spot(placed: &mut Vec<[f32; 4]>, x: f32, y: f32, label: &str) -> (f32, f32, &'static str) {
+    let (w, h) = (label.chars().count() as f32 * 5.6, 11.0);
+    let spots = [
+        (x + 8.0, y - 4.0, "start"),
+        (x + 8.0, y + 12.0, "start"),
+        (x - 8.0, y - 4.0, "end"),
+        (x - 8.0, y + 12.0, "end"),
+        (x + 8.0, y - 16.0, "start"),
+        (x - 8.0, y + 24.0, "end"),
+    ];
+    let boxed = |(lx, ly, anchor): (f32, f32, &str)| {
+        let x0 = if anchor == "end" { lx - w } else { lx };
+        [x0, ly - h, x0 + w, ly]
+    };
+    let free = |b: &[f32; 4]| {
+        placed
+            .iter()
+            .all(|o| b[2] <= o[0] || b[0] >= o[2] || b[3] <= o[1] || b[1] >= o[3])
+    };
+    let spot = spots
+        .iter()
+        .copied()
+        .find(|&s| free(&boxed(s)))
+        .unwrap_or(spots[0]);
+    placed.push(boxed(spot));
+    spot
+}
+
+/// Quality against cost: labelled points on logarithmic axes, lower left
+/// better, with the Pareto front marked. Values at or below 0 are drawn
+/// at `floor` (said in the title).
+pub fn pareto(title: &str, x_label: &str, y_label: &str, points: &[Point], floor: f32) -> String {
+    let lifted: Vec<Point> = points
+        .iter()
+        .map(|p| Point {
+            label: p.label.clone(),
+            x: p.x.max(floor),
+            y: p.y.max(floor),
+        })
+        .collect();
+    let front = pareto_front(points);
+    plot(
+        &format!("{title} (values under {floor} drawn at {floor})"),
+        [x_label, y_label],
+        [true, true],
+        &[],
+        &lifted,
+        &front,
+    )
+}
+
+/// Lines on a linear x axis and a logarithmic y axis.
+pub fn lin_log(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> String {
+    plot(title, [x_label, y_label], [false, true], series, &[], &[])
+}
+
+#[cfg(test)]
+mod plot_tests {
+    use super::*;
+
+    fn pt(label: &str, x: f32, y: f32) -> Point {
+        Point {
+            label: label.into(),
+            x,
+            y,
+        }
+    }
+
+    #[test]
+    fn the_pareto_front_keeps_the_points_nothing_beats() {
+        let points = [
+            pt("cheap, poor", 1.0, 10.0),
+            pt("dear, good", 10.0, 1.0),
+            pt("beaten", 10.0, 10.0),
+            pt("middle", 3.0, 3.0),
+            pt("tie on x, worse", 3.0, 4.0),
+        ];
+        assert_eq!(pareto_front(&points), vec![0, 3, 1]);
+        let svg = pareto("t", "ms", "error", &points, 0.01);
+        assert!(svg.starts_with("<svg") && svg.contains("Pareto front"));
+        assert_eq!(svg.matches("r=\"7\"").count(), 3, "three points ringed");
+    }
+
+    #[test]
+    fn linear_axes_place_their_ends() {
+        let a = Axis::fit(false, [60.0f32, 85.0].into_iter());
+        assert!(a.at(60.0) > 0.0 && a.at(85.0) < 1.0 && a.at(60.0) < a.at(85.0));
+        let svg = lin_log(
+            "s",
+            "angle (°)",
+            "reads/px",
+            &[Series {
+                name: "pom".into(),
+                points: vec![[60.0, 20.0], [85.0, 40.0]],
+                dashed: false,
+            }],
+        );
+        assert!(svg.contains("<polyline") && svg.contains("angle (°)"));
+    }
+}

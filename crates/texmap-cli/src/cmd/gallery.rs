@@ -102,9 +102,11 @@ pub fn run(a: GalleryArgs) -> Result<()> {
         bar.finish_and_clear();
         rows
     };
+    let (surface_html, surface_charts_md) = surface_charts(&surface_rows, &a.out)?;
     let (shadow_html, shadow_md) = shadow_section(&ctx, &mut renderer, &a.out, (w, h))?;
     let mut report = report_md(&entries, &agreement, &ctx.summary.to_string(), (w, h));
     report.push_str(&surface_report(&surface_rows));
+    report.push_str(&surface_charts_md);
     report.push_str("\n## Curved silhouettes against the displaced object\n\n`texmap eval surface` (with the built-in fields): covered pixels of `sphere` and `torus` against the object tessellated 8× finer and really displaced, seen from three elevations; `relief-curved` discards the rays that leave the relief.\n\n");
     report.push_str(&super::eval::silhouette_table(&silhouettes));
     report.push_str(&shadow_md);
@@ -115,7 +117,10 @@ pub fn run(a: GalleryArgs) -> Result<()> {
     let figures = super::markdown::to_html(&report);
     html = html.replace(
         "</body></html>",
-        &format!("{shadow_html}\n{figures}</body></html>"),
+        &format!(
+            "{}{surface_html}{shadow_html}\n{figures}</body></html>",
+            compare_html(&entries)
+        ),
     );
     write_atomic(&a.out.join("index.html"), html.as_bytes())?;
     eprintln!(
@@ -467,6 +472,7 @@ fn shadow_section(
     super::eval::warn_vacuous(&table_rows);
     md.push_str(&super::eval::shadow_table(&table_rows));
     let sweep = sun_sweep_md(ctx, &city, &settings, &mut md)?;
+    md.push_str(&shadow_pareto_chart(&rows, out, &mut html)?);
     md.push_str(&aliasing_chart(&city, out, &mut html)?);
     md.push_str(&fig22_chart(out, &mut html)?);
     md.push_str(&punctual_md(ctx, &city, &settings)?);
@@ -533,6 +539,186 @@ fn aliasing_chart(city: &Scene, out: &Path, html: &mut String) -> Result<String>
         "\n### Perspective aliasing\n\n`texmap eval aliasing --scene city`: a shadow-map texel's width over a screen pixel's at each view depth (the worst over a 65×65 lattice across the image at that depth), the same texel budget for each; 1 is a texel per pixel.\n\n![aliasing](aliasing.png) ([SVG](aliasing.svg))\n\n{}",
         super::eval::aliasing_table(&aliasing)
     ))
+}
+
+/// A surface row's technique and preset, as `eval surface --techniques`
+/// names it.
+fn surface_label(r: &texmap::eval::surface::SurfaceRow) -> String {
+    match &r.preset {
+        Some(p) => format!("{}@{p}", r.technique),
+        None => r.technique.clone(),
+    }
+}
+
+/// The file stem of a height field's name.
+fn stem(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '-'
+            }
+        })
+        .collect::<String>()
+        .split('-')
+        .filter(|w| !w.is_empty())
+        .collect::<Vec<_>>()
+        .join("-")
+}
+
+/// Quality against cost per height field at 60° (p95 UV error against GPU
+/// ms, Pareto front marked) and height reads per pixel against the viewing
+/// angle: the charts, their HTML and the report's part.
+fn surface_charts(
+    rows: &[texmap::eval::surface::SurfaceRow],
+    out: &Path,
+) -> Result<(String, String)> {
+    use super::chart::{self, Point, Series};
+    let mut html = String::from("<h2>Surface techniques: quality against cost</h2>");
+    let mut md = String::from("\n### Quality against cost\n\nEach point is a technique (and preset) at 60°: its p95 UV error against its GPU time; the ringed points, joined by the dashed line, are the Pareto front (nothing is both faster and more accurate).\n\n");
+    let fields: std::collections::BTreeSet<String> =
+        rows.iter().map(|r| r.height_field.clone()).collect();
+    for field in &fields {
+        let mut seen = std::collections::BTreeSet::new();
+        let points: Vec<Point> = rows
+            .iter()
+            .filter(|r| &r.height_field == field && r.angle_deg == 60.0)
+            .filter(|r| seen.insert(surface_label(r)))
+            .filter_map(|r| {
+                Some(Point {
+                    label: surface_label(r),
+                    x: r.gpu_ms? as f32,
+                    y: r.p95_uv_error_texels as f32,
+                })
+            })
+            .collect();
+        if points.is_empty() {
+            continue;
+        }
+        let front: Vec<String> = chart::pareto_front(&points)
+            .into_iter()
+            .map(|i| format!("`{}`", points[i].label))
+            .collect();
+        let name = format!("pareto-surface-{}", stem(field));
+        let svg = chart::pareto(
+            &format!("{field} at 60°: p95 UV error against GPU time"),
+            "GPU ms per frame",
+            "p95 UV error (texels)",
+            &points,
+            0.01,
+        );
+        write_chart(out, &name, &svg)?;
+        let _ = write!(
+            html,
+            "<a href=\"{name}.svg\"><img src=\"{name}.png\" width=\"720\"></a>"
+        );
+        let _ = writeln!(
+            md,
+            "**{field}:** Pareto front {}.\n\n![{name}]({name}.png) ([SVG]({name}.svg))\n",
+            front.join(", ")
+        );
+    }
+    // Reads per pixel against the viewing angle, on the first field.
+    if let Some(field) = fields.iter().next() {
+        let mut series: Vec<Series> = Vec::new();
+        for r in rows.iter().filter(|r| &r.height_field == field) {
+            let label = surface_label(r);
+            let point = [r.angle_deg, r.samples_per_pixel as f32];
+            match series.iter_mut().find(|s| s.name == label) {
+                Some(s) if !s.points.iter().any(|p| p[0] == point[0]) => s.points.push(point),
+                Some(_) => {}
+                None => series.push(Series {
+                    name: label,
+                    points: vec![point],
+                    dashed: false,
+                }),
+            }
+        }
+        series.retain(|s| s.points.iter().any(|p| p[1] > 0.0));
+        let svg = chart::lin_log(
+            &format!("{field}: height reads per pixel against the viewing angle"),
+            "viewing angle from the normal (°)",
+            "height reads per pixel",
+            &series,
+        );
+        write_chart(out, "samples-per-pixel", &svg)?;
+        html.push_str("<h2>Samples per pixel against the viewing angle</h2><a href=\"samples-per-pixel.svg\"><img src=\"samples-per-pixel.png\" width=\"720\"></a>");
+        let _ = writeln!(md, "\n### Samples per pixel against the viewing angle\n\nHeight-map reads per pixel on {field}, counted in the shader, at each measured angle.\n\n![samples](samples-per-pixel.png) ([SVG](samples-per-pixel.svg))\n");
+    }
+    Ok((html, md))
+}
+
+/// Misclassified pixels against GPU time for each shadow technique on city,
+/// with the Pareto front: the chart's HTML (into `html`) and report part.
+fn shadow_pareto_chart(rows: &[ShadowRow], out: &Path, html: &mut String) -> Result<String> {
+    use super::chart::{self, Point};
+    let points: Vec<Point> = rows
+        .iter()
+        .filter_map(|r| {
+            Some(Point {
+                label: r.technique.clone(),
+                x: r.gpu_ms? as f32,
+                y: r.misclassified_pct as f32,
+            })
+        })
+        .collect();
+    if points.is_empty() {
+        return Ok(String::new());
+    }
+    let front: Vec<String> = chart::pareto_front(&points)
+        .into_iter()
+        .map(|i| format!("`{}`", points[i].label))
+        .collect();
+    let svg = chart::pareto(
+        "city: misclassified pixels against GPU time",
+        "GPU ms per frame (shadow maps and lookup)",
+        "misclassified (%)",
+        &points,
+        0.01,
+    );
+    write_chart(out, "pareto-shadow", &svg)?;
+    html.push_str("<h2>Shadow techniques: quality against cost</h2><a href=\"pareto-shadow.svg\"><img src=\"pareto-shadow.png\" width=\"720\"></a>");
+    Ok(format!("\n### Quality against cost\n\nEach point is a shadow technique on city at the same texel budget: misclassified pixels against GPU time; the Pareto front is {}.\n\n![pareto-shadow](pareto-shadow.png) ([SVG](pareto-shadow.svg))\n", front.join(", ")))
+}
+
+/// Two techniques of one scene over each other, split by a slider (the
+/// gallery's own images; no network).
+fn compare_html(entries: &[Entry]) -> String {
+    let mut files = String::from("{");
+    let mut scenes = String::new();
+    for s in BuiltinScene::ALL.iter() {
+        let of: Vec<String> = entries
+            .iter()
+            .filter(|e| e.scene == *s)
+            .map(|e| format!("\"{}\":\"{}\"", e.technique.name(), e.file))
+            .collect();
+        if of.is_empty() {
+            continue;
+        }
+        let _ = write!(files, "\"{}\":{{{}}},", s.name(), of.join(","));
+        let _ = write!(scenes, "<option>{}</option>", s.name());
+    }
+    files.push('}');
+    let options: String = SurfaceTechnique::ALL
+        .iter()
+        .map(|t| format!("<option>{}</option>", t.name()))
+        .collect();
+    let Some(first) = entries.first() else {
+        return String::new();
+    };
+    format!(
+        "<h2>Compare</h2><p>Two techniques of one scene, one over the other: drag the slider.</p>\
+<p>scene <select id=\"cmp-scene\">{scenes}</select> left <select id=\"cmp-a\">{options}</select> right <select id=\"cmp-b\">{options}</select> <input type=\"range\" id=\"cmp-pos\" min=\"0\" max=\"100\" value=\"50\"></p>\
+<div style=\"position:relative;display:inline-block\"><img id=\"cmp-b-img\" src=\"{f}\" style=\"width:512px;display:block\" alt=\"right\">\
+<div id=\"cmp-clip\" style=\"position:absolute;left:0;top:0;bottom:0;width:50%;overflow:hidden;border-right:2px solid #fff\"><img id=\"cmp-a-img\" src=\"{f}\" style=\"width:512px;max-width:none;display:block;border:0\" alt=\"left\"></div></div>\
+<script>(function(){{var files={files};function $(i){{return document.getElementById(i);}}\
+function pick(s,t){{return (files[s]||{{}})[t];}}\
+function update(){{var s=$('cmp-scene').value,a=pick(s,$('cmp-a').value),b=pick(s,$('cmp-b').value);if(a)$('cmp-a-img').src=a;if(b)$('cmp-b-img').src=b;$('cmp-clip').style.width=$('cmp-pos').value+'%';}}\
+$('cmp-b').selectedIndex=Math.min(1,$('cmp-b').options.length-1);\
+['cmp-scene','cmp-a','cmp-b','cmp-pos'].forEach(function(i){{$(i).addEventListener('input',update);}});update();}})();</script>",
+        f = first.file
+    )
 }
 
 /// Each aliasing row's curve as a solid chart line.

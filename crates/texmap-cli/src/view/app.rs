@@ -841,6 +841,11 @@ impl View {
         } else {
             None
         };
+        if matches!(inset, Some(texmap::shadow::pass::ShadowMaps::Depth(_)))
+            && !self.gpu.composer.depth_inset
+        {
+            self.state.note = Some("GL reads depth maps only through comparisons: no depth-map inset (vsm and evsm maps show)".into());
+        }
         let input = ComposeInput {
             left: &views[0],
             right: self

@@ -29,9 +29,31 @@ pub struct Composer {
     pipeline: wgpu::RenderPipeline,
     layout: wgpu::BindGroupLayout,
     uniform: wgpu::Buffer,
+    nearest: wgpu::Sampler,
     dummy_depth: wgpu::TextureView,
     dummy_moments: wgpu::TextureView,
     encode: bool,
+    /// Whether depth maps can be shown (not on GL).
+    pub depth_inset: bool,
+}
+
+/// The composite shader, without its depth-map read where `depth_inset`
+/// is off (GL).
+fn source(depth_inset: bool) -> String {
+    let src = include_str!("compose.wgsl");
+    if depth_inset {
+        return src.to_string();
+    }
+    src.lines()
+        .map(|l| {
+            if l.ends_with("// DEPTH_READ") {
+                "        return -1.0;"
+            } else {
+                l
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
 }
 
 fn array_view(t: &wgpu::Texture, label: &str) -> wgpu::TextureView {
@@ -64,9 +86,10 @@ fn dummy(ctx: &GpuContext, format: wgpu::TextureFormat, label: &str) -> wgpu::Te
 impl Composer {
     pub fn new(ctx: &GpuContext, target: wgpu::TextureFormat) -> Self {
         let dev = &ctx.device;
+        let depth_inset = ctx.adapter.get_info().backend != wgpu::Backend::Gl;
         let module = dev.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("viewer composite shader"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("compose.wgsl").into()),
+            source: wgpu::ShaderSource::Wgsl(source(depth_inset).into()),
         });
         let tex = |binding, sample_type, dim| wgpu::BindGroupLayoutEntry {
             binding,
@@ -100,6 +123,12 @@ impl Composer {
                     wgpu::TextureViewDimension::D2Array,
                 ),
                 tex(4, unfiltered, wgpu::TextureViewDimension::D2Array),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 5,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::NonFiltering),
+                    count: None,
+                },
             ],
         });
         let pipeline_layout = dev.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -134,10 +163,15 @@ impl Composer {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
+        let nearest = dev.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("viewer composite nearest sampler"),
+            ..Default::default()
+        });
         Composer {
             pipeline,
             layout,
             uniform,
+            nearest,
             dummy_depth: dummy(
                 ctx,
                 wgpu::TextureFormat::Depth32Float,
@@ -149,6 +183,7 @@ impl Composer {
                 "viewer no moment maps",
             ),
             encode: !target.is_srgb(),
+            depth_inset,
         }
     }
 
@@ -206,6 +241,7 @@ impl Composer {
             wgpu::BindingResource::TextureView(right),
             wgpu::BindingResource::TextureView(&depth),
             wgpu::BindingResource::TextureView(&moments),
+            wgpu::BindingResource::Sampler(&self.nearest),
         ];
         let bind_group = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("viewer composite bind group"),
@@ -243,16 +279,21 @@ impl Composer {
 
 #[cfg(test)]
 mod tests {
-    /// The composite shader validates (no GPU needed).
+    /// Both variants of the composite shader validate (no GPU needed), and
+    /// the GL one reads no depth texture.
     #[test]
     fn compose_shader_validates_with_naga() {
-        let module = naga::front::wgsl::parse_str(include_str!("compose.wgsl"))
-            .unwrap_or_else(|e| panic!("{}", e.emit_to_string(include_str!("compose.wgsl"))));
-        naga::valid::Validator::new(
-            naga::valid::ValidationFlags::all(),
-            naga::valid::Capabilities::all(),
-        )
-        .validate(&module)
-        .expect("compose.wgsl validates");
+        for depth_inset in [true, false] {
+            let src = super::source(depth_inset);
+            let module = naga::front::wgsl::parse_str(&src)
+                .unwrap_or_else(|e| panic!("{}", e.emit_to_string(&src)));
+            naga::valid::Validator::new(
+                naga::valid::ValidationFlags::all(),
+                naga::valid::Capabilities::all(),
+            )
+            .validate(&module)
+            .expect("compose.wgsl validates");
+            assert_eq!(src.contains("DEPTH_READ"), depth_inset);
+        }
     }
 }

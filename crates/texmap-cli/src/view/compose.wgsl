@@ -21,6 +21,10 @@ struct Compose {
 @group(0) @binding(2) var right_img: texture_2d<f32>;
 @group(0) @binding(3) var depth_maps: texture_depth_2d_array;
 @group(0) @binding(4) var moment_maps: texture_2d_array<f32>;
+// Nearest, no comparison. GL can read depth textures only through
+// comparisons, so there the line marked DEPTH_READ is replaced by -1 (no
+// depth-map inset).
+@group(0) @binding(5) var nearest: sampler;
 
 @vertex
 fn vs_main(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
@@ -47,9 +51,7 @@ fn inset_value(px: vec2<f32>) -> f32 {
     }
     let uv = vec2(local.x - f32(layer) * side, local.y) / side;
     if u.inset == 1u {
-        let size = textureDimensions(depth_maps);
-        let t = vec2<i32>(uv * vec2<f32>(size));
-        return textureLoad(depth_maps, t, i32(layer), 0);
+        return textureSampleLevel(depth_maps, nearest, uv, i32(layer), 0); // DEPTH_READ
     }
     let size = textureDimensions(moment_maps);
     let m = textureLoad(moment_maps, vec2<i32>(uv * vec2<f32>(size)), i32(layer), 0);
