@@ -322,16 +322,22 @@ impl Axis {
                 .map(|d| (10f32.powi(d), decade(d)))
                 .collect();
         }
-        (0..=5)
-            .map(|i| {
-                let v = self.lo + (self.hi - self.lo) * i as f32 / 5.0;
-                (
-                    v,
-                    format!("{v:.3}")
-                        .trim_end_matches('0')
-                        .trim_end_matches('.')
-                        .to_string(),
-                )
+        // Steps of 1, 2 or 5 times a power of ten, about five of them.
+        let raw = (self.hi - self.lo) / 5.0;
+        let power = 10f32.powf(raw.log10().floor());
+        let step = [1.0, 2.0, 5.0, 10.0]
+            .into_iter()
+            .map(|m| m * power)
+            .find(|s| *s >= raw)
+            .unwrap_or(10.0 * power);
+        let first = (self.lo / step).ceil() as i64;
+        let last = (self.hi / step).floor() as i64;
+        (first..=last)
+            .map(|k| {
+                let v = k as f32 * step;
+                let text = format!("{v:.3}");
+                let text = text.trim_end_matches('0').trim_end_matches('.');
+                (v, text.to_string())
             })
             .collect()
     }
@@ -386,6 +392,12 @@ fn plot(
     );
     for (i, s) in series.iter().enumerate() {
         let colour = COLOURS[i % COLOURS.len()];
+        // Past the palette's first round, lines are dashed.
+        let dash = if i >= COLOURS.len() {
+            " stroke-dasharray=\"6 3\""
+        } else {
+            ""
+        };
         let line: Vec<String> = s
             .points
             .iter()
@@ -394,7 +406,7 @@ fn plot(
             .collect();
         let _ = writeln!(
             svg,
-            "<polyline fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\" points=\"{}\"/>\n<text x=\"{}\" y=\"{}\" fill=\"{colour}\">{}</text>",
+            "<polyline fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\"{dash} points=\"{}\"/>\n<text x=\"{}\" y=\"{}\" fill=\"{colour}\">{}</text>",
             line.join(" "),
             w - right + 10.0,
             top + 16.0 * (i as f32 + 1.0),

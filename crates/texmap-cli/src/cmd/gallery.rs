@@ -619,8 +619,13 @@ fn surface_charts(
             front.join(", ")
         );
     }
-    // Reads per pixel against the viewing angle, on the first field.
-    if let Some(field) = fields.iter().next() {
+    // Reads per pixel against the viewing angle, on shapes (else the
+    // first field).
+    let chosen = fields
+        .iter()
+        .find(|f| f.as_str() == "shapes")
+        .or(fields.iter().next());
+    if let Some(field) = chosen {
         let mut series: Vec<Series> = Vec::new();
         for r in rows.iter().filter(|r| &r.height_field == field) {
             let label = surface_label(r);

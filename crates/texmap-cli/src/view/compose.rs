@@ -293,7 +293,7 @@ mod tests {
             )
             .validate(&module)
             .expect("compose.wgsl validates");
-            assert_eq!(src.contains("DEPTH_READ"), depth_inset);
+            assert_eq!(src.contains("textureSampleLevel(depth_maps"), depth_inset);
         }
     }
 }
