@@ -91,7 +91,16 @@ pub fn run(a: GalleryArgs) -> Result<()> {
         }
     }
     bar.finish_and_clear();
+    // Seconds each stage took, for the closing line.
+    let mut stages: Vec<(&str, f64)> = Vec::new();
+    let mut lap = started;
+    let mut stage = |name: &'static str| {
+        stages.push((name, lap.elapsed().as_secs_f64()));
+        lap = Instant::now();
+    };
+    stage("renders");
     let surface_rows = surface_eval(&ctx)?;
+    stage("surface eval");
     let silhouettes = {
         let bar = ProgressBar::new(0);
         let rows = super::eval::silhouette_rows(
@@ -102,8 +111,10 @@ pub fn run(a: GalleryArgs) -> Result<()> {
         bar.finish_and_clear();
         rows
     };
+    stage("silhouettes");
     let (surface_html, surface_charts_md) = surface_charts(&surface_rows, &a.out)?;
     let (shadow_html, shadow_md) = shadow_section(&ctx, &mut renderer, &a.out, (w, h))?;
+    stage("shadows");
     let mut report = report_md(&entries, &agreement, &ctx.summary.to_string(), (w, h));
     report.push_str(&surface_report(&surface_rows));
     report.push_str(&surface_charts_md);
@@ -123,10 +134,15 @@ pub fn run(a: GalleryArgs) -> Result<()> {
         ),
     );
     write_atomic(&a.out.join("index.html"), html.as_bytes())?;
+    let stages: Vec<String> = stages
+        .iter()
+        .map(|(n, t)| format!("{n} {t:.1} s"))
+        .collect();
     eprintln!(
-        "gallery: {} images in {:.1} s; open {}",
+        "gallery: {} images in {:.1} s ({}); open {}",
         entries.len(),
         started.elapsed().as_secs_f64(),
+        stages.join(", "),
         a.out.join("index.html").display()
     );
     Ok(())

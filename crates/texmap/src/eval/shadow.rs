@@ -244,8 +244,38 @@ pub fn evaluate(
     camera: Camera,
     light: Light,
     settings: &ShadowEval,
+    progress: impl FnMut(&str),
+) -> Result<Vec<ShadowRow>> {
+    let mut renderer = Renderer::new(ctx);
+    let gpu = GpuScene::upload(ctx, &renderer, scene)?;
+    let view = View {
+        scene,
+        gpu: &gpu,
+        camera,
+        light,
+    };
+    evaluate_in(ctx, &mut renderer, &view, settings, progress)
+}
+
+/// What [`evaluate_in`] scores: a scene (on the CPU and uploaded), a
+/// camera and a light.
+struct View<'a> {
+    scene: &'a Scene,
+    gpu: &'a GpuScene,
+    camera: Camera,
+    light: Light,
+}
+
+/// [`evaluate`] with a renderer and an uploaded scene that outlive it, so
+/// that a sweep of views builds its pipelines once.
+fn evaluate_in(
+    ctx: &GpuContext,
+    renderer: &mut Renderer,
+    view: &View<'_>,
+    settings: &ShadowEval,
     mut progress: impl FnMut(&str),
 ) -> Result<Vec<ShadowRow>> {
+    let (scene, gpu, camera, light) = (view.scene, view.gpu, view.camera, view.light);
     if settings.budget == 0 || settings.budget > ctx.max_texture_dim() {
         return Err(Error::param(
             "shadow resolution",
@@ -264,8 +294,6 @@ pub fn evaluate(
     let reference_lit: Vec<Option<bool>> =
         reference.iter().map(|r| r.map(|(lit, _)| lit)).collect();
     let umbra = deep_umbra(&reference_lit, settings.width, settings.height);
-    let mut renderer = Renderer::new(ctx);
-    let gpu = GpuScene::upload(ctx, &renderer, scene)?;
     let mut rows = Vec::new();
     for t in &settings.techniques {
         if t.needs_directional_light() && light.position().is_some() {
@@ -282,12 +310,12 @@ pub fn evaluate(
         s.shadow = Some(sh);
         // A first frame builds pipelines and resources; then the median of
         // `repeats` timed frames (the machines these run on are shared).
-        renderer.render(ctx, &gpu, &s)?;
+        renderer.render(ctx, gpu, &s)?;
         let mut times = Vec::new();
-        let mut out = renderer.render(ctx, &gpu, &s)?;
+        let mut out = renderer.render(ctx, gpu, &s)?;
         times.extend(out.gpu_ms);
         for _ in 1..settings.repeats.max(1) {
-            out = renderer.render(ctx, &gpu, &s)?;
+            out = renderer.render(ctx, gpu, &s)?;
             times.extend(out.gpu_ms);
         }
         times.sort_by(f64::total_cmp);
@@ -471,10 +499,17 @@ pub fn sun_sweep(
         ));
     }
     let mut rows = Vec::new();
+    let mut renderer = Renderer::new(ctx);
+    let gpu = GpuScene::upload(ctx, &renderer, scene)?;
     for k in 0..count {
         let azimuth = 360.0 * k as f32 / count as f32;
-        let sun = Light::sun_from_angles(elevation_deg, azimuth, 3.0);
-        let mut batch = evaluate(ctx, scene, camera, sun, settings, |m| {
+        let view = View {
+            scene,
+            gpu: &gpu,
+            camera,
+            light: Light::sun_from_angles(elevation_deg, azimuth, 3.0),
+        };
+        let mut batch = evaluate_in(ctx, &mut renderer, &view, settings, |m| {
             progress(&format!("sun azimuth {azimuth}°: {m}"))
         })?;
         for r in &mut batch {
