@@ -98,17 +98,37 @@ pub fn log_log(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> 
             .filter(plottable)
             .map(|p| format!("{:.1},{:.1}", px(p[0]), py(p[1])))
             .collect();
-        let _ = writeln!(
-            svg,
-            "<polyline fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\"{dash} points=\"{}\"/>\n<text x=\"{}\" y=\"{}\" fill=\"{colour}\">{}</text>",
-            line.join(" "),
-            w - right + 10.0,
-            top + 16.0 * (i as f32 + 1.0),
-            escape(&s.name)
+        series_line(
+            &mut svg,
+            &line,
+            colour,
+            dash,
+            (w - right + 10.0, top + 16.0 * (i as f32 + 1.0)),
+            &s.name,
         );
     }
     svg.push_str("</svg>\n");
     svg
+}
+
+/// One series: its polyline through `points` (already placed) and its
+/// name in the legend at `legend`.
+fn series_line(
+    svg: &mut String,
+    points: &[String],
+    colour: &str,
+    dash: &str,
+    legend: (f32, f32),
+    name: &str,
+) {
+    let _ = writeln!(
+        svg,
+        "<polyline fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\"{dash} points=\"{}\"/>\n<text x=\"{}\" y=\"{}\" fill=\"{colour}\">{}</text>",
+        points.join(" "),
+        legend.0,
+        legend.1,
+        escape(name)
+    );
 }
 
 /// A light grey grid line from (x1, y1) to (x2, y2) and the label of
@@ -404,13 +424,13 @@ fn plot(
             .filter(|p| ok(p[0], log[0]) && ok(p[1], log[1]))
             .map(|p| format!("{:.1},{:.1}", px(p[0]), py(p[1])))
             .collect();
-        let _ = writeln!(
-            svg,
-            "<polyline fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\"{dash} points=\"{}\"/>\n<text x=\"{}\" y=\"{}\" fill=\"{colour}\">{}</text>",
-            line.join(" "),
-            w - right + 10.0,
-            top + 16.0 * (i as f32 + 1.0),
-            escape(&s.name)
+        series_line(
+            &mut svg,
+            &line,
+            colour,
+            dash,
+            (w - right + 10.0, top + 16.0 * (i as f32 + 1.0)),
+            &s.name,
         );
     }
     let steps: Vec<String> = front
