@@ -43,7 +43,7 @@ fn splits_pay_on_city() {
         height: 540,
         budget: 2048,
         techniques: vec![ShadowTechnique::BASIC, pssm],
-        repeats: 1,
+        repeats: 0,
         ..Default::default()
     };
     let camera = scene.camera.unwrap();
@@ -108,7 +108,7 @@ fn psm_beats_basic_on_city() {
         height: 540,
         budget: 2048,
         techniques: names.map(technique).to_vec(),
-        repeats: 1,
+        repeats: 0,
         ..Default::default()
     };
     let camera = scene.camera.unwrap();
@@ -192,7 +192,7 @@ fn golden_psm_light_cases_city() {
             width: 480,
             height: 480,
             techniques: vec![ShadowTechnique::BASIC, technique("psm")],
-            repeats: 1,
+            repeats: 0,
             ..Default::default()
         };
         let rows = evaluate(ctx, &scene, camera, light, &eval, |_| {}).unwrap();
@@ -333,7 +333,7 @@ fn pssm_moment_maps_beat_one_moment_map() {
             technique("pssm+vsm"),
             technique("pssm+evsm"),
         ],
-        repeats: 1,
+        repeats: 0,
         ..Default::default()
     };
     let city = BuiltinScene::City.build(&BuiltinParams::default());
@@ -517,7 +517,7 @@ fn evsm_bleeds_less_than_vsm_where_occluders_overlap() {
         height: 360,
         budget: 2048,
         techniques: vec![technique("vsm"), technique("evsm")],
-        repeats: 1,
+        repeats: 0,
         ..Default::default()
     };
     let rows = evaluate(
@@ -546,6 +546,44 @@ fn evsm_bleeds_less_than_vsm_where_occluders_overlap() {
     );
 }
 
+/// `repeats: 0` scores one untimed frame: the same rows as a timed
+/// evaluation, without GPU times.
+#[test]
+fn untimed_evaluation_scores_like_a_timed_one() {
+    let Some((ctx, _guard)) = common::gpu() else {
+        return;
+    };
+    let scene = texmap::scene::builtin::stacked_plates();
+    let run = |repeats| {
+        let settings = ShadowEval {
+            width: 320,
+            height: 180,
+            budget: 1024,
+            techniques: vec![technique("pcf"), technique("vsm")],
+            repeats,
+            ..Default::default()
+        };
+        let camera = scene.camera.unwrap();
+        evaluate(ctx, &scene, camera, scene.lights[0], &settings, |_| {}).unwrap()
+    };
+    let (untimed, timed) = (run(0), run(2));
+    assert_eq!(untimed.len(), timed.len());
+    for (u, t) in untimed.iter().zip(&timed) {
+        assert_eq!(u.technique, t.technique);
+        assert_eq!(u.misclassified_pct, t.misclassified_pct, "{}", u.technique);
+        assert_eq!(
+            u.umbra_bleeding_pct, t.umbra_bleeding_pct,
+            "{}",
+            u.technique
+        );
+        assert!(
+            u.gpu_ms.is_none(),
+            "{}: an untimed frame has no GPU time",
+            u.technique
+        );
+    }
+}
+
 /// 16-bit moments (the fallback where 32-bit floats cannot be filtered, as
 /// on GL) score like 32-bit ones against the ray-traced reference: vsm
 /// splits each moment into two halves, evsm lowers its exponents.
@@ -564,7 +602,7 @@ fn half_precision_moments_score_like_f32() {
             width: 640,
             height: 360,
             techniques: vec![technique("vsm"), technique("evsm")],
-            repeats: 1,
+            repeats: 0,
             moment_precision: precision,
             ..Default::default()
         };
@@ -625,7 +663,7 @@ fn point_and_spot_shadows_match_ray_traced_ones() {
             techniques: ["basic", "pcf", "vsm", "evsm", "pssm"]
                 .map(technique)
                 .to_vec(),
-            repeats: 1,
+            repeats: 0,
             ..Default::default()
         };
         let rows = evaluate(ctx, &scene, scene.camera.unwrap(), light, &settings, |_| {}).unwrap();

@@ -82,7 +82,8 @@ pub struct AliasingArgs {
 pub struct ShadowEvalArgs {
     #[command(flatten)]
     pub setup: ShadowSetupArgs,
-    /// Timed frames per technique (the median is reported).
+    /// Timed frames per technique (the median is reported); 0 renders one
+    /// untimed frame per technique, to score alone.
     #[arg(long, default_value_t = 3)]
     pub repeats: u32,
     /// vsm/evsm moment storage: auto, f32 or f16.
@@ -372,6 +373,7 @@ fn run_surface(a: SurfaceArgs) -> Result<()> {
             .as_deref()
             .map(parse_elevations)
             .transpose()?,
+        bake_cache: texmap::bake::at_load::cache_dir(),
         ..Default::default()
     };
     if let Some(t) = &a.techniques {

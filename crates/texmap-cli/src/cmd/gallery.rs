@@ -22,7 +22,7 @@ pub struct GalleryArgs {
     #[arg(long)]
     pub out: PathBuf,
     /// Size of each image, WxH.
-    #[arg(long, default_value = "384x384", value_parser = crate::args::parse_size)]
+    #[arg(long, default_value = "512x512", value_parser = crate::args::parse_size)]
     pub size: (u32, u32),
     #[command(flatten)]
     pub gpu: GpuArgs,
@@ -263,6 +263,7 @@ fn surface_eval(ctx: &texmap::gpu::GpuContext) -> Result<Vec<texmap::eval::surfa
     }
     let settings = SurfaceEval {
         angles: vec![60.0, 85.0],
+        bake_cache: texmap::bake::at_load::cache_dir(),
         ..SurfaceEval::default()
     };
     let bar = ProgressBar::new(sources.len() as u64 * settings.progress_steps());
@@ -511,8 +512,9 @@ fn sun_sweep_md(
         }
         _ => 30.0,
     };
+    // Scored only: the sweep's table has no timings.
     let sweep_settings = ShadowEval {
-        repeats: 1,
+        repeats: 0,
         ..settings.clone()
     };
     let sweep = shadow_eval::sun_sweep(
@@ -807,9 +809,14 @@ fn fig22_chart(out: &Path, html: &mut String) -> Result<String> {
 fn punctual_md(ctx: &GpuContext, city: &Scene, settings: &ShadowEval) -> Result<String> {
     let mut md = String::from("\nThe same under a point light (six cube faces sharing the budget) and a spot light above and behind the camera (`--point-light 10,12,5:120`, `--spot-light 10,12,5:0,0,-25:35:120`); pssm needs a directional light.\n\n");
     let mut punctual = Vec::new();
+    // One timed frame each: these tables do not feed the cost charts.
+    let settings = ShadowEval {
+        repeats: 1,
+        ..settings.clone()
+    };
     for (light_name, light) in texmap::scene::builtin::city_punctual_lights() {
         let mut r =
-            shadow_eval::evaluate(ctx, city, city.camera.unwrap(), light, settings, |_| {})?;
+            shadow_eval::evaluate(ctx, city, city.camera.unwrap(), light, &settings, |_| {})?;
         for row in &mut r {
             row.scene = format!("city, {light_name} light");
         }
@@ -875,7 +882,7 @@ fn bleeding_md(ctx: &GpuContext, rows: &[ShadowRow]) -> Result<String> {
             ShadowTechnique::parse("vsm")?.expect("vsm casts shadows"),
             ShadowTechnique::parse("evsm")?.expect("evsm casts shadows"),
         ],
-        repeats: 1,
+        repeats: 0,
         ..Default::default()
     };
     let bleeding = shadow_eval::evaluate(

@@ -78,7 +78,9 @@ pub struct ShadowEval {
     /// Side of the single map that sets the texel budget.
     pub budget: u32,
     pub techniques: Vec<ShadowTechnique>,
-    /// Timed frames per technique; the median is reported.
+    /// Timed frames per technique, after one warm-up frame; the median is
+    /// reported. 0 renders one untimed frame (`gpu_ms` is `None`), for
+    /// sweeps that only score.
     pub repeats: u32,
     /// Moment storage of vsm and evsm.
     pub moment_precision: MomentPrecision,
@@ -308,18 +310,7 @@ fn evaluate_in(
         let mut s = timed_frame(t, settings, camera, light);
         s.aux = true;
         s.shadow = Some(sh);
-        // A first frame builds pipelines and resources; then the median of
-        // `repeats` timed frames (the machines these run on are shared).
-        renderer.render(ctx, gpu, &s)?;
-        let mut times = Vec::new();
-        let mut out = renderer.render(ctx, gpu, &s)?;
-        times.extend(out.gpu_ms);
-        for _ in 1..settings.repeats.max(1) {
-            out = renderer.render(ctx, gpu, &s)?;
-            times.extend(out.gpu_ms);
-        }
-        times.sort_by(f64::total_cmp);
-        out.gpu_ms = times.get(times.len() / 2).copied();
+        let out = scored_frame(ctx, renderer, gpu, &mut s, settings.repeats)?;
         let aux = out.aux.expect("aux requested");
         if let Some(dir) = &settings.error_maps {
             let (w, h) = (settings.width, settings.height);
@@ -355,6 +346,34 @@ fn evaluate_in(
         rows.push(row);
     }
     Ok(rows)
+}
+
+/// The frame a technique is scored on. With `repeats` > 0 a first frame
+/// builds pipelines and resources, then `gpu_ms` is the median of
+/// `repeats` timed frames (the machines these run on are shared); with 0,
+/// one untimed frame.
+fn scored_frame(
+    ctx: &GpuContext,
+    renderer: &mut Renderer,
+    gpu: &GpuScene,
+    s: &mut RenderSettings,
+    repeats: u32,
+) -> Result<crate::render::RenderOutput> {
+    if repeats == 0 {
+        s.timing = false;
+        return renderer.render(ctx, gpu, s);
+    }
+    renderer.render(ctx, gpu, s)?;
+    let mut times = Vec::new();
+    let mut out = renderer.render(ctx, gpu, s)?;
+    times.extend(out.gpu_ms);
+    for _ in 1..repeats {
+        out = renderer.render(ctx, gpu, s)?;
+        times.extend(out.gpu_ms);
+    }
+    times.sort_by(f64::total_cmp);
+    out.gpu_ms = times.get(times.len() / 2).copied();
+    Ok(out)
 }
 
 /// The row of a frame's evaluation targets against the reference. Pixels

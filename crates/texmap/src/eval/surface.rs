@@ -85,6 +85,9 @@ pub struct SurfaceEval {
     /// `light_direction`'s azimuth; `None`: `light_direction` alone.
     pub light_elevations: Option<Vec<f32>>,
     pub candidates: Vec<Candidate>,
+    /// Where bakes of the maps a candidate needs are cached (see
+    /// [`crate::bake::at_load::bake_missing`]); `None` bakes them afresh.
+    pub bake_cache: Option<std::path::PathBuf>,
 }
 
 impl SurfaceEval {
@@ -105,6 +108,7 @@ impl Default for SurfaceEval {
             light_direction: Vec3::new(0.6, -0.45, -0.66),
             light_elevations: None,
             candidates: Candidate::defaults(),
+            bake_cache: None,
         }
     }
 }
@@ -160,7 +164,8 @@ pub fn evaluate(
     let reference_gpu = GpuScene::upload(ctx, &renderer, &reference_scene)?;
     let mut test = test_scene(source, margin);
     for c in &settings.candidates {
-        crate::bake::at_load::bake_missing(&mut test, c.technique, None, &|_, _, _| {})?;
+        let cache = settings.bake_cache.as_deref();
+        crate::bake::at_load::bake_missing(&mut test, c.technique, cache, &|_, _, _| {})?;
     }
     let test_gpu = GpuScene::upload(ctx, &renderer, &test)?;
     let mut rows = Vec::new();
