@@ -263,3 +263,46 @@ fn view_screenshots_match_render_and_show_the_ui() {
         "the right half shows pom, not flat: {differ:.2}"
     );
 }
+
+/// The live UV error in a scripted run: on `shapes`, pom's UVs lie within
+/// a fraction of a texel of the displaced geometry's, flat's tens of
+/// texels away; on a scene without a reference the line says so.
+#[test]
+fn live_uv_error_scores_the_view() {
+    if !have_window("live_uv_error_scores_the_view") {
+        return;
+    }
+    let d = TempDir::new("live-uv");
+    let mean = |scene: &str, surface: &str| -> Option<f64> {
+        let shot = d.path(&format!("{scene}-{surface}.png"));
+        let shot = shot.to_string_lossy();
+        let o = in_xvfb(&[
+            "view",
+            "--scene",
+            scene,
+            "--surface",
+            surface,
+            "--size",
+            "320x240",
+            "--live-uv-error",
+            "--panel",
+            "none",
+            "--frames",
+            "2",
+            "--screenshot",
+            &shot,
+        ]);
+        let err = text(&o.stderr);
+        let line = err
+            .lines()
+            .find(|l| l.contains("UV"))
+            .unwrap_or_else(|| panic!("no live UV line:\n{err}"));
+        println!("{scene} {surface}: {line}");
+        let m = line.split("mean ").nth(1)?;
+        Some(m.split(',').next()?.trim().parse().expect("a number"))
+    };
+    let pom = mean("shapes", "pom").expect("shapes has a reference");
+    let flat = mean("shapes", "flat").expect("shapes has a reference");
+    assert!(pom < 0.5 && flat > 5.0, "pom {pom}, flat {flat} texels");
+    assert_eq!(mean("city", "pom"), None, "city has no displaced reference");
+}

@@ -461,3 +461,52 @@ fn relief_curved_silhouettes_follow_the_displaced_geometry() {
         );
     }
 }
+
+/// The viewer's live UV error: in each scene's own view of `wall`,
+/// `shapes`, `sphere` and `torus`, pom's UVs land near those of the
+/// displaced geometry and flat's (no parallax) far from them.
+#[test]
+fn live_uv_error_separates_parallax_from_none() {
+    let Some((ctx, _guard)) = common::gpu() else {
+        return;
+    };
+    use texmap::eval::uv_error::score_frame;
+    let params = BuiltinParams::default();
+    let mut renderer = Renderer::new(ctx);
+    for kind in [
+        BuiltinScene::Wall,
+        BuiltinScene::Shapes,
+        BuiltinScene::Sphere,
+        BuiltinScene::Torus,
+    ] {
+        let scene = kind.build(&params);
+        let truth = kind
+            .displaced_geometry(&params, 4)
+            .expect("has a reference");
+        let texels = {
+            let h = scene.materials[0].height_map.as_ref().unwrap();
+            (h.width, h.height)
+        };
+        let test_gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();
+        let truth_gpu = GpuScene::upload(ctx, &renderer, &truth).unwrap();
+        let camera = scene.opening_camera(1.0);
+        let score = |renderer: &mut Renderer, t: SurfaceTechnique| {
+            let mut s = RenderSettings::new(192, 192, t, camera);
+            s.lights = scene.lights.clone();
+            score_frame(ctx, renderer, &test_gpu, &truth_gpu, &s, texels).unwrap()
+        };
+        let (pom, flat) = (
+            score(&mut renderer, SurfaceTechnique::POM),
+            score(&mut renderer, SurfaceTechnique::FLAT),
+        );
+        println!("{}: pom {pom:?}, flat {flat:?}", kind.name());
+        assert!(pom.pixels > 192 * 192 / 10, "{}: {pom:?}", kind.name());
+        assert!(
+            pom.mean_texels * 2.0 < flat.mean_texels,
+            "{}: pom {:.2} texels, flat {:.2}",
+            kind.name(),
+            pom.mean_texels,
+            flat.mean_texels
+        );
+    }
+}

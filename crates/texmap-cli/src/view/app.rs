@@ -12,7 +12,7 @@ use std::sync::{mpsc, Arc, Mutex};
 use std::time::Instant;
 use texmap::gpu::GpuContext;
 use texmap::render::{DebugView, GpuScene, RenderSettings, Renderer};
-use texmap::scene::{Light, Scene};
+use texmap::scene::{BuiltinParams, BuiltinScene, Light, Scene};
 use winit::application::ApplicationHandler;
 use winit::event::{ElementState, MouseButton, MouseScrollDelta, WindowEvent};
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
@@ -125,6 +125,11 @@ pub struct State {
     pub show_shadow_maps: bool,
     /// Score the left view's shadows against a ray-traced reference.
     pub live_error: bool,
+    /// Score the left view's UVs against the displaced geometry.
+    pub live_uv: bool,
+    /// The scene's kind and parameters while it is a built-in one as
+    /// loaded (the live UV error's reference follows them).
+    pub builtin: Option<(BuiltinScene, BuiltinParams)>,
     pub panel: PanelChoice,
     /// The panel Tab brings back.
     pub hidden_panel: PanelChoice,
@@ -160,6 +165,7 @@ struct View {
     /// Not minimised or occluded: frames are worth drawing.
     visible: bool,
     live: super::live_error::LiveError,
+    live_uv: super::live_uv::LiveUv,
     /// Draws the live error's evaluation frames (its own attachments).
     eval_renderer: Renderer,
     /// Changes with every scene uploaded (the live error's BVH follows it).
@@ -374,6 +380,8 @@ impl State {
             debug_view: start.debug_view,
             show_shadow_maps: false,
             live_error: start.live_error,
+            live_uv: start.live_uv,
+            builtin: start.builtin.clone(),
             panel: start.panel,
             hidden_panel: PanelChoice::Surface,
             overlay: start.overlay,
@@ -422,6 +430,7 @@ impl View {
         let eval_renderer = Renderer::new(&gpu.ctx);
         Ok(View {
             live: Default::default(),
+            live_uv: Default::default(),
             eval_renderer,
             scene_id: 0,
             shaders,
@@ -568,7 +577,10 @@ impl View {
         match ext.as_str() {
             "gltf" | "glb" | "toml" => {
                 match crate::args::load_scene(&path.to_string_lossy(), &Default::default()) {
-                    Ok(scene) => self.replace_scene(scene, true),
+                    Ok(scene) => {
+                        self.state.builtin = None;
+                        self.replace_scene(scene, true)
+                    }
                     Err(e) => self.state.message = Some(format!("{}: {e}", path.display())),
                 }
             }
@@ -773,6 +785,9 @@ impl View {
         }
         if self.state.live_error {
             self.update_live_error();
+        }
+        if self.state.live_uv {
+            self.update_live_uv();
         }
         if self.state.want_bare_shot {
             self.state.want_bare_shot = false;
@@ -1014,6 +1029,33 @@ impl View {
         }
     }
 
+    /// Scores the left configuration's UVs against the displaced geometry
+    /// when the view changed.
+    fn update_live_uv(&mut self) {
+        let (w, h) = self.gpu.size();
+        let size = (
+            (w / super::live_error::SCALE).max(16),
+            (h / super::live_error::SCALE).max(16),
+        );
+        let key = super::live_uv::Key {
+            camera: self.state.rig.camera(),
+            size,
+            config: self.state.configs[0].label(),
+            scene_id: self.scene_id,
+            height_scale: self.state.height_scale,
+        };
+        let s = self.state.settings(0, size, false);
+        let builtin = self.state.builtin.as_ref().map(|(k, p)| (*k, p));
+        self.live_uv.update(
+            &self.gpu.ctx,
+            &mut self.eval_renderer,
+            (&self.state.scene, &self.gpu.scene),
+            builtin,
+            &s,
+            key,
+        );
+    }
+
     /// Renders half 0 at the bare-screenshot size, without UI, and saves it.
     fn bare_screenshot(&mut self) {
         let gpu = &mut self.gpu;
@@ -1068,6 +1110,9 @@ impl View {
         if self.state.live_error {
             lines.push(self.live_error_line());
         }
+        if self.state.live_uv {
+            lines.push(self.live_uv.line());
+        }
         lines
     }
 
@@ -1100,6 +1145,12 @@ impl View {
             script::median(&s.ui_gpu_ms),
             script::median(&s.compose_gpu_ms)
         );
+        if self.state.live_error {
+            eprintln!("view: {}", self.live_error_line());
+        }
+        if self.state.live_uv {
+            eprintln!("view: {}", self.live_uv.line());
+        }
     }
 }
 
@@ -1199,6 +1250,8 @@ fn side_panel(ui: &mut egui::Ui, state: &mut State, max_dim: u32) {
     ui.checkbox(&mut state.show_shadow_maps, "show shadow maps");
     ui.checkbox(&mut state.live_error, "live shadow error (ray-traced reference)")
         .on_hover_text("the left view's shadows against a ray-traced reference at a quarter of the size, as eval shadow scores them");
+    ui.checkbox(&mut state.live_uv, "live UV error (displaced geometry)")
+        .on_hover_text("the left view's final UVs against the relief drawn as real geometry at a quarter of the size, in texels (built-in wall, shapes, sphere and torus)");
     ui.checkbox(&mut state.overlay, "timings overlay");
     ui.separator();
     ui.label("Drag turns, shift- or right-drag pans, the wheel zooms; F flies (WASD, Q/E), R resets the view; ctrl-drag moves the light; Tab hides the panel; drop a glTF, scene file or image on the window.");
@@ -1297,6 +1350,7 @@ fn dropped_image_dialog(ctx: &egui::Context, state: &mut State, path: &std::path
     match loaded {
         Ok(o) => {
             state.scene.apply_overrides_to(&o, state.material);
+            state.builtin = None;
             let Some(m) = state.scene.materials.get_mut(state.material) else {
                 return;
             };

@@ -8,6 +8,7 @@ mod camera;
 mod compose;
 mod light;
 mod live_error;
+mod live_uv;
 mod panels;
 mod script;
 
@@ -66,6 +67,10 @@ pub struct ViewArgs {
     /// Start with the live shadow error against a ray-traced reference on.
     #[arg(long)]
     pub live_error: bool,
+    /// Start with the live UV error against the displaced geometry on
+    /// (built-in wall, shapes, sphere and torus).
+    #[arg(long)]
+    pub live_uv_error: bool,
     /// Scripted run: after --frames frames, save the window as this PNG and exit.
     #[arg(long, value_name = "PNG")]
     pub screenshot: Option<PathBuf>,
@@ -110,6 +115,9 @@ pub struct Start {
     pub panel: PanelChoice,
     pub overlay: bool,
     pub live_error: bool,
+    pub live_uv: bool,
+    /// The built-in scene loaded, if it is one, and its parameters.
+    pub builtin: Option<(texmap::scene::BuiltinScene, texmap::scene::BuiltinParams)>,
     pub size: (u32, u32),
     pub script: Option<script::Script>,
     pub backend: texmap::gpu::BackendChoice,
@@ -164,6 +172,13 @@ fn start(a: ViewArgs) -> Result<Start> {
         (None, s) => s.clone().unwrap_or_else(|| SceneArgs::DEFAULT.into()),
     };
     let mut scene = crate::args::load_scene(&spec, &a.scene.params())?;
+    let builtin = texmap::scene::BuiltinScene::from_name(&spec).map(|k| {
+        let params = texmap::scene::BuiltinParams {
+            height_scale: a.scale,
+            ..a.scene.params()
+        };
+        (k, params)
+    });
     if let Some(s) = a.scale {
         scene.apply_overrides(&texmap::scene::TextureOverrides {
             height_scale: Some(s),
@@ -204,6 +219,8 @@ fn start(a: ViewArgs) -> Result<Start> {
         panel: a.panel,
         overlay: !a.no_overlay,
         live_error: a.live_error,
+        live_uv: a.live_uv_error,
+        builtin,
         size: a.view.size,
         script: a.screenshot.map(|path| script::Script {
             path,

@@ -8,3 +8,4 @@ pub mod stability;
 pub mod surface;
 pub mod tangents;
 pub mod timing;
+pub mod uv_error;

@@ -463,7 +463,7 @@ fn reference_shadows(
 }
 
 /// Distance between two UVs on a tiling map, in texels.
-fn texel_distance(a: Vec2, b: Vec2, size: Vec2) -> f32 {
+pub(crate) fn texel_distance(a: Vec2, b: Vec2, size: Vec2) -> f32 {
     let wrap = |d: f32| {
         let d = d.rem_euclid(1.0);
         d.min(1.0 - d)
@@ -493,7 +493,7 @@ fn polygon_uv(camera: Camera, size: u32, x: u32, y: u32) -> Option<Vec2> {
     ))
 }
 
-fn percentile(sorted: &[f32], p: f64) -> f64 {
+pub(crate) fn percentile(sorted: &[f32], p: f64) -> f64 {
     if sorted.is_empty() {
         return f64::NAN;
     }

@@ -178,13 +178,19 @@ impl BuiltinScene {
 }
 
 impl BuiltinScene {
-    /// The `sphere` or `torus` object as true geometry, the reference for
-    /// curved silhouettes: the same surface tessellated `detail` times more
-    /// finely in each direction, every vertex moved along its normal by
-    /// (h − 1) × the height scale (so the top of the relief stays on the
-    /// surface), with a material without height map. `None` for the other
-    /// scenes.
+    /// The scene's relief as true geometry, the reference for curved
+    /// silhouettes and for the viewer's live UV error, with a material
+    /// without height map. `sphere` and `torus`: the same surface
+    /// tessellated `detail` times more finely in each direction, every
+    /// vertex moved along its normal by (h − 1) × the height scale (so the
+    /// top of the relief stays on the surface). `wall` and `shapes`: the
+    /// quad as a grid with a vertex per texel corner, lowered by the height
+    /// scale as in `shapes-geometry` (`detail` is not used). `None` for the
+    /// other scenes.
     pub fn displaced_geometry(self, params: &BuiltinParams, detail: u32) -> Option<Scene> {
+        if matches!(self, BuiltinScene::Wall | BuiltinScene::Shapes) {
+            return self.displaced_quad(params);
+        }
         let detail = detail.max(1);
         let (mut mesh, uv_repeat) = match self {
             BuiltinScene::Sphere => (
@@ -216,6 +222,26 @@ impl BuiltinScene {
             mesh.positions[i] = p.into();
         }
         scene.instances[0].mesh = Arc::new(mesh);
+        scene.name = format!("{} (displaced geometry)", self.name());
+        Some(scene)
+    }
+
+    /// [`BuiltinScene::displaced_geometry`] of `wall` and `shapes`.
+    fn displaced_quad(self, params: &BuiltinParams) -> Option<Scene> {
+        let mut scene = self.build(params);
+        let material = &mut scene.materials[0];
+        let heights = material
+            .height_map
+            .take()?
+            .to_heights(material.height_convention);
+        let scale = material.height_scale;
+        material.height_scale = 0.0;
+        material.normal_texture = None;
+        let mesh = procedural::displaced_grid(&heights, QUAD_SIZE, QUAD_SIZE, scale);
+        let inst = &mut scene.instances[0];
+        inst.mesh = Arc::new(mesh);
+        // Along the quad's own normal (+Z in model space).
+        inst.model_to_world *= glam::Mat4::from_translation(Vec3::new(0.0, 0.0, -scale));
         scene.name = format!("{} (displaced geometry)", self.name());
         Some(scene)
     }
