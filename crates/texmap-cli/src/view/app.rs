@@ -89,6 +89,8 @@ struct Gpu {
 #[derive(Default)]
 struct Stats {
     frame_ms: Vec<f64>,
+    /// `--versus-render`: (viewer frame ms, render ms) per round.
+    versus: Vec<(f64, f64)>,
     /// egui's CPU time: layout, tessellation, uploads.
     ui_ms: Vec<f64>,
     /// GPU time of the composite and of egui's pass, where timestamps can
@@ -928,8 +930,13 @@ impl View {
                 Stats::push(&mut self.stats.ui_gpu_ms, ui);
             }
         }
-        Stats::push(&mut self.stats.frame_ms, now.elapsed().as_secs_f64() * 1e3);
+        let frame_ms = now.elapsed().as_secs_f64() * 1e3;
+        Stats::push(&mut self.stats.frame_ms, frame_ms);
         self.frames += 1;
+        if self.script.as_ref().is_some_and(|s| s.versus_render) {
+            let render_ms = self.time_render()?;
+            self.stats.versus.push((frame_ms, render_ms));
+        }
 
         if let Some(t) = capture {
             self.state.want_window_shot = false;
@@ -1056,6 +1063,16 @@ impl View {
         );
     }
 
+    /// Wall time of one `render` of the left view at the window's size:
+    /// offscreen, read back, as `texmap render` draws (without the PNG).
+    fn time_render(&mut self) -> Result<f64> {
+        let s = self.state.settings(0, self.gpu.size(), false);
+        let start = Instant::now();
+        self.eval_renderer
+            .render(&self.gpu.ctx, &self.gpu.scene, &s)?;
+        Ok(start.elapsed().as_secs_f64() * 1e3)
+    }
+
     /// Renders half 0 at the bare-screenshot size, without UI, and saves it.
     fn bare_screenshot(&mut self) {
         let gpu = &mut self.gpu;
@@ -1150,6 +1167,12 @@ impl View {
         }
         if self.state.live_uv {
             eprintln!("view: {}", self.live_uv.line());
+        }
+        if let Some((median, p10, p90, n)) = script::versus_ratio(&s.versus) {
+            let (w, h) = self.gpu.size();
+            eprintln!(
+                "view: frame rate over render's loop at {w}x{h} (draw + readback), {n} rounds side by side: {median:.3} (p10 {p10:.3}, p90 {p90:.3})"
+            );
         }
     }
 }

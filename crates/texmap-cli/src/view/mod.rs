@@ -77,6 +77,11 @@ pub struct ViewArgs {
     /// Frames a scripted run draws before its screenshot.
     #[arg(long, default_value_t = 5)]
     pub frames: u32,
+    /// Scripted run: after each frame, draw the left view once more as
+    /// `render` does (offscreen, read back) at the window's size, and
+    /// report the viewer's frame rate over that loop's, round by round.
+    #[arg(long, requires = "screenshot")]
+    pub versus_render: bool,
     #[command(flatten)]
     pub surface_params: SurfaceArgs,
     #[command(flatten)]
@@ -225,6 +230,7 @@ fn start(a: ViewArgs) -> Result<Start> {
         script: a.screenshot.map(|path| script::Script {
             path,
             frames: a.frames,
+            versus_render: a.versus_render,
         }),
         backend: a.gpu.backend,
     })

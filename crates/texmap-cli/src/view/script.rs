@@ -9,6 +9,27 @@ use texmap::gpu::GpuContext;
 pub struct Script {
     pub path: PathBuf,
     pub frames: u32,
+    /// Time a `render` of the left view after each frame.
+    pub versus_render: bool,
+}
+
+/// Rounds of `--versus-render` left out while pipelines are built.
+pub const VERSUS_WARMUP: usize = 2;
+
+/// The viewer's frame rate over the render loop's, from (viewer frame ms,
+/// render ms) rounds after the warm-up: (median, p10, p90, rounds).
+pub fn versus_ratio(rounds: &[(f64, f64)]) -> Option<(f64, f64, f64, usize)> {
+    let mut r: Vec<f64> = rounds
+        .iter()
+        .skip(VERSUS_WARMUP)
+        .map(|&(view, render)| render / view.max(1e-9))
+        .collect();
+    if r.is_empty() {
+        return None;
+    }
+    r.sort_by(f64::total_cmp);
+    let q = |p: f64| r[((r.len() - 1) as f64 * p).round() as usize];
+    Some((q(0.5), q(0.1), q(0.9), r.len()))
 }
 
 /// An offscreen copy of the window, for screenshots: the surface itself may
@@ -70,4 +91,21 @@ pub fn median(v: &[f64]) -> f64 {
     let mut s = v.to_vec();
     s.sort_by(f64::total_cmp);
     s[s.len() / 2]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn versus_ratio_skips_the_warm_up_and_is_render_over_view() {
+        // Warm-up rounds are far off and must not count.
+        let mut rounds = vec![(1000.0, 1.0); VERSUS_WARMUP];
+        rounds.extend([(100.0, 90.0), (100.0, 100.0), (100.0, 110.0)]);
+        let (median, p10, p90, n) = versus_ratio(&rounds).unwrap();
+        assert_eq!(n, 3);
+        assert!((median - 1.0).abs() < 1e-12);
+        assert!((p10 - 0.9).abs() < 1e-12 && (p90 - 1.1).abs() < 1e-12);
+        assert_eq!(versus_ratio(&rounds[..VERSUS_WARMUP]), None);
+    }
 }
