@@ -510,3 +510,33 @@ fn live_uv_error_separates_parallax_from_none() {
         );
     }
 }
+
+/// Horizon mapping's shadow term alone (scored at the point it shades,
+/// without the parallax it leaves out) agrees with the exact shadows on at
+/// least 95% of `wall`'s pixels for suns from 10° to 60° at the default
+/// light's azimuth, between two baked directions. Measured: 96.4–99.7%.
+#[test]
+fn horizon_shadow_term_holds_on_the_wall() {
+    let Some((ctx, _guard)) = common::gpu() else {
+        return;
+    };
+    let settings = SurfaceEval {
+        angles: vec![0.0],
+        light_elevations: Some(vec![10.0, 20.0, 30.0, 45.0, 60.0]),
+        candidates: vec![Candidate::new(SurfaceTechnique::HORIZON, None)],
+        ..SurfaceEval::default()
+    };
+    let wall = builtin_sources()
+        .into_iter()
+        .find(|s| s.name == "wall")
+        .unwrap();
+    let rows = evaluate(ctx, &wall, &settings, |_| {}).expect("evaluation runs");
+    assert_eq!(rows.len(), 5);
+    for r in &rows {
+        let term = r.shadow_term_agreement_pct.expect("horizon leaves the UV");
+        let all = r.shadow_agreement_pct.unwrap();
+        let sun = r.light_elevation_deg;
+        println!("wall horizon, sun {sun:.0}°: {all:.1}% ({term:.1}% the term alone)");
+        assert!(term >= 95.0, "sun {sun:.0}°: {term:.1}%");
+    }
+}

@@ -509,9 +509,11 @@ pub fn surface_table(rows: &[texmap::eval::surface::SurfaceRow]) -> String {
             r.mean_uv_error_texels,
             r.p95_uv_error_texels,
             r.coverage_mismatch_pct,
-            r.shadow_agreement_pct
-                .map(|v| format!("{v:.1}"))
-                .unwrap_or_else(|| "-".into()),
+            match (r.shadow_agreement_pct, r.shadow_term_agreement_pct) {
+                (Some(v), Some(term)) => format!("{v:.1} (term alone {term:.1})"),
+                (Some(v), None) => format!("{v:.1}"),
+                _ => "-".into(),
+            },
             r.samples_per_pixel,
             r.max_offset_over_scale,
             r.gpu_ms

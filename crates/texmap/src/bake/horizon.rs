@@ -372,10 +372,26 @@ impl HorizonMap {
 /// The basis textures (Sloan & Cohen 2000): texel (i, j) stands for the
 /// tangent-space light direction (x, y) = (2(i + ½)/size − 1, 2(j + ½)/size
 /// − 1), with x along +u and y along +v, and holds the weights of the
-/// `directions` horizon directions for its azimuth: hat functions one
-/// direction wide, so they sum to 1 and the weighted horizon interpolates
-/// linearly between the two nearest directions. Map i holds directions
-/// 4i..4i+3.
+/// `directions` horizon directions for its azimuth. The two directions
+/// nearest the azimuth, at angles t and Δ − t from it (Δ = 360°/M), weigh
+/// sin(Δ − t)/sin Δ and sin t/sin Δ, the others 0: the weighted sum of any
+/// sinusoid of the azimuth, a cos θ + b sin θ, is that sinusoid's value
+/// there. The shader weighs the tangents of the horizon angles, which are
+/// such a sinusoid for a straight occluding edge (its distance along θ
+/// grows as 1 / cos of θ's angle to the edge's normal), where linear
+/// weights on the angles read it low between directions: on `wall` with
+/// the sun 30° up at 217° (between directions 4 and 5) 3.7% of pixels
+/// were falsely lit, against 2.0% with these (a CPU emulation over four
+/// sub-texel offsets). Map i holds directions 4i..4i+3.
+/// The weight of a direction `d` radians from the light's azimuth, with
+/// directions `spacing` apart (see [`basis_images`]).
+pub fn basis_weight(d: f32, spacing: f32) -> f32 {
+    if d >= spacing {
+        return 0.0;
+    }
+    ((spacing - d).sin() / spacing.sin()).clamp(0.0, 1.0)
+}
+
 pub fn basis_images(directions: u32, size: u32) -> Vec<RgbaImage> {
     let m = directions.max(1) as usize;
     let width = std::f32::consts::TAU / m as f32;
@@ -392,7 +408,7 @@ pub fn basis_images(directions: u32, size: u32) -> Vec<RgbaImage> {
                         let centre = k as f32 * width;
                         let d = (azimuth - centre).rem_euclid(std::f32::consts::TAU);
                         let d = d.min(std::f32::consts::TAU - d);
-                        *p = ((1.0 - d / width).max(0.0) * 255.0).round() as u8;
+                        *p = (basis_weight(d, width) * 255.0).round() as u8;
                     }
                 }
                 image::Rgba(px)
@@ -477,22 +493,34 @@ mod tests {
     }
 
     #[test]
-    fn basis_weights_sum_to_one_and_peak_on_their_direction() {
+    fn basis_weights_reproduce_sinusoids_and_peak_on_their_direction() {
         for m in DIRECTION_COUNTS {
             let maps = basis_images(m, BASIS_SIZE);
-            for (i, j) in [(60, 32), (40, 50), (5, 10), (33, 2)] {
-                let sum: u32 = maps
+            let spacing = std::f32::consts::TAU / m as f32;
+            for (i, j) in [(60, 32), (40, 50), (5, 10), (33, 2), (50, 58)] {
+                let x = 2.0 * (i as f32 + 0.5) / BASIS_SIZE as f32 - 1.0;
+                let y = 2.0 * (j as f32 + 0.5) / BASIS_SIZE as f32 - 1.0;
+                let azimuth = y.atan2(x);
+                let w: Vec<f32> = maps
                     .iter()
                     .flat_map(|img| img.get_pixel(i, j).0)
-                    .map(u32::from)
-                    .sum();
-                assert!(
-                    (sum as i32 - 255).abs() <= 2,
-                    "{m} directions at ({i}, {j}): {sum}"
-                );
+                    .take(m as usize)
+                    .map(|v| v as f32 / 255.0)
+                    .collect();
+                for phase in [0.0f32, 1.0, 2.5, 4.0] {
+                    let f = |a: f32| (a - phase).cos();
+                    let sum: f32 = (0..m as usize).map(|k| w[k] * f(k as f32 * spacing)).sum();
+                    assert!(
+                        (sum - f(azimuth)).abs() < 0.02,
+                        "{m} directions at ({i}, {j}), phase {phase}: {sum} against {}",
+                        f(azimuth)
+                    );
+                }
             }
             // Straight along +u: all weight on direction 0.
             assert!(maps[0].get_pixel(BASIS_SIZE - 1, BASIS_SIZE / 2).0[0] > 240);
+            assert_eq!(basis_weight(0.0, spacing), 1.0);
+            assert_eq!(basis_weight(spacing, spacing), 0.0);
         }
     }
 

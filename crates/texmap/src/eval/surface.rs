@@ -132,6 +132,13 @@ pub struct SurfaceRow {
     pub shadow_false_lit_pct: Option<f64>,
     /// Of the same pixels: shadowed by the technique, lit in the reference.
     pub shadow_false_shadow_pct: Option<f64>,
+    /// For self-shadowing techniques that leave the UV where it is
+    /// (`horizon`): the same agreement against the exact lit state of the
+    /// point the technique shades (the polygon's UV), not of the point the
+    /// true geometry shows there. It scores the shadow term alone, without
+    /// the parallax such a technique leaves out, which moves the reference's
+    /// point by up to the height scale times the view ray's slope.
+    pub shadow_term_agreement_pct: Option<f64>,
     /// Mean height-map reads per covered pixel, counted in the shader.
     pub samples_per_pixel: f64,
     /// Largest UV offset from the polygon's own UV, in units of the height
@@ -196,11 +203,13 @@ pub fn evaluate(
                     settings.size,
                     Some(c),
                 )?;
+                let own_shadow = (c.technique.self_shadows() && !c.technique.displaces())
+                    .then(|| reference_shadows(source, &aux, -direction.normalize()));
                 let mut row = compare(
                     source,
                     &reference,
                     &aux,
-                    &ref_shadow,
+                    (&ref_shadow, own_shadow.as_deref()),
                     c,
                     camera,
                     settings.size,
@@ -506,7 +515,7 @@ fn compare(
     source: &HeightSource,
     reference: &AuxImages,
     test: &AuxImages,
-    ref_shadow: &[Option<bool>],
+    (ref_shadow, own_shadow): (&[Option<bool>], Option<&[Option<bool>]>),
     candidate: &Candidate,
     camera: Camera,
     size: u32,
@@ -517,6 +526,7 @@ fn compare(
     let (mut reads, mut covered) = (0f64, 0usize);
     let (mut agree, mut shadow_n) = (0usize, 0usize);
     let (mut false_lit, mut false_shadow) = (0usize, 0usize);
+    let (mut own_agree, mut own_n) = (0usize, 0usize);
     let mut max_offset = 0f64;
     for i in 0..test.surface.len() {
         // Only pixels whose polygon point lies on the central tile count, so
@@ -551,6 +561,10 @@ fn compare(
             Vec2::new(rs[0], rs[1]),
             texels,
         ));
+        if let (Some(_), Some(Some(lit))) = (ref_shadow[i], own_shadow.map(|o| o[i])) {
+            own_n += 1;
+            own_agree += usize::from((ts[3] >= 0.5) == lit);
+        }
         if let Some(lit) = ref_shadow[i] {
             shadow_n += 1;
             match (ts[3] >= 0.5, lit) {
@@ -576,6 +590,8 @@ fn compare(
         shadow_agreement_pct: shadows.then(|| pct(agree)),
         shadow_false_lit_pct: shadows.then(|| pct(false_lit)),
         shadow_false_shadow_pct: shadows.then(|| pct(false_shadow)),
+        shadow_term_agreement_pct: (shadows && own_shadow.is_some())
+            .then(|| 100.0 * own_agree as f64 / own_n.max(1) as f64),
         samples_per_pixel: reads / covered.max(1) as f64,
         max_offset_over_scale: max_offset,
         gpu_ms: None,

@@ -12,7 +12,8 @@ pub const DIRECTIONS: u32 = 8;
 
 static BAKER: Baker = Baker {
     name: "horizon",
-    version: 1,
+    // 2: sinusoidal basis weights.
+    version: 2,
     bake: bake_maps,
 };
 

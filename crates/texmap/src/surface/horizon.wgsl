@@ -2,15 +2,21 @@
 // texel in two RGBA maps and basis textures that weight them for the light's
 // tangent-space direction (Sloan & Cohen 2000). Shading is normal mapping;
 // the light reaches a pixel when its elevation above the surface's tangent
-// plane clears the horizon interpolated at the light's azimuth. The step is
+// plane clears the horizon interpolated at the light's azimuth. The
+// tangents of the two nearest directions' horizons are weighed by
+// sin(45° − t)/sin 45° and sin t/sin 45° (the basis maps), exact where the
+// tangent is a sinusoid of the azimuth, as for a straight occluding edge;
+// linear weights on the angles read it low between directions. The step is
 // softened to a band of ±HORIZON_BAND around the horizon.
 // Cost: one normal fetch and four map fetches.
-// Artifacts: no parallax; between the 8 baked directions the horizon is
-// interpolated linearly, so a narrow feature seen from between two of them
-// casts a wider or narrower shadow.
+// Artifacts: no parallax; curved or several occluders are still
+// interpolated between the 8 baked directions, and the angles between
+// texels, so shadow edges move by up to about a texel.
 
 const HORIZON_BAND: f32 = 0.0175; // 1° in radians
 const HALF_PI: f32 = 1.5707964;
+// Angles are capped below 90° before their tangents are taken (89°).
+const HORIZON_STEEPEST: f32 = 1.5533;
 
 fn surface_horizon(s: SurfaceInput) -> SurfaceOutput {
     var out = surface_unchanged(s);
@@ -38,8 +44,9 @@ fn horizon_visibility(s: SurfaceInput) -> f32 {
     let wb = textureSampleLevel(horizon_basis_b_tex, tex_sampler, at, 0.0);
     let ha = textureSampleLevel(horizon_a_tex, tex_sampler, s.uv, s.height_lod);
     let hb = textureSampleLevel(horizon_b_tex, tex_sampler, s.uv, s.height_lod);
-    let weight = dot(wa, vec4(1.0)) + dot(wb, vec4(1.0));
-    let horizon = (dot(wa, ha) + dot(wb, hb)) / max(weight, 1e-4) * HALF_PI;
+    let steepest = vec4(HORIZON_STEEPEST);
+    let tangent = dot(wa, tan(min(ha * HALF_PI, steepest))) + dot(wb, tan(min(hb * HALF_PI, steepest)));
+    let horizon = atan(tangent);
     let elevation = asin(clamp(dot(s.to_light, s.normal), -1.0, 1.0));
     return smoothstep(horizon - HORIZON_BAND, horizon + HORIZON_BAND, elevation);
 }
