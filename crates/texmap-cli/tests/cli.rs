@@ -19,57 +19,17 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::OnceLock;
 use texmap::scene::{HeightMap, RgbaImage};
+
+mod common;
+
+use common::{xdg_runtime_dir, TempDir};
 
 const BIN: &str = env!("CARGO_BIN_EXE_texmap");
 
 /// The bytes an existing output file holds before a failing run.
 const SENTINEL: &[u8] = b"a good output file from an earlier run";
-
-/// A temporary directory, removed on drop.
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(tag: &str) -> TempDir {
-        static N: AtomicUsize = AtomicUsize::new(0);
-        let d = std::env::temp_dir().join(format!(
-            "texmap-cli-test-{}-{tag}-{}",
-            std::process::id(),
-            N.fetch_add(1, Ordering::Relaxed)
-        ));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).unwrap();
-        TempDir(d)
-    }
-
-    fn path(&self, name: &str) -> PathBuf {
-        self.0.join(name)
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-/// A 0700 `XDG_RUNTIME_DIR` for every run (one fixed directory, so that test
-/// runs leave no trail of them).
-fn xdg_runtime_dir() -> &'static Path {
-    static DIR: OnceLock<PathBuf> = OnceLock::new();
-    DIR.get_or_init(|| {
-        let d = std::env::temp_dir().join("texmap-cli-test-xdg");
-        std::fs::create_dir_all(&d).unwrap();
-        #[cfg(unix)]
-        {
-            use std::os::unix::fs::PermissionsExt;
-            let _ = std::fs::set_permissions(&d, std::fs::Permissions::from_mode(0o700));
-        }
-        d
-    })
-}
 
 /// Runs `texmap args…` in `dir`.
 fn texmap(dir: &Path, args: &[&str]) -> Output {

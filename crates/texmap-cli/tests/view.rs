@@ -4,42 +4,15 @@
 //! "skipped" line, or fail where `CI` or `TEXMAP_REQUIRE_GPU=1` is set
 //! (`.ci/run` installs it). Without a display the viewer exits with 2.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 use texmap::scene::RgbaImage;
 
+mod common;
+
+use common::{xdg_runtime_dir, TempDir};
+
 const BIN: &str = env!("CARGO_BIN_EXE_texmap");
-
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(tag: &str) -> TempDir {
-        let d = std::env::temp_dir().join(format!("texmap-view-test-{}-{tag}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).unwrap();
-        TempDir(d)
-    }
-    fn path(&self, name: &str) -> PathBuf {
-        self.0.join(name)
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn xdg_runtime_dir() -> PathBuf {
-    let d = std::env::temp_dir().join("texmap-view-test-xdg");
-    std::fs::create_dir_all(&d).unwrap();
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        let _ = std::fs::set_permissions(&d, std::fs::Permissions::from_mode(0o700));
-    }
-    d
-}
 
 fn text(b: &[u8]) -> String {
     String::from_utf8_lossy(b).into_owned()

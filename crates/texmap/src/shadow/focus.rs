@@ -612,6 +612,15 @@ pub const DEPTH_HEADROOM: f32 = 0.01;
 /// map count as lit.
 pub const EDGE_MARGIN_TEXELS: f32 = 2.0;
 
+/// `lo..hi` grown so that [`EDGE_MARGIN_TEXELS`] of a `resolution` map lie
+/// outside it on each side, in f64 (the warps' light spaces).
+pub(super) fn with_margin(lo: f64, hi: f64, resolution: u32) -> (f64, f64) {
+    let res = f64::from(resolution.max(2));
+    let free = (res - 2.0 * f64::from(EDGE_MARGIN_TEXELS)).max(1.0);
+    let m = (hi - lo) / free * f64::from(EDGE_MARGIN_TEXELS);
+    (lo - m, hi + m)
+}
+
 /// `min..max` grown so that [`EDGE_MARGIN_TEXELS`] of the map's own texels
 /// lie outside it on every side.
 fn with_edge_margin(min: Vec2, max: Vec2, res: f32) -> (Vec2, Vec2) {

@@ -20,7 +20,7 @@
 //! map (finer near the viewer, coarser far away); depth is compared in the
 //! warped space, so the slope bias's world size varies with it.
 
-use super::focus::{LightFrustum, DEPTH_HEADROOM, EDGE_MARGIN_TEXELS};
+use super::focus::{with_margin, LightFrustum, DEPTH_HEADROOM};
 use glam::{DMat4, DVec3, DVec4, Mat4, Vec3};
 
 /// Below this sin γ (about 3°) the warp would be negligible and its
@@ -82,10 +82,8 @@ pub fn fit(
         hi.z = hi.z.max(warp(DVec3::new(p.x, p.y, top.max(p.z))).z);
     }
     let res = f64::from(resolution.max(2));
-    let free = (res - 2.0 * f64::from(EDGE_MARGIN_TEXELS)).max(1.0);
-    let margin = (hi - lo) / free * f64::from(EDGE_MARGIN_TEXELS);
-    let (lo_x, hi_x) = (lo.x - margin.x, hi.x + margin.x);
-    let (lo_y, hi_y) = (lo.y - margin.y, hi.y + margin.y);
+    let (lo_x, hi_x) = with_margin(lo.x, hi.x, resolution);
+    let (lo_y, hi_y) = with_margin(lo.y, hi.y, resolution);
     let lo_z = lo.z - f64::from(DEPTH_HEADROOM) * (hi.z - lo.z);
     let spans = hi_x > lo_x && hi_y > lo_y && hi.z > lo_z;
     if !spans {

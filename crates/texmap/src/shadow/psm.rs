@@ -45,7 +45,7 @@
 //! with the light near the view direction the map degenerates to the
 //! fallback.
 
-use super::focus::{LightFrustum, DEPTH_HEADROOM, EDGE_MARGIN_TEXELS};
+use super::focus::{with_margin, LightFrustum, DEPTH_HEADROOM};
 use crate::scene::Camera;
 use glam::{DMat4, DVec3, DVec4, Vec3, Vec4};
 
@@ -253,15 +253,6 @@ fn least_parallel(d: DVec3) -> DVec3 {
     } else {
         DVec3::Z
     }
-}
-
-/// `lo..hi` grown so that [`EDGE_MARGIN_TEXELS`] of a `resolution` map lie
-/// outside it on each side.
-fn with_margin(lo: f64, hi: f64, resolution: u32) -> (f64, f64) {
-    let res = f64::from(resolution.max(2));
-    let free = (res - 2.0 * f64::from(EDGE_MARGIN_TEXELS)).max(1.0);
-    let m = (hi - lo) / free * f64::from(EDGE_MARGIN_TEXELS);
-    (lo - m, hi + m)
 }
 
 /// A PPS light still directional, toward `toward`: an orthographic map
