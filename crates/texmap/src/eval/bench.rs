@@ -163,8 +163,13 @@ impl<'a> Bench<'a> {
         let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
         samples.cpu.push(ms(start, submitted));
         samples.wall.push(ms(start, done));
+        // One timestamp readback: the passes' sum where there are passes.
         let passes = self.renderer.pass_times(ctx, &frame)?;
-        let (gpu, _) = self.renderer.frame_times(ctx, &frame)?;
+        let gpu = if passes.is_empty() {
+            self.renderer.frame_times(ctx, &frame)?.0
+        } else {
+            Some(passes.iter().map(|p| p.1).sum())
+        };
         match gpu {
             Some(total) => {
                 samples.gpu_timed = true;
