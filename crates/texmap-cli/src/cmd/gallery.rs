@@ -470,6 +470,12 @@ fn shadow_section(
     )?;
     let mut md = String::from("\n## Shadow techniques against ray-traced shadows\n\n`texmap eval shadow` (city: sun at 30°, camera near the ground; with TEXMAP_ASSETS also the truck town, sun at 20°, a view across its houses; 960x540). Every technique has the same texel budget; the reference casts a ray per pixel through a BVH of the scene's triangles. Misclassified: hard visibility (thresholded at 0.5) against the reference, over pixels facing the sun.\n\n");
     let mut table_rows = rows.clone();
+    // The other scenes (the truck town) feed the table alone, not the cost
+    // chart: one timed frame each.
+    let once = ShadowEval {
+        repeats: 1,
+        ..settings.clone()
+    };
     for (scene, view, sun) in super::eval::default_shadow_scenes(&BuiltinParams::default())?
         .into_iter()
         .skip(1)
@@ -482,7 +488,7 @@ fn shadow_section(
             &scene,
             camera,
             light,
-            &settings,
+            &once,
             |_| {},
         )?);
     }
