@@ -92,15 +92,14 @@ pub fn log_log(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> 
         } else {
             ""
         };
-        let line: Vec<String> = s
+        let line = s
             .points
             .iter()
             .filter(plottable)
-            .map(|p| format!("{:.1},{:.1}", px(p[0]), py(p[1])))
-            .collect();
+            .map(|p| (px(p[0]), py(p[1])));
         series_line(
             &mut svg,
-            &line,
+            line,
             colour,
             dash,
             (w - right + 10.0, top + 16.0 * (i as f32 + 1.0)),
@@ -115,12 +114,13 @@ pub fn log_log(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> 
 /// name in the legend at `legend`.
 fn series_line(
     svg: &mut String,
-    points: &[String],
+    points: impl Iterator<Item = (f32, f32)>,
     colour: &str,
     dash: &str,
     legend: (f32, f32),
     name: &str,
 ) {
+    let points: Vec<String> = points.map(|(x, y)| format!("{x:.1},{y:.1}")).collect();
     let _ = writeln!(
         svg,
         "<polyline fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\"{dash} points=\"{}\"/>\n<text x=\"{}\" y=\"{}\" fill=\"{colour}\">{}</text>",
@@ -418,15 +418,14 @@ fn plot(
         } else {
             ""
         };
-        let line: Vec<String> = s
+        let line = s
             .points
             .iter()
             .filter(|p| ok(p[0], log[0]) && ok(p[1], log[1]))
-            .map(|p| format!("{:.1},{:.1}", px(p[0]), py(p[1])))
-            .collect();
+            .map(|p| (px(p[0]), py(p[1])));
         series_line(
             &mut svg,
-            &line,
+            line,
             colour,
             dash,
             (w - right + 10.0, top + 16.0 * (i as f32 + 1.0)),
