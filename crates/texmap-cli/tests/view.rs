@@ -192,14 +192,15 @@ fn view_screenshots_match_render_and_show_the_ui() {
     assert!(f <= 0.05, "bare view against render: FLIP {f:.4}");
 
     // Panels: their region differs from the bare view; the rest of the
-    // 3D view (right of the panel, below the overlay) is still render's.
+    // 3D view (right of the panel, below the overlay and its shadow, which
+    // reach y = 100) is still render's.
     let surface = view("pom", &["--panel", "surface"], "surface.png");
     let shadow = view("pom", &["--panel", "shadow"], "shadow.png");
     let panel = |img: &RgbaImage| crop(img, 0, 0, 200, H);
     for (name, img) in [("surface", &surface), ("shadow", &shadow)] {
         let d = mean_abs_diff(&panel(img), &panel(&bare));
         assert!(d > 8.0, "{name} panel not drawn: {d:.2}");
-        let rest = |i: &RgbaImage| crop(i, 280, 80, W - 280, H - 80);
+        let rest = |i: &RgbaImage| crop(i, 280, 100, W - 280, H - 100);
         let f = flip(&rest(img), &rest(&pom));
         assert!(f <= 0.05, "{name}: 3D view beside the panel: FLIP {f:.4}");
     }
