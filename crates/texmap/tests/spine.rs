@@ -167,6 +167,7 @@ fn a_technique_described_outside_the_crate_renders() {
     texmap::surface::validate_shader(texmap::surface::ShaderVariant {
         technique,
         write_depth: false,
+        lookup: Default::default(),
     })
     .unwrap();
     let mut scene = wall();

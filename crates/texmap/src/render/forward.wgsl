@@ -248,7 +248,8 @@ fn surface_input(in: VertexOut, front: bool) -> SurfaceInput {
     return s;
 }
 
-fn shade(in: VertexOut, front: bool) -> Shaded {
+// `debug` (a constant at each call) adds the pssm split tint.
+fn shade(in: VertexOut, front: bool, debug: bool) -> Shaded {
     let s = surface_input(in, front);
     let surf = apply_surface(s);
 
@@ -259,7 +260,7 @@ fn shade(in: VertexOut, front: bool) -> Shaded {
     // The point seen, displaced below the polygon along the view ray.
     let down = max(dot(s.to_eye, s.normal), 1e-4);
     let seen = in.world_pos - s.to_eye * (surf.depth * height_scale() / down);
-    if shadow.debug_splits != 0u {
+    if debug && shadow.debug_splits != 0u {
         albedo = albedo * split_tint(seen);
     }
     // The first light is the shadow-mapped one (when it is directional).
@@ -350,11 +351,23 @@ fn debug_color(in: VertexOut, sh: Shaded) -> vec3<f32> {
 
 @fragment
 fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> ColorOut {
-    let sh = shade(in, front);
+    let sh = shade(in, front, false);
+    return color_out(sh, sh.color);
+}
+
+// fs_main with the debug views, an entry point of its own: lavapipe would
+// run them, masked, in every pixel of every frame.
+@fragment
+fn fs_debug(in: VertexOut, @builtin(front_facing) front: bool) -> ColorOut {
+    let sh = shade(in, front, true);
     var color = sh.color;
     if frame.debug_view != 0u {
         color = debug_color(in, sh);
     }
+    return color_out(sh, color);
+}
+
+fn color_out(sh: Shaded, color: vec3<f32>) -> ColorOut {
     if !sh.surface.covered {
         discard;
     }
@@ -381,7 +394,7 @@ struct AuxOut {
 
 @fragment
 fn fs_aux(in: VertexOut, @builtin(front_facing) front: bool) -> AuxOut {
-    let sh = shade(in, front);
+    let sh = shade(in, front, false);
     if !sh.surface.covered {
         discard;
     }

@@ -356,9 +356,12 @@ fn pipeline_key(
         variant: ShaderVariant {
             technique: s.technique,
             write_depth: s.surface.write_depth && s.technique.displaces(),
+            lookup: crate::shadow::ShadowLookup::for_frame(s.shadow.as_ref(), !s.lights.is_empty()),
         },
         outputs: if s.aux {
             FragmentOutputs::Aux
+        } else if s.debug_view != DebugView::Off || s.shadow.is_some_and(|sh| sh.debug_splits) {
+            FragmentOutputs::Debug
         } else {
             FragmentOutputs::Color
         },
@@ -900,6 +903,7 @@ fn create_pipeline(
     let color_only = [color];
     let (entry, targets): (&str, &[Option<wgpu::ColorTargetState>]) = match key.outputs {
         FragmentOutputs::Color => ("fs_main", &color_only),
+        FragmentOutputs::Debug => ("fs_debug", &color_only),
         FragmentOutputs::Aux => ("fs_aux", &aux_targets),
     };
     ctx.device

@@ -26,7 +26,8 @@ pub struct Composed {
 }
 
 /// Composes `source` (its own file name `path`, for messages) with every
-/// shared module; `defs` are naga_oil shader defs (`#ifdef NAME`).
+/// shared module; `defs` are naga_oil shader defs: `NAME` (`#ifdef NAME`)
+/// or `NAME=VALUE`, an unsigned integer (`#{NAME}` in the source).
 pub fn compose(path: &str, source: &str, defs: &[&str]) -> Result<Composed> {
     compose_from(path, source, defs, None)
 }
@@ -68,10 +69,19 @@ pub fn compose_from(
             return Err(Error::Gpu(format!("shader {file}: {msg}")));
         }
     }
-    let shader_defs: HashMap<String, ShaderDefValue> = defs
-        .iter()
-        .map(|d| (d.to_string(), ShaderDefValue::Bool(true)))
-        .collect();
+    let mut shader_defs = HashMap::new();
+    for d in defs {
+        let (name, value) = match d.split_once('=') {
+            None => (*d, ShaderDefValue::Bool(true)),
+            Some((name, v)) => {
+                let v = v
+                    .parse()
+                    .map_err(|_| Error::Gpu(format!("shader {path}: def {d} is not NAME=u32")))?;
+                (name, ShaderDefValue::UInt(v))
+            }
+        };
+        shader_defs.insert(name.to_string(), value);
+    }
     let module = composer
         .make_naga_module(NagaModuleDescriptor {
             source,

@@ -12,7 +12,7 @@ struct ShadowParams {
     split_far: array<vec4<f32>, 2>,
     // World width of a texel of each layer.
     texel_world: array<vec4<f32>, 2>,
-    // SHADOW_*: the filter.
+    // SHADOW_*: the filter (the shader reads LOOKUP_MODE, the same).
     mode: u32,
     layers: u32,
     kernel: u32,
@@ -42,6 +42,10 @@ struct ShadowParams {
     split_depth: vec4<f32>,
 }
 
+// The filter, fixed per shader variant (`shadow::ShadowLookup`): lavapipe
+// runs both sides of a branch on a uniform, so every filter would cost.
+const LOOKUP_MODE: u32 = #{SHADOW_MODE}u;
+
 @group(3) @binding(0) var<uniform> shadow: ShadowParams;
 @group(3) @binding(1) var shadow_map: texture_depth_2d_array;
 @group(3) @binding(2) var shadow_bilinear: sampler_comparison;
@@ -65,7 +69,7 @@ fn reduce_bleeding(p: f32) -> f32 {
 }
 
 fn moment_visibility(m: vec4<f32>, depth: f32) -> f32 {
-    if shadow.mode == SHADOW_VSM {
+    if LOOKUP_MODE == SHADOW_VSM {
         if shadow.split_moments != 0u {
             return reduce_bleeding(chebyshev(m.x + m.y, m.z + m.w, depth, shadow.min_variance));
         }
@@ -136,7 +140,7 @@ fn shadow_coord(p: vec3<f32>, n: vec3<f32>, layer: u32, kind: u32) -> ShadowCoor
     c.uv = vec2(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
     c.inside = all(c.uv >= vec2(0.0)) && all(c.uv <= vec2(1.0)) && ndc.z <= 1.0;
     c.depth = ndc.z;
-    if shadow.mode >= SHADOW_VSM && kind != SHADOW_LIGHT_DIRECTIONAL && shadow.projective == 0u {
+    if LOOKUP_MODE >= SHADOW_VSM && kind != SHADOW_LIGHT_DIRECTIONAL && shadow.projective == 0u {
         c.depth = distance(offset_p, shadow.light.xyz) / shadow.light_far;
     }
     return c;
@@ -148,11 +152,11 @@ fn layer_visibility(c: ShadowCoord, layer: u32, duvdx: vec2<f32>, duvdy: vec2<f3
     if !c.inside {
         return 1.0;
     }
-    if shadow.mode >= SHADOW_VSM {
+    if LOOKUP_MODE >= SHADOW_VSM {
         let m = textureSampleGrad(shadow_moments, moment_sampler, c.uv, layer, duvdx, duvdy);
         return moment_visibility(m, c.depth);
     }
-    if shadow.mode == SHADOW_HARD {
+    if LOOKUP_MODE == SHADOW_HARD {
         // One nearest texel: the bilinear comparison at a texel centre weighs
         // that texel alone (GL allows one sampler per texture and no depth
         // textureLoad, so there is no separate nearest sampler).
@@ -181,7 +185,7 @@ fn layer_visibility(c: ShadowCoord, layer: u32, duvdx: vec2<f32>, duvdy: vec2<f3
 // last part of their depth range; point lights pick the cube face of the
 // direction (`focus::cube_face`).
 fn shadow_visibility(p: vec3<f32>, n: vec3<f32>) -> f32 {
-    if shadow.mode == SHADOW_NONE {
+    if LOOKUP_MODE == SHADOW_NONE {
         return 1.0;
     }
     let view_depth = dot(shadow.split_depth, vec4(p, 1.0));
@@ -192,6 +196,7 @@ fn shadow_visibility(p: vec3<f32>, n: vec3<f32>) -> f32 {
     let duvdx = dpdx(c.uv);
     let duvdy = dpdy(c.uv);
     var v = layer_visibility(c, layer, duvdx, duvdy);
+#ifdef SPLIT_BLEND
     if shadow.split_blend > 0.0 && shadow.layers > 1u {
         let next = min(layer + 1u, shadow.layers - 1u);
         let c2 = shadow_coord(p, n, next, kind);
@@ -208,6 +213,7 @@ fn shadow_visibility(p: vec3<f32>, n: vec3<f32>) -> f32 {
             v = mix(v, layer_visibility(c2, next, d2x, d2y), w);
         }
     }
+#endif
     return v;
 }
 
@@ -227,7 +233,7 @@ fn layer_at(p: vec3<f32>) -> u32 {
 // world width of that texel (z), and 1 in w inside the map (0 outside or
 // without shadows). Call in uniform control flow.
 fn shadow_texel_at(p: vec3<f32>) -> vec4<f32> {
-    if shadow.mode == SHADOW_NONE {
+    if LOOKUP_MODE == SHADOW_NONE {
         return vec4(0.0);
     }
     let kind = u32(shadow.light.w);

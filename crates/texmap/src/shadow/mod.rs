@@ -24,6 +24,52 @@ pub mod splits;
 pub mod technique;
 pub mod vsm;
 
+/// What the forward shader's shadow lookup is compiled for: its filter
+/// (one of [`modes`]) and whether splits fade into each other. Both are
+/// shader defs (`SHADOW_MODE`, `SPLIT_BLEND`), not uniforms, because
+/// lavapipe runs both sides of a branch even when its condition is the same
+/// for every pixel: a runtime switch made every frame pay for all four
+/// filters and the second split's lookup (about 15 ms of pom's 165 ms main
+/// pass on `examples/scenes/parallax-demo.toml` at 1280×720).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct ShadowLookup {
+    pub mode: u32,
+    pub split_blend: bool,
+}
+
+impl ShadowLookup {
+    /// The lookup a frame needs: no shadows without settings or a light.
+    pub fn for_frame(settings: Option<&ShadowSettings>, has_light: bool) -> Self {
+        match settings {
+            Some(s) if has_light => ShadowLookup {
+                mode: s.technique.filter.lookup_mode(),
+                split_blend: s.split_blend > 0.0,
+            },
+            _ => ShadowLookup::default(),
+        }
+    }
+
+    /// Every lookup a frame can need.
+    pub fn all() -> Vec<ShadowLookup> {
+        let mut all = vec![ShadowLookup::default()];
+        for mode in [modes::HARD, modes::PCF, modes::VSM, modes::EVSM] {
+            for split_blend in [false, true] {
+                all.push(ShadowLookup { mode, split_blend });
+            }
+        }
+        all
+    }
+
+    /// Its shader defs (`NAME` or `NAME=VALUE`, see [`crate::shader::compose`]).
+    pub fn defs(&self) -> Vec<String> {
+        let mut defs = vec![format!("SHADOW_MODE={}", self.mode)];
+        if self.split_blend {
+            defs.push("SPLIT_BLEND".into());
+        }
+        defs
+    }
+}
+
 /// The lookup's filter ids (`ShadowParams.mode`) and light kinds
 /// (`ShadowParams.light.w`), shared with `shader/shared.wgsl`'s `SHADOW_*`
 /// constants (a test checks they agree).

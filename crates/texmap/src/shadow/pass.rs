@@ -709,11 +709,12 @@ struct FilterSetup {
 
 impl FilterSetup {
     fn new(ctx: &GpuContext, settings: &ShadowSettings) -> Result<Self> {
-        let (mode, kernel, bleed, evsm) = match settings.technique.filter {
-            ShadowFilter::Hard => (modes::HARD, 1, 0.0, false),
-            ShadowFilter::Pcf { kernel } => (modes::PCF, kernel, 0.0, false),
-            ShadowFilter::Vsm { blur, bleed } => (modes::VSM, blur, bleed, false),
-            ShadowFilter::Evsm { blur, bleed } => (modes::EVSM, blur, bleed, true),
+        let mode = settings.technique.filter.lookup_mode();
+        let (kernel, bleed, evsm) = match settings.technique.filter {
+            ShadowFilter::Hard => (1, 0.0, false),
+            ShadowFilter::Pcf { kernel } => (kernel, 0.0, false),
+            ShadowFilter::Vsm { blur, bleed } => (blur, bleed, false),
+            ShadowFilter::Evsm { blur, bleed } => (blur, bleed, true),
         };
         let moment_format = if mode >= modes::VSM {
             Some(super::moments::moment_format(
@@ -896,6 +897,7 @@ mod layout_tests {
         let forward = crate::surface::compose_variant(crate::surface::ShaderVariant {
             technique: crate::surface::SurfaceTechnique::FLAT,
             write_depth: false,
+            lookup: Default::default(),
         })
         .unwrap();
         crate::shader::assert_layout!(

@@ -30,6 +30,18 @@ pub enum ShadowFilter {
     Evsm { blur: u32, bleed: f32 },
 }
 
+impl ShadowFilter {
+    /// The lookup's filter id ([`super::modes`]).
+    pub fn lookup_mode(&self) -> u32 {
+        match self {
+            ShadowFilter::Hard => super::modes::HARD,
+            ShadowFilter::Pcf { .. } => super::modes::PCF,
+            ShadowFilter::Vsm { .. } => super::modes::VSM,
+            ShadowFilter::Evsm { .. } => super::modes::EVSM,
+        }
+    }
+}
+
 /// How a directional light's map is projected before it is fitted.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum ShadowWarp {

@@ -211,6 +211,8 @@ impl std::str::FromStr for SurfaceTechnique {
 pub enum FragmentOutputs {
     /// Colour only.
     Color,
+    /// Colour through a debug view (`render::DebugView`, pssm split tints).
+    Debug,
     /// Colour plus the evaluation targets (final UV, reads, normals).
     Aux,
 }
@@ -221,6 +223,8 @@ pub struct ShaderVariant {
     pub technique: SurfaceTechnique,
     /// Writes frag_depth (only meaningful for displacing techniques).
     pub write_depth: bool,
+    /// The shadow filter the lookup is compiled for.
+    pub lookup: crate::shadow::ShadowLookup,
 }
 
 impl ShaderVariant {
@@ -229,12 +233,15 @@ impl ShaderVariant {
         SurfaceTechnique::ALL
             .iter()
             .flat_map(|&technique| {
-                [false, true]
-                    .into_iter()
-                    .map(move |write_depth| ShaderVariant {
-                        technique,
-                        write_depth,
-                    })
+                [false, true].into_iter().flat_map(move |write_depth| {
+                    crate::shadow::ShadowLookup::all()
+                        .into_iter()
+                        .map(move |lookup| ShaderVariant {
+                            technique,
+                            write_depth,
+                            lookup,
+                        })
+                })
             })
             .filter(|v| !v.write_depth || v.technique.displaces())
             .collect()
@@ -288,12 +295,17 @@ pub fn compose_variant_from(
         "\nfn apply_surface(s: SurfaceInput) -> SurfaceOutput {{\n    return {}(s);\n}}\n",
         d.entry
     ));
-    let defs: &[&str] = if variant.write_depth {
-        &["WRITE_DEPTH"]
-    } else {
-        &[]
-    };
-    crate::shader::compose_from(&format!("forward.wgsl + {}", d.about.name), &src, defs, dir)
+    let mut defs = variant.lookup.defs();
+    if variant.write_depth {
+        defs.push("WRITE_DEPTH".into());
+    }
+    let defs: Vec<&str> = defs.iter().map(String::as_str).collect();
+    crate::shader::compose_from(
+        &format!("forward.wgsl + {}", d.about.name),
+        &src,
+        &defs,
+        dir,
+    )
 }
 
 /// Composes and validates a technique's shader with naga, as the GPU would
