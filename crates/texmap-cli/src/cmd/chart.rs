@@ -1,8 +1,14 @@
-//! Small SVG line charts for reports (text a browser or a Markdown viewer
-//! shows as is), and their PNG rasterisation (resvg) for viewers that show
-//! no SVG.
+//! Report charts, drawn by plotters as SVG (text a browser or a Markdown
+//! viewer shows as is), and their PNG copies, rasterised from that SVG by
+//! resvg with the system's fonts so that both formats show one drawing.
 
-use std::fmt::{Display, Write};
+use plotters::coord::combinators::{BindKeyPoints, LogCoord, WithKeyPoints};
+use plotters::coord::ranged1d::{AsRangedCoord, Ranged, ValueFormatter};
+use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use std::ops::Range;
 
 /// One named line of (x, y) points.
 pub struct Series {
@@ -14,152 +20,375 @@ pub struct Series {
 }
 
 /// The image's width and height.
-const SIZE: [f32; 2] = [720.0, 400.0];
-/// Margins around the plot: left, right, top, bottom.
-const MARGINS: [f32; 4] = [64.0, 230.0, 36.0, 48.0];
-const COLOURS: [&str; 8] = [
-    "#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf",
+const SIZE: (u32, u32) = (720, 400);
+/// The legend's column, right of the plot.
+const LEGEND_WIDTH: u32 = 220;
+const COLOURS: [RGBColor; 8] = [
+    RGBColor(0x1f, 0x77, 0xb4),
+    RGBColor(0xd6, 0x27, 0x28),
+    RGBColor(0x2c, 0xa0, 0x2c),
+    RGBColor(0xff, 0x7f, 0x0e),
+    RGBColor(0x94, 0x67, 0xbd),
+    RGBColor(0x8c, 0x56, 0x4b),
+    RGBColor(0xe3, 0x77, 0xc2),
+    RGBColor(0x17, 0xbe, 0xcf),
 ];
+const GREY: RGBColor = RGBColor(0x77, 0x77, 0x77);
+/// The Pareto front's points and line.
+const FRONT: RGBColor = RGBColor(0x2c, 0xa0, 0x2c);
+const FONT: &str = "sans-serif";
 
-/// A chart with logarithmic x and y axes (decades marked) of every series'
-/// positive points; non-positive or non-finite points are left out.
-pub fn log_log(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> String {
-    let [w, h] = SIZE;
-    let [left, right, top, bottom] = MARGINS;
-    let pts = || {
+type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
+type Chart<'a, 'b, X, Y> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<X, Y>>;
+
+/// A drawing error of plotters as ours.
+fn drawn<T, E: std::fmt::Debug>(r: Result<T, E>) -> anyhow::Result<T> {
+    r.map_err(|e| anyhow::anyhow!("chart: {e:?}"))
+}
+
+/// The SVG of what `draw` puts on a white canvas of [`SIZE`], given the
+/// plot's area and the legend's.
+fn svg_of(draw: impl FnOnce(&Area, &Area) -> anyhow::Result<()>) -> anyhow::Result<String> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        drawn(root.fill(&WHITE))?;
+        let (plot, legend) = root.split_horizontally(SIZE.0 - LEGEND_WIDTH);
+        draw(&plot, &legend)?;
+        drawn(root.present())?;
+    }
+    Ok(svg)
+}
+
+/// One line's style: its colour, 2 px wide.
+fn stroke(colour: RGBColor) -> ShapeStyle {
+    ShapeStyle {
+        color: colour.to_rgba(),
+        filled: false,
+        stroke_width: 2,
+    }
+}
+
+/// Legend entry `i`: a short stroke of the line's style and its name.
+fn legend_entry(
+    legend: &Area,
+    i: usize,
+    name: &str,
+    colour: RGBColor,
+    dashed: bool,
+) -> anyhow::Result<()> {
+    let y = 36 + 16 * i as i32;
+    let sample = [(10, y), (34, y)];
+    if dashed {
+        drawn(legend.draw(&DashedPathElement::new(sample, 6, 4, stroke(colour))))?;
+    } else {
+        drawn(legend.draw(&PathElement::new(sample, stroke(colour))))?;
+    }
+    let font = (FONT, 12).into_font().color(&colour);
+    drawn(legend.draw(&Text::new(name.to_string(), (40, y - 6), font)))
+}
+
+/// Axes over `x` and `y` with their descriptions and light grid lines.
+fn axes<'a, 'b, X, Y>(
+    plot: &'a Area<'b>,
+    title: &str,
+    [x_label, y_label]: [&str; 2],
+    x: X,
+    y: Y,
+) -> anyhow::Result<Chart<'a, 'b, X::CoordDescType, Y::CoordDescType>>
+where
+    X: AsRangedCoord<Value = f32>,
+    Y: AsRangedCoord<Value = f32>,
+    X::CoordDescType: ValueFormatter<f32>,
+    Y::CoordDescType: ValueFormatter<f32>,
+{
+    let mut chart = drawn(
+        ChartBuilder::on(plot)
+            .caption(title, (FONT, 14))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(56)
+            .build_cartesian_2d(x, y),
+    )?;
+    drawn(
+        chart
+            .configure_mesh()
+            .light_line_style(RGBColor(0xee, 0xee, 0xee))
+            .bold_line_style(RGBColor(0xdd, 0xdd, 0xdd))
+            .x_desc(x_label)
+            .y_desc(y_label)
+            .x_label_formatter(&|v| tick(*v))
+            .y_label_formatter(&|v| tick(*v))
+            .label_style((FONT, 12))
+            .draw(),
+    )?;
+    Ok(chart)
+}
+
+/// A tick's value, short: three significant digits at most.
+fn tick(v: f32) -> String {
+    if v != 0.0 && (v.abs() >= 1e5 || v.abs() < 1e-3) {
+        return format!("{v:.0e}");
+    }
+    let digits = (2 - v.abs().log10().floor() as i32).clamp(0, 6) as usize;
+    let text = format!("{v:.digits$}");
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    }
+}
+
+/// Whole decades around the positive finite `values` ([1, 10] without any).
+fn decades(values: impl Iterator<Item = f32>) -> Range<f32> {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v.log10()), hi.max(v.log10()))
+        });
+    if !lo.is_finite() {
+        return 1.0..10.0;
+    }
+    let (lo, hi) = (lo.floor(), hi.ceil().max(lo.floor() + 1.0));
+    10f32.powf(lo)..10f32.powf(hi)
+}
+
+/// A logarithmic axis over whole decades (`decades`), labelled at each
+/// decade, with light lines at 2…9 times each.
+fn log_axis(r: Range<f32>) -> WithKeyPoints<LogCoord<f32>> {
+    let (lo, hi) = (r.start.log10().round() as i32, r.end.log10().round() as i32);
+    let bold = (lo..=hi).map(|d| 10f32.powi(d)).collect();
+    let light: Vec<f32> = (lo..hi)
+        .flat_map(|d| (2..10).map(move |m| m as f32 * 10f32.powi(d)))
+        .collect();
+    r.log_scale().with_key_points(bold).with_light_points(light)
+}
+
+/// The finite `values`' range with 8% to spare on each side.
+fn padded(values: impl Iterator<Item = f32>) -> Range<f32> {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite())
+        .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+    if !lo.is_finite() {
+        return 0.0..1.0;
+    }
+    let pad = ((hi - lo) * 0.08).max(1e-3);
+    lo - pad..hi + pad
+}
+
+/// Draws `series` on `chart`, each in `colour_of`'s colour (dashed where
+/// the series is), with its legend entry; points outside the axes' domain
+/// (`ok`) are left out.
+fn lines<X, Y>(
+    chart: &mut ChartContext<'_, SVGBackend<'_>, Cartesian2d<X, Y>>,
+    legend: &Area,
+    series: &[Series],
+    colour_of: impl Fn(usize) -> (RGBColor, bool),
+    ok: impl Fn(&[f32; 2]) -> bool,
+) -> anyhow::Result<()>
+where
+    X: Ranged<ValueType = f32> + ValueFormatter<f32>,
+    Y: Ranged<ValueType = f32> + ValueFormatter<f32>,
+{
+    for (i, s) in series.iter().enumerate() {
+        let (colour, dashed) = colour_of(i);
+        let mut points: Vec<(f32, f32)> = s
+            .points
+            .iter()
+            .filter(|p| ok(p))
+            .map(|p| (p[0], p[1]))
+            .collect();
+        // A repeated point would make a dash of no length, which resvg
+        // cannot stroke.
+        points.dedup();
+        if dashed {
+            drawn(chart.draw_series(DashedLineSeries::new(points, 6, 4, stroke(colour))))?;
+        } else {
+            drawn(chart.draw_series(LineSeries::new(points, stroke(colour))))?;
+        }
+        legend_entry(legend, i, &s.name, colour, dashed)?;
+    }
+    Ok(())
+}
+
+/// Whether a point can be drawn on logarithmic axes.
+fn plottable(p: &[f32; 2]) -> bool {
+    p[0] > 0.0 && p[1] > 0.0 && p[0].is_finite() && p[1].is_finite()
+}
+
+/// A chart with logarithmic x and y axes of every series' positive points;
+/// non-positive or non-finite points are left out.
+pub fn log_log(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+) -> anyhow::Result<String> {
+    let all = || {
         series
             .iter()
             .flat_map(|s| s.points.iter())
-            .filter(plottable)
+            .filter(|p| plottable(p))
     };
-    let range = |i: usize| {
-        let (lo, hi) = pts().fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), p| {
-            (lo.min(p[i].log10()), hi.max(p[i].log10()))
-        });
-        if lo.is_finite() {
-            (lo.floor(), hi.ceil().max(lo.floor() + 1.0))
-        } else {
-            (0.0, 1.0)
-        }
-    };
-    let ((x0, x1), (y0, y1)) = (range(0), range(1));
-    let px = |x: f32| left + (x.log10() - x0) / (x1 - x0) * (w - left - right);
-    let py = |y: f32| h - bottom - (y.log10() - y0) / (y1 - y0) * (h - top - bottom);
-    let mut svg = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{}\" y=\"20\" text-anchor=\"middle\" font-size=\"14\">{}</text>\n",
-        (left + w - right) / 2.0,
-        escape(title)
-    );
-    for d in x0 as i32..=x1 as i32 {
-        let x = format!("{:.1}", px(10f32.powi(d)));
-        let line = [&x as &dyn Display, &top, &x, &(h - bottom)];
-        grid_line(&mut svg, line, [&x, &(h - bottom + 16.0)], "middle", d);
-    }
-    for d in y0 as i32..=y1 as i32 {
-        let y = py(10f32.powi(d));
-        let (at, label_at) = (format!("{y:.1}"), format!("{:.1}", y + 4.0));
-        let line = [&left as &dyn Display, &at, &(w - right), &at];
-        grid_line(&mut svg, line, [&(left - 6.0), &label_at], "end", d);
-    }
-    let _ = writeln!(
-        svg,
-        "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n<text x=\"16\" y=\"{}\" text-anchor=\"middle\" transform=\"rotate(-90 16 {})\">{}</text>",
-        (left + w - right) / 2.0,
-        h - 10.0,
-        escape(x_label),
-        (top + h - bottom) / 2.0,
-        (top + h - bottom) / 2.0,
-        escape(y_label)
-    );
-    let solid: Vec<&Series> = series.iter().filter(|s| !s.dashed).collect();
-    let colour_of = |s: &Series| -> &str {
-        let own = |i: usize| COLOURS[i % COLOURS.len()];
+    let x = decades(all().map(|p| p[0]));
+    let y = decades(all().map(|p| p[1]));
+    let solid: Vec<usize> = (0..series.len()).filter(|&i| !series[i].dashed).collect();
+    let own = |k: usize| COLOURS[k % COLOURS.len()];
+    let colour_of = |i: usize| {
+        let s = &series[i];
         if !s.dashed {
-            return own(solid.iter().position(|x| std::ptr::eq(*x, s)).unwrap_or(0));
+            return (own(solid.iter().position(|&j| j == i).unwrap_or(0)), false);
         }
         let bounded = s
             .name
             .strip_prefix("bound: ")
             .and_then(|r| r.split(' ').next());
-        bounded
-            .and_then(|b| solid.iter().position(|x| x.name == b))
-            .map_or("#777777", own)
+        let colour = bounded
+            .and_then(|b| solid.iter().position(|&j| series[j].name == b))
+            .map_or(GREY, own);
+        (colour, true)
     };
-    for (i, s) in series.iter().enumerate() {
-        let colour = colour_of(s);
-        let dash = if s.dashed {
-            " stroke-dasharray=\"6 4\""
-        } else {
-            ""
-        };
-        let line = s
-            .points
+    svg_of(|plot, legend| {
+        let mut chart = axes(plot, title, [x_label, y_label], log_axis(x), log_axis(y))?;
+        lines(&mut chart, legend, series, colour_of, plottable)
+    })
+}
+
+/// Lines on a linear x axis and a logarithmic y axis.
+pub fn lin_log(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+) -> anyhow::Result<String> {
+    let ok = |p: &[f32; 2]| p[0].is_finite() && p[1].is_finite() && p[1] > 0.0;
+    let all = || {
+        series
             .iter()
-            .filter(plottable)
-            .map(|p| (px(p[0]), py(p[1])));
-        series_line(
-            &mut svg,
-            line,
-            colour,
-            dash,
-            (w - right + 10.0, top + 16.0 * (i as f32 + 1.0)),
-            &s.name,
-        );
-    }
-    svg.push_str("</svg>\n");
-    svg
+            .flat_map(|s| s.points.iter())
+            .filter(|p| ok(p))
+    };
+    let x = padded(all().map(|p| p[0]));
+    let y = decades(all().map(|p| p[1]));
+    // Past the palette's first round, lines are dashed.
+    let colour_of = |i: usize| (COLOURS[i % COLOURS.len()], i >= COLOURS.len());
+    svg_of(|plot, legend| {
+        let mut chart = axes(plot, title, [x_label, y_label], x, log_axis(y))?;
+        lines(&mut chart, legend, series, colour_of, ok)
+    })
 }
 
-/// One series: its polyline through `points` (already placed) and its
-/// name in the legend at `legend`.
-fn series_line(
-    svg: &mut String,
-    points: impl Iterator<Item = (f32, f32)>,
-    colour: &str,
-    dash: &str,
-    legend: (f32, f32),
-    name: &str,
-) {
-    let points: Vec<String> = points.map(|(x, y)| format!("{x:.1},{y:.1}")).collect();
-    let _ = writeln!(
-        svg,
-        "<polyline fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\"{dash} points=\"{}\"/>\n<text x=\"{}\" y=\"{}\" fill=\"{colour}\">{}</text>",
-        points.join(" "),
-        legend.0,
-        legend.1,
-        escape(name)
-    );
+/// One labelled point of a scatter chart.
+pub struct Point {
+    pub label: String,
+    pub x: f32,
+    pub y: f32,
 }
 
-/// A light grey grid line from (x1, y1) to (x2, y2) and the label of
-/// decade `d` at (x, y), anchored there by `anchor`; coordinates as they are
-/// to be written.
-fn grid_line(
-    svg: &mut String,
-    [x1, y1, x2, y2]: [&dyn Display; 4],
-    [x, y]: [&dyn Display; 2],
-    anchor: &str,
-    d: i32,
-) {
-    let _ = writeln!(
-        svg,
-        "<line x1=\"{x1}\" y1=\"{y1}\" x2=\"{x2}\" y2=\"{y2}\" stroke=\"#ddd\"/><text x=\"{x}\" y=\"{y}\" text-anchor=\"{anchor}\">{}</text>",
-        decade(d)
-    );
+/// Indices of the points no other point beats on both axes (lower is
+/// better on both), by increasing x: the Pareto front.
+pub fn pareto_front(points: &[Point]) -> Vec<usize> {
+    let beats = |a: &Point, b: &Point| a.x <= b.x && a.y <= b.y && (a.x < b.x || a.y < b.y);
+    let mut front: Vec<usize> = (0..points.len())
+        .filter(|&i| points[i].x.is_finite() && points[i].y.is_finite())
+        .filter(|&i| !points.iter().any(|p| beats(p, &points[i])))
+        .collect();
+    front.sort_by(|&a, &b| points[a].x.total_cmp(&points[b].x));
+    front
 }
 
-/// Whether a point can be drawn on logarithmic axes.
-fn plottable(p: &&[f32; 2]) -> bool {
-    p[0] > 0.0 && p[1] > 0.0 && p[0].is_finite() && p[1].is_finite()
+/// Where a point's label goes: right or left of it, above or below, the
+/// first spot whose box overlaps no label placed so far (else the first);
+/// the box is remembered. Returns the label's baseline (x, y) and which side of it x is on.
+fn label_spot(placed: &mut Vec<[f32; 4]>, x: f32, y: f32, label: &str) -> (f32, f32, HPos) {
+    let (w, h) = (label.chars().count() as f32 * 6.2 + 4.0, 11.0);
+    let spots = [
+        (x + 8.0, y - 4.0, HPos::Left),
+        (x + 8.0, y + 12.0, HPos::Left),
+        (x - 8.0, y - 4.0, HPos::Right),
+        (x - 8.0, y + 12.0, HPos::Right),
+        (x + 8.0, y - 16.0, HPos::Left),
+        (x - 8.0, y + 24.0, HPos::Right),
+    ];
+    let boxed = |(lx, ly, anchor): (f32, f32, HPos)| {
+        let x0 = if matches!(anchor, HPos::Right) {
+            lx - w
+        } else {
+            lx
+        };
+        [x0, ly - h, x0 + w, ly]
+    };
+    let free = |b: &[f32; 4]| {
+        placed
+            .iter()
+            .all(|o| b[2] <= o[0] || b[0] >= o[2] || b[3] <= o[1] || b[1] >= o[3])
+    };
+    let spot = spots
+        .iter()
+        .copied()
+        .find(|&s| free(&boxed(s)))
+        .unwrap_or(spots[0]);
+    placed.push(boxed(spot));
+    spot
 }
 
-fn decade(d: i32) -> String {
-    match d {
-        0 => "1".into(),
-        1 => "10".into(),
-        -1 => "0.1".into(),
-        _ => format!("1e{d}"),
-    }
+/// Quality against cost: labelled points on logarithmic axes, lower left
+/// better, with the Pareto front ringed and joined by a dashed line. Values
+/// at or below 0 are drawn at `floor` (said in the title).
+pub fn pareto(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    points: &[Point],
+    floor: f32,
+) -> anyhow::Result<String> {
+    let at = |p: &Point| (p.x.max(floor), p.y.max(floor));
+    let shown: Vec<usize> = (0..points.len())
+        .filter(|&i| points[i].x.is_finite() && points[i].y.is_finite())
+        .collect();
+    let x = decades(shown.iter().map(|&i| at(&points[i]).0));
+    let y = decades(shown.iter().map(|&i| at(&points[i]).1));
+    let front = pareto_front(points);
+    let title = format!("{title} (values under {floor} drawn at {floor})");
+    svg_of(|plot, legend| {
+        let mut chart = axes(plot, &title, [x_label, y_label], log_axis(x), log_axis(y))?;
+        let mut line: Vec<(f32, f32)> = front.iter().map(|&i| at(&points[i])).collect();
+        line.dedup();
+        drawn(chart.draw_series(DashedLineSeries::new(line, 6, 4, stroke(FRONT))))?;
+        let mut placed = Vec::new();
+        for &i in &shown {
+            let p = at(&points[i]);
+            let on_front = front.contains(&i);
+            let fill = if on_front { FRONT } else { COLOURS[0] };
+            drawn(chart.draw_series(std::iter::once(Circle::new(p, 4, fill.filled()))))?;
+            if on_front {
+                drawn(chart.draw_series(std::iter::once(Circle::new(
+                    p,
+                    7,
+                    FRONT.stroke_width(1),
+                ))))?;
+            }
+            let (px, py) = chart.backend_coord(&p);
+            let (lx, ly, side) = label_spot(&mut placed, px as f32, py as f32, &points[i].label);
+            let font = (FONT, 10)
+                .into_font()
+                .color(&BLACK)
+                .pos(Pos::new(side, VPos::Bottom));
+            drawn(plot.draw(&Text::new(
+                points[i].label.clone(),
+                (lx as i32, ly as i32),
+                font,
+            )))?;
+        }
+        if !front.is_empty() {
+            let font = (FONT, 12).into_font().color(&FRONT);
+            drawn(legend.draw(&Text::new("ringed, dashed:", (10, 30), font.clone())))?;
+            drawn(legend.draw(&Text::new("the Pareto front", (10, 46), font)))?;
+        }
+        Ok(())
+    })
 }
 
 /// Escapes text for HTML and SVG.
@@ -217,6 +446,14 @@ pub fn png(svg: &str, scale: f32) -> anyhow::Result<Vec<u8>> {
 mod tests {
     use super::*;
 
+    fn line(name: &str, points: Vec<[f32; 2]>) -> Series {
+        Series {
+            name: name.into(),
+            points,
+            dashed: false,
+        }
+    }
+
     /// The PNG is the SVG's size times the scale, white with the first
     /// series' colour along its line.
     #[test]
@@ -225,18 +462,12 @@ mod tests {
             "t",
             "x",
             "y",
-            &[Series {
-                name: "a".into(),
-                points: vec![[1.0, 1.0], [100.0, 100.0]],
-                dashed: false,
-            }],
-        );
+            &[line("a", vec![[1.0, 1.0], [100.0, 100.0]])],
+        )
+        .unwrap();
         let bytes = png(&svg, 2.0).unwrap();
         let img = resvg::tiny_skia::Pixmap::decode_png(&bytes).unwrap();
-        assert_eq!(
-            (img.width(), img.height()),
-            (SIZE[0] as u32 * 2, SIZE[1] as u32 * 2)
-        );
+        assert_eq!((img.width(), img.height()), (SIZE.0 * 2, SIZE.1 * 2));
         let blue = img
             .pixels()
             .iter()
@@ -250,6 +481,11 @@ mod tests {
         );
     }
 
+    /// The stroke colour of line `i` as plotters writes it.
+    fn rgb(c: RGBColor) -> String {
+        format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2)
+    }
+
     #[test]
     fn chart_has_a_line_per_series_and_skips_bad_points() {
         let svg = log_log(
@@ -257,280 +493,56 @@ mod tests {
             "x",
             "y",
             &[
-                Series {
-                    name: "a".into(),
-                    points: vec![[1.0, 10.0], [10.0, 1.0], [0.0, 5.0], [f32::NAN, 1.0]],
-                    dashed: false,
-                },
-                Series {
-                    name: "b & c".into(),
-                    points: vec![[2.0, 3.0]],
-                    dashed: false,
-                },
+                line(
+                    "a",
+                    vec![[1.0, 10.0], [10.0, 1.0], [0.0, 5.0], [f32::NAN, 1.0]],
+                ),
+                line("b & c", vec![[2.0, 3.0], [4.0, 5.0]]),
             ],
+        )
+        .unwrap();
+        assert!(
+            svg.contains("t &lt;1&gt;") && svg.contains("b &amp; c"),
+            "{svg}"
         );
-        assert_eq!(svg.matches("<polyline").count(), 2);
-        assert!(svg.contains("t &lt;1&gt;") && svg.contains("b &amp; c"));
-        let first = svg
-            .split("points=\"")
-            .nth(1)
-            .unwrap()
-            .split('"')
-            .next()
-            .unwrap();
-        assert_eq!(first.split(' ').count(), 2, "{first}");
+        // Each series' polyline, in its colour, through its plottable points.
+        for (i, n) in [(0, 2), (1, 2)] {
+            let colour = rgb(COLOURS[i]);
+            let poly = svg
+                .lines()
+                .find(|l| l.contains("<polyline") && l.contains(&colour))
+                .unwrap_or_else(|| panic!("no line in {colour}: {svg}"));
+            let points = poly
+                .split("points=\"")
+                .nth(1)
+                .unwrap()
+                .split('"')
+                .next()
+                .unwrap();
+            assert_eq!(points.split_whitespace().count(), n, "{poly}");
+        }
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
     }
-}
 
-/// One labelled point of a scatter chart.
-pub struct Point {
-    pub label: String,
-    pub x: f32,
-    pub y: f32,
-}
-
-/// Indices of the points no other point beats on both axes (lower is
-/// better on both), by increasing x: the Pareto front.
-pub fn pareto_front(points: &[Point]) -> Vec<usize> {
-    let beats = |a: &Point, b: &Point| a.x <= b.x && a.y <= b.y && (a.x < b.x || a.y < b.y);
-    let mut front: Vec<usize> = (0..points.len())
-        .filter(|&i| points[i].x.is_finite() && points[i].y.is_finite())
-        .filter(|&i| !points.iter().any(|p| beats(p, &points[i])))
-        .collect();
-    front.sort_by(|&a, &b| points[a].x.total_cmp(&points[b].x));
-    front
-}
-
-/// An axis of [`plot`]: logarithmic (decades marked) or linear (five steps).
-struct Axis {
-    log: bool,
-    lo: f32,
-    hi: f32,
-}
-
-impl Axis {
-    /// Fitted to `values` (positive ones, on a logarithmic axis).
-    fn fit(log: bool, values: impl Iterator<Item = f32>) -> Axis {
-        let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
-        for v in values.filter(|v| v.is_finite() && (!log || *v > 0.0)) {
-            let v = if log { v.log10() } else { v };
-            (lo, hi) = (lo.min(v), hi.max(v));
-        }
-        if !lo.is_finite() {
-            (lo, hi) = (0.0, 1.0);
-        }
-        if log {
-            (lo, hi) = (lo.floor(), hi.ceil().max(lo.floor() + 1.0));
-        } else {
-            let pad = ((hi - lo) * 0.08).max(1e-3);
-            (lo, hi) = (lo - pad, hi + pad);
-        }
-        Axis { log, lo, hi }
+    #[test]
+    fn a_bound_takes_its_series_colour() {
+        let mut bound = line("bound: a (theory)", vec![[1.0, 2.0], [10.0, 20.0]]);
+        bound.dashed = true;
+        let svg = log_log(
+            "t",
+            "x",
+            "y",
+            &[
+                line("z", vec![[1.0, 1.0], [2.0, 2.0]]),
+                line("a", vec![[1.0, 3.0], [5.0, 9.0]]),
+                bound,
+            ],
+        )
+        .unwrap();
+        // Dashes are short paths in the second solid series' colour.
+        let red = rgb(COLOURS[1]);
+        assert!(svg.matches(&red).count() > 4, "{svg}");
     }
-
-    /// Where `v` falls, 0 at `lo` to 1 at `hi`.
-    fn at(&self, v: f32) -> f32 {
-        let v = if self.log { v.log10() } else { v };
-        (v - self.lo) / (self.hi - self.lo)
-    }
-
-    /// Tick values and their labels.
-    fn ticks(&self) -> Vec<(f32, String)> {
-        if self.log {
-            return (self.lo as i32..=self.hi as i32)
-                .map(|d| (10f32.powi(d), decade(d)))
-                .collect();
-        }
-        // Steps of 1, 2 or 5 times a power of ten, about five of them.
-        let raw = (self.hi - self.lo) / 5.0;
-        let power = 10f32.powf(raw.log10().floor());
-        let step = [1.0, 2.0, 5.0, 10.0]
-            .into_iter()
-            .map(|m| m * power)
-            .find(|s| *s >= raw)
-            .unwrap_or(10.0 * power);
-        let first = (self.lo / step).ceil() as i64;
-        let last = (self.hi / step).floor() as i64;
-        (first..=last)
-            .map(|k| {
-                let v = k as f32 * step;
-                let text = format!("{v:.3}");
-                let text = text.trim_end_matches('0').trim_end_matches('.');
-                (v, text.to_string())
-            })
-            .collect()
-    }
-}
-
-/// A chart of labelled points and lines on linear or logarithmic axes
-/// (`log`: x, y). `front` joins those points (by index) with a step line
-/// and rings them. Non-plottable values are left out.
-fn plot(
-    title: &str,
-    labels: [&str; 2],
-    log: [bool; 2],
-    series: &[Series],
-    points: &[Point],
-    front: &[usize],
-) -> String {
-    let [w, h] = SIZE;
-    let [left, right, top, bottom] = MARGINS;
-    let ok = |v: f32, log: bool| v.is_finite() && (!log || v > 0.0);
-    let xs = series
-        .iter()
-        .flat_map(|s| s.points.iter().map(|p| p[0]))
-        .chain(points.iter().map(|p| p.x));
-    let ys = series
-        .iter()
-        .flat_map(|s| s.points.iter().map(|p| p[1]))
-        .chain(points.iter().map(|p| p.y));
-    let (ax, ay) = (Axis::fit(log[0], xs), Axis::fit(log[1], ys));
-    let px = |x: f32| left + ax.at(x) * (w - left - right);
-    let py = |y: f32| h - bottom - ay.at(y) * (h - top - bottom);
-    let mut svg = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"8\" y=\"20\" font-size=\"14\">{}</text>\n",
-        escape(title)
-    );
-    for (v, label) in ax.ticks() {
-        let x = px(v);
-        let _ = writeln!(svg, "<line x1=\"{x:.1}\" y1=\"{top}\" x2=\"{x:.1}\" y2=\"{}\" stroke=\"#ddd\"/><text x=\"{x:.1}\" y=\"{}\" text-anchor=\"middle\">{label}</text>", h - bottom, h - bottom + 16.0);
-    }
-    for (v, label) in ay.ticks() {
-        let y = py(v);
-        let _ = writeln!(svg, "<line x1=\"{left}\" y1=\"{y:.1}\" x2=\"{}\" y2=\"{y:.1}\" stroke=\"#ddd\"/><text x=\"{}\" y=\"{:.1}\" text-anchor=\"end\">{label}</text>", w - right, left - 6.0, y + 4.0);
-    }
-    let _ = writeln!(
-        svg,
-        "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n<text x=\"16\" y=\"{}\" text-anchor=\"middle\" transform=\"rotate(-90 16 {})\">{}</text>",
-        (left + w - right) / 2.0,
-        h - 10.0,
-        escape(labels[0]),
-        (top + h - bottom) / 2.0,
-        (top + h - bottom) / 2.0,
-        escape(labels[1])
-    );
-    for (i, s) in series.iter().enumerate() {
-        let colour = COLOURS[i % COLOURS.len()];
-        // Past the palette's first round, lines are dashed.
-        let dash = if i >= COLOURS.len() {
-            " stroke-dasharray=\"6 3\""
-        } else {
-            ""
-        };
-        let line = s
-            .points
-            .iter()
-            .filter(|p| ok(p[0], log[0]) && ok(p[1], log[1]))
-            .map(|p| (px(p[0]), py(p[1])));
-        series_line(
-            &mut svg,
-            line,
-            colour,
-            dash,
-            (w - right + 10.0, top + 16.0 * (i as f32 + 1.0)),
-            &s.name,
-        );
-    }
-    let steps: Vec<String> = front
-        .iter()
-        .map(|&i| &points[i])
-        .filter(|p| ok(p.x, log[0]) && ok(p.y, log[1]))
-        .map(|p| format!("{:.1},{:.1}", px(p.x), py(p.y)))
-        .collect();
-    if steps.len() > 1 {
-        let _ = writeln!(svg, "<polyline fill=\"none\" stroke=\"#2ca02c\" stroke-width=\"2\" stroke-dasharray=\"6 4\" points=\"{}\"/>", steps.join(" "));
-    }
-    let mut placed: Vec<[f32; 4]> = Vec::new();
-    for (i, p) in points.iter().enumerate() {
-        if !(ok(p.x, log[0]) && ok(p.y, log[1])) {
-            continue;
-        }
-        let (x, y) = (px(p.x), py(p.y));
-        let on_front = front.contains(&i);
-        let colour = if on_front { "#2ca02c" } else { "#1f77b4" };
-        let _ = writeln!(
-            svg,
-            "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"4\" fill=\"{colour}\"/>"
-        );
-        if on_front {
-            let _ = writeln!(
-                svg,
-                "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"7\" fill=\"none\" stroke=\"#2ca02c\"/>"
-            );
-        }
-        let (lx, ly, anchor) = label_spot(&mut placed, x, y, &p.label);
-        let _ = writeln!(
-            svg,
-            "<text x=\"{lx:.1}\" y=\"{ly:.1}\" font-size=\"10\" text-anchor=\"{anchor}\">{}</text>",
-            escape(&p.label)
-        );
-    }
-    if !front.is_empty() {
-        let at = w - right + 10.0;
-        let _ = writeln!(svg, "<text x=\"{at}\" y=\"{}\" fill=\"#2ca02c\">ringed, dashed:</text><text x=\"{at}\" y=\"{}\" fill=\"#2ca02c\">the Pareto front</text>", top + 16.0, top + 32.0);
-    }
-    svg.push_str("</svg>\n");
-    svg
-}
-
-/// Where a point's label goes: right or left of it, above or below, the
-/// first spot whose box overlaps no label placed so far (else the first);
-/// the box is remembered. Returns (x, y, text-anchor).
-fn label_spot(placed: &mut Vec<[f32; 4]>, x: f32, y: f32, label: &str) -> (f32, f32, &'static str) {
-    let (w, h) = (label.chars().count() as f32 * 5.6, 11.0);
-    let spots = [
-        (x + 8.0, y - 4.0, "start"),
-        (x + 8.0, y + 12.0, "start"),
-        (x - 8.0, y - 4.0, "end"),
-        (x - 8.0, y + 12.0, "end"),
-        (x + 8.0, y - 16.0, "start"),
-        (x - 8.0, y + 24.0, "end"),
-    ];
-    let boxed = |(lx, ly, anchor): (f32, f32, &str)| {
-        let x0 = if anchor == "end" { lx - w } else { lx };
-        [x0, ly - h, x0 + w, ly]
-    };
-    let free = |b: &[f32; 4]| {
-        placed
-            .iter()
-            .all(|o| b[2] <= o[0] || b[0] >= o[2] || b[3] <= o[1] || b[1] >= o[3])
-    };
-    let spot = spots
-        .iter()
-        .copied()
-        .find(|&s| free(&boxed(s)))
-        .unwrap_or(spots[0]);
-    placed.push(boxed(spot));
-    spot
-}
-
-/// Quality against cost: labelled points on logarithmic axes, lower left
-/// better, with the Pareto front marked. Values at or below 0 are drawn
-/// at `floor` (said in the title).
-pub fn pareto(title: &str, x_label: &str, y_label: &str, points: &[Point], floor: f32) -> String {
-    let lifted: Vec<Point> = points
-        .iter()
-        .map(|p| Point {
-            label: p.label.clone(),
-            x: p.x.max(floor),
-            y: p.y.max(floor),
-        })
-        .collect();
-    let front = pareto_front(points);
-    plot(
-        &format!("{title} (values under {floor} drawn at {floor})"),
-        [x_label, y_label],
-        [true, true],
-        &[],
-        &lifted,
-        &front,
-    )
-}
-
-/// Lines on a linear x axis and a logarithmic y axis.
-pub fn lin_log(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> String {
-    plot(title, [x_label, y_label], [false, true], series, &[], &[])
 }
 
 #[cfg(test)]
@@ -555,15 +567,20 @@ mod plot_tests {
             pt("tie on x, worse", 3.0, 4.0),
         ];
         assert_eq!(pareto_front(&points), vec![0, 3, 1]);
-        let svg = pareto("t", "ms", "error", &points, 0.01);
+        let svg = pareto("t", "ms", "error", &points, 0.01).unwrap();
         assert!(svg.starts_with("<svg") && svg.contains("Pareto front"));
         assert_eq!(svg.matches("r=\"7\"").count(), 3, "three points ringed");
+        assert_eq!(svg.matches("r=\"4\"").count(), 5, "every point drawn");
+        for p in &points {
+            assert!(svg.contains(&escape(&p.label)), "{}", p.label);
+        }
     }
 
     #[test]
-    fn linear_axes_place_their_ends() {
-        let a = Axis::fit(false, [60.0f32, 85.0].into_iter());
-        assert!(a.at(60.0) > 0.0 && a.at(85.0) < 1.0 && a.at(60.0) < a.at(85.0));
+    fn linear_axes_hold_their_ends() {
+        let r = padded([60.0f32, 85.0].into_iter());
+        assert!(r.start < 60.0 && r.end > 85.0);
+        assert_eq!(decades([0.5f32, 20.0, -1.0].into_iter()), 0.1..100.0);
         let svg = lin_log(
             "s",
             "angle (°)",
@@ -573,7 +590,17 @@ mod plot_tests {
                 points: vec![[60.0, 20.0], [85.0, 40.0]],
                 dashed: false,
             }],
-        );
+        )
+        .unwrap();
         assert!(svg.contains("<polyline") && svg.contains("angle (°)"));
+    }
+
+    #[test]
+    fn ticks_are_short() {
+        assert_eq!(tick(1.0), "1");
+        assert_eq!(tick(0.25), "0.25");
+        assert_eq!(tick(12.5), "12.5");
+        assert_eq!(tick(200.0), "200");
+        assert_eq!(tick(0.0001), "1e-4");
     }
 }

@@ -556,7 +556,7 @@ fn aliasing_chart(city: &Scene, out: &Path, html: &mut String) -> Result<String>
         "view depth (m)",
         "texel width / pixel width",
         &series,
-    );
+    )?;
     write_chart(out, "aliasing", &svg)?;
     html.push_str("<h2>Perspective aliasing</h2><a href=\"aliasing.svg\"><img src=\"aliasing.png\" width=\"720\"></a>");
     Ok(format!(
@@ -631,7 +631,7 @@ fn surface_charts(
             "p95 UV error (texels)",
             &points,
             0.01,
-        );
+        )?;
         write_chart(out, &name, &svg)?;
         let _ = write!(
             html,
@@ -670,7 +670,7 @@ fn surface_charts(
             "viewing angle from the normal (°)",
             "height reads per pixel",
             &series,
-        );
+        )?;
         write_chart(out, "samples-per-pixel", &svg)?;
         html.push_str("<h2>Samples per pixel against the viewing angle</h2><a href=\"samples-per-pixel.svg\"><img src=\"samples-per-pixel.png\" width=\"720\"></a>");
         let _ = writeln!(md, "\n### Samples per pixel against the viewing angle\n\nHeight-map reads per pixel on {field}, counted in the shader, at each measured angle.\n\n![samples](samples-per-pixel.png) ([SVG](samples-per-pixel.svg))\n");
@@ -705,7 +705,7 @@ fn shadow_pareto_chart(rows: &[ShadowRow], out: &Path, html: &mut String) -> Res
         "misclassified (%)",
         &points,
         0.01,
-    );
+    )?;
     write_chart(out, "pareto-shadow", &svg)?;
     html.push_str("<h2>Shadow techniques: quality against cost</h2><a href=\"pareto-shadow.svg\"><img src=\"pareto-shadow.png\" width=\"720\"></a>");
     Ok(format!("\n### Quality against cost\n\nEach point is a shadow technique on city at the same texel budget: misclassified pixels against GPU time; the Pareto front is {}.\n\n![pareto-shadow](pareto-shadow.png) ([SVG](pareto-shadow.svg))\n", front.join(", ")))
@@ -801,7 +801,7 @@ fn fig22_chart(out: &Path, html: &mut String) -> Result<String> {
         "view depth (near = 1, far = 100)",
         "(dz/ds) / z",
         &series,
-    );
+    )?;
     write_chart(out, "aliasing-fig22", &svg)?;
     html.push_str("<h2>Perspective aliasing in the survey's Fig. 22 setting</h2><a href=\"aliasing-fig22.svg\"><img src=\"aliasing-fig22.png\" width=\"720\"></a>");
     Ok(format!(
