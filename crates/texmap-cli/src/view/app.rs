@@ -1198,21 +1198,23 @@ fn draw_ui(
         egui::Area::new(egui::Id::unique("texmap overlay"))
             .anchor(egui::Align2::RIGHT_TOP, egui::vec2(-8.0, 8.0))
             .show(&ctx, |ui| {
-                egui::Frame::popup(ui.style()).show(ui, |ui| {
-                    ui.set_max_width(OVERLAY_WIDTH);
-                    for l in overlay {
-                        ui.label(egui::RichText::new(l).monospace());
-                    }
-                    if let Some((what, p)) = progress {
-                        ui.add(egui::ProgressBar::new(*p).text(what.as_str()));
-                    }
-                    if let Some(m) = &state.message {
-                        ui.colored_label(egui::Color32::LIGHT_RED, m);
-                    }
-                    if let Some(n) = &state.note {
-                        ui.label(n);
-                    }
-                });
+                egui::Frame::popup(ui.style())
+                    .shadow(egui::Shadow::NONE)
+                    .show(ui, |ui| {
+                        ui.set_max_width(OVERLAY_WIDTH);
+                        for l in overlay {
+                            ui.label(egui::RichText::new(l).monospace());
+                        }
+                        if let Some((what, p)) = progress {
+                            ui.add(egui::ProgressBar::new(*p).text(what.as_str()));
+                        }
+                        if let Some(m) = &state.message {
+                            ui.colored_label(egui::Color32::LIGHT_RED, m);
+                        }
+                        if let Some(n) = &state.note {
+                            ui.label(n);
+                        }
+                    });
             });
     }
     if let Some(path) = state.dropped_image.clone() {
