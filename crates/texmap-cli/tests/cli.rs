@@ -942,6 +942,36 @@ fn eval_surface_bad_angles_and_light_elevations() {
             1,
             &["light elevations", "'low'"],
         ),
+        (
+            "unknown procedural height",
+            args(&["eval", "surface", "--height", "procedural:nope"]),
+            1,
+            &["procedural 'nope' has no height map", "bricks"],
+        ),
+        (
+            "procedural without a height",
+            args(&["eval", "surface", "--height", "procedural:checker"]),
+            1,
+            &["procedural 'checker' has no height map"],
+        ),
+        (
+            "procedural size out of range",
+            args(&["eval", "surface", "--height", "procedural:bricks:9999"]),
+            1,
+            &["size '9999'", "4..=2048"],
+        ),
+        (
+            "procedural as a depth map",
+            args(&[
+                "eval",
+                "surface",
+                "--height",
+                "procedural:bricks",
+                "--depth-map",
+            ]),
+            1,
+            &["--depth-map applies to height map files"],
+        ),
     ];
     for (what, a, code, needles) in cases {
         let c = Case {
@@ -2103,6 +2133,21 @@ fn every_command_runs_on_gl() {
         "{v}"
     );
     assert!(!v["results"].as_array().unwrap().is_empty(), "{v}");
+    // A scene file's procedural material as the height field, reported
+    // under its name and size.
+    let o = run(&[
+        &["eval", "surface", "--size", "64", "--angles", "60"],
+        &["--height", "procedural:bricks:128", "--scale", "0.1"][..],
+        &["--techniques", "cone", "--json"][..],
+        &gl,
+    ]
+    .concat());
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
+    let rows = v["results"].as_array().unwrap();
+    assert!(
+        !rows.is_empty() && rows.iter().all(|r| r["height_field"] == "bricks-128"),
+        "{v}"
+    );
     let o = run(&[
         &["eval", "shadow", "--scene", "city", "--size", "96x54"],
         &["--shadow-res", "256", "--repeats", "1", "--json"][..],

@@ -287,9 +287,45 @@ pub fn mean_table(rows: &[texmap::eval::shadow::ShadowRow]) -> String {
     t
 }
 
+/// `procedural:NAME[:SIZE]`: the name it is reported under and the height
+/// map of that procedural material; `None` for a file path.
+fn procedural_height(
+    path: &std::path::Path,
+    depth_map: bool,
+) -> Result<Option<(String, texmap::scene::HeightMap)>> {
+    use texmap::scene::scene_file::{PROCEDURAL_NAMES, PROCEDURAL_SIZES};
+    let Some(spec) = path.to_str().and_then(|p| p.strip_prefix("procedural:")) else {
+        return Ok(None);
+    };
+    if depth_map {
+        anyhow::bail!("invalid arguments: --depth-map applies to height map files, not {spec}");
+    }
+    let (name, size) = match spec.split_once(':') {
+        None => (spec, 512),
+        Some((name, size)) => match size.parse::<u32>() {
+            Ok(s) if PROCEDURAL_SIZES.contains(&s) => (name, s),
+            _ => anyhow::bail!(
+                "invalid --height: size '{size}' is not a whole number in {}..={}",
+                PROCEDURAL_SIZES.start(),
+                PROCEDURAL_SIZES.end()
+            ),
+        },
+    };
+    let height = texmap::scene::procedural::material_maps(name, size).and_then(|(h, _)| h);
+    match height {
+        Some(h) => Ok(Some((format!("{name}-{size}"), h))),
+        None => anyhow::bail!(
+            "invalid --height: procedural '{name}' has no height map (procedural materials: {}; with height: bricks, shapes)",
+            PROCEDURAL_NAMES.join(", ")
+        ),
+    }
+}
+
 #[derive(clap::Args, Debug)]
 pub struct SurfaceArgs {
-    /// Height map to evaluate on (default: the built-in shapes and wall fields).
+    /// Height map to evaluate on: a PNG, or `procedural:NAME[:SIZE]`, a
+    /// scene file's procedural material (bricks, shapes) at SIZE² texels
+    /// (default 512) (default: the built-in shapes and wall fields).
     #[arg(long)]
     pub height: Option<PathBuf>,
     /// The height map is a depth map (white = deep).
@@ -396,12 +432,17 @@ fn run_surface(a: SurfaceArgs) -> Result<()> {
             } else {
                 texmap::scene::HeightConvention::Height
             };
-            let height = texmap::image_io::load_height_map(path, convention)?;
+            let (name, height) = match procedural_height(path, a.depth_map)? {
+                Some(p) => p,
+                None => (
+                    path.file_stem()
+                        .map(|s| s.to_string_lossy().into_owned())
+                        .unwrap_or_default(),
+                    texmap::image_io::load_height_map(path, convention)?,
+                ),
+            };
             vec![HeightSource {
-                name: path
-                    .file_stem()
-                    .map(|s| s.to_string_lossy().into_owned())
-                    .unwrap_or_default(),
+                name,
                 height: std::sync::Arc::new(height),
                 scale: a.scale.unwrap_or(0.08),
             }]

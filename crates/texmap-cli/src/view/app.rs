@@ -22,6 +22,12 @@ use winit::window::{Window, WindowId};
 /// The format the scene's halves are drawn in where the surface has no sRGB
 /// view (then always composited).
 const SCENE_FORMAT: wgpu::TextureFormat = texmap::render::COLOR_FORMAT;
+/// GPU timestamps are written on one frame in this many (the first
+/// included), and the overlay shows the latest: on lavapipe each timestamp
+/// waits for the work recorded before it, which cost about 2% of the frame
+/// rate when every frame was timed (`--versus-render`, 0.98 against 1.00).
+const TIMED_EVERY: u32 = 8;
+
 /// The timings overlay's width, in points (its lines wrap).
 const OVERLAY_WIDTH: f32 = 380.0;
 /// Frame times kept for the overlay's medians.
@@ -678,17 +684,18 @@ impl View {
         }
     }
 
-    /// Draws half `i` into `target`; its GPU time by pass.
+    /// Draws half `i` into `target`; its GPU time by pass when `timed`.
     fn draw_half(
         &mut self,
         i: usize,
         target: &wgpu::TextureView,
+        timed: bool,
     ) -> Result<Vec<(&'static str, f64)>> {
         let gpu = &mut self.gpu;
         let ctx = &gpu.ctx;
         let mut s = self
             .state
-            .settings(i, gpu.size(), ctx.features.timestamp_query);
+            .settings(i, gpu.size(), timed && ctx.features.timestamp_query);
         if gpu.scene.check_needs(s.technique).is_err() {
             // Drawn with normal mapping until its bake arrives.
             s.technique = texmap::surface::SurfaceTechnique::NORMAL;
@@ -772,10 +779,12 @@ impl View {
         });
         let views = self.gpu.images();
         let halves = if self.state.compare { 2 } else { 1 };
+        let timed = self.frames % TIMED_EVERY == 0;
         for (i, view) in views.iter().enumerate().take(halves) {
             let view = direct_view.as_ref().unwrap_or(view);
-            match self.draw_half(i, view) {
-                Ok(p) => self.stats.passes[i] = p,
+            match self.draw_half(i, view, timed) {
+                Ok(p) if timed => self.stats.passes[i] = p,
+                Ok(_) => {}
                 Err(e) => {
                     self.state.message = Some(format!("{}: {e}", self.state.configs[i].label()))
                 }
@@ -852,7 +861,8 @@ impl View {
             .ctx
             .features
             .timestamp_query_inside_encoders
-            .then(|| texmap::gpu::timestamps::GpuTimer::new(&self.gpu.ctx, 2));
+            .then(|| texmap::gpu::timestamps::GpuTimer::new(&self.gpu.ctx, 2))
+            .filter(|_| timed);
         let inset = if self.state.show_shadow_maps {
             self.gpu.renderers[0].shadow_maps()
         } else {

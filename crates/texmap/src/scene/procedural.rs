@@ -794,3 +794,21 @@ mod tests {
         check_frames(&dst, "merged");
     }
 }
+
+/// A scene file's `procedural` material (one of
+/// `scene_file::PROCEDURAL_NAMES`) at `size`² texels: its height map, where
+/// it has one, and its base colour; `None` for another name.
+pub fn material_maps(name: &str, size: u32) -> Option<(Option<HeightMap>, RgbaImage)> {
+    Some(match name {
+        "bricks" => {
+            let (h, c) = brick_wall(size);
+            (Some(h), c)
+        }
+        // 16 checker cells for `shapes`, as the built-in scene; 8 for
+        // `checker`; 4 tiles a side.
+        "shapes" => (Some(shapes_height(size)), checker(size, 16)),
+        "checker" => (None, checker(size, 8)),
+        "tiles" => (None, grey_tiles(size, 4)),
+        _ => return None,
+    })
+}

@@ -860,28 +860,14 @@ impl Loader<'_> {
                 }
                 None => 512,
             };
-            let (height, color) = match name.as_str() {
-                "bricks" => {
-                    let (h, c) = procedural::brick_wall(size);
-                    (Some(h), c)
-                }
-                "shapes" => (
-                    Some(procedural::shapes_height(size)),
-                    procedural::checker(size, 16),
-                ),
-                // 16 checker cells for `shapes`, as the built-in scene; 8
-                // for `checker`; 4 tiles a side.
-                "checker" => (None, procedural::checker(size, 8)),
-                "tiles" => (None, procedural::grey_tiles(size, 4)),
-                other => {
-                    return Err(self.err(
-                        at,
-                        format!(
-                            "procedural '{other}' is not one of {}",
-                            PROCEDURAL_NAMES.join(", ")
-                        ),
-                    ))
-                }
+            let Some((height, color)) = procedural::material_maps(name, size) else {
+                return Err(self.err(
+                    at,
+                    format!(
+                        "procedural '{name}' is not one of {}",
+                        PROCEDURAL_NAMES.join(", ")
+                    ),
+                ));
             };
             mat.base_color_texture = Some(Arc::new(color));
             mat.height_map = height.map(Arc::new);
