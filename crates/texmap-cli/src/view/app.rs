@@ -779,7 +779,7 @@ impl View {
         });
         let views = self.gpu.images();
         let halves = if self.state.compare { 2 } else { 1 };
-        let timed = self.frames % TIMED_EVERY == 0;
+        let timed = self.frames.is_multiple_of(TIMED_EVERY);
         for (i, view) in views.iter().enumerate().take(halves) {
             let view = direct_view.as_ref().unwrap_or(view);
             match self.draw_half(i, view, timed) {

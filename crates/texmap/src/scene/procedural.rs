@@ -591,6 +591,24 @@ fn hsv(h: f32, s: f32, v: f32) -> Vec3 {
     Vec3::new(k(5.0), k(3.0), k(1.0))
 }
 
+/// A scene file's `procedural` material (one of
+/// `scene_file::PROCEDURAL_NAMES`) at `size`² texels: its height map, where
+/// it has one, and its base colour; `None` for another name.
+pub fn material_maps(name: &str, size: u32) -> Option<(Option<HeightMap>, RgbaImage)> {
+    Some(match name {
+        "bricks" => {
+            let (h, c) = brick_wall(size);
+            (Some(h), c)
+        }
+        // 16 checker cells for `shapes`, as the built-in scene; 8 for
+        // `checker`; 4 tiles a side.
+        "shapes" => (Some(shapes_height(size)), checker(size, 16)),
+        "checker" => (None, checker(size, 8)),
+        "tiles" => (None, grey_tiles(size, 4)),
+        _ => return None,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -793,22 +811,4 @@ mod tests {
         assert_eq!(dst.vertex_count(), 72);
         check_frames(&dst, "merged");
     }
-}
-
-/// A scene file's `procedural` material (one of
-/// `scene_file::PROCEDURAL_NAMES`) at `size`² texels: its height map, where
-/// it has one, and its base colour; `None` for another name.
-pub fn material_maps(name: &str, size: u32) -> Option<(Option<HeightMap>, RgbaImage)> {
-    Some(match name {
-        "bricks" => {
-            let (h, c) = brick_wall(size);
-            (Some(h), c)
-        }
-        // 16 checker cells for `shapes`, as the built-in scene; 8 for
-        // `checker`; 4 tiles a side.
-        "shapes" => (Some(shapes_height(size)), checker(size, 16)),
-        "checker" => (None, checker(size, 8)),
-        "tiles" => (None, grey_tiles(size, 4)),
-        _ => return None,
-    })
 }
