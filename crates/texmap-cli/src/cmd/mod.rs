@@ -85,79 +85,68 @@ pub struct ShadowArgs {
 }
 
 impl ShadowArgs {
-    /// The settings for `--shadow NAME`, or `None` for `none`.
+    /// The parameter flags given: each with its descriptor, its value as
+    /// the flag's text, and the error when the technique lacks it.
+    fn given(&self) -> Vec<(&'static sd::ShadowParam, String, &'static str)> {
+        fn text<T: ToString>(v: &Option<T>) -> Option<String> {
+            v.as_ref().map(T::to_string)
+        }
+        let moments = "--vsm-blur and --bleed need vsm or evsm";
+        let splits = "--splits and --split-scheme need a pssm technique";
+        [
+            (
+                &sd::PCF_KERNEL,
+                text(&self.pcf_kernel),
+                "--pcf-kernel needs a pcf technique",
+            ),
+            (&sd::VSM_BLUR, text(&self.vsm_blur), moments),
+            (&sd::BLEED, text(&self.bleed), moments),
+            (&sd::SPLITS, text(&self.splits), splits),
+            (&sd::SPLIT_SCHEME, self.split_scheme.clone(), splits),
+            (
+                &sd::MOMENTS,
+                self.moments.clone(),
+                "--moments needs vsm or evsm",
+            ),
+            (
+                &sd::VSM_ANISOTROPY,
+                text(&self.vsm_anisotropy),
+                "--vsm-anisotropy needs vsm or evsm",
+            ),
+            (
+                &sd::SPLIT_BLEND,
+                text(&self.split_blend),
+                "--split-blend needs a pssm technique",
+            ),
+            (
+                &sd::PSM_NEAR,
+                text(&self.psm_near),
+                "--psm-near needs a psm technique",
+            ),
+        ]
+        .into_iter()
+        .filter_map(|(p, v, needs)| v.map(|v| (p, v, needs)))
+        .collect()
+    }
+
+    /// The settings for `--shadow NAME`, or `None` for `none`: each flag
+    /// given is set through its descriptor (`ShadowSettings::set_param`).
     pub fn settings(&self, name: &str) -> anyhow::Result<Option<texmap::shadow::ShadowSettings>> {
-        use texmap::shadow::{ShadowFilter, ShadowSettings, ShadowTechnique};
-        let Some(mut t) = ShadowTechnique::parse(name)? else {
+        let Some(t) = texmap::shadow::ShadowTechnique::parse(name)? else {
             return Ok(None);
         };
-        if let Some(k) = self.pcf_kernel {
-            match &mut t.filter {
-                ShadowFilter::Pcf { kernel } => *kernel = k,
-                _ => anyhow::bail!("invalid arguments: --pcf-kernel needs a pcf technique"),
-            }
-        }
-        if self.vsm_blur.is_some() || self.bleed.is_some() {
-            match &mut t.filter {
-                ShadowFilter::Vsm { blur, bleed } | ShadowFilter::Evsm { blur, bleed } => {
-                    if let Some(v) = self.vsm_blur {
-                        *blur = v;
-                    }
-                    if let Some(v) = self.bleed {
-                        *bleed = v;
-                    }
-                }
-                _ => anyhow::bail!("invalid arguments: --vsm-blur and --bleed need vsm or evsm"),
-            }
-        }
-        if self.splits.is_some() || self.split_scheme.is_some() {
-            let Some((n, scheme)) = &mut t.splits else {
-                anyhow::bail!(
-                    "invalid arguments: --splits and --split-scheme need a pssm technique"
-                );
-            };
-            if let Some(v) = self.splits {
-                *n = v;
-            }
-            if let Some(s) = &self.split_scheme {
-                *scheme = s.parse()?;
-            }
-        }
-        let mut s = ShadowSettings::new(t);
-        if let Some(m) = &self.moments {
-            if !matches!(
-                t.filter,
-                ShadowFilter::Vsm { .. } | ShadowFilter::Evsm { .. }
-            ) {
-                anyhow::bail!("invalid arguments: --moments needs vsm or evsm");
-            }
-            s.moment_precision = m.parse()?;
-        }
+        let mut s = texmap::shadow::ShadowSettings::new(t);
         s.resolution = self.res.resolution()?;
-        if let Some(a) = self.vsm_anisotropy {
-            if !matches!(
-                t.filter,
-                ShadowFilter::Vsm { .. } | ShadowFilter::Evsm { .. }
-            ) {
-                anyhow::bail!("invalid arguments: --vsm-anisotropy needs vsm or evsm");
-            }
-            s.vsm_anisotropy = a;
-        }
-        if let Some(b) = self.split_blend {
-            if t.splits.is_none() {
-                anyhow::bail!("invalid arguments: --split-blend needs a pssm technique");
-            }
-            s.split_blend = b;
-        }
-        if let Some(k) = self.psm_near {
-            if t.warp != texmap::shadow::ShadowWarp::Psm {
-                anyhow::bail!("invalid arguments: --psm-near needs a psm technique");
-            }
-            s.psm.near_ratio = k;
-        }
         s.stabilize = self.stabilize;
         s.debug_splits = self.debug_splits;
-        // The adapter's size limit is checked when rendering.
+        let has = s.params();
+        for (p, value, needs) in self.given() {
+            if !has.iter().any(|q| q.flag == p.flag) {
+                anyhow::bail!("invalid arguments: {needs}");
+            }
+            // The adapter's size limit is checked when rendering.
+            s.set_param(p, &value, u32::MAX)?;
+        }
         s.validate(u32::MAX)?;
         Ok(Some(s))
     }

@@ -22,10 +22,12 @@ use winit::window::{Window, WindowId};
 /// The format the scene's halves are drawn in where the surface has no sRGB
 /// view (then always composited).
 const SCENE_FORMAT: wgpu::TextureFormat = texmap::render::COLOR_FORMAT;
-/// GPU timestamps are written on one frame in this many (the first
-/// included), and the overlay shows the latest: on lavapipe each timestamp
-/// waits for the work recorded before it, which cost about 2% of the frame
-/// rate when every frame was timed (`--versus-render`, 0.98 against 1.00).
+/// GPU timestamps are written on the first TIMED_FIRST frames (the first
+/// builds pipelines) and then on one frame in TIMED_EVERY, and the overlay
+/// shows the latest: on lavapipe each timestamp waits for the work
+/// recorded before it, which cost about 2% of the frame rate when every
+/// frame was timed (`--versus-render`, 0.98 against 1.00).
+const TIMED_FIRST: u32 = 3;
 const TIMED_EVERY: u32 = 8;
 
 /// The timings overlay's width, in points (its lines wrap).
@@ -777,12 +779,19 @@ impl View {
                     ..Default::default()
                 })
         });
-        let views = self.gpu.images();
+        // The halves' own images, composited into the window, unless the
+        // one view is drawn straight into it.
+        let views = (!direct).then(|| self.gpu.images());
         let halves = if self.state.compare { 2 } else { 1 };
-        let timed = self.frames.is_multiple_of(TIMED_EVERY);
-        for (i, view) in views.iter().enumerate().take(halves) {
-            let view = direct_view.as_ref().unwrap_or(view);
-            match self.draw_half(i, view, timed) {
+        let timed = self.frames < TIMED_FIRST || self.frames.is_multiple_of(TIMED_EVERY);
+        for i in 0..halves {
+            let view = direct_view
+                .clone()
+                .or_else(|| views.as_ref().map(|v| v[i].clone()));
+            let Some(view) = view else {
+                continue;
+            };
+            match self.draw_half(i, &view, timed) {
                 Ok(p) if timed => self.stats.passes[i] = p,
                 Ok(_) => {}
                 Err(e) => {
@@ -873,7 +882,7 @@ impl View {
         {
             self.state.note = Some("GL reads depth maps only through comparisons: no depth-map inset (vsm and evsm maps show)".into());
         }
-        let input = ComposeInput {
+        let input = views.as_ref().map(|views| ComposeInput {
             left: &views[0],
             right: self
                 .state
@@ -881,7 +890,7 @@ impl View {
                 .then(|| (&views[1], self.state.divider * size.0 as f32)),
             inset,
             size,
-        };
+        });
         let capture_view = capture.as_ref().map(|t| t.create_view(&Default::default()));
         for (k, t) in std::iter::once(&target)
             .chain(capture_view.as_ref())
@@ -891,8 +900,8 @@ impl View {
             if timed {
                 timer.as_mut().map(|t| t.mark(&mut enc));
             }
-            if !direct || !timed {
-                self.gpu.composer.draw(&self.gpu.ctx, &mut enc, t, &input);
+            if let Some(input) = &input {
+                self.gpu.composer.draw(&self.gpu.ctx, &mut enc, t, input);
             }
             if timed {
                 timer.as_mut().map(|t| t.mark(&mut enc));
