@@ -168,6 +168,7 @@ fn a_technique_described_outside_the_crate_renders() {
         technique,
         write_depth: false,
         lookup: Default::default(),
+        normal_map: false,
     })
     .unwrap();
     let mut scene = wall();

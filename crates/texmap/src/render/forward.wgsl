@@ -145,17 +145,19 @@ fn uv_per_depth(s: SurfaceInput, dir: vec3<f32>) -> vec2<f32> {
 
 // Shading normal at a (possibly displaced) uv: the normal map where the
 // material has one, else normals from the height map's derivatives.
+// NORMAL_MAP is defined for materials with one (`material.has_normal`).
 fn detail_normal(s: SurfaceInput, uv: vec2<f32>) -> vec3<f32> {
-    if material.has_normal != 0u {
-        let texel = textureSampleGrad(normal_tex, tex_sampler, uv, s.duvdx, s.duvdy).xyz;
-        var nt = texel * 2.0 - 1.0;
-        nt = vec3(nt.xy * material.normal_scale * vec2(1.0, material.normal_y_sign), nt.z);
-        return normalize(nt.x * s.tangent + nt.y * s.bitangent + nt.z * s.normal);
-    }
+#ifdef NORMAL_MAP
+    let texel = textureSampleGrad(normal_tex, tex_sampler, uv, s.duvdx, s.duvdy).xyz;
+    var nt = texel * 2.0 - 1.0;
+    nt = vec3(nt.xy * material.normal_scale * vec2(1.0, material.normal_y_sign), nt.z);
+    return normalize(nt.x * s.tangent + nt.y * s.bitangent + nt.z * s.normal);
+#else
     if material.has_height != 0u {
         return height_gradient_normal(s, uv);
     }
     return s.normal;
+#endif
 }
 
 // Blinn 1978: N - grad_s(h) with h's partial derivatives from central

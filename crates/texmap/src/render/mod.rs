@@ -135,6 +135,13 @@ struct GpuMaterial {
 }
 
 impl GpuMaterial {
+    fn kind(&self) -> MaterialKind {
+        MaterialKind {
+            double_sided: self.double_sided,
+            normal_map: self.base.has_normal != 0,
+        }
+    }
+
     /// Whether this material has what `technique` requires, as one line
     /// naming the material, the map and the technique.
     fn check_needs(&self, technique: SurfaceTechnique) -> Result<()> {
@@ -347,16 +354,25 @@ struct PipelineKey {
     format: wgpu::TextureFormat,
 }
 
+/// What a material changes in its pipeline.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
+struct MaterialKind {
+    double_sided: bool,
+    normal_map: bool,
+}
+
 fn pipeline_key(
     s: &RenderSettings,
     format: wgpu::TextureFormat,
-    double_sided: bool,
+    kind: MaterialKind,
 ) -> PipelineKey {
+    let double_sided = kind.double_sided;
     PipelineKey {
         variant: ShaderVariant {
             technique: s.technique,
             write_depth: s.surface.write_depth && s.technique.displaces(),
             lookup: crate::shadow::ShadowLookup::for_frame(s.shadow.as_ref(), !s.lights.is_empty()),
+            normal_map: kind.normal_map,
         },
         outputs: if s.aux {
             FragmentOutputs::Aux
@@ -645,9 +661,8 @@ impl Renderer {
             );
         }
         scene.check_needs(settings.technique)?;
-        for double_sided in [false, true] {
-            let key = pipeline_key(settings, format, double_sided);
-            self.pipeline(ctx, key)?;
+        for kind in scene.material_kinds() {
+            self.pipeline(ctx, pipeline_key(settings, format, kind))?;
         }
         let key = attachment_key(settings, format);
         if self.targets.as_ref().map(|t| t.0) != Some(key) {
@@ -678,9 +693,9 @@ impl Renderer {
     ) -> Result<EncodedFrame> {
         let key = attachment_key(settings, format);
         let prepared = self.targets.as_ref().is_some_and(|t| t.0 == key)
-            && [false, true].iter().all(|&d| {
+            && scene.material_kinds().into_iter().all(|kind| {
                 self.pipelines
-                    .contains_key(&pipeline_key(settings, format, d))
+                    .contains_key(&pipeline_key(settings, format, kind))
             });
         if !prepared {
             return Err(Error::param(
@@ -720,7 +735,7 @@ impl Renderer {
             pass.set_bind_group(3, &shadow_bg, &[]);
             for (i, inst) in scene.instances.iter().enumerate() {
                 let mat = &scene.materials[inst.material];
-                let key = pipeline_key(settings, format, mat.double_sided);
+                let key = pipeline_key(settings, format, mat.kind());
                 pass.set_pipeline(&self.pipelines[&key]);
                 let bg = scene.material_bind_group(
                     ctx,
@@ -1171,6 +1186,25 @@ impl Targets {
 }
 
 impl GpuScene {
+    /// The distinct pipeline needs of the scene's materials (one plain
+    /// kind for a scene without any, so that shaders are still built and
+    /// checked).
+    fn material_kinds(&self) -> Vec<MaterialKind> {
+        let mut kinds: Vec<MaterialKind> = Vec::new();
+        for k in self.materials.iter().map(GpuMaterial::kind) {
+            if !kinds.contains(&k) {
+                kinds.push(k);
+            }
+        }
+        if kinds.is_empty() {
+            kinds.push(MaterialKind {
+                double_sided: false,
+                normal_map: false,
+            });
+        }
+        kinds
+    }
+
     /// Height-field techniques show points up to the height scale below the
     /// polygon; if the shadow pass drew the polygon itself, those points
     /// would be shadowed by their own surface. So casters with a height map

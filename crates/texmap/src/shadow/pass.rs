@@ -898,6 +898,7 @@ mod layout_tests {
             technique: crate::surface::SurfaceTechnique::FLAT,
             write_depth: false,
             lookup: Default::default(),
+            normal_map: false,
         })
         .unwrap();
         crate::shader::assert_layout!(

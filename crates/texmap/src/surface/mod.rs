@@ -225,6 +225,11 @@ pub struct ShaderVariant {
     pub write_depth: bool,
     /// The shadow filter the lookup is compiled for.
     pub lookup: crate::shadow::ShadowLookup,
+    /// The material has a normal map (def NORMAL_MAP): shading normals come
+    /// from it, else from the height map's gradient. A shader def, not a
+    /// uniform, since lavapipe runs both sides of a branch (5% of cone's
+    /// frame on the parallax demo).
+    pub normal_map: bool,
 }
 
 impl ShaderVariant {
@@ -236,10 +241,13 @@ impl ShaderVariant {
                 [false, true].into_iter().flat_map(move |write_depth| {
                     crate::shadow::ShadowLookup::all()
                         .into_iter()
-                        .map(move |lookup| ShaderVariant {
-                            technique,
-                            write_depth,
-                            lookup,
+                        .flat_map(move |lookup| {
+                            [false, true].map(|normal_map| ShaderVariant {
+                                technique,
+                                write_depth,
+                                lookup,
+                                normal_map,
+                            })
                         })
                 })
             })
@@ -298,6 +306,9 @@ pub fn compose_variant_from(
     let mut defs = variant.lookup.defs();
     if variant.write_depth {
         defs.push("WRITE_DEPTH".into());
+    }
+    if variant.normal_map {
+        defs.push("NORMAL_MAP".into());
     }
     let defs: Vec<&str> = defs.iter().map(String::as_str).collect();
     crate::shader::compose_from(
