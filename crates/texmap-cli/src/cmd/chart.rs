@@ -357,7 +357,15 @@ pub fn pareto(
         let mut line: Vec<(f32, f32)> = front.iter().map(|&i| at(&points[i])).collect();
         line.dedup();
         drawn(chart.draw_series(DashedLineSeries::new(line, 6, 4, stroke(FRONT))))?;
-        let mut placed = Vec::new();
+        // Labels keep clear of every point's ring as well as of each other.
+        let mut placed: Vec<[f32; 4]> = shown
+            .iter()
+            .map(|&i| {
+                let (x, y) = chart.backend_coord(&at(&points[i]));
+                let (x, y) = (x as f32, y as f32);
+                [x - 7.0, y - 7.0, x + 7.0, y + 7.0]
+            })
+            .collect();
         for &i in &shown {
             let p = at(&points[i]);
             let on_front = front.contains(&i);
