@@ -311,13 +311,24 @@ fn procedural_height(
             ),
         },
     };
-    let height = texmap::scene::procedural::material_maps(name, size).and_then(|(h, _)| h);
-    match height {
+    let height = |name: &str, size| {
+        texmap::scene::procedural::material_maps(name, size).and_then(|(h, _)| h)
+    };
+    match height(name, size) {
         Some(h) => Ok(Some((format!("{name}-{size}"), h))),
-        None => anyhow::bail!(
-            "invalid --height: procedural '{name}' has no height map (procedural materials: {}; with height: bricks, shapes)",
-            PROCEDURAL_NAMES.join(", ")
-        ),
+        None => {
+            // The smallest size is enough to see which have a height map.
+            let smallest = *PROCEDURAL_SIZES.start();
+            let with_height: Vec<&str> = PROCEDURAL_NAMES
+                .into_iter()
+                .filter(|n| height(n, smallest).is_some())
+                .collect();
+            anyhow::bail!(
+                "invalid --height: procedural '{name}' has no height map (procedural materials: {}; with height: {})",
+                PROCEDURAL_NAMES.join(", "),
+                with_height.join(", ")
+            )
+        }
     }
 }
 

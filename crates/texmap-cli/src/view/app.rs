@@ -865,13 +865,9 @@ impl View {
             &screen,
         );
         let ui_cpu_ms = ui_start.elapsed().as_secs_f64() * 1e3;
-        let mut timer = self
-            .gpu
-            .ctx
-            .features
-            .timestamp_query_inside_encoders
-            .then(|| texmap::gpu::timestamps::GpuTimer::new(&self.gpu.ctx, 2))
-            .filter(|_| timed);
+        // Made only on timed frames: it allocates a query set and buffers.
+        let mut timer = (timed && self.gpu.ctx.features.timestamp_query_inside_encoders)
+            .then(|| texmap::gpu::timestamps::GpuTimer::new(&self.gpu.ctx, 2));
         let inset = if self.state.show_shadow_maps {
             self.gpu.renderers[0].shadow_maps()
         } else {

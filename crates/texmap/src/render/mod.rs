@@ -366,7 +366,6 @@ fn pipeline_key(
     format: wgpu::TextureFormat,
     kind: MaterialKind,
 ) -> PipelineKey {
-    let double_sided = kind.double_sided;
     PipelineKey {
         variant: ShaderVariant {
             technique: s.technique,
@@ -382,7 +381,7 @@ fn pipeline_key(
             FragmentOutputs::Color
         },
         samples: if s.aux { 1 } else { s.msaa },
-        double_sided,
+        double_sided: kind.double_sided,
         format,
     }
 }
