@@ -3,6 +3,7 @@
 
 use super::camera::{CameraRig, MoveKeys, RigMode};
 use super::compose::{ComposeInput, Composer};
+use super::panel_cache::{self, PanelCache};
 use super::panels::{self, Config};
 use super::script::{self, Script};
 use super::{NoDisplay, PanelChoice, Start};
@@ -81,6 +82,8 @@ struct Gpu {
     egui: egui::Context,
     egui_state: egui_winit::State,
     egui_renderer: egui_wgpu::Renderer,
+    /// The side panel's image, where the surface takes copies.
+    panel_cache: Option<PanelCache>,
     composer: Composer,
     /// The format the scene is drawn in: the sRGB view of the surface's
     /// format where the surface offers one, so that a single view is drawn
@@ -105,6 +108,10 @@ struct Stats {
     /// be written inside encoders.
     compose_gpu_ms: Vec<f64>,
     ui_gpu_ms: Vec<f64>,
+    /// The UI's GPU times are still those of the first TIMED_FIRST frames,
+    /// which build pipelines and first draw the panel's cache; the first
+    /// later time replaces them.
+    ui_gpu_warming: bool,
     /// Per half: the last frame's GPU ms by pass.
     passes: [Vec<(&'static str, f64)>; 2],
     timestamps: bool,
@@ -121,6 +128,8 @@ impl Stats {
 
 /// What the user controls.
 pub struct State {
+    /// Where the side panel was drawn in the last UI pass (points).
+    pub panel_rect: Option<egui::Rect>,
     pub scene: Scene,
     pub configs: [Config; 2],
     pub compare: bool,
@@ -285,6 +294,10 @@ impl Gpu {
             .ok_or_else(|| anyhow!("surface: the adapter cannot present to this window"))?;
         config.format = format;
         config.usage = wgpu::TextureUsages::RENDER_ATTACHMENT;
+        let copies = caps.usages.contains(wgpu::TextureUsages::COPY_DST);
+        if copies {
+            config.usage |= wgpu::TextureUsages::COPY_DST;
+        }
         let srgb = format.add_srgb_suffix();
         let direct = srgb != format && ctx.adapter.get_info().backend != wgpu::Backend::Gl;
         if direct {
@@ -304,6 +317,7 @@ impl Gpu {
         );
         let egui_renderer =
             egui_wgpu::Renderer::new(&ctx.device, format, egui_wgpu::RendererOptions::default());
+        let panel_cache = copies.then(|| PanelCache::new(&ctx.device, format));
         let composer = Composer::new(&ctx, format);
         let renderers = [Renderer::new(&ctx), Renderer::new(&ctx)];
         let scene = GpuScene::upload(&ctx, &renderers[0], &start.scene)?;
@@ -316,6 +330,7 @@ impl Gpu {
             egui,
             egui_state,
             egui_renderer,
+            panel_cache,
             composer,
             scene_format,
             direct,
@@ -378,6 +393,7 @@ impl Gpu {
 impl State {
     fn new(start: &Start) -> State {
         State {
+            panel_rect: None,
             scene: start.scene.clone(),
             configs: start.configs.clone(),
             compare: start.compare,
@@ -836,12 +852,11 @@ impl View {
         let mut textures = full.textures_delta;
         for (id, deltas) in textures.set.drain() {
             for d in &deltas {
-                self.gpu.egui_renderer.update_texture(
-                    &self.gpu.ctx.device,
-                    &self.gpu.ctx.queue,
-                    id,
-                    d,
-                );
+                let (device, queue) = (&self.gpu.ctx.device, &self.gpu.ctx.queue);
+                self.gpu.egui_renderer.update_texture(device, queue, id, d);
+                if let Some(c) = &mut self.gpu.panel_cache {
+                    c.update_texture(device, queue, id, d);
+                }
             }
         }
         let screen = egui_wgpu::ScreenDescriptor {
@@ -857,11 +872,16 @@ impl View {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("viewer window"),
             });
+        let panel = self
+            .state
+            .panel_rect
+            .filter(|_| self.gpu.panel_cache.is_some());
+        let jobs = panel_cache::split(jobs, panel, full.pixels_per_point, size);
         let user = self.gpu.egui_renderer.update_buffers(
             &self.gpu.ctx.device,
             &self.gpu.ctx.queue,
             &mut enc,
-            &jobs,
+            &jobs.direct,
             &screen,
         );
         let ui_cpu_ms = ui_start.elapsed().as_secs_f64() * 1e3;
@@ -887,9 +907,11 @@ impl View {
             inset,
             size,
         });
-        let capture_view = capture.as_ref().map(|t| t.create_view(&Default::default()));
-        for (k, t) in std::iter::once(&target)
-            .chain(capture_view.as_ref())
+        let capture_view = capture
+            .as_ref()
+            .map(|t| (t, t.create_view(&Default::default())));
+        for (k, (texture, t)) in std::iter::once((&surface_texture.texture, &target))
+            .chain(capture_view.as_ref().map(|(t, v)| (*t, v)))
             .enumerate()
         {
             let timed = k == 0;
@@ -901,6 +923,13 @@ impl View {
             }
             if timed {
                 timer.as_mut().map(|t| t.mark(&mut enc));
+            }
+            if let Some(c) = &mut self.gpu.panel_cache {
+                if k == 0 {
+                    let (device, queue) = (&self.gpu.ctx.device, &self.gpu.ctx.queue);
+                    c.refresh(device, queue, &mut enc, &jobs, &screen);
+                }
+                c.copy_into(&mut enc, texture, &jobs);
             }
             let mut pass = enc
                 .begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -920,7 +949,9 @@ impl View {
                     multiview_mask: None,
                 })
                 .forget_lifetime();
-            self.gpu.egui_renderer.render(&mut pass, &jobs, &screen);
+            self.gpu
+                .egui_renderer
+                .render(&mut pass, &jobs.direct, &screen);
             drop(pass);
             if timed {
                 timer.as_mut().map(|t| t.mark(&mut enc));
@@ -935,14 +966,24 @@ impl View {
             .submit(user.into_iter().chain(std::iter::once(enc.finish())));
         for id in textures.free.drain() {
             self.gpu.egui_renderer.free_texture(&id);
+            if let Some(c) = &mut self.gpu.panel_cache {
+                c.free_texture(&id);
+            }
         }
         self.gpu.window.pre_present_notify();
         self.gpu.ctx.queue.present(surface_texture);
         Stats::push(&mut self.stats.ui_ms, ui_cpu_ms);
         if let Some(t) = &timer {
             if let Ok(&[compose, ui]) = t.read_intervals_ms(&self.gpu.ctx).as_deref() {
-                Stats::push(&mut self.stats.compose_gpu_ms, compose);
-                Stats::push(&mut self.stats.ui_gpu_ms, ui);
+                let s = &mut self.stats;
+                if self.frames < TIMED_FIRST {
+                    s.ui_gpu_warming = true;
+                } else if std::mem::take(&mut s.ui_gpu_warming) {
+                    s.compose_gpu_ms.clear();
+                    s.ui_gpu_ms.clear();
+                }
+                Stats::push(&mut s.compose_gpu_ms, compose);
+                Stats::push(&mut s.ui_gpu_ms, ui);
             }
         }
         let frame_ms = now.elapsed().as_secs_f64() * 1e3;
@@ -1201,13 +1242,15 @@ fn draw_ui(
     overlay: &[String],
 ) {
     let ctx = ui.ctx().clone();
+    state.panel_rect = None;
     if state.panel != PanelChoice::None {
-        egui::Panel::left("texmap panel")
+        let shown = egui::Panel::left("texmap panel")
             .resizable(false)
             .default_size(260.0)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| side_panel(ui, state, max_dim));
             });
+        state.panel_rect = Some(shown.response.rect);
     }
     if state.overlay {
         egui::Area::new(egui::Id::unique("texmap overlay"))

@@ -9,6 +9,7 @@ mod compose;
 mod light;
 mod live_error;
 mod live_uv;
+mod panel_cache;
 mod panels;
 mod script;
 
