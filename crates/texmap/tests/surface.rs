@@ -513,10 +513,13 @@ fn live_uv_error_separates_parallax_from_none() {
 
 /// Horizon mapping's shadow term alone (scored at the point it shades,
 /// without the parallax it leaves out) agrees with the exact shadows on at
-/// least 95% of `wall`'s pixels for suns from 10° to 60° at the default
-/// light's azimuth, between two baked directions. Measured: 96.4–99.7%.
+/// least 95% of the pixels for suns from 10° to 60° at the default light's
+/// azimuth, between two baked directions: on `wall` (measured 96.4–99.7%)
+/// and on Godot's rock map (95.4–98.7%), which is 1024 × 666, so that its
+/// diagonal directions and its texel steps along v differ from a square
+/// map's (94.5% at 10° when the bake took its texels for squares).
 #[test]
-fn horizon_shadow_term_holds_on_the_wall() {
+fn horizon_shadow_term_holds_on_the_wall_and_the_rock() {
     let Some((ctx, _guard)) = common::gpu() else {
         return;
     };
@@ -530,13 +533,16 @@ fn horizon_shadow_term_holds_on_the_wall() {
         .into_iter()
         .find(|s| s.name == "wall")
         .unwrap();
-    let rows = evaluate(ctx, &wall, &settings, |_| {}).expect("evaluation runs");
-    assert_eq!(rows.len(), 5);
-    for r in &rows {
-        let term = r.shadow_term_agreement_pct.expect("horizon leaves the UV");
-        let all = r.shadow_agreement_pct.unwrap();
-        let sun = r.light_elevation_deg;
-        println!("wall horizon, sun {sun:.0}°: {all:.1}% ({term:.1}% the term alone)");
-        assert!(term >= 95.0, "sun {sun:.0}°: {term:.1}%");
+    for source in std::iter::once(wall).chain(rock()) {
+        let rows = evaluate(ctx, &source, &settings, |_| {}).expect("evaluation runs");
+        assert_eq!(rows.len(), 5);
+        for r in &rows {
+            let term = r.shadow_term_agreement_pct.expect("horizon leaves the UV");
+            let all = r.shadow_agreement_pct.unwrap();
+            let sun = r.light_elevation_deg;
+            let name = &source.name;
+            println!("{name} horizon, sun {sun:.0}°: {all:.1}% ({term:.1}% the term alone)");
+            assert!(term >= 95.0, "{name}, sun {sun:.0}°: {term:.1}%");
+        }
     }
 }

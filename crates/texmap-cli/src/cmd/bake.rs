@@ -280,7 +280,7 @@ fn run_horizon(a: BakeHorizonArgs) -> Result<()> {
             texmap::image_io::save_png16_atomic(&p, img)?;
             written.push(p);
         }
-        let basis = horizon::basis_images(a.directions, BASIS_SIZE);
+        let basis = horizon::basis_images(&map.azimuths(), BASIS_SIZE);
         for (i, img) in basis.iter().enumerate() {
             let p = path(&format!("basis{i}"));
             crate::args::save_png(&p, img)?;

@@ -3,13 +3,18 @@
 //! texel along that direction (Max 1988; Sloan & Cohen 2000 store eight
 //! directions in two RGBA maps and interpolate them with basis textures).
 //!
-//! Conventions are those of [`super::normal`]: white = high, a value of 1.0
-//! stands `scale` map widths tall, texels are square. Directions are lattice
-//! directions, k · 360° / M from +u toward +v, M = 4 or 8, so that each scan
-//! line passes through texel centres and the horizon is exact for the
-//! sampled height field: the maximum elevation over the whole ray, out to
-//! the border or, for a tiling map, around the wrap (one period, past which
-//! the heights repeat farther away).
+//! White = high. The map covers the unit square of UV, as the renderer's
+//! marching techniques and the references take it: a texel spans 1/width
+//! in u and 1/height in v, and a value of 1.0 stands `scale` UV units tall
+//! (for a square map, map widths, as in [`super::normal`]). Directions are
+//! the lattice steps (1, 0), (1, 1), (0, 1), (−1, 1), … (M = 8; every other
+//! one for M = 4), so that each scan line passes through texel centres and
+//! the horizon is exact for the sampled height field: the maximum elevation
+//! over the whole ray, out to the border or, for a tiling map, around the
+//! wrap (one period, past which the heights repeat farther away). On a
+//! square map they lie k · 360° / M from +u toward +v; on another the
+//! diagonals' UV azimuths follow its aspect ([`direction_azimuths`]), and
+//! the basis textures are made for those.
 //!
 //! The fast bake sweeps each scan line once from its far end, keeping the
 //! upper convex hull of the samples already passed; the tangent from a new
@@ -57,6 +62,23 @@ pub fn direction_step(k: u32, m: u32) -> (i64, i64) {
     STEPS[((k * 8 / m) % 8) as usize]
 }
 
+/// Length in UV of one texel step `(dx, dy)` on a `w` × `h` map.
+fn step_length((dx, dy): (i64, i64), w: u32, h: u32) -> f64 {
+    (dx as f64 / f64::from(w)).hypot(dy as f64 / f64::from(h))
+}
+
+/// The UV-space azimuths (radians, from +u toward +v, in [0, 2π)) of the
+/// `directions` lattice directions on a `w` × `h` map.
+pub fn direction_azimuths(directions: u32, w: u32, h: u32) -> Vec<f32> {
+    (0..directions)
+        .map(|k| {
+            let (dx, dy) = direction_step(k, directions);
+            let (u, v) = (dx as f32 / w.max(1) as f32, dy as f32 / h.max(1) as f32);
+            v.atan2(u).rem_euclid(std::f32::consts::TAU)
+        })
+        .collect()
+}
+
 fn check(height: &HeightMap, directions: u32) -> crate::Result<()> {
     if !DIRECTION_COUNTS.contains(&directions) {
         return Err(crate::Error::param(
@@ -91,7 +113,7 @@ pub fn bake(
     let done = AtomicU64::new(0);
     for (k, starts) in per_direction.iter().enumerate() {
         let step = direction_step(k as u32, directions);
-        let spacing = ((step.0 * step.0 + step.1 * step.1) as f32).sqrt() / w as f32;
+        let spacing = step_length(step, height.width, height.height) as f32;
         let swept: Vec<(Vec<usize>, Vec<f32>)> = starts
             .par_iter()
             .map(|&start| {
@@ -189,7 +211,7 @@ fn trace_line(w: usize, h: usize, (dx, dy): (i64, i64), edges: Edges, start: usi
     }
 }
 
-/// Horizon angles along one scan line (`spacing` map widths between
+/// Horizon angles along one scan line (`spacing` UV units between
 /// samples). With wrap the line is a cycle, swept twice round so that each
 /// sample sees at least one whole period ahead; the sample one period ahead
 /// has the same height, so a wrapped horizon is never below 0.
@@ -278,7 +300,7 @@ fn march(
     edges: Edges,
 ) -> f32 {
     let (w, h) = (height.width as i64, height.height as i64);
-    let spacing = ((dx * dx + dy * dy) as f64).sqrt() / w as f64;
+    let spacing = step_length((dx, dy), height.width, height.height);
     let z0 = f64::from(scale) * f64::from(height.values[(y0 * w + x0) as usize]);
     // One period of the wrapped ray: the cycle's length on the torus.
     let period = match edges {
@@ -325,6 +347,11 @@ fn lcm(a: i64, b: i64) -> i64 {
 }
 
 impl HorizonMap {
+    /// The UV-space azimuths of its directions ([`direction_azimuths`]).
+    pub fn azimuths(&self) -> Vec<f32> {
+        direction_azimuths(self.directions, self.width, self.height)
+    }
+
     /// The horizon maps as the GPU reads them: directions 4i..4i+3 in the
     /// RGBA channels of map i, each the elevation clamped to [0°, 90°]
     /// over 90° (a horizon below the tangent plane never shadows a light
@@ -370,51 +397,55 @@ impl HorizonMap {
 }
 
 /// The basis textures (Sloan & Cohen 2000): texel (i, j) stands for the
-/// tangent-space light direction (x, y) = (2(i + ½)/size − 1, 2(j + ½)/size
-/// − 1), with x along +u and y along +v, and holds the weights of the
-/// `directions` horizon directions for its azimuth. The two directions
-/// nearest the azimuth, at angles t and Δ − t from it (Δ = 360°/M), weigh
-/// sin(Δ − t)/sin Δ and sin t/sin Δ, the others 0: the weighted sum of any
-/// sinusoid of the azimuth, a cos θ + b sin θ, is that sinusoid's value
-/// there. The shader weighs the tangents of the horizon angles, which are
-/// such a sinusoid for a straight occluding edge (its distance along θ
-/// grows as 1 / cos of θ's angle to the edge's normal), where linear
-/// weights on the angles read it low between directions: on `wall` with
-/// the sun 30° up at 217° (between directions 4 and 5) 3.7% of pixels
-/// were falsely lit, against 2.0% with these (a CPU emulation over four
-/// sub-texel offsets). Map i holds directions 4i..4i+3.
-/// The weight of a direction `d` radians from the light's azimuth, with
-/// directions `spacing` apart (see [`basis_images`]).
-pub fn basis_weight(d: f32, spacing: f32) -> f32 {
-    if d >= spacing {
-        return 0.0;
-    }
-    ((spacing - d).sin() / spacing.sin()).clamp(0.0, 1.0)
-}
-
-pub fn basis_images(directions: u32, size: u32) -> Vec<RgbaImage> {
-    let m = directions.max(1) as usize;
-    let width = std::f32::consts::TAU / m as f32;
-    (0..m.div_ceil(4))
+/// UV-space light direction (x, y) = (2(i + ½)/size − 1, 2(j + ½)/size − 1),
+/// with x along +u and y along +v, and holds the weights of the directions
+/// at `azimuths` (see [`basis_weights`]). Map i holds directions 4i..4i+3.
+pub fn basis_images(azimuths: &[f32], size: u32) -> Vec<RgbaImage> {
+    (0..azimuths.len().div_ceil(4))
         .map(|map| {
             RgbaImage::from_fn(size, size, |i, j| {
                 let x = 2.0 * (i as f32 + 0.5) / size as f32 - 1.0;
                 let y = 2.0 * (j as f32 + 0.5) / size as f32 - 1.0;
-                let azimuth = y.atan2(x).rem_euclid(std::f32::consts::TAU);
-                let mut px = [0u8; 4];
-                for (c, p) in px.iter_mut().enumerate() {
-                    let k = map * 4 + c;
-                    if k < m {
-                        let centre = k as f32 * width;
-                        let d = (azimuth - centre).rem_euclid(std::f32::consts::TAU);
-                        let d = d.min(std::f32::consts::TAU - d);
-                        *p = (basis_weight(d, width) * 255.0).round() as u8;
-                    }
-                }
-                image::Rgba(px)
+                let w = basis_weights(azimuths, y.atan2(x));
+                image::Rgba(std::array::from_fn(|c| {
+                    w.get(map * 4 + c).map_or(0, |w| (w * 255.0).round() as u8)
+                }))
             })
         })
         .collect()
+}
+
+/// The weights of directions at `azimuths` (radians, increasing around the
+/// circle) for a light at azimuth `light`. The two directions either side
+/// of it, at a and b, weigh sin(b − θ)/sin(b − a) and sin(θ − a)/sin(b − a),
+/// the others 0: the weighted sum of any sinusoid of the azimuth, p cos θ +
+/// q sin θ, is that sinusoid's value at θ. The shader weighs the tangents
+/// of the horizon angles, which are such a sinusoid for a straight
+/// occluding edge (its distance along θ grows as 1 / cos of θ's angle to
+/// the edge's normal), where linear weights on the angles read it low
+/// between directions: on `wall` with the sun 30° up at 217° (between
+/// directions 4 and 5) 3.7% of pixels were falsely lit, against 2.0% with
+/// these (a CPU emulation over four sub-texel offsets).
+pub fn basis_weights(azimuths: &[f32], light: f32) -> Vec<f32> {
+    use std::f32::consts::TAU;
+    let n = azimuths.len();
+    let mut w = vec![0f32; n];
+    if n < 2 {
+        w.fill(1.0);
+        return w;
+    }
+    // Angle from a to b going toward +v, in [0, 2π).
+    let ahead = |a: f32, b: f32| (b - a).rem_euclid(TAU);
+    for k in 0..n {
+        let (a, b) = (azimuths[k], azimuths[(k + 1) % n]);
+        let (t, span) = (ahead(a, light), ahead(a, b));
+        if t < span {
+            w[k] = ((span - t).sin() / span.sin()).clamp(0.0, 1.0);
+            w[(k + 1) % n] = (t.sin() / span.sin()).clamp(0.0, 1.0);
+            break;
+        }
+    }
+    w
 }
 
 #[cfg(test)]
@@ -494,33 +525,72 @@ mod tests {
 
     #[test]
     fn basis_weights_reproduce_sinusoids_and_peak_on_their_direction() {
-        for m in DIRECTION_COUNTS {
-            let maps = basis_images(m, BASIS_SIZE);
-            let spacing = std::f32::consts::TAU / m as f32;
+        // Square maps (even spacing) and a wide and a tall one, whose
+        // diagonals lean toward the longer side's axis in UV.
+        for (m, w, h) in [(4, 64, 64), (8, 64, 64), (8, 1024, 666), (8, 20, 48)] {
+            let azimuths = direction_azimuths(m, w, h);
+            let maps = basis_images(&azimuths, BASIS_SIZE);
             for (i, j) in [(60, 32), (40, 50), (5, 10), (33, 2), (50, 58)] {
                 let x = 2.0 * (i as f32 + 0.5) / BASIS_SIZE as f32 - 1.0;
                 let y = 2.0 * (j as f32 + 0.5) / BASIS_SIZE as f32 - 1.0;
                 let azimuth = y.atan2(x);
-                let w: Vec<f32> = maps
+                let stored: Vec<f32> = maps
                     .iter()
                     .flat_map(|img| img.get_pixel(i, j).0)
                     .take(m as usize)
                     .map(|v| v as f32 / 255.0)
                     .collect();
+                let exact = basis_weights(&azimuths, azimuth);
                 for phase in [0.0f32, 1.0, 2.5, 4.0] {
                     let f = |a: f32| (a - phase).cos();
-                    let sum: f32 = (0..m as usize).map(|k| w[k] * f(k as f32 * spacing)).sum();
-                    assert!(
-                        (sum - f(azimuth)).abs() < 0.02,
-                        "{m} directions at ({i}, {j}), phase {phase}: {sum} against {}",
-                        f(azimuth)
-                    );
+                    for (weights, within) in [(&exact, 1e-5), (&stored, 0.02)] {
+                        let sum: f32 = (0..m as usize).map(|k| weights[k] * f(azimuths[k])).sum();
+                        assert!(
+                            (sum - f(azimuth)).abs() < within,
+                            "{m} directions on {w}x{h} at ({i}, {j}), phase {phase}: {sum} against {}",
+                            f(azimuth)
+                        );
+                    }
                 }
             }
             // Straight along +u: all weight on direction 0.
             assert!(maps[0].get_pixel(BASIS_SIZE - 1, BASIS_SIZE / 2).0[0] > 240);
-            assert_eq!(basis_weight(0.0, spacing), 1.0);
-            assert_eq!(basis_weight(spacing, spacing), 0.0);
+            for (k, a) in azimuths.iter().enumerate() {
+                let on = basis_weights(&azimuths, *a);
+                assert!((on[k] - 1.0).abs() < 1e-5 && on.iter().sum::<f32>() < 1.0 + 1e-5);
+            }
+        }
+        let square = direction_azimuths(8, 16, 16);
+        for (k, a) in square.iter().enumerate() {
+            assert!((a - k as f32 * std::f32::consts::FRAC_PI_4).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn texel_steps_are_measured_in_uv_on_non_square_maps() {
+        // Ridges across u only, on a map twice as wide as tall: along +u a
+        // texel is 1/64 of the tile, along +v 1/32, and a diagonal step
+        // covers √(1/64² + 1/32²) while climbing what one step along +u
+        // climbs, so its horizon tangent is +u's times (1/64) / that.
+        let h = HeightMap::from_fn(64, 32, |u, _| {
+            (u * std::f32::consts::TAU * 4.0).sin() * 0.5 + 0.5
+        });
+        let map = bake(&h, 0.05, 8, Edges::Wrap, None).unwrap();
+        let ratio = (1.0 / 64.0) / (1.0f32 / 64.0).hypot(1.0 / 32.0);
+        for t in [3usize, 100, 700, 1500] {
+            let along_u = map.angles[t * 8].tan();
+            let diagonal = map.angles[t * 8 + 1].tan();
+            assert!(
+                (diagonal - along_u * ratio).abs() < 1e-4,
+                "texel {t}: {diagonal} against {}",
+                along_u * ratio
+            );
+            // Along +v the field is flat: the horizon is the tangent plane.
+            assert!(map.angles[t * 8 + 2].abs() < 1e-6);
+        }
+        let slow = bake_naive(&h, 0.05, 8, Edges::Wrap, None).unwrap();
+        for (a, b) in map.angles.iter().zip(&slow.angles) {
+            assert!((a - b).abs() < 1e-5, "{a} against {b}");
         }
     }
 

@@ -12,8 +12,9 @@ pub const DIRECTIONS: u32 = 8;
 
 static BAKER: Baker = Baker {
     name: "horizon",
-    // 2: sinusoidal basis weights.
-    version: 2,
+    // 2: sinusoidal basis weights. 3: texel steps measured in UV, and
+    // basis maps for the map's own diagonals (non-square maps).
+    version: 3,
     bake: bake_maps,
 };
 
@@ -24,7 +25,7 @@ fn bake_maps(
 ) -> crate::Result<Vec<(&'static str, crate::scene::RgbaImage)>> {
     let map = horizon::bake(height, scale, DIRECTIONS, Edges::Wrap, progress)?;
     let [a, b] = <[_; 2]>::try_from(map.to_images()).expect("8 directions fill two maps");
-    let [basis_a, basis_b] = <[_; 2]>::try_from(horizon::basis_images(DIRECTIONS, BASIS_SIZE))
+    let [basis_a, basis_b] = <[_; 2]>::try_from(horizon::basis_images(&map.azimuths(), BASIS_SIZE))
         .expect("8 directions fill two basis maps");
     Ok(vec![
         (HORIZON_A.name, a),
@@ -36,7 +37,7 @@ fn bake_maps(
 
 pub static HORIZON_A: BakedMap = BakedMap {
     name: "horizon_a",
-    doc: "horizon elevations of directions 0–3 (0°, 45°, 90°, 135° from +u toward +v), over 90°",
+    doc: "horizon elevations of directions 0–3 (texel steps (1, 0), (1, 1), (0, 1), (−1, 1); 0°, 45°, 90°, 135° from +u toward +v on a square map), over 90°",
     baker: Some(&BAKER),
 };
 pub static HORIZON_B: BakedMap = BakedMap {
@@ -46,7 +47,7 @@ pub static HORIZON_B: BakedMap = BakedMap {
 };
 pub static BASIS_A: BakedMap = BakedMap {
     name: "horizon_basis_a",
-    doc: "weights of directions 0–3 for a tangent-space light direction (x, y) at ((x, y) + 1) / 2",
+    doc: "weights of directions 0–3 for a UV-space light direction (x, y) at ((x, y) + 1) / 2, for the map's own directions",
     baker: Some(&BAKER),
 };
 pub static BASIS_B: BakedMap = BakedMap {
