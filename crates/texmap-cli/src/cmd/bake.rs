@@ -82,7 +82,8 @@ pub struct BakeConeArgs {
 pub struct BakeHorizonArgs {
     #[command(flatten)]
     pub height: HeightInput,
-    /// Height of white, in units of the map's width.
+    /// Height of white, in UV units: the map covers the unit square, so on
+    /// a square map these are map widths.
     #[arg(long, value_parser = crate::args::parse_scale)]
     pub scale: f32,
     /// Horizon directions: 4 or 8 (lattice directions).

@@ -931,23 +931,7 @@ impl View {
                 }
                 c.copy_into(&mut enc, texture, &jobs);
             }
-            let mut pass = enc
-                .begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("viewer ui pass"),
-                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                        view: t,
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Load,
-                            store: wgpu::StoreOp::Store,
-                        },
-                    })],
-                    depth_stencil_attachment: None,
-                    timestamp_writes: None,
-                    occlusion_query_set: None,
-                    multiview_mask: None,
-                })
+            let mut pass = super::color_pass(&mut enc, "viewer ui pass", t, wgpu::LoadOp::Load)
                 .forget_lifetime();
             self.gpu
                 .egui_renderer

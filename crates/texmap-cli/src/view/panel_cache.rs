@@ -244,24 +244,9 @@ impl PanelCache {
         let _ = self
             .renderer
             .update_buffers(device, queue, enc, &split.cached, screen);
-        let mut pass = enc
-            .begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("viewer panel cache pass"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            })
-            .forget_lifetime();
+        let clear = wgpu::LoadOp::Clear(wgpu::Color::BLACK);
+        let mut pass =
+            super::color_pass(enc, "viewer panel cache pass", &view, clear).forget_lifetime();
         self.renderer.render(&mut pass, &split.cached, screen);
         drop(pass);
         self.key = Some(key);
