@@ -64,9 +64,9 @@ impl HeightInput {
 pub struct BakeConeArgs {
     #[command(flatten)]
     pub height: HeightInput,
-    /// Height of white, in units of the map's width: cones are then no wider
-    /// than 4 × S (about 76° from the vertical), which bakes faster; without
-    /// it they reach one map width per unit of depth.
+    /// Height of white, in UV units (map widths on a square map): cones are
+    /// then no wider than 4 × S (about 76° from the vertical), which bakes
+    /// faster; without it they reach one UV unit per unit of depth.
     #[arg(long, value_parser = crate::args::parse_scale)]
     pub scale: Option<f32>,
     /// Exits are sought only up to the border instead of around the wrap of a
@@ -101,7 +101,8 @@ pub struct BakeHorizonArgs {
 pub struct BakeNormalArgs {
     #[command(flatten)]
     pub height: HeightInput,
-    /// Height of white, in units of the map's width.
+    /// Height of white, in UV units: the map covers the unit square, so on
+    /// a square map these are map widths.
     #[arg(long, value_parser = crate::args::parse_scale)]
     pub scale: f32,
     /// Output PNG.

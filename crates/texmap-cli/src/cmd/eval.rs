@@ -342,7 +342,7 @@ pub struct SurfaceArgs {
     /// The height map is a depth map (white = deep).
     #[arg(long)]
     pub depth_map: bool,
-    /// Height of white in units of the map's width (with --height; default 0.08).
+    /// Height of white in UV units, map widths on a square map (with --height; default 0.08).
     #[arg(long, value_parser = crate::args::parse_scale)]
     pub scale: Option<f32>,
     /// Viewing angles from the normal, degrees, comma-separated.

@@ -9,10 +9,14 @@
 //! the way, so cone stepping never skips a hit; the last step brackets it
 //! for a binary search.
 //!
-//! Units: depth is 1 − height (0 = top, 1 = deepest); the ratio is map
-//! widths of radius per unit of depth, so the map does not depend on the
-//! height scale (a shader divides by it). Ratios are capped at
-//! [`MAX_RATIO`].
+//! Units: depth is 1 − height (0 = top, 1 = deepest); the ratio is UV
+//! units of radius per unit of depth (map widths on a square map), so the
+//! map does not depend on the height scale (a shader divides by it). Ratios
+//! are capped at [`MAX_RATIO`]. The map covers the unit square of UV, as
+//! the renderer's techniques take it; distances are measured as if every
+//! texel were a square of side 1 / max(width, height), the shorter of its
+//! two sides, so that on a map that is not square a cone is never wider
+//! than the true one in UV, only narrower along the longer side's axis.
 //!
 //! [`bake`] bounds the exit points cell by cell (a cell is the square
 //! between four texel centres, bilinear as the GPU filters it): a cell can
@@ -58,6 +62,8 @@ pub struct ConeMap {
 struct Field {
     w: usize,
     h: usize,
+    /// Texels per UV unit that distances are measured in: max(w, h).
+    unit: f32,
     edges: Edges,
     depth: Vec<f32>,
     /// Corner depths of the cell whose lowest corner is texel i:
@@ -94,6 +100,7 @@ impl Field {
         Field {
             w,
             h,
+            unit: w.max(h) as f32,
             edges,
             depth,
             cells,
@@ -218,12 +225,11 @@ fn texel_ratio(f: &Field, windows: &[Vec<f32>], lowest: f32, cap: f32, tx: i64, 
     if lowest >= d_t {
         return r;
     }
-    let texels_per_width = f.w as f32;
     let big = BLOCKS[0] as i64;
     // Rings of the largest blocks around T, nearest first.
     let reach = (f.w.max(f.h) as i64) / big + 1;
     for ring in 0..=reach {
-        let near = (ring * big) as f32 / texels_per_width;
+        let near = (ring * big) as f32 / f.unit;
         if near >= r * (d_t - lowest) {
             break;
         }
@@ -269,7 +275,7 @@ fn visit(
         if top >= d_t {
             return;
         }
-        let near = box_distance((ox as f32, oy as f32), size as f32) / f.w as f32;
+        let near = box_distance((ox as f32, oy as f32), size as f32) / f.unit;
         if near >= *r * (d_t - top) {
             return;
         }
@@ -310,7 +316,7 @@ fn cell_bound(f: &Field, t: (i64, i64), (ox, oy): (i64, i64), d_t: f32, r: &mut 
     if top >= d_t {
         return;
     }
-    let reach = *r * (d_t - top) * f.w as f32;
+    let reach = *r * (d_t - top) * f.unit;
     let (nx, ny) = (axis_gap(ox as f32, 1.0), axis_gap(oy as f32, 1.0));
     if nx * nx + ny * ny >= reach * reach {
         return;
@@ -337,9 +343,9 @@ fn cell_bound(f: &Field, t: (i64, i64), (ox, oy): (i64, i64), d_t: f32, r: &mut 
                 bilinear(i + 1, j + 1),
             ];
             let at = (x + i as f32 * side, y + j as f32 * side);
-            if may_narrow(&sub, at, side, d_t, *r, f.w as f32) {
+            if may_narrow(&sub, at, side, d_t, *r, f.unit) {
                 let top = sub.iter().copied().fold(f32::MAX, f32::min);
-                *r = box_distance(at, side) / f.w as f32 / (d_t - top);
+                *r = box_distance(at, side) / f.unit / (d_t - top);
             }
         }
     }
@@ -441,6 +447,7 @@ pub fn bake_brute_force(
 ) -> crate::Result<ConeMap> {
     check(height)?;
     let (w, h) = (height.width as i64, height.height as i64);
+    let unit = w.max(h) as f32;
     let depth = |x: f32, y: f32| -> Option<f32> {
         // Bilinear in texel coordinates (texel centres at integers).
         let (x0, y0) = (x.floor(), y.floor());
@@ -501,7 +508,7 @@ pub fn bake_brute_force(
                             loop {
                                 s += step;
                                 let z = slope * s;
-                                if z >= d_t || z >= 1.0 || s / w as f32 >= r * (d_t - z) {
+                                if z >= d_t || z >= 1.0 || s / unit >= r * (d_t - z) {
                                     break;
                                 }
                                 let Some(surf) = depth(px + ux * s, py + uy * s) else {
@@ -509,7 +516,7 @@ pub fn bake_brute_force(
                                 };
                                 if surf > z {
                                     // Out of the solid: an exit.
-                                    r = r.min(s / w as f32 / (d_t - z));
+                                    r = r.min(s / unit / (d_t - z));
                                     break;
                                 }
                             }

@@ -2,9 +2,10 @@
 //!
 //! Conventions: the height map is white = high with values in [0, 1], row 0
 //! at the top of the image (v = 0), u to the right and v downward. The map
-//! covers a unit square in u; v spans `height / width` in the same units, so
-//! every texel is square with side `1 / width`. A value of 1.0 stands
-//! `scale` of those units tall.
+//! covers the unit square of UV, as the renderer's marching techniques and
+//! the references take it: a texel spans 1 / width in u and 1 / height in
+//! v (on a square map, a square of side 1 / width). A value of 1.0 stands
+//! `scale` UV units tall.
 //!
 //! The normal map is in the glTF / OpenGL convention: tangent T = +u,
 //! bitangent = "up" in the image = -v (green points to the top of the image),
@@ -20,8 +21,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 pub type Progress<'a> = &'a (dyn Fn(u64, u64) + Sync);
 
 /// Bakes a tangent-space normal map (glTF convention) from `height`
-/// (white = high). `scale` is the height of a value of 1.0 in units of the
-/// map's width (1 = as tall as the map is wide).
+/// (white = high). `scale` is the height of a value of 1.0 in UV units (on
+/// a square map, 1 = as tall as the map is wide).
 ///
 /// Slopes are central differences with wrap-around addressing (the maps
 /// tile). Rows are baked in parallel; `progress(done_rows, total_rows)` is
@@ -48,11 +49,12 @@ pub fn height_to_normal_map(
 
     let (wu, hu) = (w as usize, h as usize);
     let values = &height.values;
-    // Central difference over two texels of side 1/width each.
-    let k = w as f32 * 0.5 * scale;
+    // Central differences over two texels, 1/width apart along u and
+    // 1/height along v.
+    let (ku, kv) = (w as f32 * 0.5 * scale, h as f32 * 0.5 * scale);
     // The same in f64, for the texels where f32 overflows (huge scales give
     // infinite slopes, or a length that overflows and normalises to zero).
-    let k64 = w as f64 * 0.5 * scale as f64;
+    let (ku64, kv64) = (w as f64 * 0.5 * scale as f64, h as f64 * 0.5 * scale as f64);
     let total = h as u64;
     let done = AtomicU64::new(0);
 
@@ -67,12 +69,12 @@ pub fn height_to_normal_map(
             for (x, px) in row_out.chunks_exact_mut(4).enumerate() {
                 let xm = if x == 0 { wu - 1 } else { x - 1 };
                 let xp = if x + 1 == wu { 0 } else { x + 1 };
-                let dhdu = (row[xp] - row[xm]) * k;
-                let dhdv = (row_p[x] - row_m[x]) * k;
+                let dhdu = (row[xp] - row[xm]) * ku;
+                let dhdv = (row_p[x] - row_m[x]) * kv;
                 let mut n = Vec3::new(-dhdu, dhdv, 1.0).normalize();
                 if !n.is_normalized() {
-                    let du = (row[xp] - row[xm]) as f64 * k64;
-                    let dv = (row_p[x] - row_m[x]) as f64 * k64;
+                    let du = (row[xp] - row[xm]) as f64 * ku64;
+                    let dv = (row_p[x] - row_m[x]) as f64 * kv64;
                     n = glam::DVec3::new(-du, dv, 1.0).normalize().as_vec3();
                 }
                 px.copy_from_slice(&encode_normal(n));
@@ -153,14 +155,16 @@ mod tests {
                 assert!(d.x.abs() < 0.01);
             }
         }
-        // Non-square: v spans height/width in width units, so a ramp h = v
-        // has slope 1 / (height/width) = width/height: ny/nz = s * w / h.
+        // Non-square: the map still covers the unit square of UV, so a
+        // ramp h = v rises 1 over one UV unit along v whatever the map's
+        // shape: ny/nz = s, and a ramp along u gives nx/nz = -s.
         let (w, hh, s) = (64u32, 16u32, 0.25f32);
         let h = HeightMap::from_fn(w, hh, |_, v| v);
-        let n = height_to_normal_map(&h, s, None);
-        let d = decode_normal(px(&n, 10, 8));
-        let want = s * w as f32 / hh as f32;
-        assert!((d.y / d.z - want).abs() < 0.05 * want, "{d} want {want}");
+        let d = decode_normal(px(&height_to_normal_map(&h, s, None), 10, 8));
+        assert!((d.y / d.z - s).abs() < 0.05 * s, "{d} want {s}");
+        let h = HeightMap::from_fn(w, hh, |u, _| u);
+        let d = decode_normal(px(&height_to_normal_map(&h, s, None), 10, 8));
+        assert!((d.x / d.z + s).abs() < 0.05 * s, "{d} want {}", -s);
     }
 
     #[test]

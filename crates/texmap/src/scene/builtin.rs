@@ -284,8 +284,7 @@ fn instance(mesh: Mesh, material: usize) -> Instance {
 
 /// A material with a colour map and (optionally) a height map plus the normal
 /// map baked from it. `world_per_uv` is the world size of one UV unit, which
-/// converts `height_scale` (world units) into the baker's scale (units of the
-/// map's width).
+/// converts `height_scale` (world units) into the baker's scale (UV units).
 fn surface_material(
     name: &str,
     color: RgbaImage,

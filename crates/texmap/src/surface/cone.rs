@@ -9,7 +9,9 @@ use crate::bake::{cone, Edges};
 
 static BAKER: Baker = Baker {
     name: "cone",
-    version: 1,
+    // 2: texels measured as squares of the shorter side (maps taller than
+    // wide had cones too wide along v).
+    version: 2,
     bake: bake_map,
 };
 
