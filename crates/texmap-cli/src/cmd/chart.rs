@@ -69,6 +69,66 @@ fn stroke(colour: RGBColor) -> ShapeStyle {
     }
 }
 
+/// Dashes of `on` pixels every `on + off` along the polyline `line`
+/// (pixels), as segments; pieces under a pixel are left out, as they
+/// rasterise to nothing (plotters' dashed series can end on one of no
+/// length, which resvg warns it cannot stroke).
+fn dashes(line: &[(f32, f32)], on: f32, off: f32) -> Vec<[(i32, i32); 2]> {
+    let mut out = Vec::new();
+    let period = on + off;
+    // How far into the current period the walk is.
+    let mut phase = 0.0f32;
+    for w in line.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let len = (b.0 - a.0).hypot(b.1 - a.1);
+        let at = |d: f32| {
+            let t = d / len;
+            (
+                (a.0 + (b.0 - a.0) * t).round() as i32,
+                (a.1 + (b.1 - a.1) * t).round() as i32,
+            )
+        };
+        let mut d = 0.0;
+        while d < len {
+            let drawing = phase < on;
+            let end = (d + if drawing { on - phase } else { period - phase }).min(len);
+            if drawing && end - d >= 1.0 {
+                out.push([at(d), at(end)]);
+            }
+            phase = (phase + end - d) % period;
+            d = end;
+        }
+    }
+    out
+}
+
+/// A dashed line through `points` (data coordinates) of `chart`, dashed
+/// in pixels on its plotting area.
+fn draw_dashed<X, Y>(
+    chart: &Chart<'_, '_, X, Y>,
+    points: &[(f32, f32)],
+    colour: RGBColor,
+) -> anyhow::Result<()>
+where
+    X: Ranged<ValueType = f32>,
+    Y: Ranged<ValueType = f32>,
+{
+    let area = chart.plotting_area();
+    let (bx, by) = area.get_base_pixel();
+    let pixels: Vec<(f32, f32)> = points
+        .iter()
+        .map(|p| {
+            let (x, y) = chart.backend_coord(p);
+            ((x - bx) as f32, (y - by) as f32)
+        })
+        .collect();
+    let area = area.strip_coord_spec();
+    for d in dashes(&pixels, 6.0, 4.0) {
+        drawn(area.draw(&PathElement::new(d.to_vec(), stroke(colour))))?;
+    }
+    Ok(())
+}
+
 /// Legend entry `i`: a short stroke of the line's style and its name.
 fn legend_entry(
     legend: &Area,
@@ -200,11 +260,11 @@ where
             .filter(|p| ok(p))
             .map(|p| (p[0], p[1]))
             .collect();
-        // A repeated point would make a dash of no length, which resvg
+        // A repeated point would make a line of no length, which resvg
         // cannot stroke.
         points.dedup();
         if dashed {
-            drawn(chart.draw_series(DashedLineSeries::new(points, 6, 4, stroke(colour))))?;
+            draw_dashed(chart, &points, colour)?;
         } else {
             drawn(chart.draw_series(LineSeries::new(points, stroke(colour))))?;
         }
@@ -354,9 +414,8 @@ pub fn pareto(
     let title = format!("{title} (values under {floor} drawn at {floor})");
     svg_of(|plot, legend| {
         let mut chart = axes(plot, &title, [x_label, y_label], log_axis(x), log_axis(y))?;
-        let mut line: Vec<(f32, f32)> = front.iter().map(|&i| at(&points[i])).collect();
-        line.dedup();
-        drawn(chart.draw_series(DashedLineSeries::new(line, 6, 4, stroke(FRONT))))?;
+        let line: Vec<(f32, f32)> = front.iter().map(|&i| at(&points[i])).collect();
+        draw_dashed(&chart, &line, FRONT)?;
         // Labels keep clear of every point's ring as well as of each other.
         let mut placed: Vec<[f32; 4]> = shown
             .iter()
@@ -581,6 +640,47 @@ mod plot_tests {
         assert_eq!(svg.matches("r=\"4\"").count(), 5, "every point drawn");
         for p in &points {
             assert!(svg.contains(&escape(&p.label)), "{}", p.label);
+        }
+    }
+
+    #[test]
+    fn dashes_are_never_shorter_than_a_pixel() {
+        // 10.4 px: one whole dash, then a gap, then 0.4 px that is left out.
+        assert_eq!(
+            dashes(&[(0.0, 0.0), (10.4, 0.0)], 6.0, 4.0),
+            vec![[(0, 0), (6, 0)]]
+        );
+        // Round a corner the dash carries on: 3 px before it, 3 after.
+        let d = dashes(&[(0.0, 0.0), (3.0, 0.0), (3.0, 20.0)], 6.0, 4.0);
+        assert_eq!(d[0], [(0, 0), (3, 0)]);
+        assert_eq!(d[1], [(3, 0), (3, 3)]);
+        assert_eq!(d[2], [(3, 7), (3, 13)]);
+        for seg in &d {
+            assert!(seg[0] != seg[1]);
+        }
+    }
+
+    #[test]
+    fn charts_hold_no_line_of_no_length() {
+        // Two front points drawn ever farther apart, in steps well under a
+        // pixel, so that some gap ends a fraction of a pixel before the line
+        // does (plotters' own dashes then end on one of no length).
+        for k in 0..300 {
+            let t = 1.0 + k as f32 / 600.0;
+            let points = [pt("a", 2.0, 5.0), pt("b", 2.0 * t, 5.0 / t)];
+            let svg = pareto("t", "ms", "error", &points, 0.01).unwrap();
+            for line in svg.split("<polyline").skip(1) {
+                let pts = line
+                    .split("points=\"")
+                    .nth(1)
+                    .unwrap()
+                    .split('"')
+                    .next()
+                    .unwrap();
+                let mut distinct: Vec<&str> = pts.split_whitespace().collect();
+                distinct.dedup();
+                assert!(distinct.len() > 1, "step {k}: a line of no length: {pts}");
+            }
         }
     }
 
