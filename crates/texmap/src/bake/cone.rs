@@ -436,7 +436,10 @@ fn may_exit(c: &[f32; 4], (x, y): (f32, f32), side: f32) -> bool {
 /// 1; finer grids find exits it misses; the nearest copy of D with wrap)
 /// is marched past D in steps of `step` texels of horizontal travel
 /// until it leaves the solid (bilinear heights); the cone must keep that
-/// exit outside. O(texels²) rays: for tests on small maps. `rows` limits
+/// exit outside. Distances are true UV lengths (1/width a texel along u,
+/// 1/height along v), so on a map that is not square it is the cone the
+/// fast bake's shorter-side texels stay inside. O(texels²) rays: for tests
+/// on small maps. `rows` limits
 /// the work to those rows (others are left at [`MAX_RATIO`]).
 pub fn bake_brute_force(
     height: &HeightMap,
@@ -447,7 +450,6 @@ pub fn bake_brute_force(
 ) -> crate::Result<ConeMap> {
     check(height)?;
     let (w, h) = (height.width as i64, height.height as i64);
-    let unit = w.max(h) as f32;
     let depth = |x: f32, y: f32| -> Option<f32> {
         // Bilinear in texel coordinates (texel centres at integers).
         let (x0, y0) = (x.floor(), y.floor());
@@ -503,12 +505,14 @@ pub fn bake_brute_force(
                             // by d_d over the horizontal distance |D − T|.
                             let len = (ox * ox + oy * oy).sqrt();
                             let (ux, uy) = (ox / len, oy / len);
+                            // UV per texel of travel along (ux, uy).
+                            let uv = (ux / w as f32).hypot(uy / h as f32);
                             let slope = d_d / len;
                             let mut s = len;
                             loop {
                                 s += step;
                                 let z = slope * s;
-                                if z >= d_t || z >= 1.0 || s / unit >= r * (d_t - z) {
+                                if z >= d_t || z >= 1.0 || s * uv >= r * (d_t - z) {
                                     break;
                                 }
                                 let Some(surf) = depth(px + ux * s, py + uy * s) else {
@@ -516,7 +520,7 @@ pub fn bake_brute_force(
                                 };
                                 if surf > z {
                                     // Out of the solid: an exit.
-                                    r = r.min(s / unit / (d_t - z));
+                                    r = r.min(s * uv / (d_t - z));
                                     break;
                                 }
                             }
@@ -595,7 +599,12 @@ mod tests {
 
     #[test]
     fn the_fast_bake_is_never_wider_than_brute_force() {
-        for (name, map) in [("bumps", bumps(32)), ("bricks", bricks(32))] {
+        // A tall map too: 16 × 40, whose texels span 1/16 of the tile in u
+        // and 1/40 in v.
+        let tall = HeightMap::from_fn(16, 40, |u, v| {
+            (u * 19.0).sin() * (v * 23.0).cos() * 0.35 + 0.5
+        });
+        for (name, map) in [("bumps", bumps(32)), ("bricks", bricks(32)), ("tall", tall)] {
             for edges in [Edges::Wrap, Edges::Clamp] {
                 let fast = bake(&map, 1.0, edges, None).unwrap();
                 let slow = bake_brute_force(&map, edges, 4, 0.05, None).unwrap();
