@@ -6,7 +6,8 @@
 //! layer), and its fill is opaque, so inside its rectangle the window's
 //! pixels are a function of those primitives alone. They are drawn into a
 //! texture when their tessellation changes (a hash of clip rectangles,
-//! texture ids, vertices and indices, and any change to egui's textures),
+//! texture ids, vertices and indices; and any change to egui's textures but
+//! the font atlas gaining glyphs),
 //! and each frame that rectangle is copied into the window, a copy rather
 //! than a fragment pass. The panel's edge pixels, where its fill fades, and
 //! everything drawn after the panel are drawn as before, over the copy.
@@ -15,10 +16,17 @@ use egui::epaint::{ClippedPrimitive, Primitive};
 use egui::{Pos2, Rect};
 use std::hash::{Hash, Hasher};
 
+/// Points between the panel's rectangle and its fill on sides inside the
+/// window: egui 0.37 keeps one for the separator line.
+const SEPARATOR_POINTS: f32 = 1.0;
+
 /// Pixels trimmed from the panel's rectangle on every side inside the
-/// window, so that the copied region is covered by the opaque fill (its
-/// antialiased edge is half a pixel wide; the separator a pixel and a half).
-const EDGE_PX: f32 = 2.0;
+/// window, so that the copied region is covered by the opaque fill: the
+/// separator's margin, and the fill's antialiased edge (half a pixel) with
+/// half a pixel to spare. 2 at one pixel a point.
+fn edge_px(ppp: f32) -> u32 {
+    (SEPARATOR_POINTS * ppp + 1.0).ceil() as u32
+}
 
 /// A rectangle in whole pixels: x0..x1, y0..y1.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -95,7 +103,7 @@ pub struct Split {
 
 /// Splits `jobs` at the panel `panel` (points; `None`: no panel). The
 /// cached primitives are the longest prefix whose clip rectangles lie in
-/// the panel; the copied region is the panel less [`EDGE_PX`] on its sides
+/// the panel; the copied region is the panel less [`edge_px`] on its sides
 /// inside the window; the prefix is drawn directly too, clipped to what
 /// lies outside that region.
 pub fn split(
@@ -117,11 +125,12 @@ pub fn split(
         .iter()
         .take_while(|j| inside(PixelRect::from_clip(j.clip_rect, ppp, size), outer))
         .count();
-    let trim = |edge: u32, at_border: bool, inward: i64| {
+    let edge = edge_px(ppp) as i64;
+    let trim = |at: u32, at_border: bool, inward: i64| {
         if at_border {
-            edge
+            at
         } else {
-            (edge as i64 + inward * EDGE_PX as i64).max(0) as u32
+            (at as i64 + inward * edge).max(0) as u32
         }
     };
     let copied = PixelRect {
@@ -197,8 +206,9 @@ impl PanelCache {
     }
 
     /// Mirrors one of egui's texture updates. A whole new image redraws the
-    /// cache; a partial one does not, as egui's font atlas only adds glyphs
-    /// where none were (the overlay's changing digits add some most frames).
+    /// cache, and so does a partial one of any texture but the font atlas,
+    /// which only adds glyphs where none were (the overlay's changing
+    /// digits add some most frames).
     pub fn update_texture(
         &mut self,
         device: &wgpu::Device,
@@ -207,7 +217,7 @@ impl PanelCache {
         delta: &egui::epaint::ImageDelta,
     ) {
         self.renderer.update_texture(device, queue, id, delta);
-        if delta.pos.is_none() {
+        if delta.pos.is_none() || id != egui::TextureId::default() {
             self.key = None;
         }
     }
@@ -377,6 +387,22 @@ mod tests {
             assert_eq!(j.clip_rect.max.x, 266.0);
         }
         assert_eq!(s.direct[2].clip_rect.max.x, 1280.0);
+    }
+
+    #[test]
+    fn the_copy_stays_inside_the_fill_at_any_scale() {
+        // The fill ends a point inside the panel's rectangle, antialiased
+        // over half a pixel either side of that line.
+        for ppp in [1.0f32, 1.25, 1.5, 2.0, 2.5, 3.0] {
+            let panel = Rect::from_min_max(Pos2::ZERO, Pos2::new(266.0, 720.0));
+            let size = ((1280.0 * ppp) as u32, (720.0 * ppp) as u32);
+            let jobs = vec![job(0.0, 0.0, 266.0, 720.0), job(0.0, 0.0, 1280.0, 720.0)];
+            let s = split(jobs, Some(panel), ppp, size);
+            let opaque_to = (266.0 - SEPARATOR_POINTS) * ppp - 0.5;
+            let copied = s.copied.unwrap();
+            assert!(copied.x1 as f32 <= opaque_to, "ppp {ppp}: {copied:?}");
+            assert_eq!((copied.x0, copied.y0, copied.y1), (0, 0, size.1));
+        }
     }
 
     #[test]

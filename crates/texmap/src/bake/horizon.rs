@@ -434,17 +434,32 @@ pub fn basis_weights(azimuths: &[f32], light: f32) -> Vec<f32> {
         w.fill(1.0);
         return w;
     }
-    // Angle from a to b going toward +v, in [0, 2π).
-    let ahead = |a: f32, b: f32| (b - a).rem_euclid(TAU);
+    // Angle from a to b going toward +v, in [0, 2π) (f32's rem_euclid can
+    // round a tiny negative angle up to 2π itself).
+    let ahead = |a: f32, b: f32| {
+        let d = (b - a).rem_euclid(TAU);
+        if d >= TAU {
+            0.0
+        } else {
+            d
+        }
+    };
     for k in 0..n {
         let (a, b) = (azimuths[k], azimuths[(k + 1) % n]);
         let (t, span) = (ahead(a, light), ahead(a, b));
         if t < span {
             w[k] = ((span - t).sin() / span.sin()).clamp(0.0, 1.0);
             w[(k + 1) % n] = (t.sin() / span.sin()).clamp(0.0, 1.0);
-            break;
+            return w;
         }
     }
+    // Rounding left the light in no interval: the nearest direction.
+    let off = |a: f32| {
+        let d = ahead(a, light);
+        d.min(TAU - d)
+    };
+    let nearest = (0..n).min_by(|&i, &j| off(azimuths[i]).total_cmp(&off(azimuths[j])));
+    w[nearest.expect("two directions or more")] = 1.0;
     w
 }
 
@@ -560,7 +575,13 @@ mod tests {
                 assert!((on[k] - 1.0).abs() < 1e-5 && on.iter().sum::<f32>() < 1.0 + 1e-5);
             }
         }
+        // Lights a hair either side of +u, where 2π wraps to 0.
         let square = direction_azimuths(8, 16, 16);
+        for light in [-1e-8f32, -2e-7, std::f32::consts::TAU - 1e-7, 0.0, 1e-7] {
+            let w = basis_weights(&square, light);
+            assert!((w.iter().sum::<f32>() - 1.0).abs() < 1e-4, "{light}: {w:?}");
+            assert!(w[0] > 0.999, "{light}: {w:?}");
+        }
         for (k, a) in square.iter().enumerate() {
             assert!((a - k as f32 * std::f32::consts::FRAC_PI_4).abs() < 1e-6);
         }

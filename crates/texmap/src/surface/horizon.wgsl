@@ -3,10 +3,12 @@
 // tangent-space direction (Sloan & Cohen 2000). Shading is normal mapping;
 // the light reaches a pixel when its elevation above the surface's tangent
 // plane clears the horizon interpolated at the light's azimuth. The
-// tangents of the two nearest directions' horizons are weighed by
-// sin(45° − t)/sin 45° and sin t/sin 45° (the basis maps), exact where the
-// tangent is a sinusoid of the azimuth, as for a straight occluding edge;
-// linear weights on the angles read it low between directions. The step is
+// tangents of the horizons of the two directions either side of it, at a
+// and b, are weighed by sin(b − θ)/sin(b − a) and sin(θ − a)/sin(b − a)
+// (the basis maps; b − a is 45° on a square map, and follows the map's
+// own diagonals on another), exact where the tangent is a sinusoid of the
+// azimuth, as for a straight occluding edge; linear weights on the angles
+// read it low between directions. The step is
 // softened to a band of ±HORIZON_BAND around the horizon.
 // Cost: one normal fetch and four map fetches.
 // Artifacts: no parallax; curved or several occluders are still
