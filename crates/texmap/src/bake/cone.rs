@@ -16,7 +16,8 @@
 //! the renderer's techniques take it; distances are measured as if every
 //! texel were a square of side 1 / max(width, height), the shorter of its
 //! two sides, so that on a map that is not square a cone is never wider
-//! than the true one in UV, only narrower along the longer side's axis.
+//! than the true one in UV, only narrower along the axis with fewer
+//! texels.
 //!
 //! [`bake`] bounds the exit points cell by cell (a cell is the square
 //! between four texel centres, bilinear as the GPU filters it): a cell can

@@ -541,7 +541,8 @@ mod tests {
     #[test]
     fn basis_weights_reproduce_sinusoids_and_peak_on_their_direction() {
         // Square maps (even spacing) and a wide and a tall one, whose
-        // diagonals lean toward the longer side's axis in UV.
+        // diagonals lean in UV toward the axis along which the map has
+        // fewer texels (57° from +u on 1024 × 666).
         for (m, w, h) in [(4, 64, 64), (8, 64, 64), (8, 1024, 666), (8, 20, 48)] {
             let azimuths = direction_azimuths(m, w, h);
             let maps = basis_images(&azimuths, BASIS_SIZE);
@@ -574,6 +575,11 @@ mod tests {
                 let on = basis_weights(&azimuths, *a);
                 assert!((on[k] - 1.0).abs() < 1e-5 && on.iter().sum::<f32>() < 1.0 + 1e-5);
             }
+        }
+        let wide = direction_azimuths(8, 1024, 666);
+        let degrees: Vec<f32> = wide.iter().map(|a| a.to_degrees()).collect();
+        for (got, want) in degrees.iter().zip([0.0, 56.96, 90.0, 123.04, 180.0]) {
+            assert!((got - want).abs() < 0.01, "{degrees:?}");
         }
         // Lights a hair either side of +u, where 2π wraps to 0.
         let square = direction_azimuths(8, 16, 16);
