@@ -509,6 +509,16 @@ pub fn png(svg: &str, scale: f32) -> anyhow::Result<Vec<u8>> {
     Ok(pixmap.encode_png()?)
 }
 
+/// The `points` attribute of an SVG element's text (tests).
+#[cfg(test)]
+fn points_of(element: &str) -> &str {
+    let tail = element
+        .split("points=\"")
+        .nth(1)
+        .expect("a points attribute");
+    tail.split('"').next().unwrap_or(tail)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -579,14 +589,7 @@ mod tests {
                 .lines()
                 .find(|l| l.contains("<polyline") && l.contains(&colour))
                 .unwrap_or_else(|| panic!("no line in {colour}: {svg}"));
-            let points = poly
-                .split("points=\"")
-                .nth(1)
-                .unwrap()
-                .split('"')
-                .next()
-                .unwrap();
-            assert_eq!(points.split_whitespace().count(), n, "{poly}");
+            assert_eq!(points_of(poly).split_whitespace().count(), n, "{poly}");
         }
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
     }
@@ -670,13 +673,7 @@ mod plot_tests {
             let points = [pt("a", 2.0, 5.0), pt("b", 2.0 * t, 5.0 / t)];
             let svg = pareto("t", "ms", "error", &points, 0.01).unwrap();
             for line in svg.split("<polyline").skip(1) {
-                let pts = line
-                    .split("points=\"")
-                    .nth(1)
-                    .unwrap()
-                    .split('"')
-                    .next()
-                    .unwrap();
+                let pts = points_of(line);
                 let mut distinct: Vec<&str> = pts.split_whitespace().collect();
                 distinct.dedup();
                 assert!(distinct.len() > 1, "step {k}: a line of no length: {pts}");
