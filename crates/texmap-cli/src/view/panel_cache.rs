@@ -105,7 +105,9 @@ pub struct Split {
 /// cached primitives are the longest prefix whose clip rectangles lie in
 /// the panel; the copied region is the panel less [`edge_px`] on its sides
 /// inside the window; the prefix is drawn directly too, clipped to what
-/// lies outside that region.
+/// lies outside that region, where its meshes reach (the panel's contents
+/// stop short of its edge, so their thousands of vertices are not uploaded
+/// again every frame for nothing).
 pub fn split(
     jobs: Vec<ClippedPrimitive>,
     panel: Option<Rect>,
@@ -144,7 +146,14 @@ pub fn split(
     }
     let mut direct = Vec::with_capacity(jobs.len() + 4 * n);
     for j in &jobs[..n] {
+        let reach = match &j.primitive {
+            Primitive::Mesh(m) => m.calc_bounds().expand(1.0 / ppp),
+            Primitive::Callback(c) => c.rect,
+        };
         for r in PixelRect::from_clip(j.clip_rect, ppp, size).minus(copied) {
+            if !r.to_points(ppp).intersects(reach) {
+                continue;
+            }
             direct.push(ClippedPrimitive {
                 clip_rect: r.to_points(ppp),
                 primitive: j.primitive.clone(),
@@ -317,11 +326,34 @@ mod tests {
     use super::*;
     use egui::epaint::Mesh;
 
+    /// A primitive filling its clip rectangle.
     fn job(x0: f32, y0: f32, x1: f32, y1: f32) -> ClippedPrimitive {
+        let clip_rect = Rect::from_min_max(Pos2::new(x0, y0), Pos2::new(x1, y1));
+        let mut mesh = Mesh::default();
+        mesh.add_colored_rect(clip_rect, egui::Color32::WHITE);
         ClippedPrimitive {
-            clip_rect: Rect::from_min_max(Pos2::new(x0, y0), Pos2::new(x1, y1)),
-            primitive: Primitive::Mesh(Mesh::default()),
+            clip_rect,
+            primitive: Primitive::Mesh(mesh),
         }
+    }
+
+    #[test]
+    fn contents_that_stop_short_of_the_edge_are_not_drawn_again() {
+        // The panel's fill reaches its edge; its contents end at 257.5.
+        let mut contents = job(0.0, 2.0, 266.0, 718.0);
+        contents.primitive = Primitive::Mesh({
+            let mut m = Mesh::default();
+            m.add_colored_rect(
+                Rect::from_min_max(Pos2::new(7.5, 1.5), Pos2::new(257.5, 553.5)),
+                egui::Color32::WHITE,
+            );
+            m
+        });
+        let jobs = vec![job(0.0, 0.0, 266.0, 720.0), contents];
+        let panel = Rect::from_min_max(Pos2::ZERO, Pos2::new(266.0, 720.0));
+        let s = split(jobs, Some(panel), 1.0, (1280, 720));
+        assert_eq!(s.cached.len(), 2);
+        assert_eq!(s.direct.len(), 1, "only the fill's strip");
     }
 
     fn area(rs: &[PixelRect]) -> u32 {
