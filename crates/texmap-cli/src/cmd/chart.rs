@@ -278,6 +278,17 @@ fn plottable(p: &[f32; 2]) -> bool {
     p[0] > 0.0 && p[1] > 0.0 && p[0].is_finite() && p[1].is_finite()
 }
 
+/// Every series' points that `ok` keeps.
+fn kept<'a>(
+    series: &'a [Series],
+    ok: impl Fn(&[f32; 2]) -> bool + 'a,
+) -> impl Iterator<Item = &'a [f32; 2]> + 'a {
+    series
+        .iter()
+        .flat_map(|s| s.points.iter())
+        .filter(move |p| ok(p))
+}
+
 /// A chart with logarithmic x and y axes of every series' positive points;
 /// non-positive or non-finite points are left out.
 pub fn log_log(
@@ -286,14 +297,8 @@ pub fn log_log(
     y_label: &str,
     series: &[Series],
 ) -> anyhow::Result<String> {
-    let all = || {
-        series
-            .iter()
-            .flat_map(|s| s.points.iter())
-            .filter(|p| plottable(p))
-    };
-    let x = decades(all().map(|p| p[0]));
-    let y = decades(all().map(|p| p[1]));
+    let x = decades(kept(series, plottable).map(|p| p[0]));
+    let y = decades(kept(series, plottable).map(|p| p[1]));
     let solid: Vec<usize> = (0..series.len()).filter(|&i| !series[i].dashed).collect();
     let own = |k: usize| COLOURS[k % COLOURS.len()];
     let colour_of = |i: usize| {
@@ -324,14 +329,8 @@ pub fn lin_log(
     series: &[Series],
 ) -> anyhow::Result<String> {
     let ok = |p: &[f32; 2]| p[0].is_finite() && p[1].is_finite() && p[1] > 0.0;
-    let all = || {
-        series
-            .iter()
-            .flat_map(|s| s.points.iter())
-            .filter(|p| ok(p))
-    };
-    let x = padded(all().map(|p| p[0]));
-    let y = decades(all().map(|p| p[1]));
+    let x = padded(kept(series, ok).map(|p| p[0]));
+    let y = decades(kept(series, ok).map(|p| p[1]));
     // Past the palette's first round, lines are dashed.
     let colour_of = |i: usize| (COLOURS[i % COLOURS.len()], i >= COLOURS.len());
     svg_of(|plot, legend| {
