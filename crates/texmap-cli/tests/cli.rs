@@ -769,7 +769,7 @@ fn render_bad_gltf_scenes() {
 }
 
 #[test]
-fn bake_horizon_writes_four_maps_or_none() {
+fn bake_horizon_writes_six_maps_or_none() {
     let d = TempDir::new("bake-horizon");
     write_height_png(&d.path("h.png"));
     let o = texmap(
@@ -779,7 +779,14 @@ fn bake_horizon_writes_four_maps_or_none() {
         ],
     );
     assert!(o.status.success(), "{}", text(&o.stderr));
-    for f in ["horizon0", "horizon1", "basis0", "basis1"] {
+    for f in [
+        "horizon0",
+        "horizon1",
+        "basis0",
+        "basis1",
+        "distance0",
+        "distance1",
+    ] {
         assert!(d.path(&format!("rock-{f}.png")).is_file(), "rock-{f}.png");
     }
     let setup = |dir: &Path| {
@@ -812,6 +819,12 @@ fn bake_horizon_writes_four_maps_or_none() {
             horizon(&["--directions", "6", "--out", "p"]),
             1,
             &["directions", "4 or 8"],
+        ),
+        (
+            "upsample 3",
+            horizon(&["--upsample", "3", "--out", "p"]),
+            1,
+            &["upsample", "1, 2 or 4"],
         ),
         (
             "output dir missing",

@@ -373,44 +373,6 @@ fn displaced_depth_lets_geometry_pierce_the_relief() {
     );
 }
 
-/// Horizon mapping seen head-on, where it has no parallax to miss, with the
-/// maps baked at load and read below their first mip level (256 pixels
-/// over a 512² map). 95% is the target. It holds from 30° at the
-/// default light's azimuth, between two baked directions, and at 10° along
-/// a baked direction; low suns between directions still miss it (README).
-#[test]
-fn horizon_shadows_agree_head_on() {
-    let Some((ctx, _guard)) = common::gpu() else {
-        return;
-    };
-    let between = SurfaceEval {
-        size: 256,
-        angles: vec![0.0],
-        light_elevations: Some(vec![30.0, 45.0, 60.0]),
-        candidates: vec![Candidate::new(SurfaceTechnique::HORIZON, None)],
-        ..SurfaceEval::default()
-    };
-    // Travelling +x: toward the light is −u, a baked direction.
-    let along = SurfaceEval {
-        light_direction: glam::Vec3::new(1.0, 0.0, -1.0),
-        light_elevations: Some(vec![10.0]),
-        ..between.clone()
-    };
-    for settings in [between, along] {
-        let rows = evaluate(ctx, &shapes(), &settings, |_| {}).expect("evaluation runs");
-        assert_eq!(
-            rows.len(),
-            settings.light_elevations.as_ref().unwrap().len()
-        );
-        for r in &rows {
-            let agreement = r.shadow_agreement_pct.expect("horizon self-shadows");
-            let sun = r.light_elevation_deg;
-            println!("shapes horizon, sun {sun:.0}°: {agreement:.1}%");
-            assert!(agreement >= 95.0, "sun {sun:.0}°: {agreement:.1}%");
-        }
-    }
-}
-
 /// Curved relief's silhouettes follow the displaced object (IoU ≥ 0.95 at
 /// every view), and better than plain relief's, which keep the polygon's.
 #[test]
@@ -511,38 +473,57 @@ fn live_uv_error_separates_parallax_from_none() {
     }
 }
 
-/// Horizon mapping's shadow term alone (scored at the point it shades,
-/// without the parallax it leaves out) agrees with the exact shadows on at
-/// least 95% of the pixels for suns from 10° to 60° at the default light's
-/// azimuth, between two baked directions: on `wall` (measured 96.4–99.7%)
-/// and on Godot's rock map (95.4–98.7%), which is 1024 × 666, so that its
-/// diagonal directions and its texel steps along v differ from a square
-/// map's (94.5% at 10° when the bake took its texels for squares).
+/// Horizon mapping against exact shadows of the displaced surface, head-on,
+/// with the maps baked at load: at least 95% of the pixels agree for suns
+/// from 10° to 60° at the default light's azimuth (between two baked
+/// directions, 8° from the nearer at 10°), on `shapes`, `wall` and Godot's
+/// rock map (1024 × 666, whose diagonal directions lie at 57° and 123°).
+/// That is the target; measured 95.1–99.7%, 96.3–98.9% and
+/// 95.4–97.4% (README). Without the parallax offset the same lookup agrees
+/// on fewer pixels of `wall` at 30° (the polygon's own UV misses the point
+/// seen by up to 4.6 texels).
 #[test]
-fn horizon_shadow_term_holds_on_the_wall_and_the_rock() {
+fn horizon_shadows_meet_the_target_head_on() {
     let Some((ctx, _guard)) = common::gpu() else {
         return;
     };
+    let plain = Candidate::new(SurfaceTechnique::HORIZON, None);
     let settings = SurfaceEval {
         angles: vec![0.0],
         light_elevations: Some(vec![10.0, 20.0, 30.0, 45.0, 60.0]),
-        candidates: vec![Candidate::new(SurfaceTechnique::HORIZON, None)],
+        candidates: vec![plain],
         ..SurfaceEval::default()
     };
+    for source in builtin_sources().into_iter().chain(rock()) {
+        let rows = evaluate(ctx, &source, &settings, |_| {}).expect("evaluation runs");
+        assert_eq!(rows.len(), 5);
+        for r in &rows {
+            let all = r.shadow_agreement_pct.expect("horizon self-shadows");
+            let term = r.shadow_term_agreement_pct.expect("horizon leaves the UV");
+            let (sun, name) = (r.light_elevation_deg, &source.name);
+            println!("{name} horizon, sun {sun:.0}°: {all:.1}% ({term:.1}% the term alone)");
+            assert!(all >= 95.0, "{name}, sun {sun:.0}°: {all:.1}%");
+        }
+    }
+    let mut unshifted = plain;
+    unshifted.params.parallax_offset = false;
     let wall = builtin_sources()
         .into_iter()
         .find(|s| s.name == "wall")
         .unwrap();
-    for source in std::iter::once(wall).chain(rock()) {
-        let rows = evaluate(ctx, &source, &settings, |_| {}).expect("evaluation runs");
-        assert_eq!(rows.len(), 5);
-        for r in &rows {
-            let term = r.shadow_term_agreement_pct.expect("horizon leaves the UV");
-            let all = r.shadow_agreement_pct.unwrap();
-            let sun = r.light_elevation_deg;
-            let name = &source.name;
-            println!("{name} horizon, sun {sun:.0}°: {all:.1}% ({term:.1}% the term alone)");
-            assert!(term >= 95.0, "{name}, sun {sun:.0}°: {term:.1}%");
-        }
-    }
+    let at_30 = SurfaceEval {
+        light_elevations: Some(vec![30.0]),
+        candidates: vec![plain, unshifted],
+        ..settings
+    };
+    let rows = evaluate(ctx, &wall, &at_30, |_| {}).expect("evaluation runs");
+    let (with, without) = (&rows[0], &rows[1]);
+    assert!(with.max_offset_over_scale > 0.1 && without.max_offset_over_scale < 0.01);
+    let agreement = |r: &SurfaceRow| r.shadow_agreement_pct.unwrap();
+    assert!(
+        agreement(without) + 2.0 < agreement(with),
+        "without the offset {:.1}%, with it {:.1}%",
+        agreement(without),
+        agreement(with)
+    );
 }

@@ -11,9 +11,13 @@ pub enum BakeCommand {
     Normal(BakeNormalArgs),
     /// Horizon maps (Max 1988; Sloan & Cohen 2000): the horizon elevation of
     /// every texel in 4 or 8 directions, as PREFIX-horizon0.png and
-    /// PREFIX-horizon1.png (16-bit RGBA, elevation / 90°, directions k·45°
-    /// from +u toward +v, four per map), and the basis textures that weight
-    /// them for a light direction, PREFIX-basis0.png and PREFIX-basis1.png.
+    /// PREFIX-horizon1.png (16-bit RGBA, elevation / 90°; with 8 the axes
+    /// 0°, 90°, 180°, 270° from +u toward +v in the first and the diagonals
+    /// in the second, with 4 the axes in one); the basis textures that weight
+    /// them for a light direction, PREFIX-basis0.png and PREFIX-basis1.png;
+    /// and the UV distance to each horizon's sample, PREFIX-distance0.png
+    /// and PREFIX-distance1.png (8-bit, log2(1 + D·n) / log2(1 + 4n), n
+    /// the map's longer side), which `horizon` turns its horizons with.
     Horizon(BakeHorizonArgs),
     /// Relaxed cone map (Policarpo & Oliveira 2007) as the `cone` technique
     /// reads it: R = √(cone ratio), the ratio in map widths of radius per
@@ -92,6 +96,10 @@ pub struct BakeHorizonArgs {
     /// Rays stop at the border instead of wrapping around a tiling map.
     #[arg(long)]
     pub clamp: bool,
+    /// Bake this many times finer than the height map, from its bilinear
+    /// surface: 1, 2 or 4 (the renderer bakes at 2 up to 2048 texels).
+    #[arg(long, default_value_t = 1)]
+    pub upsample: u32,
     /// Output prefix: PREFIX-horizon0.png, … are written.
     #[arg(long)]
     pub out: PathBuf,
@@ -267,14 +275,17 @@ fn run_horizon(a: BakeHorizonArgs) -> Result<()> {
         );
     };
     let path = |what: &str| a.out.with_file_name(format!("{name}-{what}.png"));
+    if ![1, 2, 4].contains(&a.upsample) {
+        bail!("invalid upsample: {} is not 1, 2 or 4", a.upsample);
+    }
     crate::args::check_output(&path("horizon0"))?;
-    let height = a.height.load()?;
+    let height = horizon::upsampled(&a.height.load()?, a.upsample);
     let edges = if a.clamp { Edges::Clamp } else { Edges::Wrap };
     let bar = DelayedBar::new("baking horizon maps");
     let progress = |done: u64, total: u64| bar.update(done, total);
     let map = horizon::bake(&height, a.scale, a.directions, edges, Some(&progress))?;
     let seconds = bar.finish();
-    // All four files or none: those written before a failure are removed.
+    // All the files or none: those written before a failure are removed.
     let mut written: Vec<PathBuf> = Vec::new();
     let mut write_all = || -> Result<()> {
         for (i, img) in map.to_images_16().iter().enumerate() {
@@ -283,10 +294,13 @@ fn run_horizon(a: BakeHorizonArgs) -> Result<()> {
             written.push(p);
         }
         let basis = horizon::basis_images(&map.azimuths(), BASIS_SIZE);
-        for (i, img) in basis.iter().enumerate() {
-            let p = path(&format!("basis{i}"));
-            crate::args::save_png(&p, img)?;
-            written.push(p);
+        let distances = map.to_distance_images();
+        for (what, images) in [("basis", &basis), ("distance", &distances)] {
+            for (i, img) in images.iter().enumerate() {
+                let p = path(&format!("{what}{i}"));
+                crate::args::save_png(&p, img)?;
+                written.push(p);
+            }
         }
         Ok(())
     };

@@ -228,7 +228,9 @@ mod tests {
                 "horizon_a",
                 "horizon_b",
                 "horizon_basis_a",
-                "horizon_basis_b"
+                "horizon_basis_b",
+                "horizon_dist_a",
+                "horizon_dist_b"
             ]
         );
         let again =

@@ -23,6 +23,10 @@
 //! convex-hull formulation of Timonen & Westerholm 2010. [`bake_naive`]
 //! marches every texel's ray to the end instead, O(length) per texel; it is
 //! the reference the tests and the benchmark compare with.
+//!
+//! Beside each angle the bake keeps the UV distance to the sample that sets
+//! it (the hull's tangent point), which lets the shader turn a horizon to a
+//! light between two baked directions ([`HorizonMap::to_distance_images`]).
 
 use super::normal::Progress;
 pub use super::Edges;
@@ -44,6 +48,27 @@ pub struct HorizonMap {
     pub height: u32,
     pub directions: u32,
     pub angles: Vec<f32>,
+    /// UV distance, along the direction, to the sample that sets each
+    /// angle (the nearest of equals for [`bake_naive`], the farthest for
+    /// [`bake`]); 0 where nothing lies ahead. Laid out as `angles`.
+    pub distances: Vec<f32>,
+}
+
+/// Farthest distance the distance maps hold, in UV units (four tiles):
+/// past it the horizon's tangent point is so far that a shift toward the
+/// light's azimuth reads the same horizon.
+pub const DISTANCE_RANGE: f32 = 4.0;
+
+/// `height` resampled `factor` times finer from its bilinear surface (with
+/// wrap), the surface the references and the marching techniques see; a
+/// factor of 1 returns a copy.
+pub fn upsampled(height: &HeightMap, factor: u32) -> HeightMap {
+    if factor <= 1 {
+        return height.clone();
+    }
+    HeightMap::from_fn(height.width * factor, height.height * factor, |u, v| {
+        height.sample_bilinear(u, v)
+    })
 }
 
 /// The texel step of direction `k` of `m` (4 or 8): axis steps at even
@@ -106,6 +131,7 @@ pub fn bake(
     let (w, h) = (height.width as usize, height.height as usize);
     let m = directions as usize;
     let mut angles = vec![0f32; w * h * m];
+    let mut distances = vec![0f32; w * h * m];
     let per_direction: Vec<Vec<usize>> = (0..directions)
         .map(|k| line_starts(w, h, direction_step(k, directions), edges))
         .collect();
@@ -114,7 +140,7 @@ pub fn bake(
     for (k, starts) in per_direction.iter().enumerate() {
         let step = direction_step(k as u32, directions);
         let spacing = step_length(step, height.width, height.height) as f32;
-        let swept: Vec<(Vec<usize>, Vec<f32>)> = starts
+        let swept: Vec<(Vec<usize>, Vec<Horizon>)> = starts
             .par_iter()
             .map(|&start| {
                 let line = trace_line(w, h, step, edges, start);
@@ -124,8 +150,9 @@ pub fn bake(
             })
             .collect();
         for (line, out) in swept {
-            for (texel, a) in line.into_iter().zip(out) {
+            for (texel, (a, d)) in line.into_iter().zip(out) {
                 angles[texel * m + k] = a;
+                distances[texel * m + k] = d;
             }
         }
     }
@@ -137,6 +164,7 @@ pub fn bake(
         height: height.height,
         directions,
         angles,
+        distances,
     })
 }
 
@@ -211,11 +239,20 @@ fn trace_line(w: usize, h: usize, (dx, dy): (i64, i64), edges: Edges, start: usi
     }
 }
 
+/// A horizon angle (radians) and the UV distance to the sample that sets it.
+type Horizon = (f32, f32);
+
 /// Horizon angles along one scan line (`spacing` UV units between
-/// samples). With wrap the line is a cycle, swept twice round so that each
+/// samples), each with the UV distance to its tangent point. With wrap the line is a cycle, swept twice round so that each
 /// sample sees at least one whole period ahead; the sample one period ahead
 /// has the same height, so a wrapped horizon is never below 0.
-fn sweep_line(values: &[f32], line: &[usize], spacing: f32, scale: f32, edges: Edges) -> Vec<f32> {
+fn sweep_line(
+    values: &[f32],
+    line: &[usize],
+    spacing: f32,
+    scale: f32,
+    edges: Edges,
+) -> Vec<Horizon> {
     let n = line.len();
     let steps = match edges {
         Edges::Wrap => 2 * n,
@@ -228,7 +265,7 @@ fn sweep_line(values: &[f32], line: &[usize], spacing: f32, scale: f32, edges: E
         .map(|i| per_spacing * f64::from(values[line[if i < n { i } else { i - n }]]))
         .collect();
     let slope = |from: usize, to: usize| (z[to] - z[from]) / (to - from) as f64;
-    let mut out = vec![-std::f32::consts::FRAC_PI_2; n];
+    let mut out = vec![(-std::f32::consts::FRAC_PI_2, 0.0); n];
     // Upper hull of the samples ahead, nearest last.
     let mut hull: Vec<usize> = Vec::with_capacity(64);
     for i in (0..steps).rev() {
@@ -237,7 +274,7 @@ fn sweep_line(values: &[f32], line: &[usize], spacing: f32, scale: f32, edges: E
         }
         if i < n {
             if let Some(&top) = hull.last() {
-                out[i] = slope(i, top).atan() as f32;
+                out[i] = (slope(i, top).atan() as f32, (top - i) as f32 * spacing);
             }
         }
         hull.push(i);
@@ -262,10 +299,11 @@ pub fn bake_naive(
     let rows = rows.unwrap_or(&all);
     let m = directions as usize;
     let mut angles = vec![0f32; (w * h) as usize * m];
-    let per_row: Vec<(u32, Vec<f32>)> = rows
+    let mut distances = vec![0f32; (w * h) as usize * m];
+    let per_row: Vec<(u32, Vec<Horizon>)> = rows
         .par_iter()
         .map(|&y| {
-            let mut row = vec![0f32; w as usize * m];
+            let mut row: Vec<Horizon> = vec![(0.0, 0.0); w as usize * m];
             for x in 0..w {
                 for k in 0..directions {
                     row[x as usize * m + k as usize] = march(
@@ -282,13 +320,17 @@ pub fn bake_naive(
         .collect();
     for (y, row) in per_row {
         let at = y as usize * w as usize * m;
-        angles[at..at + row.len()].copy_from_slice(&row);
+        for (i, (a, d)) in row.into_iter().enumerate() {
+            angles[at + i] = a;
+            distances[at + i] = d;
+        }
     }
     Ok(HorizonMap {
         width: height.width,
         height: height.height,
         directions,
         angles,
+        distances,
     })
 }
 
@@ -298,7 +340,7 @@ fn march(
     (x0, y0): (i64, i64),
     (dx, dy): (i64, i64),
     edges: Edges,
-) -> f32 {
+) -> Horizon {
     let (w, h) = (height.width as i64, height.height as i64);
     let spacing = step_length((dx, dy), height.width, height.height);
     let z0 = f64::from(scale) * f64::from(height.values[(y0 * w + x0) as usize]);
@@ -307,7 +349,7 @@ fn march(
         Edges::Wrap => cycle_length(w, h, dx, dy),
         Edges::Clamp => i64::MAX,
     };
-    let mut best = f64::NEG_INFINITY;
+    let (mut best, mut best_t) = (f64::NEG_INFINITY, 0i64);
     let mut t = 1i64;
     loop {
         let (x, y) = (x0 + dx * t, y0 + dy * t);
@@ -318,13 +360,16 @@ fn march(
             Edges::Clamp => (x, y),
         };
         let z = f64::from(scale) * f64::from(height.values[(y * w + x) as usize]);
-        best = best.max((z - z0) / (t as f64 * spacing));
+        let slope = (z - z0) / (t as f64 * spacing);
+        if slope > best {
+            (best, best_t) = (slope, t);
+        }
         t += 1;
     }
     if best == f64::NEG_INFINITY {
-        -std::f32::consts::FRAC_PI_2
+        (-std::f32::consts::FRAC_PI_2, 0.0)
     } else {
-        best.atan() as f32
+        (best.atan() as f32, (best_t as f64 * spacing) as f32)
     }
 }
 
@@ -352,12 +397,25 @@ impl HorizonMap {
         direction_azimuths(self.directions, self.width, self.height)
     }
 
-    /// The horizon maps as the GPU reads them: directions 4i..4i+3 in the
-    /// RGBA channels of map i, each the elevation clamped to [0°, 90°]
+    /// The horizon maps as the GPU reads them: four directions in the RGBA
+    /// channels of each map ([`direction_in`]: 0°, 90°, 180°, 270° in map 0
+    /// and the diagonals in map 1 with 8), each the elevation clamped to [0°, 90°]
     /// over 90° (a horizon below the tangent plane never shadows a light
     /// above it), so one 8-bit step is 0.35°.
     pub fn to_images(&self) -> Vec<RgbaImage> {
         self.encode(|v| (v * 255.0).round() as u8)
+    }
+
+    /// The distance maps as the GPU reads them, laid out as
+    /// [`HorizonMap::to_images`]: each distance D (UV) as
+    /// log2(1 + D·n) / log2(1 + DISTANCE_RANGE·n), n the map's longer side,
+    /// so one 8-bit step is about 3% of the distance at every scale.
+    pub fn to_distance_images(&self) -> Vec<RgbaImage> {
+        let n = self.width.max(self.height) as f32;
+        let full = (1.0 + DISTANCE_RANGE * n).log2();
+        self.channels(&self.distances, |d| {
+            ((1.0 + d.clamp(0.0, DISTANCE_RANGE) * n).log2() / full * 255.0).round() as u8
+        })
     }
 
     /// 16-bit copies of [`HorizonMap::to_images`] for files (one step is
@@ -375,20 +433,30 @@ impl HorizonMap {
     where
         image::Rgba<T>: image::Pixel<Subpixel = T>,
     {
+        self.channels(&self.angles, |a| {
+            quantise((a / std::f32::consts::FRAC_PI_2).clamp(0.0, 1.0))
+        })
+    }
+
+    /// `values` (laid out as `angles`) in the RGBA channels of
+    /// ⌈directions / 4⌉ images as [`direction_in`] lays them out, each by
+    /// `quantise`; channels past the last direction hold `quantise(0)`.
+    fn channels<T>(
+        &self,
+        values: &[f32],
+        quantise: impl Fn(f32) -> T,
+    ) -> Vec<image::ImageBuffer<image::Rgba<T>, Vec<T>>>
+    where
+        image::Rgba<T>: image::Pixel<Subpixel = T>,
+    {
         let m = self.directions as usize;
-        (0..m.div_ceil(4))
+        (0..map_count(m))
             .map(|map| {
                 image::ImageBuffer::from_fn(self.width, self.height, |x, y| {
                     let t = (y * self.width + x) as usize * m;
                     image::Rgba(std::array::from_fn(|c| {
-                        let k = map * 4 + c;
-                        if k < m {
-                            quantise(
-                                (self.angles[t + k] / std::f32::consts::FRAC_PI_2).clamp(0.0, 1.0),
-                            )
-                        } else {
-                            quantise(0.0)
-                        }
+                        let k = direction_in(m, map, c);
+                        quantise(if k < m { values[t + k] } else { 0.0 })
                     }))
                 })
             })
@@ -396,19 +464,36 @@ impl HorizonMap {
     }
 }
 
+/// Maps that hold `m` directions, four to a map.
+pub fn map_count(m: usize) -> usize {
+    m.div_ceil(4)
+}
+
+/// The direction in channel `c` of map `map`, of `m` directions: map i of
+/// n holds directions i, i + n, i + 2n, i + 3n. With 8 directions the even
+/// ones (the axes) are in map 0 and the odd ones (the diagonals) in map 1,
+/// so the two directions either side of any light lie in different maps
+/// and the shader reads one map for each.
+pub fn direction_in(m: usize, map: usize, c: usize) -> usize {
+    map + c * map_count(m)
+}
+
 /// The basis textures (Sloan & Cohen 2000): texel (i, j) stands for the
 /// UV-space light direction (x, y) = (2(i + ½)/size − 1, 2(j + ½)/size − 1),
 /// with x along +u and y along +v, and holds the weights of the directions
-/// at `azimuths` (see [`basis_weights`]). Map i holds directions 4i..4i+3.
+/// at `azimuths` (see [`basis_weights`]), laid out as the horizon maps
+/// ([`direction_in`]).
 pub fn basis_images(azimuths: &[f32], size: u32) -> Vec<RgbaImage> {
-    (0..azimuths.len().div_ceil(4))
+    let m = azimuths.len();
+    (0..map_count(m))
         .map(|map| {
             RgbaImage::from_fn(size, size, |i, j| {
                 let x = 2.0 * (i as f32 + 0.5) / size as f32 - 1.0;
                 let y = 2.0 * (j as f32 + 0.5) / size as f32 - 1.0;
                 let w = basis_weights(azimuths, y.atan2(x));
                 image::Rgba(std::array::from_fn(|c| {
-                    w.get(map * 4 + c).map_or(0, |w| (w * 255.0).round() as u8)
+                    w.get(direction_in(m, map, c))
+                        .map_or(0, |w| (w * 255.0).round() as u8)
                 }))
             })
         })
@@ -501,6 +586,78 @@ mod tests {
         }
     }
 
+    /// Each distance leads to a sample that sets its angle: the height
+    /// there, seen from the texel, rises at the horizon's tangent; and the
+    /// sweep's angles come with the brute force's distances where the
+    /// highest sample is unique (ties: the sweep keeps the farthest).
+    #[test]
+    fn distances_lead_to_the_samples_that_set_the_horizons() {
+        let h = bumpy(64);
+        for m in DIRECTION_COUNTS {
+            let fast = bake(&h, 0.1, m, Edges::Clamp, None).unwrap();
+            let slow = bake_naive(&h, 0.1, m, Edges::Clamp, None).unwrap();
+            let (mut same, mut ahead) = (0, 0);
+            for t in 0..64 * 64 {
+                for k in 0..m as usize {
+                    let i = t * m as usize + k;
+                    let (a, d) = (fast.angles[i], fast.distances[i]);
+                    if a == -std::f32::consts::FRAC_PI_2 {
+                        assert_eq!(d, 0.0);
+                        continue;
+                    }
+                    ahead += 1;
+                    let step = direction_step(k as u32, m);
+                    let n = (d / step_length(step, 64, 64) as f32).round() as i64;
+                    let (x, y) = ((t % 64) as i64 + step.0 * n, (t / 64) as i64 + step.1 * n);
+                    let rise = 0.1 * (h.values[(y * 64 + x) as usize] - h.values[t]);
+                    assert!(
+                        (rise / d - a.tan()).abs() < 1e-4,
+                        "texel {t}, direction {k}"
+                    );
+                    same += usize::from((d - slow.distances[i]).abs() < 1e-6);
+                }
+            }
+            assert!(same * 10 > ahead * 9, "{m} directions: {same} of {ahead}");
+        }
+    }
+
+    #[test]
+    fn distance_images_hold_three_percent_steps() {
+        let map = bake(&bumpy(32), 0.1, 8, Edges::Wrap, None).unwrap();
+        let images = map.to_distance_images();
+        assert_eq!(images.len(), 2);
+        // Decoded as the shader does.
+        let n = 32f32;
+        let full = (1.0 + DISTANCE_RANGE * n).log2();
+        for t in [0usize, 77, 500, 1023] {
+            for k in 0..8 {
+                let code = images[k % 2].get_pixel(t as u32 % 32, t as u32 / 32).0[k / 2];
+                let d = ((code as f32 / 255.0 * full).exp2() - 1.0) / n;
+                let want = map.distances[t * 8 + k];
+                assert!((d - want).abs() <= 0.03 * want + 1e-3, "{d} against {want}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_shader_decodes_the_distance_range_baked() {
+        let wgsl = include_str!("../surface/horizon.wgsl");
+        let line = format!("const HORIZON_DISTANCE_RANGE: f32 = {DISTANCE_RANGE:.1};");
+        assert!(wgsl.contains(&line), "horizon.wgsl lacks `{line}`");
+    }
+
+    #[test]
+    fn upsampling_keeps_the_bilinear_surface() {
+        let h = bumpy(16);
+        let fine = upsampled(&h, 2);
+        assert_eq!((fine.width, fine.height), (32, 32));
+        for (u, v) in [(0.25f32, 0.5f32), (0.51, 0.13), (0.9, 0.77)] {
+            let (a, b) = (h.sample_bilinear(u, v), fine.sample_bilinear(u, v));
+            assert!((a - b).abs() < 0.03, "({u}, {v}): {a} against {b}");
+        }
+        assert_eq!(upsampled(&h, 1), h);
+    }
+
     #[test]
     fn non_square_maps_wrap_around_their_cycles() {
         let h = HeightMap::from_fn(48, 20, |u, v| (u * 31.0 + v * 11.0).sin() * 0.5 + 0.5);
@@ -525,6 +682,8 @@ mod tests {
         let at = |x: usize, y: usize, k: usize| map.angles[(y * 16 + x) * 8 + k];
         let want = (0.5f32 / (2.0 / 16.0)).atan();
         assert!((at(3, 6, 2) - want).abs() < 1e-6);
+        // Its sample lies two texels ahead.
+        assert!((map.distances[(6 * 16 + 3) * 8 + 2] - 2.0 / 16.0).abs() < 1e-6);
         // Looking away (−v) over flat ground to the border: 0; at the border
         // itself nothing lies ahead.
         assert!(at(3, 6, 6).abs() < 1e-6);
@@ -550,12 +709,14 @@ mod tests {
                 let x = 2.0 * (i as f32 + 0.5) / BASIS_SIZE as f32 - 1.0;
                 let y = 2.0 * (j as f32 + 0.5) / BASIS_SIZE as f32 - 1.0;
                 let azimuth = y.atan2(x);
-                let stored: Vec<f32> = maps
-                    .iter()
-                    .flat_map(|img| img.get_pixel(i, j).0)
-                    .take(m as usize)
-                    .map(|v| v as f32 / 255.0)
-                    .collect();
+                let mut stored = vec![0f32; m as usize];
+                for (map, img) in maps.iter().enumerate() {
+                    for (c, v) in img.get_pixel(i, j).0.into_iter().enumerate() {
+                        if let Some(w) = stored.get_mut(direction_in(m as usize, map, c)) {
+                            *w = v as f32 / 255.0;
+                        }
+                    }
+                }
                 let exact = basis_weights(&azimuths, azimuth);
                 for phase in [0.0f32, 1.0, 2.5, 4.0] {
                     let f = |a: f32| (a - phase).cos();
@@ -623,11 +784,21 @@ mod tests {
 
     #[test]
     fn images_hold_four_directions_each() {
-        let map = bake(&bumpy(16), 0.1, 8, Edges::Wrap, None).unwrap();
-        let images = map.to_images();
+        let baked = bake(&bumpy(16), 0.1, 8, Edges::Wrap, None).unwrap();
+        let images = baked.to_images();
         assert_eq!(images.len(), 2);
-        let a = map.angles[5 * 8 + 6];
-        let stored = images[1].get_pixel(5, 0).0[2] as f32 / 255.0 * std::f32::consts::FRAC_PI_2;
-        assert!((stored - a.clamp(0.0, std::f32::consts::FRAC_PI_2)).abs() < 0.004);
+        // The axes in image 0, the diagonals in image 1: direction 6 (−v)
+        // is image 0's fourth channel, direction 3 image 1's second.
+        for (k, image, c) in [(6, 0, 3), (3, 1, 1), (0, 0, 0), (7, 1, 3)] {
+            assert_eq!(direction_in(8, image, c), k);
+            let a = baked.angles[5 * 8 + k].clamp(0.0, std::f32::consts::FRAC_PI_2);
+            let stored =
+                images[image].get_pixel(5, 0).0[c] as f32 / 255.0 * std::f32::consts::FRAC_PI_2;
+            assert!((stored - a).abs() < 0.004, "direction {k}");
+        }
+        let four = bake(&bumpy(16), 0.1, 4, Edges::Wrap, None).unwrap();
+        assert_eq!(four.to_images().len(), 1);
+        let order: Vec<usize> = (0..4).map(|c| direction_in(4, 0, c)).collect();
+        assert_eq!(order, [0, 1, 2, 3]);
     }
 }

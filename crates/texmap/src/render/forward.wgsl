@@ -4,7 +4,7 @@
 // the shader def WRITE_DEPTH makes the fragment entry points write the
 // displaced depth.
 
-#import texmap::shared::{Object, Frame, GpuLight, MaterialParams, VertexIn, MAX_LIGHTS, FLAG_DEPTH_BIAS, FLAG_SELF_SHADOW, LIGHT_DIRECTIONAL, LIGHT_SPOT, world_position, world_normal}
+#import texmap::shared::{Object, Frame, GpuLight, MaterialParams, VertexIn, MAX_LIGHTS, FLAG_DEPTH_BIAS, FLAG_SELF_SHADOW, FLAG_PARALLAX_OFFSET, LIGHT_DIRECTIONAL, LIGHT_SPOT, world_position, world_normal}
 #import texmap::shadow_lookup::{shadow, shadow_visibility, split_tint, shadow_texel_at}
 
 @group(0) @binding(0) var<uniform> frame: Frame;

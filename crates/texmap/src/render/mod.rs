@@ -64,7 +64,9 @@ impl From<&SurfaceParams> for SurfaceParamsUniform {
             min_steps: p.min_steps,
             max_steps: p.max_steps,
             binary_steps: p.binary_steps,
-            flags: p.depth_bias as u32 | (p.self_shadow as u32) << 1,
+            flags: p.depth_bias as u32
+                | (p.self_shadow as u32) << 1
+                | (p.parallax_offset as u32) << 2,
             shadow_softness: p.shadow_softness,
             shadow_steps: p.shadow_steps,
             cone_steps: p.cone_steps,

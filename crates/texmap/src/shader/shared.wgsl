@@ -26,6 +26,7 @@ const MAX_LIGHTS: u32 = 4u;
 // Bits of `SurfaceParams.flags`.
 const FLAG_DEPTH_BIAS: u32 = 1u;
 const FLAG_SELF_SHADOW: u32 = 2u;
+const FLAG_PARALLAX_OFFSET: u32 = 4u;
 
 // One instance (group 1, dynamic offset), for every pass.
 struct Object {

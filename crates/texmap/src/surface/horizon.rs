@@ -9,12 +9,30 @@ use crate::bake::horizon::{self, Edges, BASIS_SIZE};
 
 /// Directions the maps are baked with when a material lacks them.
 pub const DIRECTIONS: u32 = 8;
+/// The maps are baked at twice the height map's resolution while that keeps
+/// their longer side within this many texels.
+pub const FINE_SIDE: u32 = 2048;
+
+/// How many times finer than `height` its horizon maps are baked: 2 up to
+/// [`FINE_SIDE`], else 1. The angles are interpolated between texels,
+/// where the true horizon is not linear; a finer lattice halves that error
+/// (on Godot's rock map with the sun 10° up, `shadow_agreement_pct` went
+/// from 94.7% to 95.4%, at four times the bake and the maps' memory).
+pub fn upsampling(height: &crate::scene::HeightMap) -> u32 {
+    if 2 * height.width.max(height.height) <= FINE_SIDE {
+        2
+    } else {
+        1
+    }
+}
 
 static BAKER: Baker = Baker {
     name: "horizon",
     // 2: sinusoidal basis weights. 3: texel steps measured in UV, and
-    // basis maps for the map's own diagonals (non-square maps).
-    version: 3,
+    // basis maps for the map's own diagonals (non-square maps). 4: the
+    // distance maps, twice the resolution. 5: axes in the a maps,
+    // diagonals in the b maps.
+    version: 5,
     bake: bake_maps,
 };
 
@@ -23,57 +41,73 @@ fn bake_maps(
     scale: f32,
     progress: Option<crate::bake::normal::Progress>,
 ) -> crate::Result<Vec<(&'static str, crate::scene::RgbaImage)>> {
-    let map = horizon::bake(height, scale, DIRECTIONS, Edges::Wrap, progress)?;
+    let fine = horizon::upsampled(height, upsampling(height));
+    let map = horizon::bake(&fine, scale, DIRECTIONS, Edges::Wrap, progress)?;
     let [a, b] = <[_; 2]>::try_from(map.to_images()).expect("8 directions fill two maps");
     let [basis_a, basis_b] = <[_; 2]>::try_from(horizon::basis_images(&map.azimuths(), BASIS_SIZE))
         .expect("8 directions fill two basis maps");
+    let [dist_a, dist_b] =
+        <[_; 2]>::try_from(map.to_distance_images()).expect("8 directions fill two distance maps");
     Ok(vec![
         (HORIZON_A.name, a),
         (HORIZON_B.name, b),
         (BASIS_A.name, basis_a),
         (BASIS_B.name, basis_b),
+        (DIST_A.name, dist_a),
+        (DIST_B.name, dist_b),
     ])
 }
 
 pub static HORIZON_A: BakedMap = BakedMap {
     name: "horizon_a",
-    doc: "horizon elevations of directions 0–3 (texel steps (1, 0), (1, 1), (0, 1), (−1, 1); 0°, 45°, 90°, 135° from +u toward +v on a square map), over 90°",
+    doc: "horizon elevations of the axis directions, texel steps (1, 0), (0, 1), (−1, 0), (0, −1) (0°, 90°, 180°, 270° from +u toward +v), over 90°",
     baker: Some(&BAKER),
 };
 pub static HORIZON_B: BakedMap = BakedMap {
     name: "horizon_b",
-    doc: "horizon elevations of directions 4–7 (180° to 315°), over 90°",
+    doc: "horizon elevations of the diagonal directions, texel steps (1, 1), (−1, 1), (−1, −1), (1, −1) (45°, 135°, 225°, 315° on a square map; the map's own diagonals on another), over 90°",
     baker: Some(&BAKER),
 };
 pub static BASIS_A: BakedMap = BakedMap {
     name: "horizon_basis_a",
-    doc: "weights of directions 0–3 for a UV-space light direction (x, y) at ((x, y) + 1) / 2, for the map's own directions",
+    doc: "weights of horizon_a's directions for a UV-space light direction (x, y) at ((x, y) + 1) / 2, for the map's own directions",
     baker: Some(&BAKER),
 };
 pub static BASIS_B: BakedMap = BakedMap {
     name: "horizon_basis_b",
-    doc: "weights of directions 4–7, as horizon_basis_a",
+    doc: "weights of horizon_b's directions, as horizon_basis_a",
+    baker: Some(&BAKER),
+};
+
+pub static DIST_A: BakedMap = BakedMap {
+    name: "horizon_dist_a",
+    doc: "UV distance to the sample that sets each horizon of horizon_a, as log2(1 + D·n) / log2(1 + 4n), n the map's longer side",
+    baker: Some(&BAKER),
+};
+pub static DIST_B: BakedMap = BakedMap {
+    name: "horizon_dist_b",
+    doc: "distances of horizon_b's directions, as horizon_dist_a",
     baker: Some(&BAKER),
 };
 
 pub static HORIZON: SurfaceDescriptor = SurfaceDescriptor {
     about: About {
         name: "horizon",
-        description: "normal mapping, self-shadows from baked horizon maps",
-        citation: "Max 1988; Sloan & Cohen 2000",
-        cost: "1 normal fetch + 4 map fetches; a bake of 8 directions per texel",
-        artifacts: "no parallax; horizons interpolated between 8 directions; a ±1° soft band at the shadow edge",
+        description: "offset-limited parallax and normal mapping, self-shadows from baked horizon maps turned toward the light",
+        citation: "Max 1988; Sloan & Cohen 2000; Welsh 2004",
+        cost: "≤ 6 height reads + 1 normal fetch + 14 map fetches; a bake of 8 directions per texel",
+        artifacts: "Welsh's parallax (too flat at grazing angles); several occluders interpolated between 8 directions; a ±1° soft band at the shadow edge",
     },
     wgsl: include_str!("horizon.wgsl"),
     entry: "surface_horizon",
     needs: Needs {
         height_map: MapUse::Optional,
         normal_map: MapUse::Optional,
-        baked_maps: &[&HORIZON_A, &HORIZON_B, &BASIS_A, &BASIS_B],
+        baked_maps: &[&HORIZON_A, &HORIZON_B, &BASIS_A, &BASIS_B, &DIST_A, &DIST_B],
         vertex_attributes: Needs::BASIC_VERTEX,
         directional_light: false,
     },
     displaces: false,
     self_shadows: true,
-    params: &[&params::SELF_SHADOW],
+    params: &[&params::SELF_SHADOW, &params::PARALLAX_OFFSET],
 };

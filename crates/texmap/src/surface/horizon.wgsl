@@ -1,38 +1,146 @@
 // horizon: horizon mapping (Max 1988), with the horizon of 8 directions per
 // texel in two RGBA maps and basis textures that weight them for the light's
-// tangent-space direction (Sloan & Cohen 2000). Shading is normal mapping;
-// the light reaches a pixel when its elevation above the surface's tangent
-// plane clears the horizon interpolated at the light's azimuth. The
-// tangents of the horizons of the two directions either side of it, at a
-// and b, are weighed by sin(b − θ)/sin(b − a) and sin(θ − a)/sin(b − a)
-// (the basis maps; b − a is 45° on a square map, and follows the map's
-// own diagonals on another), exact where the tangent is a sinusoid of the
-// azimuth, as for a straight occluding edge; linear weights on the angles
-// read it low between directions. The step is
-// softened to a band of ±HORIZON_BAND around the horizon.
-// Cost: one normal fetch and four map fetches.
-// Artifacts: no parallax; curved or several occluders are still
-// interpolated between the 8 baked directions, and the angles between
-// texels, so shadow edges move by up to about a texel.
+// tangent-space direction (Sloan & Cohen 2000). Shading is normal mapping,
+// at the offset-limited parallax UV (Welsh 2004) unless `parallax-offset`
+// is off; the light reaches a pixel when its elevation above the surface's
+// tangent plane clears the horizon at the light's azimuth.
+//
+// Between directions. The tangents of the horizons of the two directions
+// either side of the light, at a and b, are weighed by sin(b − θ)/sin(b − a)
+// and sin(θ − a)/sin(b − a) (the basis maps): exact where the tangent is a
+// sinusoid of the azimuth, as for a plane or a straight occluding edge, but
+// not for a compact occluder, whose shadow turns with the light about it
+// and which one direction may see and the other miss. So each direction's
+// horizon is also turned toward the light: two more maps hold the UV
+// distance D to the sample that sets each horizon, and the ray of direction
+// k from q = uv + D (l − k) (l, k unit UV vectors) passes the light's ray at
+// distance D. Where q's own distance agrees with D (within 30% and two
+// texels) its horizon sample, tan(angle)·D_q above q, lies on the light's
+// ray, and its elevation seen from uv's own height is the turned horizon.
+// D is tried from both directions, as the light's ray may meet what only
+// one of them sees. Where the turned and the interpolated horizons agree
+// within HORIZON_GATE the interpolated one is kept, since it is exact for
+// planes and edges while a turned sample lies up to a few texels off the
+// ray.
+//
+// The step is softened to a band of ±HORIZON_BAND around the horizon.
+// Cost: 1 height read for the parallax and 1 normal fetch; 2 basis, 4 angle
+// and distance fetches and 1 height read at uv; per direction and candidate
+// distance a distance fetch, an angle fetch and a height read (21 fetches
+// in all, at most 6 of them height reads).
+// Artifacts: Welsh's parallax (too flat at grazing angles); several
+// occluders at once are still interpolated between the directions, and the
+// angles between texels (the maps are baked at twice the height map's
+// resolution up to 2048 texels), so shadow edges move by up to about a
+// texel.
 
 const HORIZON_BAND: f32 = 0.0175; // 1° in radians
 const HALF_PI: f32 = 1.5707964;
 // Angles are capped below 90° before their tangents are taken (89°).
 const HORIZON_STEEPEST: f32 = 1.5533;
+// `bake::horizon::DISTANCE_RANGE`: the farthest distance stored, UV units.
+const HORIZON_DISTANCE_RANGE: f32 = 4.0;
+// A turned sample counts where q's distance is within this share of D, plus
+// HORIZON_SLACK_TEXELS.
+const HORIZON_DISTANCE_TOLERANCE: f32 = 0.3;
+const HORIZON_SLACK_TEXELS: f32 = 2.0;
+// Horizons below the tangent plane are stored as 0, which says nothing of
+// how far below their samples lie: such a horizon is not turned.
+const HORIZON_FLAT: f32 = 0.01;
+// Turned and interpolated horizons closer than this (2°) keep the latter.
+const HORIZON_GATE: f32 = 0.035;
 
 fn surface_horizon(s: SurfaceInput) -> SurfaceOutput {
     var out = surface_unchanged(s);
+    var uv = s.uv;
+    if material.has_height != 0u && (frame.surface.flags & FLAG_PARALLAX_OFFSET) != 0u {
+        // parallax-limited's offset: uv + e.xy · depth · scale.
+        let d = depth_at(s.uv, s.height_lod);
+        let dir = -s.to_eye;
+        uv = s.uv + height_scale() * vec2(dot(dir, s.grad_u), dot(dir, s.grad_v)) * d;
+        out.uv = uv;
+    }
     if material.has_normal != 0u {
-        out.normal = detail_normal(s, s.uv);
+        out.normal = detail_normal(s, uv);
     }
     if material.has_height != 0u && faces_light(s) {
-        out.self_shadow = horizon_visibility(s);
+        out.self_shadow = horizon_visibility(s, uv);
     }
     return out;
 }
 
-// 1 where the light clears the horizon at s.uv, 0 below it.
-fn horizon_visibility(s: SurfaceInput) -> f32 {
+// The maps hold the axis directions (0, 2, 4, 6: 0°, 90°, 180°, 270°) in
+// horizon_a, horizon_basis_a and horizon_dist_a and the diagonals (1, 3, 5,
+// 7) in the b maps, channel k / 2: the two directions either side of the
+// light lie in different maps, so each is read from one.
+
+// Horizon elevation of channel c of angle map t at uv, radians, filtered.
+fn horizon_angle(t: texture_2d<f32>, c: u32, uv: vec2<f32>, lod: f32) -> f32 {
+    return textureSampleLevel(t, tex_sampler, uv, lod)[c] * HALF_PI;
+}
+
+// UV distance to the sample that sets channel c's horizon in distance map
+// t, at the texel holding uv (distances are not filtered: they jump
+// between occluders).
+fn horizon_distance(t: texture_2d<f32>, c: u32, uv: vec2<f32>) -> f32 {
+    let size = textureDimensions(t);
+    let texel = min(vec2<u32>(fract(uv) * vec2<f32>(size)), size - 1u);
+    let code = textureLoad(t, texel, 0)[c];
+    let n = f32(max(size.x, size.y));
+    return (exp2(code * log2(1.0 + HORIZON_DISTANCE_RANGE * n)) - 1.0) / n;
+}
+
+// Unit UV vector of direction k: its lattice step (1, 0), (1, 1), … over
+// the map's size.
+fn horizon_direction(k: u32, size: vec2<u32>) -> vec2<f32> {
+    let a = f32(k) * 0.7853982;
+    let step = round(vec2(cos(a), sin(a)));
+    return normalize(step / vec2<f32>(size));
+}
+
+// Direction k's horizon (channel k / 2 of angle map t and distance map td)
+// turned toward the light (unit UV vector l) from uv at height z (UV
+// units), for the candidate distances d0 and d1; `unturned` where no
+// candidate holds.
+fn horizon_toward(
+    t: texture_2d<f32>,
+    td: texture_2d<f32>,
+    k: u32,
+    uv: vec2<f32>,
+    z: f32,
+    l: vec2<f32>,
+    d0: f32,
+    d1: f32,
+    unturned: f32,
+    lod: f32,
+) -> f32 {
+    let size = textureDimensions(t);
+    let uk = horizon_direction(k, size);
+    let shift = l - uk;
+    let slack = HORIZON_SLACK_TEXELS / f32(max(size.x, size.y));
+    let c = k / 2u;
+    var best = -1.0;
+    for (var i = 0u; i < 2u; i++) {
+        let d = select(d1, d0, i == 0u);
+        let q = uv + d * shift;
+        let dq = horizon_distance(td, c, q);
+        if d > 0.0 && dq > 0.0 && abs(dq - d) <= HORIZON_DISTANCE_TOLERANCE * d + slack {
+            // q's horizon is set by the sample x = q + dq·k, tan(angle)·dq
+            // above q; seen from uv at its own height z:
+            let angle = horizon_angle(t, c, q, lod);
+            if angle > HORIZON_FLAT {
+                let zq = height_at(q, lod) * height_scale();
+                let zx = zq + tan(min(angle, HORIZON_STEEPEST)) * dq;
+                let r = length(shift * d + uk * dq);
+                best = max(best, atan(max((zx - z) / r, 0.0)));
+            }
+        }
+    }
+    return select(best, unturned, best < 0.0);
+}
+
+// 1 where the light clears the horizon at uv, 0 below it.
+fn horizon_visibility(s: SurfaceInput, uv: vec2<f32>) -> f32 {
     // The light's azimuth in UV space: its tangent-plane part, measured
     // along the directions in which u and v grow.
     let across = s.to_light - s.normal * dot(s.to_light, s.normal);
@@ -40,15 +148,36 @@ fn horizon_visibility(s: SurfaceInput) -> f32 {
     if dot(dir, dir) < 1e-12 {
         return 1.0;
     }
+    let l = normalize(dir);
     // Inside the basis maps' unit circle, clear of their wrapping edge.
-    let at = vec2(0.5) + 0.45 * normalize(dir);
-    let wa = textureSampleLevel(horizon_basis_a_tex, tex_sampler, at, 0.0);
-    let wb = textureSampleLevel(horizon_basis_b_tex, tex_sampler, at, 0.0);
-    let ha = textureSampleLevel(horizon_a_tex, tex_sampler, s.uv, s.height_lod);
-    let hb = textureSampleLevel(horizon_b_tex, tex_sampler, s.uv, s.height_lod);
-    let steepest = vec4(HORIZON_STEEPEST);
-    let tangent = dot(wa, tan(min(ha * HALF_PI, steepest))) + dot(wb, tan(min(hb * HALF_PI, steepest)));
-    let horizon = atan(tangent);
+    let at = vec2(0.5) + 0.45 * l;
+    let axes = textureSampleLevel(horizon_basis_a_tex, tex_sampler, at, 0.0);
+    let diagonals = textureSampleLevel(horizon_basis_b_tex, tex_sampler, at, 0.0);
+    // The axis and the diagonal with the most weight: the two either side.
+    var ca = 0u;
+    var cb = 0u;
+    for (var c = 1u; c < 4u; c++) {
+        if axes[c] > axes[ca] {
+            ca = c;
+        }
+        if diagonals[c] > diagonals[cb] {
+            cb = c;
+        }
+    }
+    let wa = axes[ca];
+    let wb = diagonals[cb];
+    let lod = s.height_lod;
+    let da = horizon_distance(horizon_dist_a_tex, ca, uv);
+    let db = horizon_distance(horizon_dist_b_tex, cb, uv);
+    let aa = horizon_angle(horizon_a_tex, ca, uv, lod);
+    let ab = horizon_angle(horizon_b_tex, cb, uv, lod);
+    let steepest = HORIZON_STEEPEST;
+    let blended = atan(wa * tan(min(aa, steepest)) + wb * tan(min(ab, steepest)));
+    let z = height_at(uv, lod) * height_scale();
+    let ha = horizon_toward(horizon_a_tex, horizon_dist_a_tex, 2u * ca, uv, z, l, da, db, aa, lod);
+    let hb = horizon_toward(horizon_b_tex, horizon_dist_b_tex, 2u * cb + 1u, uv, z, l, da, db, ab, lod);
+    let turned = atan(wa * tan(min(ha, steepest)) + wb * tan(min(hb, steepest)));
+    let horizon = select(turned, blended, abs(turned - blended) < HORIZON_GATE);
     let elevation = asin(clamp(dot(s.to_light, s.normal), -1.0, 1.0));
     return smoothstep(horizon - HORIZON_BAND, horizon + HORIZON_BAND, elevation);
 }

@@ -13,7 +13,7 @@
 //! | `flat` | 0 | no detail | — |
 //! | `bump` | 4 + derivatives | no parallax, flat silhouettes | Blinn 1978 |
 //! | `normal` | 0 (1 normal fetch) | no parallax, flat silhouettes; needs a tangent frame | Peercy et al. 1997 |
-//! | `horizon` | 0 (1 normal + 4 map fetches; baked horizons) | no parallax; 8 directions interpolated | Max 1988; Sloan & Cohen 2000 |
+//! | `horizon` | ≤ 6 (1 normal + 14 map fetches; baked horizons and distances) | Welsh's parallax; several occluders interpolated between 8 directions | Max 1988; Sloan & Cohen 2000; Welsh 2004 |
 //! | `parallax` | 1 | smears at grazing angles | Kaneko et al. 2001 |
 //! | `parallax-limited` | 1 | relief too flat at oblique angles | Welsh 2004 |
 //! | `steep` | ≤ max_steps | stair-stepping, missed thin features | linear search baseline |

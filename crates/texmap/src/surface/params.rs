@@ -32,6 +32,9 @@ pub struct SurfaceParams {
     /// Write the displaced depth (frag_depth) so relief surfaces intersect
     /// other geometry correctly. Default on.
     pub write_depth: bool,
+    /// `horizon`: shade and look up the horizon at the offset-limited
+    /// parallax UV (Welsh 2004) rather than the polygon's own. Default on.
+    pub parallax_offset: bool,
 }
 
 impl Default for SurfaceParams {
@@ -46,6 +49,7 @@ impl Default for SurfaceParams {
             cone_steps: 32,
             shadow_softness: 0.004,
             write_depth: true,
+            parallax_offset: true,
         }
     }
 }
@@ -151,6 +155,15 @@ param!(
     "Write the displaced depth so relief surfaces intersect other geometry correctly."
 );
 
+param!(
+    PARALLAX_OFFSET,
+    "parallax-offset",
+    parallax_offset,
+    ParamKind::Bool,
+    Bool,
+    "Horizon's lookup and shading at the offset-limited parallax UV (Welsh 2004), one height read."
+);
+
 /// Every parameter, in the order the command line lists them.
 pub static ALL_PARAMS: &[&Param] = &[
     &MIN_STEPS,
@@ -162,6 +175,7 @@ pub static ALL_PARAMS: &[&Param] = &[
     &CONE_STEPS,
     &SOFTNESS,
     &DEPTH_WRITE,
+    &PARALLAX_OFFSET,
 ];
 
 impl SurfaceParams {
