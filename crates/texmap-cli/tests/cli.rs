@@ -1859,7 +1859,8 @@ fn eval_stability_rows_carry_flicker_and_edge_shift() {
 
 /// `bench --json --frames 2` at a small size: one JSON object with the
 /// size, a row for every surface technique (and preset) and every shadow
-/// technique, each with its passes and spread, and the four bakers; bad
+/// technique, each with its passes and spread, and the bakers with the
+/// horizon bake's speed-up over the naive march at 2048²; bad
 /// input is one line.
 #[test]
 fn bench_json_is_complete_for_every_technique() {
@@ -1907,7 +1908,19 @@ fn bench_json_is_complete_for_every_technique() {
         .iter()
         .map(|b| b["baker"].as_str().unwrap())
         .collect();
-    assert_eq!(bakers, ["normal", "horizon", "cone", "quadric"]);
+    assert_eq!(
+        bakers,
+        [
+            "normal",
+            "horizon",
+            "horizon",
+            "horizon naive march",
+            "cone",
+            "quadric"
+        ]
+    );
+    let speedup = v["horizon_speedup"].as_f64().expect("horizon_speedup");
+    assert!(speedup > 1.0, "{speedup}");
     let o = texmap(
         &d.0,
         &[

@@ -231,7 +231,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
         && a.surface.is_none()
         && a.shadow.is_none()
         && a.params.is_empty();
-    let bar = bar(configs.len() as u64 * u64::from(a.frames) + if bakers { 4 } else { 0 });
+    let bar = bar(configs.len() as u64 * u64::from(a.frames) + if bakers { 6 } else { 0 });
     let mut rows: Vec<BenchRow> = Vec::new();
     let mut by_scene: Vec<(String, Vec<&Config>)> = Vec::new();
     for c in &configs {
@@ -280,6 +280,8 @@ pub fn run(a: BenchArgs) -> Result<()> {
         extra.insert("size".into(), serde_json::json!([a.size.0, a.size.1]));
         if bakers {
             extra.insert("bakers".into(), serde_json::to_value(&bakes)?);
+            let speedup = texmap::eval::bench::horizon_speedup(&bakes);
+            extra.insert("horizon_speedup".into(), serde_json::json!(speedup));
         }
         super::print_json_with(&ctx.summary, serde_json::to_value(&rows)?, extra);
     } else {
@@ -383,9 +385,21 @@ fn table(rows: &[BenchRow]) -> String {
 }
 
 fn bake_table(rows: &[BakeRow]) -> String {
-    let mut t = String::from("| baker | input | ms (median of 3) |\n|---|---|---|\n");
+    let mut t =
+        String::from("| baker | input | ms (median of 3) | M texels/s |\n|---|---|---|---|\n");
     for r in rows {
-        t.push_str(&format!("| {} | {} | {:.1} |\n", r.baker, r.input, r.ms));
+        let rate = r
+            .texels_per_s
+            .map_or("—".to_string(), |v| format!("{:.3}", v / 1e6));
+        t.push_str(&format!(
+            "| {} | {} | {:.1} | {rate} |\n",
+            r.baker, r.input, r.ms
+        ));
+    }
+    if let Some(x) = texmap::eval::bench::horizon_speedup(rows) {
+        t.push_str(&format!(
+            "\nhorizon at 2048²: {x:.0}× the naive march's texels a second\n"
+        ));
     }
     t
 }

@@ -260,13 +260,28 @@ pub struct BakeRow {
     pub input: String,
     /// Median of three runs.
     pub ms: f64,
+    /// Texels baked a second, for the bakers timed against each other.
+    pub texels_per_s: Option<f64>,
+}
+
+/// The horizon bake's speed-up per texel over the naive march, on the
+/// same 2048² map in the same run ([`bakers`]' rows).
+pub fn horizon_speedup(rows: &[BakeRow]) -> Option<f64> {
+    let rate = |b: &str| {
+        rows.iter()
+            .find(|r| r.baker == b && r.input.contains("2048"))
+            .and_then(|r| r.texels_per_s)
+    };
+    Some(rate("horizon")? / rate("horizon naive march")?)
 }
 
 /// One baker run, as [`bakers`] times it.
 type BakeJob<'a> = Box<dyn Fn() -> Result<()> + 'a>;
 
 /// The bakers timed: normal, horizon (8 directions) and relaxed cone maps
-/// of the shapes height field at 512², and the per-vertex quadric fit of
+/// of the shapes height field at 512², the horizon bake at 2048² beside
+/// the naive march on four rows of that map (per texel, as
+/// [`horizon_speedup`] compares them), and the per-vertex quadric fit of
 /// the torus; each the median of three runs. `progress` gets each baker's
 /// name as it starts.
 pub fn bakers(mut progress: impl FnMut(&str)) -> Result<Vec<BakeRow>> {
@@ -277,10 +292,16 @@ pub fn bakers(mut progress: impl FnMut(&str)) -> Result<Vec<BakeRow>> {
     let mesh = torus.instances[0].mesh.clone();
     let field = format!("shapes height {n}²");
     let scale = 0.08;
-    let jobs: [(&'static str, String, BakeJob<'_>); 4] = [
+    // The size, fast and naive; the naive march on four rows.
+    let big = 2048;
+    let large = crate::scene::procedural::shapes_height(big);
+    let rows: Vec<u32> = (0..4).map(|i| i * big / 4).collect();
+    let large_field = format!("shapes height {big}²");
+    let jobs: [(&'static str, String, u64, BakeJob<'_>); 6] = [
         (
             "normal",
             field.clone(),
+            0,
             Box::new(|| {
                 normal::height_to_normal_map(&height, scale, None);
                 Ok(())
@@ -289,24 +310,41 @@ pub fn bakers(mut progress: impl FnMut(&str)) -> Result<Vec<BakeRow>> {
         (
             "horizon",
             format!("{field}, 8 directions"),
+            u64::from(n * n),
             Box::new(|| horizon::bake(&height, scale, 8, Edges::Wrap, None).map(|_| ())),
+        ),
+        (
+            "horizon",
+            format!("{large_field}, 8 directions"),
+            u64::from(big * big),
+            Box::new(|| horizon::bake(&large, scale, 8, Edges::Wrap, None).map(|_| ())),
+        ),
+        (
+            "horizon naive march",
+            format!("4 rows of {large_field}, 8 directions"),
+            u64::from(big) * rows.len() as u64,
+            Box::new(|| {
+                horizon::bake_naive(&large, scale, 8, Edges::Wrap, Some(&rows)).map(|_| ())
+            }),
         ),
         (
             "cone",
             field.clone(),
+            0,
             Box::new(|| cone::bake(&height, scale, Edges::Wrap, None).map(|_| ())),
         ),
         (
             "quadric",
             format!("torus, {} vertices", mesh.positions.len()),
+            0,
             Box::new(|| {
                 crate::scene::curvature::fit(&mesh);
                 Ok(())
             }),
         ),
     ];
-    let mut rows = Vec::new();
-    for (baker, input, job) in jobs {
+    let mut out = Vec::new();
+    for (baker, input, texels, job) in jobs {
         progress(baker);
         let mut v = Vec::new();
         for _ in 0..3 {
@@ -314,13 +352,15 @@ pub fn bakers(mut progress: impl FnMut(&str)) -> Result<Vec<BakeRow>> {
             job()?;
             v.push(t.elapsed().as_secs_f64() * 1e3);
         }
-        rows.push(BakeRow {
+        let ms = percentile(&v, 0.5).unwrap_or(0.0);
+        out.push(BakeRow {
             baker,
             input,
-            ms: percentile(&v, 0.5).unwrap_or(0.0),
+            ms,
+            texels_per_s: (texels > 0 && ms > 0.0).then(|| texels as f64 / (ms / 1e3)),
         });
     }
-    Ok(rows)
+    Ok(out)
 }
 
 #[cfg(test)]
