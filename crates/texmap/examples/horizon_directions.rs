@@ -8,10 +8,11 @@
 //! convention, scale 0.08); M: direction counts, `exact` for one direction
 //! at the light's own azimuth (default `8,16,32,exact`).
 //!
-//! The lookup is the shader's (`surface/horizon.wgsl`): per direction the
-//! horizon angle at the four nearest texel centres, bilinearly weighted,
-//! and the two directions nearest the light weighed on their tangents by
-//! sin(Δ − t)/sin Δ and sin t/sin Δ. Horizons here are marched along the
+//! The lookup is the shader's interpolated one (`surface/horizon.wgsl`,
+//! without its horizons turned toward the light or its parallax offset):
+//! per direction the horizon angle at the four nearest texel centres,
+//! bilinearly weighted, and the two directions nearest the light weighed
+//! on their tangents by sin(Δ − t)/sin Δ and sin t/sin Δ. Horizons here are marched along the
 //! bilinear surface in half-texel steps, so any azimuth can be baked; the
 //! renderer's bake sweeps lattice directions exactly instead. The points are
 //! a 256² grid over the tile. The row `exact` leaves only the error of
