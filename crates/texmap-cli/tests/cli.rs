@@ -789,6 +789,28 @@ fn bake_horizon_writes_six_maps_or_none() {
     ] {
         assert!(d.path(&format!("rock-{f}.png")).is_file(), "rock-{f}.png");
     }
+    // Twice as fine, clamped at the border: maps of 96 × 64.
+    let o = texmap(
+        &d.0,
+        &[
+            "bake",
+            "horizon",
+            "--in",
+            "h.png",
+            "--scale",
+            "0.1",
+            "--upsample",
+            "2",
+            "--clamp",
+            "--out",
+            "fine",
+        ],
+    );
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    for f in ["horizon0", "distance1"] {
+        let img = image::open(d.path(&format!("fine-{f}.png"))).unwrap();
+        assert_eq!((img.width(), img.height()), (96, 64), "fine-{f}.png");
+    }
     let setup = |dir: &Path| {
         write_height_png(&dir.join("h.png"));
     };

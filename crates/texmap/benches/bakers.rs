@@ -32,11 +32,18 @@ fn horizon_bakes(c: &mut Criterion) {
     g.bench_function("convex-hull sweep", |b| {
         b.iter(|| horizon::bake(black_box(&map), SCALE, 8, Edges::Wrap, None).unwrap())
     });
-    let rows: Vec<u32> = (0..4).map(|i| i * n / 4).collect();
+    // At least a row for each thread, so that both bakes use every core.
+    let count = rayon::current_num_threads().max(4) as u32;
+    let rows: Vec<u32> = (0..count).map(|i| i * n / count).collect();
     g.throughput(Throughput::Elements(u64::from(n) * rows.len() as u64));
-    g.bench_function(BenchmarkId::new("naive march", "4 rows"), |b| {
-        b.iter(|| horizon::bake_naive(black_box(&map), SCALE, 8, Edges::Wrap, Some(&rows)).unwrap())
-    });
+    g.bench_function(
+        BenchmarkId::new("naive march", format!("{count} rows")),
+        |b| {
+            b.iter(|| {
+                horizon::bake_naive(black_box(&map), SCALE, 8, Edges::Wrap, Some(&rows)).unwrap()
+            })
+        },
+    );
     g.finish();
 }
 

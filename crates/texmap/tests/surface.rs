@@ -481,7 +481,8 @@ fn live_uv_error_separates_parallax_from_none() {
 /// That is the target; measured 95.1–99.7%, 96.3–98.9% and
 /// 95.4–97.4% (README). Without the parallax offset the same lookup agrees
 /// on fewer pixels of `wall` at 30° (the polygon's own UV misses the point
-/// seen by up to 4.6 texels).
+/// seen: p95 4.6 texels). The shadow term scored at the point the technique
+/// shades holds 95% too.
 #[test]
 fn horizon_shadows_meet_the_target_head_on() {
     let Some((ctx, _guard)) = common::gpu() else {
@@ -503,6 +504,7 @@ fn horizon_shadows_meet_the_target_head_on() {
             let (sun, name) = (r.light_elevation_deg, &source.name);
             println!("{name} horizon, sun {sun:.0}°: {all:.1}% ({term:.1}% the term alone)");
             assert!(all >= 95.0, "{name}, sun {sun:.0}°: {all:.1}%");
+            assert!(term >= 95.0, "{name}, sun {sun:.0}°: term {term:.1}%");
         }
     }
     let mut unshifted = plain;

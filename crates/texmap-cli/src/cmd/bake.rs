@@ -257,6 +257,10 @@ fn run_cone(a: BakeConeArgs) -> Result<()> {
     Ok(())
 }
 
+/// The longest side `bake horizon --upsample` bakes (8192² holds 2 GiB of
+/// angles and distances while baking).
+const MAX_FINE_SIDE: u32 = 8192;
+
 fn run_horizon(a: BakeHorizonArgs) -> Result<()> {
     use texmap::bake::horizon::{self, Edges, BASIS_SIZE, DIRECTION_COUNTS};
     if a.scale <= 0.0 {
@@ -279,8 +283,13 @@ fn run_horizon(a: BakeHorizonArgs) -> Result<()> {
         bail!("invalid upsample: {} is not 1, 2 or 4", a.upsample);
     }
     crate::args::check_output(&path("horizon0"))?;
-    let height = horizon::upsampled(&a.height.load()?, a.upsample);
     let edges = if a.clamp { Edges::Clamp } else { Edges::Wrap };
+    let height = a.height.load()?;
+    let side = height.width.max(height.height) * a.upsample;
+    if side > MAX_FINE_SIDE {
+        bail!("invalid upsample: {}x{} upsampled {}x would be {side} texels on a side, over {MAX_FINE_SIDE}", height.width, height.height, a.upsample);
+    }
+    let height = horizon::upsampled(&height, a.upsample, edges);
     let bar = DelayedBar::new("baking horizon maps");
     let progress = |done: u64, total: u64| bar.update(done, total);
     let map = horizon::bake(&height, a.scale, a.directions, edges, Some(&progress))?;

@@ -59,15 +59,24 @@ pub struct HorizonMap {
 /// light's azimuth reads the same horizon.
 pub const DISTANCE_RANGE: f32 = 4.0;
 
-/// `height` resampled `factor` times finer from its bilinear surface (with
-/// wrap), the surface the references and the marching techniques see; a
-/// factor of 1 returns a copy.
-pub fn upsampled(height: &HeightMap, factor: u32) -> HeightMap {
+/// `height` resampled `factor` times finer from its bilinear surface, the
+/// surface the references and the marching techniques see, wrapping or
+/// clamped at the border as `edges` says; a factor of 1 returns a copy.
+pub fn upsampled(height: &HeightMap, factor: u32, edges: Edges) -> HeightMap {
     if factor <= 1 {
         return height.clone();
     }
+    let (w, h) = (height.width as f32, height.height as f32);
     HeightMap::from_fn(height.width * factor, height.height * factor, |u, v| {
-        height.sample_bilinear(u, v)
+        match edges {
+            Edges::Wrap => height.sample_bilinear(u, v),
+            // Texel centres lie half a texel in: clamping to them keeps
+            // the border's own heights.
+            Edges::Clamp => height.sample_bilinear(
+                u.clamp(0.5 / w, 1.0 - 0.5 / w),
+                v.clamp(0.5 / h, 1.0 - 0.5 / h),
+            ),
+        }
     })
 }
 
@@ -409,7 +418,8 @@ impl HorizonMap {
     /// The distance maps as the GPU reads them, laid out as
     /// [`HorizonMap::to_images`]: each distance D (UV) as
     /// log2(1 + D·n) / log2(1 + DISTANCE_RANGE·n), n the map's longer side,
-    /// so one 8-bit step is about 3% of the distance at every scale.
+    /// so one 8-bit step is a fixed share of 1 + D·n: 1.9% at n = 32, 3.6%
+    /// at 2048.
     pub fn to_distance_images(&self) -> Vec<RgbaImage> {
         let n = self.width.max(self.height) as f32;
         let full = (1.0 + DISTANCE_RANGE * n).log2();
@@ -649,13 +659,23 @@ mod tests {
     #[test]
     fn upsampling_keeps_the_bilinear_surface() {
         let h = bumpy(16);
-        let fine = upsampled(&h, 2);
+        let fine = upsampled(&h, 2, Edges::Wrap);
         assert_eq!((fine.width, fine.height), (32, 32));
         for (u, v) in [(0.25f32, 0.5f32), (0.51, 0.13), (0.9, 0.77)] {
             let (a, b) = (h.sample_bilinear(u, v), fine.sample_bilinear(u, v));
             assert!((a - b).abs() < 0.03, "({u}, {v}): {a} against {b}");
         }
-        assert_eq!(upsampled(&h, 1), h);
+        assert_eq!(upsampled(&h, 1, Edges::Wrap), h);
+        // Clamped, the border texels take nothing from the opposite side.
+        let mut ramp = HeightMap::new(4, 1, vec![0.0, 0.0, 0.0, 1.0]);
+        let wrapped = upsampled(&ramp, 2, Edges::Wrap);
+        let clamped = upsampled(&ramp, 2, Edges::Clamp);
+        assert!(wrapped.values[0] > 0.1 && clamped.values[0] == 0.0);
+        ramp.values[3] = 0.0;
+        assert!(upsampled(&ramp, 2, Edges::Clamp)
+            .values
+            .iter()
+            .all(|&v| v == 0.0));
     }
 
     #[test]

@@ -264,12 +264,16 @@ pub struct BakeRow {
     pub texels_per_s: Option<f64>,
 }
 
+/// Side of the map the horizon bake is timed on against the naive march.
+pub const HORIZON_BENCH_SIDE: u32 = 2048;
+
 /// The horizon bake's speed-up per texel over the naive march, on the
-/// same 2048² map in the same run ([`bakers`]' rows).
+/// same [`HORIZON_BENCH_SIDE`]² map in the same run ([`bakers`]' rows).
 pub fn horizon_speedup(rows: &[BakeRow]) -> Option<f64> {
+    let field = format!("{}²", HORIZON_BENCH_SIDE);
     let rate = |b: &str| {
         rows.iter()
-            .find(|r| r.baker == b && r.input.contains("2048"))
+            .find(|r| r.baker == b && r.input.contains(&field))
             .and_then(|r| r.texels_per_s)
     };
     Some(rate("horizon")? / rate("horizon naive march")?)
@@ -280,7 +284,7 @@ type BakeJob<'a> = Box<dyn Fn() -> Result<()> + 'a>;
 
 /// The bakers timed: normal, horizon (8 directions) and relaxed cone maps
 /// of the shapes height field at 512², the horizon bake at 2048² beside
-/// the naive march on four rows of that map (per texel, as
+/// the naive march on a few rows of that map (per texel, as
 /// [`horizon_speedup`] compares them), and the per-vertex quadric fit of
 /// the torus; each the median of three runs. `progress` gets each baker's
 /// name as it starts.
@@ -292,10 +296,12 @@ pub fn bakers(mut progress: impl FnMut(&str)) -> Result<Vec<BakeRow>> {
     let mesh = torus.instances[0].mesh.clone();
     let field = format!("shapes height {n}²");
     let scale = 0.08;
-    // The size, fast and naive; the naive march on four rows.
-    let big = 2048;
+    // The size, fast and naive; the naive march on a few rows, at
+    // least one for each thread, so that both use every core.
+    let big = HORIZON_BENCH_SIDE;
     let large = crate::scene::procedural::shapes_height(big);
-    let rows: Vec<u32> = (0..4).map(|i| i * big / 4).collect();
+    let count = rayon::current_num_threads().max(4) as u32;
+    let rows: Vec<u32> = (0..count).map(|i| i * big / count).collect();
     let large_field = format!("shapes height {big}²");
     let jobs: [(&'static str, String, u64, BakeJob<'_>); 6] = [
         (
@@ -321,7 +327,7 @@ pub fn bakers(mut progress: impl FnMut(&str)) -> Result<Vec<BakeRow>> {
         ),
         (
             "horizon naive march",
-            format!("4 rows of {large_field}, 8 directions"),
+            format!("{count} rows of {large_field}, 8 directions"),
             u64::from(big) * rows.len() as u64,
             Box::new(|| {
                 horizon::bake_naive(&large, scale, 8, Edges::Wrap, Some(&rows)).map(|_| ())

@@ -41,7 +41,7 @@ fn bake_maps(
     scale: f32,
     progress: Option<crate::bake::normal::Progress>,
 ) -> crate::Result<Vec<(&'static str, crate::scene::RgbaImage)>> {
-    let fine = horizon::upsampled(height, upsampling(height));
+    let fine = horizon::upsampled(height, upsampling(height), Edges::Wrap);
     let map = horizon::bake(&fine, scale, DIRECTIONS, Edges::Wrap, progress)?;
     let [a, b] = <[_; 2]>::try_from(map.to_images()).expect("8 directions fill two maps");
     let [basis_a, basis_b] = <[_; 2]>::try_from(horizon::basis_images(&map.azimuths(), BASIS_SIZE))

@@ -100,14 +100,15 @@ fn horizon_direction(k: u32, size: vec2<u32>) -> vec2<f32> {
 
 // Direction k's horizon (channel k / 2 of angle map t and distance map td)
 // turned toward the light (unit UV vector l) from uv at height z (UV
-// units), for the candidate distances d0 and d1; `unturned` where no
-// candidate holds.
+// units; a height of 1 stands uv_height tall), for the candidate distances
+// d0 and d1; `unturned` where no candidate holds.
 fn horizon_toward(
     t: texture_2d<f32>,
     td: texture_2d<f32>,
     k: u32,
     uv: vec2<f32>,
     z: f32,
+    uv_height: f32,
     l: vec2<f32>,
     d0: f32,
     d1: f32,
@@ -129,7 +130,7 @@ fn horizon_toward(
             // above q; seen from uv at its own height z:
             let angle = horizon_angle(t, c, q, lod);
             if angle > HORIZON_FLAT {
-                let zq = height_at(q, lod) * height_scale();
+                let zq = height_at(q, lod) * uv_height;
                 let zx = zq + tan(min(angle, HORIZON_STEEPEST)) * dq;
                 let r = length(shift * d + uk * dq);
                 best = max(best, atan(max((zx - z) / r, 0.0)));
@@ -166,6 +167,10 @@ fn horizon_visibility(s: SurfaceInput, uv: vec2<f32>) -> f32 {
     }
     let wa = axes[ca];
     let wb = diagonals[cb];
+    // The maps, baked finer than the height map, are read at its level: one
+    // level sharper than their footprint. Averaged horizons are not those
+    // of the averaged surface and move the shadow's edge (at their own
+    // level, the rock at a 10° sun agreed on 94.8% of pixels, not 95.4%).
     let lod = s.height_lod;
     let da = horizon_distance(horizon_dist_a_tex, ca, uv);
     let db = horizon_distance(horizon_dist_b_tex, cb, uv);
@@ -173,9 +178,13 @@ fn horizon_visibility(s: SurfaceInput, uv: vec2<f32>) -> f32 {
     let ab = horizon_angle(horizon_b_tex, cb, uv, lod);
     let steepest = HORIZON_STEEPEST;
     let blended = atan(wa * tan(min(aa, steepest)) + wb * tan(min(ab, steepest)));
-    let z = height_at(uv, lod) * height_scale();
-    let ha = horizon_toward(horizon_a_tex, horizon_dist_a_tex, 2u * ca, uv, z, l, da, db, aa, lod);
-    let hb = horizon_toward(horizon_b_tex, horizon_dist_b_tex, 2u * cb + 1u, uv, z, l, da, db, ab, lod);
+    // Heights in UV units, as the bake's angles and distances: the height
+    // scale is in world units, and UV per world length is the square root
+    // of the UV area a unit of surface covers.
+    let uv_height = height_scale() * sqrt(length(cross(s.grad_u, s.grad_v)));
+    let z = height_at(uv, lod) * uv_height;
+    let ha = horizon_toward(horizon_a_tex, horizon_dist_a_tex, 2u * ca, uv, z, uv_height, l, da, db, aa, lod);
+    let hb = horizon_toward(horizon_b_tex, horizon_dist_b_tex, 2u * cb + 1u, uv, z, uv_height, l, da, db, ab, lod);
     let turned = atan(wa * tan(min(ha, steepest)) + wb * tan(min(hb, steepest)));
     let horizon = select(turned, blended, abs(turned - blended) < HORIZON_GATE);
     let elevation = asin(clamp(dot(s.to_light, s.normal), -1.0, 1.0));
