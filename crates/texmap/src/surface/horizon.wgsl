@@ -54,10 +54,7 @@ fn surface_horizon(s: SurfaceInput) -> SurfaceOutput {
     var out = surface_unchanged(s);
     var uv = s.uv;
     if material.has_height != 0u && (frame.surface.flags & FLAG_PARALLAX_OFFSET) != 0u {
-        // parallax-limited's offset: uv + e.xy · depth · scale.
-        let d = depth_at(s.uv, s.height_lod);
-        let dir = -s.to_eye;
-        uv = s.uv + height_scale() * vec2(dot(dir, s.grad_u), dot(dir, s.grad_v)) * d;
+        uv = s.uv + limited_parallax_offset(s, depth_at(s.uv, s.height_lod));
         out.uv = uv;
     }
     if material.has_normal != 0u {

@@ -55,6 +55,13 @@ fn view_uv_per_depth(s: SurfaceInput) -> vec2<f32> {
 }
 
 // The result of a ray cast that reached depth `d` at `uv`.
+// Welsh 2004's offset-limited parallax shift for depth d (in units of the
+// height scale) at s.uv: e.xy · d · scale, without the division by e.z.
+fn limited_parallax_offset(s: SurfaceInput, d: f32) -> vec2<f32> {
+    let dir = -s.to_eye;
+    return height_scale() * vec2(dot(dir, s.grad_u), dot(dir, s.grad_v)) * d;
+}
+
 fn displaced(s: SurfaceInput, uv: vec2<f32>, d: f32) -> SurfaceOutput {
     var out = surface_unchanged(s);
     out.uv = uv;

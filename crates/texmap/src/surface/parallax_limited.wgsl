@@ -8,8 +8,6 @@ fn surface_parallax_limited(s: SurfaceInput) -> SurfaceOutput {
         return surface_unchanged(s);
     }
     let d = depth_at(s.uv, s.height_lod);
-    let dir = -s.to_eye;
-    let offset = height_scale() * vec2(dot(dir, s.grad_u), dot(dir, s.grad_v)) * d;
     let cos_view = max(dot(s.to_eye, s.normal), 1e-4);
-    return displaced(s, s.uv + offset, d * cos_view);
+    return displaced(s, s.uv + limited_parallax_offset(s, d), d * cos_view);
 }
