@@ -280,3 +280,67 @@ fn live_uv_error_scores_the_view() {
     assert!(pom < 0.5 && flat > 5.0, "pom {pom}, flat {flat} texels");
     assert_eq!(mean("city", "pom"), None, "city has no displaced reference");
 }
+
+/// `--versus-render` times `render`'s loop beside the viewer, round by
+/// round, and splits both into phases that account for their frames.
+#[test]
+fn versus_render_reports_the_ratio_and_the_phases() {
+    if !have_window("versus_render_reports_the_ratio_and_the_phases") {
+        return;
+    }
+    let d = TempDir::new("versus");
+    let shot = d.path("shot.png");
+    let o = in_xvfb(&[
+        "view",
+        "--scene",
+        "wall",
+        "--surface",
+        "pom",
+        "--shadow",
+        "pcf",
+        "--size",
+        "320x240",
+        "--panel",
+        "none",
+        "--frames",
+        "6",
+        "--versus-render",
+        "--screenshot",
+        &shot.to_string_lossy(),
+    ]);
+    let err = text(&o.stderr);
+    let find = |what: &str| {
+        err.lines()
+            .find(|l| l.contains(what))
+            .unwrap_or_else(|| panic!("no line with {what:?}:\n{err}"))
+    };
+    // The number after `key` in `line`.
+    let number = |line: &str, key: &str| -> f64 {
+        let rest = line.split(key).nth(1).unwrap_or_else(|| panic!("{key:?} in {line}"));
+        let n: String = rest
+            .trim_start()
+            .chars()
+            .take_while(|c| c.is_ascii_digit() || matches!(c, '.' | '-' | '+'))
+            .collect();
+        n.parse().unwrap_or_else(|_| panic!("{key:?} in {line}"))
+    };
+    let ratio_line = find("frame rate over render's loop");
+    assert!(ratio_line.contains("4 rounds"), "{ratio_line}");
+    let ratio = number(ratio_line, "side by side:");
+    assert!(ratio > 0.2 && ratio < 5.0, "{ratio_line}");
+
+    let phases = find("= lead");
+    let (view, render) = phases.split_once("; render").expect("two halves");
+    let parts = ["lead", "+ GPU", "+ present", "+ other"].map(|k| number(view, k));
+    let view_ms = number(view, "view: view");
+    assert!(parts[..3].iter().all(|&p| p > 0.0), "{phases}");
+    let sum: f64 = parts.iter().sum();
+    assert!((sum - view_ms).abs() < 0.25 * view_ms, "{phases}");
+    let render_parts = ["encode", "+ GPU", "+ readback"].map(|k| number(render, k));
+    assert!(render_parts.iter().all(|&p| p > 0.0), "{phases}");
+    let render_ms = number(&format!("render{render}"), "render");
+    let sum: f64 = render_parts.iter().sum();
+    assert!((sum - render_ms).abs() < 0.25 * render_ms, "{phases}");
+    find("viewer minus render per round");
+    assert!(shot.exists());
+}

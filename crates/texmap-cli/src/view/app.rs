@@ -100,8 +100,8 @@ struct Gpu {
 #[derive(Default)]
 struct Stats {
     frame_ms: Vec<f64>,
-    /// `--versus-render`: (viewer frame ms, render ms) per round.
-    versus: Vec<(f64, f64)>,
+    /// `--versus-render`: the viewer's frame beside `render`'s, per round.
+    versus: Vec<script::Round>,
     /// egui's CPU time: layout, tessellation, uploads.
     ui_ms: Vec<f64>,
     /// GPU time of the composite and of egui's pass, where timestamps can
@@ -815,6 +815,7 @@ impl View {
                 }
             }
         }
+        let lead_ms = now.elapsed().as_secs_f64() * 1e3;
         self.stats.timestamps = self.gpu.ctx.features.timestamp_query;
         if let Err(e) = self.gpu.ctx.take_errors() {
             self.state.message = Some(e.to_string());
@@ -954,8 +955,20 @@ impl View {
                 c.free_texture(&id);
             }
         }
+        let versus = self.script.as_ref().is_some_and(|s| s.versus_render);
+        if versus {
+            // Present would wait for the GPU too; waiting first times the
+            // hand-over to the window system alone.
+            let _ = self
+                .gpu
+                .ctx
+                .device
+                .poll(wgpu::PollType::wait_indefinitely());
+        }
+        let idle_ms = now.elapsed().as_secs_f64() * 1e3;
         self.gpu.window.pre_present_notify();
         self.gpu.ctx.queue.present(surface_texture);
+        let present_ms = now.elapsed().as_secs_f64() * 1e3 - idle_ms;
         Stats::push(&mut self.stats.ui_ms, ui_cpu_ms);
         if let Some(t) = &timer {
             if let Ok(&[compose, ui]) = t.read_intervals_ms(&self.gpu.ctx).as_deref() {
@@ -973,9 +986,16 @@ impl View {
         let frame_ms = now.elapsed().as_secs_f64() * 1e3;
         Stats::push(&mut self.stats.frame_ms, frame_ms);
         self.frames += 1;
-        if self.script.as_ref().is_some_and(|s| s.versus_render) {
-            let render_ms = self.time_render()?;
-            self.stats.versus.push((frame_ms, render_ms));
+        if versus {
+            let (render_ms, render) = self.time_render()?;
+            self.stats.versus.push(script::Round {
+                view_ms: frame_ms,
+                view_lead_ms: lead_ms,
+                view_gpu_ms: idle_ms - lead_ms,
+                present_ms,
+                render_ms,
+                render,
+            });
         }
 
         if let Some(t) = capture {
@@ -1103,14 +1123,16 @@ impl View {
         );
     }
 
-    /// Wall time of one `render` of the left view at the window's size:
-    /// offscreen, read back, as `texmap render` draws (without the PNG).
-    fn time_render(&mut self) -> Result<f64> {
+    /// Wall time of one `render` of the left view at the window's size,
+    /// offscreen and read back as `texmap render` draws (without the PNG),
+    /// and its phases.
+    fn time_render(&mut self) -> Result<(f64, texmap::render::RenderPhases)> {
         let s = self.state.settings(0, self.gpu.size(), false);
         let start = Instant::now();
-        self.eval_renderer
+        let out = self
+            .eval_renderer
             .render(&self.gpu.ctx, &self.gpu.scene, &s)?;
-        Ok(start.elapsed().as_secs_f64() * 1e3)
+        Ok((start.elapsed().as_secs_f64() * 1e3, out.phases))
     }
 
     /// Renders half 0 at the bare-screenshot size, without UI, and saves it.
@@ -1213,6 +1235,10 @@ impl View {
             eprintln!(
                 "view: frame rate over render's loop at {w}x{h} (draw + readback), {n} rounds side by side: {median:.3} (p10 {p10:.3}, p90 {p90:.3})"
             );
+            let lines = [script::versus_phases, script::versus_differences];
+            for line in lines.iter().filter_map(|f| f(&s.versus)) {
+                eprintln!("view: {line}");
+            }
         }
     }
 }

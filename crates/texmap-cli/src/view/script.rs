@@ -16,13 +16,31 @@ pub struct Script {
 /// Rounds of `--versus-render` left out while pipelines are built.
 pub const VERSUS_WARMUP: usize = 2;
 
-/// The viewer's frame rate over the render loop's, from (viewer frame ms,
-/// render ms) rounds after the warm-up: (median, p10, p90, rounds).
-pub fn versus_ratio(rounds: &[(f64, f64)]) -> Option<(f64, f64, f64, usize)> {
+/// One `--versus-render` round: a viewer frame and the same view drawn
+/// as `render` draws it, each split into wall-clock phases (ms).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Round {
+    pub view_ms: f64,
+    /// Frame start to the scene's submit: bookkeeping, acquiring the
+    /// surface texture, recording.
+    pub view_lead_ms: f64,
+    /// The scene's submit to the GPU going idle; the UI's CPU work and its
+    /// pass fall inside.
+    pub view_gpu_ms: f64,
+    /// The present call alone, the GPU already idle: handing the image to
+    /// the window system.
+    pub present_ms: f64,
+    pub render_ms: f64,
+    pub render: texmap::render::RenderPhases,
+}
+
+/// The viewer's frame rate over the render loop's, from the rounds after
+/// the warm-up: (median, p10, p90, rounds).
+pub fn versus_ratio(rounds: &[Round]) -> Option<(f64, f64, f64, usize)> {
     let mut r: Vec<f64> = rounds
         .iter()
         .skip(VERSUS_WARMUP)
-        .map(|&(view, render)| render / view.max(1e-9))
+        .map(|r| r.render_ms / r.view_ms.max(1e-9))
         .collect();
     if r.is_empty() {
         return None;
@@ -30,6 +48,41 @@ pub fn versus_ratio(rounds: &[(f64, f64)]) -> Option<(f64, f64, f64, usize)> {
     r.sort_by(f64::total_cmp);
     let q = |p: f64| r[((r.len() - 1) as f64 * p).round() as usize];
     Some((q(0.5), q(0.1), q(0.9), r.len()))
+}
+
+/// The rounds' median phases, side by side: where the viewer's frame and
+/// the loop's render spend their time.
+pub fn versus_phases(rounds: &[Round]) -> Option<String> {
+    let rounds = rounds.get(VERSUS_WARMUP..).filter(|r| !r.is_empty())?;
+    let m = |f: fn(&Round) -> f64| median(&rounds.iter().map(f).collect::<Vec<_>>());
+    Some(format!(
+        "view {:.1} ms = lead {:.2} + GPU {:.1} + present {:.2} + other {:.2}; \
+         render {:.1} ms = encode {:.2} + GPU {:.1} + readback {:.2} (medians)",
+        m(|r| r.view_ms),
+        m(|r| r.view_lead_ms),
+        m(|r| r.view_gpu_ms),
+        m(|r| r.present_ms),
+        m(|r| r.view_ms - r.view_lead_ms - r.view_gpu_ms - r.present_ms),
+        m(|r| r.render_ms),
+        m(|r| r.render.encode_ms),
+        m(|r| r.render.wait_ms),
+        m(|r| r.render.readback_ms),
+    ))
+}
+
+/// The per-round differences, viewer minus render loop, phase by phase
+/// (medians of the paired differences, steadier than differences of
+/// medians).
+pub fn versus_differences(rounds: &[Round]) -> Option<String> {
+    let rounds = rounds.get(VERSUS_WARMUP..).filter(|r| !r.is_empty())?;
+    let m = |f: fn(&Round) -> f64| median(&rounds.iter().map(f).collect::<Vec<_>>());
+    Some(format!(
+        "viewer minus render per round: frame {:+.2} ms = lead {:+.2} + GPU {:+.2} + present over readback {:+.2} (medians)",
+        m(|r| r.view_ms - r.render_ms),
+        m(|r| r.view_lead_ms - r.render.encode_ms),
+        m(|r| r.view_gpu_ms - r.render.wait_ms),
+        m(|r| r.present_ms - r.render.readback_ms),
+    ))
 }
 
 /// An offscreen copy of the window, for screenshots: the surface itself may
@@ -101,13 +154,47 @@ mod tests {
 
     #[test]
     fn versus_ratio_skips_the_warm_up_and_is_render_over_view() {
+        let round = |view_ms, render_ms| Round {
+            view_ms,
+            render_ms,
+            ..Default::default()
+        };
         // Warm-up rounds are far off and must not count.
-        let mut rounds = vec![(1000.0, 1.0); VERSUS_WARMUP];
-        rounds.extend([(100.0, 90.0), (100.0, 100.0), (100.0, 110.0)]);
+        let mut rounds = vec![round(1000.0, 1.0); VERSUS_WARMUP];
+        rounds.extend([round(100.0, 90.0), round(100.0, 100.0), round(100.0, 110.0)]);
         let (median, p10, p90, n) = versus_ratio(&rounds).unwrap();
         assert_eq!(n, 3);
         assert!((median - 1.0).abs() < 1e-12);
         assert!((p10 - 0.9).abs() < 1e-12 && (p90 - 1.1).abs() < 1e-12);
         assert_eq!(versus_ratio(&rounds[..VERSUS_WARMUP]), None);
+    }
+
+    #[test]
+    fn versus_phases_are_medians_after_the_warm_up() {
+        let round = |k: f64| Round {
+            view_ms: 10.0 * k,
+            view_lead_ms: k,
+            view_gpu_ms: 7.0 * k,
+            present_ms: k,
+            render_ms: 9.0 * k,
+            render: texmap::render::RenderPhases {
+                encode_ms: 0.5 * k,
+                wait_ms: 8.0 * k,
+                readback_ms: 0.5 * k,
+            },
+        };
+        let mut rounds = vec![round(100.0); VERSUS_WARMUP];
+        assert_eq!(versus_phases(&rounds), None);
+        rounds.extend([round(1.0), round(2.0), round(3.0)]);
+        let line = versus_phases(&rounds).unwrap();
+        assert_eq!(
+            line,
+            "view 20.0 ms = lead 2.00 + GPU 14.0 + present 2.00 + other 2.00; \
+             render 18.0 ms = encode 1.00 + GPU 16.0 + readback 1.00 (medians)"
+        );
+        assert_eq!(
+            versus_differences(&rounds).unwrap(),
+            "viewer minus render per round: frame +2.00 ms = lead +1.00 + GPU -2.00 + present over readback +1.00 (medians)"
+        );
     }
 }

@@ -19,6 +19,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3};
 use std::collections::HashMap;
 use std::sync::Arc;
+use std::time::Instant;
 use wgpu::util::DeviceExt;
 
 /// Colour target format: 8-bit sRGB, so shading happens in linear space.
@@ -326,6 +327,19 @@ pub struct RenderOutput {
     pub shadow_ms: Option<f64>,
     /// Split placement and texel count when shadows were drawn.
     pub shadow: Option<crate::shadow::pass::ShadowFrameInfo>,
+    /// Where [`Renderer::render`]'s wall-clock time went.
+    pub phases: RenderPhases,
+}
+
+/// Wall-clock phases of one [`Renderer::render`] call, in milliseconds.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RenderPhases {
+    /// Preparing, recording and submitting the frame.
+    pub encode_ms: f64,
+    /// Waiting for the GPU to finish it.
+    pub wait_ms: f64,
+    /// Copying the image (and the evaluation targets) back to memory.
+    pub readback_ms: f64,
 }
 
 /// Per-pixel evaluation data, row-major, top row first.
@@ -868,6 +882,7 @@ impl Renderer {
         scene: &GpuScene,
         settings: &RenderSettings,
     ) -> Result<RenderOutput> {
+        let start = Instant::now();
         self.prepare(ctx, scene, settings, COLOR_FORMAT)?;
         let color = self.readback_target(ctx, settings.width, settings.height);
         let view = color.create_view(&Default::default());
@@ -878,9 +893,17 @@ impl Renderer {
             });
         let frame = self.encode(ctx, &mut enc, scene, settings, &view, COLOR_FORMAT)?;
         ctx.queue.submit([enc.finish()]);
+        let submitted = Instant::now();
         ctx.check()?;
+        let idle = Instant::now();
         let targets = &self.targets.as_ref().expect("prepared").1;
         let mut out = targets.read(ctx, &color)?;
+        let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
+        out.phases = RenderPhases {
+            encode_ms: ms(start, submitted),
+            wait_ms: ms(submitted, idle),
+            readback_ms: ms(idle, Instant::now()),
+        };
         (out.gpu_ms, out.shadow_ms) = self.frame_times(ctx, &frame)?;
         out.shadow = frame.shadow;
         Ok(out)
@@ -1182,6 +1205,7 @@ impl Targets {
             gpu_ms: None,
             shadow_ms: None,
             shadow: None,
+            phases: RenderPhases::default(),
         })
     }
 }
