@@ -316,7 +316,10 @@ fn versus_render_reports_the_ratio_and_the_phases() {
     };
     // The number after `key` in `line`.
     let number = |line: &str, key: &str| -> f64 {
-        let rest = line.split(key).nth(1).unwrap_or_else(|| panic!("{key:?} in {line}"));
+        let rest = line
+            .split(key)
+            .nth(1)
+            .unwrap_or_else(|| panic!("{key:?} in {line}"));
         let n: String = rest
             .trim_start()
             .chars()
@@ -343,4 +346,73 @@ fn versus_render_reports_the_ratio_and_the_phases() {
     assert!((sum - render_ms).abs() < 0.25 * render_ms, "{phases}");
     find("viewer minus render per round");
     assert!(shot.exists());
+}
+
+/// Resized, the window draws at its new size; minimised as an X11 window
+/// manager does it (unmapped and marked `_NET_WM_STATE_HIDDEN`, with no
+/// event for either), it stops drawing and uses no CPU; restored, it draws
+/// again and finishes its frames.
+#[test]
+fn view_follows_resize_and_rests_while_minimised() {
+    let what = "view_follows_resize_and_rests_while_minimised";
+    if !have_window(what) {
+        return;
+    }
+    let tools = ["xdotool", "xprop"].map(|t| Command::new(t).arg("-version").output().is_ok());
+    if tools.contains(&false) {
+        texmap::gpu::require::no_adapter(what, "xdotool or xprop (x11-utils) is not installed");
+        return;
+    }
+    let d = TempDir::new("resize");
+    let shot = d.path("shot.png");
+    let script = format!(
+        r#"
+"$0" view --scene wall --surface normal --shadow pcf --size 320x240 --panel none \
+    --frames 600 --screenshot "{shot}" &
+pid=$!
+ticks() {{ awk '{{print $14 + $15}}' /proc/$pid/stat; }}
+wid=$(xdotool search --sync --onlyvisible --name "texmap view" | head -1)
+xdotool windowsize "$wid" 400 300
+sleep 0.5
+a=$(ticks); sleep 1; b=$(ticks)
+xprop -id "$wid" -f _NET_WM_STATE 32a -set _NET_WM_STATE _NET_WM_STATE_HIDDEN
+xdotool windowunmap "$wid"
+sleep 0.5
+c=$(ticks); sleep 1.5; e=$(ticks)
+xprop -id "$wid" -remove _NET_WM_STATE
+xdotool windowmap "$wid"
+echo "ticks shown $((b - a)) hidden $((e - c))"
+wait $pid
+"#,
+        shot = shot.display()
+    );
+    let mut cmd = Command::new("xvfb-run");
+    cmd.args([
+        "-a",
+        "-s",
+        "-screen 0 1024x768x24",
+        "sh",
+        "-c",
+        &script,
+        BIN,
+    ]);
+    let out = run(cmd);
+    let (stdout, stderr) = (text(&out.stdout), text(&out.stderr));
+    assert!(out.status.success(), "{:?}\n{stdout}\n{stderr}", out.status);
+    let line = stdout
+        .lines()
+        .find(|l| l.starts_with("ticks"))
+        .unwrap_or_else(|| panic!("no ticks line:\n{stdout}\n{stderr}"));
+    println!("{line}");
+    let n: Vec<u64> = line
+        .split_whitespace()
+        .filter_map(|w| w.parse().ok())
+        .collect();
+    let [shown, hidden] = n[..] else {
+        panic!("{line}")
+    };
+    // Clock ticks (1/100 s): drawing uses most of a core, resting none.
+    assert!(shown >= 20, "shown for 1 s it drew on {shown} ticks");
+    assert!(hidden <= 10, "minimised for 1.5 s it used {hidden} ticks");
+    assert_eq!(load(&shot).dimensions(), (400, 300), "{stderr}");
 }

@@ -31,6 +31,12 @@ const SCENE_FORMAT: wgpu::TextureFormat = texmap::render::COLOR_FORMAT;
 const TIMED_FIRST: u32 = 3;
 const TIMED_EVERY: u32 = 8;
 
+/// How often the window system is asked whether the window is minimised
+/// (on X11 no event says so: a window manager unmaps the window and marks
+/// it hidden), and how often a minimised window looks again.
+const MINIMISED_CHECK: std::time::Duration = std::time::Duration::from_millis(100);
+const MINIMISED_POLL: std::time::Duration = std::time::Duration::from_millis(250);
+
 /// The timings overlay's width, in points (its lines wrap).
 const OVERLAY_WIDTH: f32 = 380.0;
 /// Frame times kept for the overlay's medians.
@@ -181,8 +187,10 @@ struct View {
     cursor: Option<(f32, f32)>,
     buttons: [bool; 3],
     dragging_divider: bool,
-    /// Not minimised or occluded: frames are worth drawing.
+    /// Not minimised or occluded, as far as window events tell.
     visible: bool,
+    /// The window system's answer to "minimised?", and when it was asked.
+    minimised: (bool, Option<Instant>),
     live: super::live_error::LiveError,
     live_uv: super::live_uv::LiveUv,
     /// Draws the live error's evaluation frames (its own attachments).
@@ -249,12 +257,17 @@ impl ApplicationHandler for App {
         }
     }
 
-    fn about_to_wait(&mut self, _event_loop: &ActiveEventLoop) {
-        // Draw continuously while visible (the overlay's frame time is the
-        // point); minimised or occluded, wait for events without spinning.
-        if let Some(v) = &self.view {
-            if v.visible {
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        // Draw continuously while shown (the overlay's frame time is the
+        // point); minimised or occluded, wait for events without spinning,
+        // and look again now and then for a restore no event announces.
+        if let Some(v) = &mut self.view {
+            if v.shown() {
                 v.gpu.window.request_redraw();
+                event_loop.set_control_flow(ControlFlow::Wait);
+            } else {
+                event_loop
+                    .set_control_flow(ControlFlow::WaitUntil(Instant::now() + MINIMISED_POLL));
             }
         }
     }
@@ -473,6 +486,7 @@ impl View {
             buttons: [false; 3],
             dragging_divider: false,
             visible: true,
+            minimised: (false, None),
         })
     }
 
@@ -529,7 +543,7 @@ impl View {
                 self.state.rig.zoom(notches);
             }
             WindowEvent::RedrawRequested => {
-                if !self.visible {
+                if !self.shown() {
                     return Ok(true);
                 }
                 return self.frame(event_loop);
@@ -537,6 +551,22 @@ impl View {
             _ => {}
         }
         Ok(true)
+    }
+
+    /// Whether frames are worth drawing: visible by the window events, and
+    /// not minimised (asked of the window system at most every
+    /// MINIMISED_CHECK: on X11 a property read, a round trip).
+    fn shown(&mut self) -> bool {
+        if !self.visible {
+            return false;
+        }
+        let (minimised, asked) = self.minimised;
+        if asked.is_some_and(|t| t.elapsed() < MINIMISED_CHECK) {
+            return !minimised;
+        }
+        let minimised = self.gpu.window.is_minimized() == Some(true);
+        self.minimised = (minimised, Some(Instant::now()));
+        !minimised
     }
 
     fn near_divider(&self) -> bool {
