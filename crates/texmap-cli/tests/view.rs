@@ -416,3 +416,57 @@ wait $pid
     assert!(hidden <= 10, "minimised for 1.5 s it used {hidden} ticks");
     assert_eq!(load(&shot).dimensions(), (400, 300), "{stderr}");
 }
+
+/// A lost device (here destroyed before frame 3 through the viewer's test
+/// hook) is replaced: a new device and surface, the scene uploaded again,
+/// the same view drawn (FLIP ≤ 0.05 against `render`), the run finished.
+#[test]
+fn view_opens_a_new_device_when_the_old_one_is_lost() {
+    if !have_window("view_opens_a_new_device_when_the_old_one_is_lost") {
+        return;
+    }
+    let d = TempDir::new("lost");
+    let (shot, reference) = (d.path("view.png"), d.path("render.png"));
+    let common = [
+        "--scene",
+        "shapes",
+        "--size",
+        "320x240",
+        "--surface",
+        "pom",
+        "--shadow",
+        "pcf",
+    ];
+    let mut args = vec!["view"];
+    args.extend(common);
+    args.extend([
+        "--panel",
+        "none",
+        "--no-overlay",
+        "--frames",
+        "6",
+        "--screenshot",
+    ]);
+    let shot_arg = shot.to_string_lossy();
+    args.push(&shot_arg);
+    let mut cmd = Command::new("xvfb-run");
+    cmd.args(["-a", "-s", "-screen 0 1024x768x24", BIN])
+        .args(&args)
+        .env("TEXMAP_VIEW_LOSE_DEVICE_AT", "3");
+    let out = run(cmd);
+    let err = text(&out.stderr);
+    assert!(out.status.success(), "{:?}\n{err}", out.status);
+    assert!(err.contains("device was lost; opened a new one"), "{err}");
+    assert!(err.contains("view: 6 frames"), "{err}");
+
+    let mut args = vec!["render"];
+    args.extend(common);
+    let ref_arg = reference.to_string_lossy();
+    args.extend(["--msaa", "1", "--out", &ref_arg]);
+    texmap(&args);
+    let f = flip(&load(&shot), &load(&reference));
+    assert!(
+        f <= 0.05,
+        "the view after the new device against render: FLIP {f:.4}"
+    );
+}

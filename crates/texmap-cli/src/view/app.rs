@@ -198,6 +198,10 @@ struct View {
     /// Changes with every scene uploaded (the live error's BVH follows it).
     scene_id: usize,
     shaders: Option<ShaderWatch>,
+    backend: texmap::gpu::BackendChoice,
+    /// `TEXMAP_VIEW_LOSE_DEVICE_AT=N`: destroys the device before frame N,
+    /// once, so that tests can see the viewer open a new one.
+    lose_device_at: Option<u32>,
 }
 
 /// `TEXMAP_SHADER_DIR`: the WGSL sources polled for changes.
@@ -248,6 +252,19 @@ impl ApplicationHandler for App {
             return;
         };
         match view.on_event(event_loop, event) {
+            Ok(true) if view.gpu.ctx.is_lost() => {
+                let view = self.view.take().expect("checked above");
+                match view.reopen(event_loop) {
+                    Ok(v) => {
+                        v.gpu.window.request_redraw();
+                        self.view = Some(v);
+                    }
+                    Err(e) => {
+                        self.result = Err(e.context("reopening the GPU device after it was lost"));
+                        event_loop.exit();
+                    }
+                }
+            }
             Ok(true) => {}
             Ok(false) => event_loop.exit(),
             Err(e) => {
@@ -283,10 +300,21 @@ impl Gpu {
                 .create_window(attrs)
                 .map_err(|e| NoDisplay(first_line(&e.to_string())))?,
         );
+        Self::open(event_loop, window, start.backend, &start.scene)
+    }
+
+    /// The instance, device, surface and renderers for `window`, with
+    /// `scene` uploaded.
+    fn open(
+        event_loop: &ActiveEventLoop,
+        window: Arc<Window>,
+        backend: texmap::gpu::BackendChoice,
+        scene: &Scene,
+    ) -> Result<Gpu> {
         let mut desc = wgpu::InstanceDescriptor::new_with_display_handle(Box::new(
             event_loop.owned_display_handle(),
         ));
-        desc.backends = match start.backend {
+        desc.backends = match backend {
             texmap::gpu::BackendChoice::Vulkan => wgpu::Backends::VULKAN,
             texmap::gpu::BackendChoice::Gl => wgpu::Backends::GL,
             texmap::gpu::BackendChoice::Auto => {
@@ -333,7 +361,7 @@ impl Gpu {
         let panel_cache = copies.then(|| PanelCache::new(&ctx.device, format));
         let composer = Composer::new(&ctx, format);
         let renderers = [Renderer::new(&ctx), Renderer::new(&ctx)];
-        let scene = GpuScene::upload(&ctx, &renderers[0], &start.scene)?;
+        let scene = GpuScene::upload(&ctx, &renderers[0], scene)?;
         Ok(Gpu {
             window,
             instance,
@@ -467,7 +495,12 @@ impl View {
             }
         });
         let eval_renderer = Renderer::new(&gpu.ctx);
+        let lose_device_at = std::env::var("TEXMAP_VIEW_LOSE_DEVICE_AT")
+            .ok()
+            .and_then(|v| v.parse().ok());
         Ok(View {
+            backend: start.backend,
+            lose_device_at,
             live: Default::default(),
             live_uv: Default::default(),
             eval_renderer,
@@ -772,7 +805,70 @@ impl View {
         Ok(passes)
     }
 
+    /// Opens a new device and surface after the old device was lost,
+    /// keeping what the user set (scene, techniques, camera, lights, panel)
+    /// and a script's frame count; a bake under way carries on.
+    fn reopen(self, event_loop: &ActiveEventLoop) -> Result<View> {
+        let View {
+            gpu,
+            mut state,
+            job,
+            script,
+            frames,
+            keys,
+            modifiers,
+            cursor,
+            visible,
+            scene_id,
+            shaders,
+            backend,
+            lose_device_at,
+            ..
+        } = self;
+        let window = gpu.window.clone();
+        // The old surface goes first: a window has one swapchain at a time.
+        drop(gpu);
+        let mut gpu = Gpu::open(event_loop, window, backend, &state.scene)?;
+        if let Some(w) = &shaders {
+            for r in &mut gpu.renderers {
+                r.set_shader_dir(Some(w.dir.clone()));
+            }
+        }
+        let note = "the GPU device was lost; opened a new one";
+        eprintln!("view: {note}");
+        state.note = Some(note.into());
+        Ok(View {
+            live: Default::default(),
+            live_uv: Default::default(),
+            eval_renderer: Renderer::new(&gpu.ctx),
+            scene_id: scene_id + 1,
+            shaders,
+            state,
+            gpu,
+            stats: Stats::default(),
+            job,
+            script,
+            frames,
+            last_frame: Instant::now(),
+            keys,
+            modifiers,
+            cursor,
+            buttons: [false; 3],
+            dragging_divider: false,
+            visible,
+            minimised: (false, None),
+            backend,
+            lose_device_at,
+        })
+    }
+
     fn frame(&mut self, event_loop: &ActiveEventLoop) -> Result<bool> {
+        if self.lose_device_at == Some(self.frames) {
+            self.lose_device_at = None;
+            self.gpu.ctx.device.destroy();
+            let _ = self.gpu.ctx.device.poll(wgpu::PollType::Poll);
+            return Ok(true);
+        }
         let now = Instant::now();
         let dt = (now - self.last_frame).as_secs_f32().min(0.25);
         self.last_frame = now;
@@ -1204,6 +1300,10 @@ impl View {
                 lines.push(format!(
                     "{label}: no GPU timestamps on this adapter (frame time only)"
                 ));
+                continue;
+            }
+            if s.passes[i].is_empty() {
+                lines.push(format!("{label}: GPU time on the next timed frame"));
                 continue;
             }
             let passes: Vec<String> = s.passes[i]

@@ -13,6 +13,7 @@ pub mod timestamps;
 pub mod vertex;
 
 use crate::{Error, Result};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 
 /// Which graphics API to run on.
@@ -78,6 +79,8 @@ pub struct GpuContext {
     pub features: GpuFeatures,
     pub summary: AdapterSummary,
     errors: Arc<Mutex<Vec<String>>>,
+    /// Set by the device-lost callback, for any reason.
+    lost: Arc<AtomicBool>,
 }
 
 const INSTALL_HINT: &str =
@@ -186,10 +189,13 @@ impl GpuContext {
         device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
             sink.lock().unwrap().push(one_line(&e.to_string()));
         }));
-        let lost = errors.clone();
+        let sink = errors.clone();
+        let lost = Arc::new(AtomicBool::new(false));
+        let flag = lost.clone();
         device.set_device_lost_callback(move |reason, msg| {
+            flag.store(true, Ordering::Release);
             if reason != wgpu::DeviceLostReason::Destroyed {
-                lost.lock()
+                sink.lock()
                     .unwrap()
                     .push(format!("device lost ({reason:?}): {}", one_line(&msg)));
             }
@@ -201,7 +207,15 @@ impl GpuContext {
             features,
             summary,
             errors,
+            lost,
         }
+    }
+
+    /// Whether the device is lost (a driver reset, a removed GPU, or
+    /// `device.destroy()`): nothing made with it works again, and a frame
+    /// loop opens a new one.
+    pub fn is_lost(&self) -> bool {
+        self.lost.load(Ordering::Acquire)
     }
 
     /// Waits for submitted work and fails on any GPU error recorded since the
