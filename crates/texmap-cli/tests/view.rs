@@ -464,7 +464,9 @@ fn view_opens_a_new_device_when_the_old_one_is_lost() {
     let ref_arg = reference.to_string_lossy();
     args.extend(["--msaa", "1", "--out", &ref_arg]);
     texmap(&args);
-    let f = flip(&load(&shot), &load(&reference));
+    // Below the notice that says so (top right).
+    let below = |p: &Path| crop(&load(p), 0, 40, 320, 200);
+    let f = flip(&below(&shot), &below(&reference));
     assert!(
         f <= 0.05,
         "the view after the new device against render: FLIP {f:.4}"

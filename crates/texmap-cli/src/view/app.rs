@@ -73,6 +73,9 @@ enum Job {
     /// Baking the maps a technique needs; the scene comes back with them.
     Bake {
         what: String,
+        /// The scene id it was started for: a scene replaced meanwhile
+        /// (a dropped file or image) makes its result stale.
+        scene_id: usize,
         progress: Arc<Mutex<f32>>,
         done: mpsc::Receiver<std::result::Result<Scene, String>>,
     },
@@ -540,9 +543,12 @@ impl View {
             WindowEvent::Occluded(occluded) => self.visible = !occluded,
             WindowEvent::DroppedFile(path) => self.on_drop(path),
             WindowEvent::ModifiersChanged(m) => self.modifiers = m.state(),
-            WindowEvent::KeyboardInput { event, .. } if !ui_has_keys => {
+            WindowEvent::KeyboardInput { event, .. } => {
                 let down = event.state == ElementState::Pressed;
-                if let PhysicalKey::Code(code) = event.physical_key {
+                // Presses go to a focused text field instead; releases
+                // always count, so that no fly key stays held.
+                if let (PhysicalKey::Code(code), false) = (event.physical_key, down && ui_has_keys)
+                {
                     self.on_key(code, down);
                 }
             }
@@ -737,6 +743,7 @@ impl View {
             });
             self.job = Some(Job::Bake {
                 what: format!("baking {} maps", t.name()),
+                scene_id: self.scene_id,
                 progress,
                 done: rx,
             });
@@ -745,10 +752,14 @@ impl View {
     }
 
     fn poll_job(&mut self) {
-        let Some(Job::Bake { done, .. }) = &self.job else {
+        let Some(Job::Bake { done, scene_id, .. }) = &self.job else {
             return;
         };
+        let stale = *scene_id != self.scene_id || self.state.scene_dirty;
         match done.try_recv() {
+            // Baked for a scene since replaced: dropped, and baked again
+            // for the new one if it needs it.
+            Ok(Ok(_)) if stale => self.job = None,
             Ok(Ok(scene)) => {
                 self.job = None;
                 self.replace_scene(scene, false);
@@ -841,7 +852,7 @@ impl View {
             live: Default::default(),
             live_uv: Default::default(),
             eval_renderer: Renderer::new(&gpu.ctx),
-            scene_id: scene_id + 1,
+            scene_id,
             shaders,
             state,
             gpu,
@@ -1200,11 +1211,11 @@ impl View {
             camera: self.state.rig.camera(),
             light: *light,
             size,
-            config: self.state.configs[0].label(),
+            scene_id: self.scene_id,
         };
-        self.live
-            .request(&self.state.scene, self.scene_id, key.clone());
-        let Some((traced, reference)) = self.live.take_ready() else {
+        self.live.request(&self.state.scene, key);
+        let config = self.state.configs[0].clone();
+        let Some((traced, reference)) = self.live.unscored(&config) else {
             return;
         };
         let mut s = self.state.settings(0, size, false);
@@ -1217,7 +1228,7 @@ impl View {
             &s,
             &reference,
         ) {
-            Ok(row) => self.live.last = Some((traced, row)),
+            Ok(row) => self.live.last = Some((traced, config, row)),
             Err(e) => self.state.message = Some(format!("live error: {e}")),
         }
     }
@@ -1233,7 +1244,7 @@ impl View {
         let key = super::live_uv::Key {
             camera: self.state.rig.camera(),
             size,
-            config: self.state.configs[0].label(),
+            config: self.state.configs[0].clone(),
             scene_id: self.scene_id,
             height_scale: self.state.height_scale,
         };
@@ -1327,7 +1338,7 @@ impl View {
 
     fn live_error_line(&self) -> String {
         match &self.live.last {
-            Some((k, row)) => format!(
+            Some((k, _, row)) => format!(
                 "shadows vs ray-traced at {}x{}: {:.2}% misclassified (false lit {:.2}%, false shadow {:.2}%){}",
                 k.size.0,
                 k.size.1,
@@ -1392,7 +1403,9 @@ fn draw_ui(
             });
         state.panel_rect = Some(shown.response.rect);
     }
-    if state.overlay {
+    // Progress, errors and notices show with the overlay off too.
+    let news = progress.is_some() || state.message.is_some() || state.note.is_some();
+    if state.overlay || news {
         egui::Area::new(egui::Id::unique("texmap overlay"))
             .anchor(egui::Align2::RIGHT_TOP, egui::vec2(-8.0, 8.0))
             .show(&ctx, |ui| {
@@ -1400,8 +1413,10 @@ fn draw_ui(
                     .shadow(egui::Shadow::NONE)
                     .show(ui, |ui| {
                         ui.set_max_width(OVERLAY_WIDTH);
-                        for l in overlay {
-                            ui.label(egui::RichText::new(l).monospace());
+                        if state.overlay {
+                            for l in overlay {
+                                ui.label(egui::RichText::new(l).monospace());
+                            }
                         }
                         if let Some((what, p)) = progress {
                             ui.add(egui::ProgressBar::new(*p).text(what.as_str()));

@@ -22,8 +22,8 @@ const INTERVAL: Duration = Duration::from_millis(250);
 pub struct Key {
     pub camera: Camera,
     pub size: (u32, u32),
-    /// The left configuration's label (surface technique and parameters).
-    pub config: String,
+    /// The left configuration, all its parameters.
+    pub config: super::panels::Config,
     pub scene_id: usize,
     pub height_scale: Option<f32>,
 }

@@ -36,7 +36,7 @@ pub const VACUOUS_PCT: f64 = 1.0;
 pub const SAME_SURFACE_COS: f32 = 0.8;
 
 /// One technique's row.
-#[derive(Clone, Debug, serde::Serialize)]
+#[derive(Clone, Debug, Default, serde::Serialize)]
 pub struct ShadowRow {
     pub scene: String,
     pub technique: String,
