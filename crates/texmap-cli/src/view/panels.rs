@@ -37,6 +37,16 @@ pub enum Control {
     Check,
     /// One of these values.
     Choice(Vec<String>),
+    /// One of these values, where `word` also takes a number in
+    /// [`lo`, `hi`] as `word:NUMBER` (its name `arg`): a choice and, while
+    /// `word` is chosen, a slider.
+    ChoiceAndNumber {
+        options: Vec<String>,
+        word: String,
+        arg: String,
+        lo: f32,
+        hi: f32,
+    },
     /// A whole number in [min, max].
     Whole(u32, u32),
     /// A power of two from `min` to the device's limit.
@@ -49,7 +59,9 @@ impl Control {
     /// `u32` with "1, 3, 5, 7" is a choice, with "1 to 8" a slider, with
     /// "16 to the device's texture limit" powers of two; `f32` with
     /// "[0, 0.5]" or "[0, 1)" a slider (an open end stops short of it);
-    /// `name` with "auto, f32, f16" a choice of its plain words.
+    /// `name` with "auto, f32, f16" a choice of its plain words, and with
+    /// "uniform, practical, practical:LAMBDA (LAMBDA in [0, 1])" also a
+    /// slider for practical's number.
     pub fn of(p: &ShadowParam) -> Control {
         let words: Vec<&str> = p.range.split(',').map(str::trim).collect();
         match p.kind {
@@ -75,18 +87,43 @@ impl Control {
                 }
                 Control::Number(lo, hi)
             }
-            _ => Control::Choice(
-                words
+            _ => {
+                let options = words
                     .iter()
                     .filter(|w| {
                         w.chars()
                             .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit())
                     })
                     .map(|w| w.to_string())
-                    .collect(),
-            ),
+                    .collect();
+                match numbered_word(p.range) {
+                    Some((word, arg, lo, hi)) => Control::ChoiceAndNumber {
+                        options,
+                        word,
+                        arg,
+                        lo,
+                        hi,
+                    },
+                    None => Control::Choice(options),
+                }
+            }
         }
     }
+}
+
+/// `word`, `arg`, `lo`, `hi` from a range holding "word:ARG (ARG in [lo, hi])".
+fn numbered_word(range: &str) -> Option<(String, String, f32, f32)> {
+    let (head, interval) = range.split_once(" in [")?;
+    let (lo, hi) = interval.split_once(']')?.0.split_once(',')?;
+    let entry = head.rsplit(',').next()?.trim();
+    let (word, arg) = entry.split_once(':')?;
+    let arg = arg.split_whitespace().next()?;
+    Some((
+        word.to_string(),
+        arg.to_lowercase(),
+        lo.trim().parse().ok()?,
+        hi.trim().parse().ok()?,
+    ))
 }
 
 /// The surface panel: technique, preset and the technique's parameters.
@@ -285,6 +322,36 @@ fn shadow_param(
                 .response
                 .on_hover_text(p.doc);
         }
+        Control::ChoiceAndNumber {
+            options,
+            word,
+            arg,
+            lo,
+            hi,
+        } => {
+            egui::ComboBox::from_id_salt(format!("{id} {}", p.flag))
+                .selected_text(format!("{}: {value}", p.flag))
+                .show_ui(ui, |ui| {
+                    for o in options {
+                        let chosen = text.split(':').next() == Some(o.as_str());
+                        if ui.selectable_label(chosen, o.as_str()).clicked() {
+                            text = o;
+                        }
+                    }
+                })
+                .response
+                .on_hover_text(p.doc);
+            if text.split(':').next() == Some(word.as_str()) {
+                let number = |s: &str| s.split_once(':').and_then(|(_, n)| n.parse().ok());
+                let mut v: f32 = number(&text).or(number(p.default)).unwrap_or(lo);
+                let before = v;
+                ui.add(egui::Slider::new(&mut v, lo..=hi).text(arg.as_str()))
+                    .on_hover_text(p.doc);
+                if v != before {
+                    text = format!("{word}:{v}");
+                }
+            }
+        }
         Control::Whole(lo, hi) => {
             let mut v: u32 = value.parse().unwrap_or(lo);
             ui.add(egui::Slider::new(&mut v, lo..=hi).text(p.flag))
@@ -296,7 +363,10 @@ fn shadow_param(
             egui::ComboBox::from_id_salt(format!("{id} {}", p.flag))
                 .selected_text(format!("{}: {v}", p.flag))
                 .show_ui(ui, |ui| {
-                    let mut size = lo.next_power_of_two().max(256);
+                    // Up to 8192 here (a bigger map takes seconds to
+                    // allocate on a CPU driver); `--shadow-res` goes on to
+                    // the device's limit.
+                    let mut size = lo.next_power_of_two();
                     while size <= max_dim.min(8192) {
                         ui.selectable_value(&mut v, size, size.to_string());
                         size *= 2;
@@ -339,6 +409,14 @@ mod tests {
                         let v: u32 = p.default.parse().unwrap();
                         assert!(lo <= v && v <= hi, "--{}", p.flag);
                     }
+                    Control::ChoiceAndNumber {
+                        options, lo, hi, ..
+                    } => {
+                        let (plain, number) = p.default.split_once(':').unwrap();
+                        assert!(options.iter().any(|v| v == plain), "--{}", p.flag);
+                        let v: f32 = number.parse().unwrap();
+                        assert!(lo <= v && v <= hi, "--{}", p.flag);
+                    }
                     Control::PowerOfTwo(lo) => assert!(p.default.parse::<u32>().unwrap() >= lo),
                     Control::Number(lo, hi) => {
                         let v: f32 = p.default.parse().unwrap();
@@ -371,7 +449,13 @@ mod tests {
         );
         assert_eq!(
             Control::of(&sd::SPLIT_SCHEME),
-            Control::Choice(vec!["uniform".into(), "log".into(), "practical".into()])
+            Control::ChoiceAndNumber {
+                options: vec!["uniform".into(), "log".into(), "practical".into()],
+                word: "practical".into(),
+                arg: "lambda".into(),
+                lo: 0.0,
+                hi: 1.0,
+            }
         );
     }
 }
