@@ -146,6 +146,9 @@ pub struct State {
     pub divider: f32,
     pub rig: CameraRig,
     pub lights: Vec<Light>,
+    /// The light the controls and Ctrl-drag move (the first casts the
+    /// shadows).
+    pub light: usize,
     pub shadowed: bool,
     pub height_scale: Option<f32>,
     pub msaa: u32,
@@ -444,6 +447,7 @@ impl State {
             divider: 0.5,
             rig: CameraRig::new(start.camera),
             lights: start.lights.clone(),
+            light: 0,
             shadowed: start.shadowed,
             height_scale: start.height_scale,
             msaa: start.msaa,
@@ -621,7 +625,7 @@ impl View {
             self.state.divider = (x / self.gpu.size().0.max(1) as f32).clamp(0.0, 1.0);
         } else if self.buttons[0] && self.modifiers.control_key() {
             let camera = self.state.rig.camera();
-            if let Some(l) = self.state.lights.first_mut() {
+            if let Some(l) = self.state.lights.get_mut(self.state.light) {
                 super::light::drag(l, dx, dy, &camera, h);
             }
         } else if self.buttons[1]
@@ -1507,9 +1511,40 @@ fn side_panel(ui: &mut egui::Ui, state: &mut State, max_dim: u32) {
 }
 
 fn light_controls(ui: &mut egui::Ui, state: &mut State) {
-    let Some(light) = state.lights.first_mut() else {
+    let kind = |l: &Light| match l {
+        Light::Directional { .. } => "sun",
+        Light::Point { .. } => "point",
+        Light::Spot { .. } => "spot",
+    };
+    state.light = state.light.min(state.lights.len().saturating_sub(1));
+    if state.lights.len() > 1 {
+        let name = |i: usize, l: &Light| {
+            let shadows = if i == 0 { ", casts the shadows" } else { "" };
+            format!("light {}: {}{shadows}", i + 1, kind(l))
+        };
+        egui::ComboBox::from_id_salt("light")
+            .selected_text(name(state.light, &state.lights[state.light]))
+            .show_ui(ui, |ui| {
+                for (i, l) in state.lights.iter().enumerate() {
+                    ui.selectable_value(&mut state.light, i, name(i, l));
+                }
+            });
+    }
+    let Some(light) = state.lights.get_mut(state.light) else {
         return;
     };
+    if let Light::Spot { direction, .. } = light {
+        let (mut t, mut h) = super::light::spot_angles(*direction);
+        let hi = super::light::ELEVATION_RANGE.1;
+        let changed = ui
+            .add(egui::Slider::new(&mut t, -hi..=hi).text("spot tilt down °"))
+            .changed()
+            | ui.add(egui::Slider::new(&mut h, 0.0..=360.0).text("spot heading °"))
+                .changed();
+        if changed {
+            *direction = super::light::spot_direction(t, h);
+        }
+    }
     match light {
         Light::Directional { direction, .. } => {
             let (mut e, mut a) = super::light::sun_angles(*direction);

@@ -1,7 +1,7 @@
-//! Moving the first light: a sun by elevation and azimuth (sliders, or a
-//! drag with Ctrl held: right turns it round, up raises it), a point or spot
-//! light by position (sliders, or the same drag, which moves it in the
-//! image plane). Angles are in degrees as `Light::sun_from_angles` takes
+//! Moving a light: a sun by elevation and azimuth (sliders, or a drag with
+//! Ctrl held: right turns it round, up raises it), a point or spot light by
+//! position (sliders, or the same drag, which moves it in the image plane),
+//! a spot's aim by tilt and heading. Angles are in degrees as `Light::sun_from_angles` takes
 //! them: azimuth from −Z toward +X, elevation above the horizon.
 
 use glam::Vec3;
@@ -27,6 +27,21 @@ pub fn sun_direction(elevation: f32, azimuth: f32) -> Vec3 {
         Light::Directional { direction, .. } => direction,
         _ => unreachable!("sun_from_angles makes a directional light"),
     }
+}
+
+/// (tilt below the horizon, heading) in degrees of a spot shining along
+/// `direction`; the heading turns from −Z toward +X, as a sun's azimuth.
+pub fn spot_angles(direction: Vec3) -> (f32, f32) {
+    let d = direction.normalize_or(Vec3::NEG_Y);
+    let tilt = (-d.y).clamp(-1.0, 1.0).asin().to_degrees();
+    let heading = d.x.atan2(-d.z).to_degrees().rem_euclid(360.0);
+    (tilt, heading)
+}
+
+/// The direction a spot at (tilt, heading) degrees shines along.
+pub fn spot_direction(tilt: f32, heading: f32) -> Vec3 {
+    let (t, h) = (tilt.to_radians(), heading.to_radians());
+    Vec3::new(t.cos() * h.sin(), -t.sin(), -t.cos() * h.cos())
 }
 
 /// Sets a sun's angles; other lights are unchanged.
@@ -62,6 +77,23 @@ pub fn drag(light: &mut Light, dx: f32, dy: f32, camera: &Camera, height: f32) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn spot_angles_invert_spot_direction() {
+        for (t, h) in [(30.0, 40.0), (-10.0, 216.9), (80.0, 0.0), (45.0, 300.0)] {
+            let d = spot_direction(t, h);
+            assert!((d.length() - 1.0).abs() < 1e-5);
+            let (t2, h2) = spot_angles(d);
+            assert!(
+                (t - t2).abs() < 1e-3 && (h - h2).abs() < 1e-3,
+                "{t},{h} -> {t2},{h2}"
+            );
+        }
+        // Straight ahead along -Z, then tilted down: y falls.
+        assert!(spot_direction(0.0, 0.0).abs_diff_eq(Vec3::NEG_Z, 1e-6));
+        assert!(spot_direction(30.0, 0.0).y < 0.0);
+        assert!(spot_direction(0.0, 90.0).abs_diff_eq(Vec3::X, 1e-6));
+    }
 
     #[test]
     fn angles_invert_sun_from_angles() {
