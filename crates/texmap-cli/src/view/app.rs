@@ -1278,17 +1278,40 @@ impl View {
 
     /// Renders half 0 at the bare-screenshot size, without UI, and saves it.
     fn bare_screenshot(&mut self) {
-        let gpu = &mut self.gpu;
-        let s = self.state.settings(0, self.state.bare_size, false);
         let path = script::default_path("view");
-        let r = gpu.renderers[0]
-            .render(&gpu.ctx, &gpu.scene, &s)
-            .map_err(anyhow::Error::from)
-            .and_then(|out| crate::args::save_png(&path, &out.color));
+        let r = self
+            .bare_image()
+            .and_then(|img| crate::args::save_png(&path, &img));
         match r {
             Ok(()) => self.state.note = Some(format!("wrote {}", path.display())),
             Err(e) => self.state.message = Some(format!("screenshot: {e}")),
         }
+    }
+
+    /// The 3D view alone at the bare-screenshot size: in compare mode both
+    /// halves, joined at the divider; a technique whose bake is still
+    /// running drawn with normal mapping, as on screen.
+    fn bare_image(&mut self) -> Result<texmap::scene::RgbaImage> {
+        let size = self.state.bare_size;
+        let mut half = |i: usize| -> Result<texmap::scene::RgbaImage> {
+            let mut s = self.state.settings(i, size, false);
+            if self.gpu.scene.check_needs(s.technique).is_err() {
+                s.technique = texmap::surface::SurfaceTechnique::NORMAL;
+            }
+            let gpu = &mut self.gpu;
+            Ok(gpu.renderers[i].render(&gpu.ctx, &gpu.scene, &s)?.color)
+        };
+        let mut img = half(0)?;
+        if self.state.compare {
+            let right = half(1)?;
+            let split = (self.state.divider * size.0 as f32).round() as u32;
+            for (x, y, px) in img.enumerate_pixels_mut() {
+                if x >= split {
+                    *px = *right.get_pixel(x, y);
+                }
+            }
+        }
+        Ok(img)
     }
 
     /// The overlay's lines: frame time, UI time, GPU time per pass.
