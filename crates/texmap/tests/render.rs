@@ -382,16 +382,11 @@ fn debug_views_draw_what_they_name() {
     assert!(seen.len() >= 2, "split colours: {seen:?}");
 }
 
-/// Shader hot reload: shaders read from a copy of the source tree draw as
-/// the built-in ones; a compile error is reported and the last good
-/// shaders keep drawing; a good edit takes effect.
-#[test]
-fn shaders_reload_from_a_directory_and_survive_errors() {
-    let Some((ctx, _guard)) = common::gpu() else {
-        return;
-    };
+/// A copy of the crate's WGSL sources (`src/*/*.wgsl`) in a fresh
+/// directory, for shader hot reload.
+fn copy_of_the_shader_sources(name: &str) -> std::path::PathBuf {
     let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    let dir = std::env::temp_dir().join(format!("texmap-reload-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("texmap-reload-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     for entry in std::fs::read_dir(&src).unwrap().flatten() {
         let Ok(files) = std::fs::read_dir(entry.path()) else {
@@ -405,6 +400,89 @@ fn shaders_reload_from_a_directory_and_survive_errors() {
             }
         }
     }
+    dir
+}
+
+/// Shader hot reload reaches the shadow passes: a broken depth or blur
+/// shader is refused, naming its file, and the last good ones keep
+/// drawing; a depth shader that puts every caster at the far plane takes
+/// the shadows away.
+#[test]
+fn shadow_shaders_reload_from_a_directory_and_survive_errors() {
+    let Some((ctx, _guard)) = common::gpu() else {
+        return;
+    };
+    let dir = copy_of_the_shader_sources("shadow");
+    let scene = BuiltinScene::Shapes.build(&small_params());
+    let mut renderer = Renderer::new(ctx);
+    renderer.set_shader_dir(Some(dir.clone()));
+    let gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();
+    let with = |name: &str| {
+        let t = texmap::shadow::ShadowTechnique::parse(name)
+            .unwrap()
+            .unwrap();
+        let mut s =
+            RenderSettings::new(SIZE, SIZE, SurfaceTechnique::NORMAL, scene.camera.unwrap());
+        s.lights = scene.lights.clone();
+        s.ambient = scene.ambient;
+        s.shadow = Some(texmap::shadow::ShadowSettings::new(t));
+        s
+    };
+    let (pcf, vsm) = (with("pcf"), with("vsm"));
+    let mut draw = |s: &RenderSettings| renderer.render(ctx, &gpu, s).unwrap().color;
+    let (first_pcf, first_vsm) = (draw(&pcf), draw(&vsm));
+
+    let depth = dir.join("shadow/depth.wgsl");
+    let good_depth = std::fs::read_to_string(&depth).unwrap();
+    for (file, broken) in [
+        ("shadow/depth.wgsl", "fn vs_depth( {"),
+        ("shadow/blur.wgsl", "fn fs_blur() -> f32 { return }"),
+    ] {
+        let path = dir.join(file);
+        let good = std::fs::read_to_string(&path).unwrap();
+        std::fs::write(&path, broken).unwrap();
+        let err = renderer.reload_shaders(ctx).expect_err("a compile error");
+        assert!(err.to_string().contains(file), "{file}: {err}");
+        std::fs::write(&path, good).unwrap();
+    }
+    let mut draw = |s: &RenderSettings| renderer.render(ctx, &gpu, s).unwrap().color;
+    assert_eq!(draw(&pcf), first_pcf, "the last good shaders keep drawing");
+    assert_eq!(draw(&vsm), first_vsm, "the last good shaders keep drawing");
+
+    let far = good_depth.replace(
+        "return light.world_to_clip * vec4(caster_position(object, v), 1.0);",
+        "let c = light.world_to_clip * vec4(caster_position(object, v), 1.0);\n    return vec4(c.xy, 0.999 * c.w, c.w);",
+    );
+    assert_ne!(far, good_depth, "the edit applies");
+    std::fs::write(&depth, far).unwrap();
+    assert!(renderer.reload_shaders(ctx).unwrap() >= 12);
+    let lit = renderer.render(ctx, &gpu, &pcf).unwrap().color;
+    let mut unshadowed = pcf.clone();
+    unshadowed.shadow = None;
+    let unshadowed = renderer.render(ctx, &gpu, &unshadowed).unwrap().color;
+    let diff = |a: &image::RgbaImage, b: &image::RgbaImage| -> u64 {
+        a.pixels()
+            .zip(b.pixels())
+            .map(|(p, q)| (0..3).map(|c| p[c].abs_diff(q[c]) as u64).sum::<u64>())
+            .sum()
+    };
+    let (before, after) = (diff(&first_pcf, &unshadowed), diff(&lit, &unshadowed));
+    assert!(
+        after * 10 < before,
+        "casters at the far plane cast no shadows: {after} from the unshadowed image, {before} before"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Shader hot reload: shaders read from a copy of the source tree draw as
+/// the built-in ones; a compile error is reported and the last good
+/// shaders keep drawing; a good edit takes effect.
+#[test]
+fn shaders_reload_from_a_directory_and_survive_errors() {
+    let Some((ctx, _guard)) = common::gpu() else {
+        return;
+    };
+    let dir = copy_of_the_shader_sources("forward");
     let scene = BuiltinScene::Wall.build(&small_params());
     let built_in = render(ctx, &scene, SurfaceTechnique::FLAT);
     let mut renderer = Renderer::new(ctx);

@@ -1189,7 +1189,7 @@ impl View {
         match result {
             Ok(n) => {
                 self.state.message = None;
-                self.state.note = Some(format!("reloaded {n} shader variants"));
+                self.state.note = Some(format!("reloaded {n} shaders"));
             }
             Err(e) => {
                 self.state.message = Some(format!(

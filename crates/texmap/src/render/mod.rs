@@ -636,22 +636,25 @@ impl Renderer {
     }
 
     /// Composes and validates again every forward-shader variant built so
-    /// far, from the shader directory; only when all of them pass are they
-    /// replaced (and their pipelines rebuilt at the next frame), so a
-    /// compile error leaves the last good shaders drawing. Returns how many
-    /// variants were reloaded.
+    /// far and every shadow-pass shader (depth, moments, blur), from the
+    /// shader directory; only when all of them pass are they replaced (and
+    /// their pipelines rebuilt at the next frame), so a compile error leaves
+    /// the last good shaders drawing. Returns how many shaders were
+    /// reloaded.
     pub fn reload_shaders(&mut self, ctx: &GpuContext) -> Result<usize> {
         let dir = self.shader_dir.as_deref();
+        let shadow = crate::shadow::pass::ShadowShaders::compose(dir)?;
         let mut fresh = Vec::new();
         for &variant in self.modules.keys() {
             let composed = crate::surface::compose_variant_from(variant, dir)?;
             composed.validate().map_err(Error::Gpu)?;
             fresh.push((variant, composed));
         }
-        let n = fresh.len();
+        let n = fresh.len() + shadow.count();
         for (variant, composed) in fresh {
             self.modules.insert(variant, composed.create(&ctx.device));
         }
+        self.shadow.use_shaders(ctx, shadow);
         ctx.check()?;
         self.pipelines.clear();
         Ok(n)

@@ -20,6 +20,7 @@ const MODULES: &[(&str, &str)] = &[
 ];
 
 /// A composed shader: naga's module, ready for the device or validation.
+#[derive(Clone)]
 pub struct Composed {
     pub module: naga::Module,
     pub label: String,

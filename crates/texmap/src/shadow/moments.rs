@@ -107,12 +107,29 @@ pub fn linear_taps(radius: u32) -> Vec<(f32, f32)> {
 
 /// The moment pass shader.
 pub fn moment_pass_shader() -> Result<Composed> {
-    shader::compose("shadow/moments.wgsl", include_str!("moments.wgsl"), &[])
+    moment_pass_shader_from(None)
+}
+
+/// [`moment_pass_shader`] with its sources read from `dir` when given
+/// (shader hot reload; see [`shader::source`]).
+pub fn moment_pass_shader_from(dir: Option<&std::path::Path>) -> Result<Composed> {
+    let file = "shadow/moments.wgsl";
+    let src = shader::source(dir, file, include_str!("moments.wgsl"))?;
+    shader::compose_from(file, &src, &[], dir)
 }
 
 /// The prefilter shader for a radius, its taps as constants; `split`: the
 /// moments are stored as two halves each (see `split.wgsl`).
 pub fn blur_shader(radius: u32, split: bool) -> Result<Composed> {
+    blur_shader_from(radius, split, None)
+}
+
+/// [`blur_shader`] with its sources read from `dir` when given.
+pub fn blur_shader_from(
+    radius: u32,
+    split: bool,
+    dir: Option<&std::path::Path>,
+) -> Result<Composed> {
     let taps = linear_taps(radius);
     let mut offsets = [0f32; 3];
     let mut weights = [0f32; 3];
@@ -127,8 +144,9 @@ pub fn blur_shader(radius: u32, split: bool) -> Result<Composed> {
         list(offsets),
         list(weights)
     );
-    let source = include_str!("blur.wgsl").to_string() + &constants;
-    shader::compose("shadow/blur.wgsl", &source, &[])
+    let file = "shadow/blur.wgsl";
+    let source = shader::source(dir, file, include_str!("blur.wgsl"))? + &constants;
+    shader::compose_from(file, &source, &[], dir)
 }
 
 /// Moment maps of one size, format and layer count, with the bind groups
@@ -160,6 +178,8 @@ pub(crate) struct MomentPipelines {
     filter_bind_layout: wgpu::BindGroupLayout,
     downsample: wgpu::RenderPipeline,
     sampler: wgpu::Sampler,
+    /// Shaders from a reload, else the built-in ones.
+    shaders: Option<std::sync::Arc<super::pass::ShadowShaders>>,
 }
 
 impl MomentPipelines {
@@ -169,6 +189,7 @@ impl MomentPipelines {
         split: bool,
         view_layout: &wgpu::BindGroupLayout,
         object_layout: &wgpu::BindGroupLayout,
+        shaders: Option<std::sync::Arc<super::pass::ShadowShaders>>,
     ) -> Self {
         let dev = &ctx.device;
         let params_layout = dev.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -181,8 +202,13 @@ impl MomentPipelines {
             std::mem::size_of::<MomentParams>() as u64,
             &params_layout,
         );
+        let raster_module = match &shaders {
+            Some(s) => s.moments.clone(),
+            None => shader::builtin(moment_pass_shader()),
+        };
         let raster = raster_pipeline(
             ctx,
+            raster_module.create(dev),
             format,
             &[Some(view_layout), Some(object_layout), Some(&params_layout)],
         );
@@ -208,7 +234,11 @@ impl MomentPipelines {
             min_filter: wgpu::FilterMode::Linear,
             ..Default::default()
         });
-        let downsample = filter_pipeline(ctx, &filter_layout, format, 0, split, "fs_downsample");
+        let module = |radius| match &shaders {
+            Some(s) => s.blur(radius, split).create(dev),
+            None => shader::builtin(blur_shader(radius, split)).create(dev),
+        };
+        let downsample = filter_pipeline(ctx, &filter_layout, module(0), format, "fs_downsample");
         MomentPipelines {
             format,
             split,
@@ -220,14 +250,20 @@ impl MomentPipelines {
             filter_bind_layout,
             downsample,
             sampler,
+            shaders,
         }
     }
 
     fn blur_pipeline(&mut self, ctx: &GpuContext, radius: u32) -> &wgpu::RenderPipeline {
         let (format, split, layout) = (self.format, self.split, &self.filter_layout);
-        self.blur
-            .entry(radius)
-            .or_insert_with(|| filter_pipeline(ctx, layout, format, radius, split, "fs_blur"))
+        let shaders = &self.shaders;
+        self.blur.entry(radius).or_insert_with(|| {
+            let module = match shaders {
+                Some(s) => s.blur(radius, split).create(&ctx.device),
+                None => shader::builtin(blur_shader(radius, split)).create(&ctx.device),
+            };
+            filter_pipeline(ctx, layout, module, format, "fs_blur")
+        })
     }
 
     /// Moment maps for `size`² × `layers`, with their pass bind groups.
@@ -413,11 +449,11 @@ impl MomentPipelines {
 /// The moment pass: casters rasterised into `format` with their depth.
 fn raster_pipeline(
     ctx: &GpuContext,
+    raster_module: wgpu::ShaderModule,
     format: wgpu::TextureFormat,
     layouts: &[Option<&wgpu::BindGroupLayout>],
 ) -> wgpu::RenderPipeline {
     let dev = &ctx.device;
-    let raster_module = shader::builtin(moment_pass_shader()).create(dev);
     let raster_layout = dev.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some("moment pass layout"),
         bind_group_layouts: layouts,
@@ -456,12 +492,10 @@ fn raster_pipeline(
 fn filter_pipeline(
     ctx: &GpuContext,
     layout: &wgpu::PipelineLayout,
+    module: wgpu::ShaderModule,
     format: wgpu::TextureFormat,
-    radius: u32,
-    split: bool,
     entry: &str,
 ) -> wgpu::RenderPipeline {
-    let module = shader::builtin(blur_shader(radius, split)).create(&ctx.device);
     ctx.device
         .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(entry),

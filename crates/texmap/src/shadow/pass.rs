@@ -10,10 +10,11 @@
 use super::{focus, modes, split_distances, ShadowFilter, ShadowSettings};
 use crate::gpu::GpuContext;
 use crate::scene::{Aabb, Camera, Light};
-use crate::Result;
+use crate::{Error, Result};
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 use std::collections::HashMap;
+use std::sync::Arc;
 
 pub const MAX_LAYERS: usize = 8;
 /// A spot's shadow frustum is this much wider than its cone.
@@ -35,7 +36,61 @@ pub const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float
 
 /// The depth pass shader.
 pub fn depth_shader() -> Result<crate::shader::Composed> {
-    crate::shader::compose("shadow/depth.wgsl", include_str!("depth.wgsl"), &[])
+    depth_shader_from(None)
+}
+
+/// [`depth_shader`] with its sources read from `dir` when given (shader
+/// hot reload; see [`crate::shader::source`]).
+pub fn depth_shader_from(dir: Option<&std::path::Path>) -> Result<crate::shader::Composed> {
+    let file = "shadow/depth.wgsl";
+    let src = crate::shader::source(dir, file, include_str!("depth.wgsl"))?;
+    crate::shader::compose_from(file, &src, &[], dir)
+}
+
+/// Blur radii the moment prefilter has shaders for (`gaussian_weights`
+/// stops at 4).
+const BLUR_RADII: std::ops::RangeInclusive<u32> = 0..=4;
+
+/// Every shadow-pass shader (depth, moments, each blur), composed from a
+/// source tree and validated up front, so that pipelines made from them
+/// later cannot fail (shader hot reload).
+#[derive(Clone)]
+pub struct ShadowShaders {
+    depth: crate::shader::Composed,
+    pub(crate) moments: crate::shader::Composed,
+    /// By (radius, split moments).
+    blur: HashMap<(u32, bool), crate::shader::Composed>,
+}
+
+impl ShadowShaders {
+    /// Reads and composes every shadow shader from `dir`, and validates each
+    /// with naga: the first error, naming its file, fails the whole set.
+    pub fn compose(dir: Option<&std::path::Path>) -> Result<ShadowShaders> {
+        let valid = |c: crate::shader::Composed| c.validate().map(|_| c).map_err(Error::Gpu);
+        let mut blur = HashMap::new();
+        for radius in BLUR_RADII {
+            for split in [false, true] {
+                let c = super::moments::blur_shader_from(radius, split, dir)?;
+                blur.insert((radius, split), valid(c)?);
+            }
+        }
+        Ok(ShadowShaders {
+            depth: valid(depth_shader_from(dir)?)?,
+            moments: valid(super::moments::moment_pass_shader_from(dir)?)?,
+            blur,
+        })
+    }
+
+    /// How many shaders the set holds.
+    pub fn count(&self) -> usize {
+        2 + self.blur.len()
+    }
+
+    /// The prefilter for `radius` (clamped to the radii composed).
+    pub(crate) fn blur(&self, radius: u32, split: bool) -> crate::shader::Composed {
+        let r = radius.min(*BLUR_RADII.end());
+        self.blur[&(r, split)].clone()
+    }
 }
 
 /// The lookup uniform (group 3, binding 0); layout matches `ShadowParams`
@@ -110,6 +165,8 @@ pub struct ShadowPass {
     view_layout: wgpu::BindGroupLayout,
     moment_pipelines: HashMap<(wgpu::TextureFormat, bool), super::moments::MomentPipelines>,
     moment_targets: Option<super::moments::MomentTargets>,
+    /// Shaders from the last reload, else the built-in ones.
+    shaders: Option<Arc<ShadowShaders>>,
     /// The last lookup bind group, by (depth map, moment map, anisotropy).
     lookup: Option<((wgpu::Texture, wgpu::Texture, u16), wgpu::BindGroup)>,
     /// The maps the last prepared frame looks up, for display.
@@ -318,6 +375,7 @@ impl ShadowPass {
             view_layout,
             moment_pipelines: HashMap::new(),
             moment_targets: None,
+            shaders: None,
             last_maps: None,
             lookup: None,
             compare_linear: compare_sampler(
@@ -326,6 +384,17 @@ impl ShadowPass {
                 "shadow compare (bilinear)",
             ),
         }
+    }
+
+    /// Draws with `shaders` from now on (see [`ShadowShaders::compose`]):
+    /// pipelines and moment targets are made again as frames need them.
+    pub fn use_shaders(&mut self, ctx: &GpuContext, shaders: ShadowShaders) {
+        self.module = shaders.depth.clone().create(&ctx.device);
+        self.pipelines.clear();
+        self.moment_pipelines.clear();
+        // Their bind groups belong to the old pipelines' layouts.
+        self.moment_targets = None;
+        self.shaders = Some(Arc::new(shaders));
     }
 
     fn pipeline(&mut self, ctx: &GpuContext, settings: &ShadowSettings) -> &wgpu::RenderPipeline {
@@ -657,6 +726,7 @@ impl ShadowPass {
                     filter.split,
                     &self.view_layout,
                     &self.object_layout,
+                    self.shaders.clone(),
                 )
             });
         let fits = |t: &super::moments::MomentTargets| {
