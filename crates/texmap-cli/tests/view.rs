@@ -472,3 +472,61 @@ fn view_opens_a_new_device_when_the_old_one_is_lost() {
         "the view after the new device against render: FLIP {f:.4}"
     );
 }
+
+/// `--bare-screenshot` saves the 3D view without the UI at `--bare-size`,
+/// as the panel's button does: in compare mode both halves, joined at the
+/// divider, each `render`'s image of its technique (FLIP ≤ 0.05).
+#[test]
+fn bare_screenshot_joins_the_halves_of_the_split_screen() {
+    if !have_window("bare_screenshot_joins_the_halves_of_the_split_screen") {
+        return;
+    }
+    let d = TempDir::new("bare");
+    let (window, bare) = (d.path("window.png"), d.path("bare.png"));
+    let common = [
+        "--scene",
+        "shapes",
+        "--size",
+        "400x300",
+        "--shadow",
+        "pcf",
+        "--shadow-res",
+        "1024",
+    ];
+    let (window_arg, bare_arg) = (window.to_string_lossy(), bare.to_string_lossy());
+    let mut args = vec!["view", "--surface", "pom", "--compare", "pom,flat"];
+    args.extend(common);
+    args.extend(["--frames", "2", "--screenshot", &window_arg]);
+    args.extend(["--bare-screenshot", &bare_arg, "--bare-size", "320x240"]);
+    let o = in_xvfb(&args);
+    assert!(text(&o.stderr).contains("bare.png"), "{}", text(&o.stderr));
+    let bare = load(&bare);
+    assert_eq!(bare.dimensions(), (W, H), "--bare-size, not the window's");
+
+    let render = |surface: &str| {
+        let out = d.path(&format!("render-{surface}.png"));
+        let out_arg = out.to_string_lossy();
+        let mut args = vec!["render", "--surface", surface, "--size", "320x240"];
+        args.extend(&common[..2]);
+        args.extend(&common[4..]);
+        args.extend(["--msaa", "1", "--out", &out_arg]);
+        texmap(&args);
+        load(&out)
+    };
+    let (pom, flat) = (render("pom"), render("flat"));
+    let half = W / 2;
+    let left = |i: &RgbaImage| crop(i, 0, 0, half - 4, H);
+    let right = |i: &RgbaImage| crop(i, half + 4, 0, W - half - 4, H);
+    let (fl, fr) = (
+        flip(&left(&bare), &left(&pom)),
+        flip(&right(&bare), &right(&flat)),
+    );
+    assert!(
+        fl <= 0.05 && fr <= 0.05,
+        "left against pom {fl:.4}, right against flat {fr:.4}"
+    );
+    assert!(
+        mean_abs_diff(&right(&bare), &right(&pom)) > 1.0,
+        "the right half is flat's, not pom's"
+    );
+}

@@ -464,7 +464,7 @@ impl State {
             message: None,
             note: None,
             scene_dirty: false,
-            bare_size: (1920, 1080),
+            bare_size: start.bare_size,
             want_window_shot: false,
             want_bare_shot: false,
         }
@@ -1156,6 +1156,11 @@ impl View {
             }
         }
         if script_done {
+            if let Some(path) = self.script.as_ref().and_then(|s| s.bare_path.clone()) {
+                let img = self.bare_image()?;
+                crate::args::save_png(&path, &img)?;
+                eprintln!("wrote {}", path.display());
+            }
             self.report_script();
             if let Some(m) = &self.state.message {
                 return Err(anyhow!("{m}"));

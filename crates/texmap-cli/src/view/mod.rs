@@ -108,6 +108,14 @@ pub struct ViewArgs {
     /// report the viewer's frame rate over that loop's, round by round.
     #[arg(long, requires = "screenshot")]
     pub versus_render: bool,
+    /// Scripted run: also save the bare 3D view (no UI; both halves in
+    /// compare mode) at --bare-size as this PNG, as the panel's "Save 3D
+    /// view" button does.
+    #[arg(long, value_name = "PNG", requires = "screenshot")]
+    pub bare_screenshot: Option<PathBuf>,
+    /// Size of the bare 3D view the button and --bare-screenshot save.
+    #[arg(long, value_name = "WxH", value_parser = crate::args::parse_size, default_value = "1920x1080")]
+    pub bare_size: (u32, u32),
     #[command(flatten)]
     pub surface_params: SurfaceArgs,
     #[command(flatten)]
@@ -150,6 +158,8 @@ pub struct Start {
     /// The built-in scene loaded, if it is one, and its parameters.
     pub builtin: Option<(texmap::scene::BuiltinScene, texmap::scene::BuiltinParams)>,
     pub size: (u32, u32),
+    /// The bare 3D view's screenshot size.
+    pub bare_size: (u32, u32),
     pub script: Option<script::Script>,
     pub backend: texmap::gpu::BackendChoice,
 }
@@ -257,7 +267,9 @@ fn start(a: ViewArgs) -> Result<Start> {
             path,
             frames: a.frames,
             versus_render: a.versus_render,
+            bare_path: a.bare_screenshot,
         }),
+        bare_size: a.bare_size,
         backend: a.gpu.backend,
     })
 }

@@ -11,6 +11,8 @@ pub struct Script {
     pub frames: u32,
     /// Time a `render` of the left view after each frame.
     pub versus_render: bool,
+    /// Also save the bare 3D view here at the end.
+    pub bare_path: Option<PathBuf>,
 }
 
 /// Rounds of `--versus-render` left out while pipelines are built.
