@@ -1187,10 +1187,21 @@ impl View {
             return;
         }
         w.stamp = stamp;
-        let mut result: texmap::Result<usize> = Ok(0);
-        for r in &mut self.gpu.renderers {
-            result = result.and_then(|n| Ok(n + r.reload_shaders(&self.gpu.ctx)?));
-        }
+        // Both halves' shaders are composed before either is replaced, so
+        // an error leaves the two drawing the same last good shaders.
+        let composed: texmap::Result<Vec<_>> = self
+            .gpu
+            .renderers
+            .iter()
+            .map(|r| r.compose_reload())
+            .collect();
+        let result = composed.and_then(|reloads| {
+            let mut n = 0;
+            for (r, reload) in self.gpu.renderers.iter_mut().zip(reloads) {
+                n += r.apply_reload(&self.gpu.ctx, reload)?;
+            }
+            Ok(n)
+        });
         match result {
             Ok(n) => {
                 self.state.message = None;

@@ -331,6 +331,12 @@ pub struct RenderOutput {
     pub phases: RenderPhases,
 }
 
+/// Shaders composed and validated for [`Renderer::apply_reload`].
+pub struct ShaderReload {
+    forward: Vec<(ShaderVariant, crate::shader::Composed)>,
+    shadow: crate::shadow::pass::ShadowShaders,
+}
+
 /// Wall-clock phases of one [`Renderer::render`] call, in milliseconds.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct RenderPhases {
@@ -642,19 +648,33 @@ impl Renderer {
     /// the last good shaders drawing. Returns how many shaders were
     /// reloaded.
     pub fn reload_shaders(&mut self, ctx: &GpuContext) -> Result<usize> {
+        let reload = self.compose_reload()?;
+        self.apply_reload(ctx, reload)
+    }
+
+    /// The first half of [`Renderer::reload_shaders`]: every shader composed
+    /// and validated, nothing replaced yet (several renderers reload all or
+    /// none).
+    pub fn compose_reload(&self) -> Result<ShaderReload> {
         let dir = self.shader_dir.as_deref();
         let shadow = crate::shadow::pass::ShadowShaders::compose(dir)?;
-        let mut fresh = Vec::new();
+        let mut forward = Vec::new();
         for &variant in self.modules.keys() {
             let composed = crate::surface::compose_variant_from(variant, dir)?;
             composed.validate().map_err(Error::Gpu)?;
-            fresh.push((variant, composed));
+            forward.push((variant, composed));
         }
-        let n = fresh.len() + shadow.count();
-        for (variant, composed) in fresh {
+        Ok(ShaderReload { forward, shadow })
+    }
+
+    /// The second half: the composed shaders replace the running ones.
+    /// Returns how many there were.
+    pub fn apply_reload(&mut self, ctx: &GpuContext, reload: ShaderReload) -> Result<usize> {
+        let n = reload.forward.len() + reload.shadow.count();
+        for (variant, composed) in reload.forward {
             self.modules.insert(variant, composed.create(&ctx.device));
         }
-        self.shadow.use_shaders(ctx, shadow);
+        self.shadow.use_shaders(ctx, reload.shadow);
         ctx.check()?;
         self.pipelines.clear();
         Ok(n)
