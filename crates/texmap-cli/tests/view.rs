@@ -62,6 +62,16 @@ fn crop(img: &RgbaImage, x: u32, y: u32, w: u32, h: u32) -> RgbaImage {
     image::imageops::crop_imm(img, x, y, w, h).to_image()
 }
 
+/// The split screen's halves of a W×H image at the default divider (the
+/// middle), 4 pixels clear of it on each side.
+fn left(img: &RgbaImage) -> RgbaImage {
+    crop(img, 0, 0, W / 2 - 4, H)
+}
+
+fn right(img: &RgbaImage) -> RgbaImage {
+    crop(img, W / 2 + 4, 0, W - W / 2 - 4, H)
+}
+
 fn flip(a: &RgbaImage, b: &RgbaImage) -> f32 {
     texmap::reference::flip(a, b).unwrap().mean
 }
@@ -220,9 +230,6 @@ fn view_screenshots_match_render_and_show_the_ui() {
         &["--panel", "none", "--no-overlay", "--compare", "pom,flat"],
         "compare.png",
     );
-    let half = W / 2;
-    let left = |i: &RgbaImage| crop(i, 0, 0, half - 4, H);
-    let right = |i: &RgbaImage| crop(i, half + 4, 0, W - half - 4, H);
     let (fl, fr) = (
         flip(&left(&split), &left(&pom)),
         flip(&right(&split), &right(&flat)),
@@ -514,9 +521,6 @@ fn bare_screenshot_joins_the_halves_of_the_split_screen() {
         load(&out)
     };
     let (pom, flat) = (render("pom"), render("flat"));
-    let half = W / 2;
-    let left = |i: &RgbaImage| crop(i, 0, 0, half - 4, H);
-    let right = |i: &RgbaImage| crop(i, half + 4, 0, W - half - 4, H);
     let (fl, fr) = (
         flip(&left(&bare), &left(&pom)),
         flip(&right(&bare), &right(&flat)),

@@ -311,17 +311,7 @@ fn shadow_param(
             ui.checkbox(&mut b, p.flag).on_hover_text(p.doc);
             text = b.to_string();
         }
-        Control::Choice(options) => {
-            egui::ComboBox::from_id_salt(format!("{id} {}", p.flag))
-                .selected_text(format!("{}: {value}", p.flag))
-                .show_ui(ui, |ui| {
-                    for o in options {
-                        ui.selectable_value(&mut text, o.clone(), o);
-                    }
-                })
-                .response
-                .on_hover_text(p.doc);
-        }
+        Control::Choice(options) => choice_box(ui, id, p, &value, &mut text, options),
         Control::ChoiceAndNumber {
             options,
             word,
@@ -329,18 +319,7 @@ fn shadow_param(
             lo,
             hi,
         } => {
-            egui::ComboBox::from_id_salt(format!("{id} {}", p.flag))
-                .selected_text(format!("{}: {value}", p.flag))
-                .show_ui(ui, |ui| {
-                    for o in options {
-                        let chosen = text.split(':').next() == Some(o.as_str());
-                        if ui.selectable_label(chosen, o.as_str()).clicked() {
-                            text = o;
-                        }
-                    }
-                })
-                .response
-                .on_hover_text(p.doc);
+            choice_box(ui, id, p, &value, &mut text, options);
             if text.split(':').next() == Some(word.as_str()) {
                 let number = |s: &str| s.split_once(':').and_then(|(_, n)| n.parse().ok());
                 let mut v: f32 = number(&text).or(number(p.default)).unwrap_or(lo);
@@ -387,6 +366,30 @@ fn shadow_param(
         s.set_param(p, &text, max_dim).map_err(|e| e.to_string())?;
     }
     Ok(())
+}
+
+/// A combo box of `options` for `p`; an option is shown chosen when
+/// `text` is it or starts with it and a `:` (`practical:0.7`).
+fn choice_box(
+    ui: &mut egui::Ui,
+    id: &str,
+    p: &ShadowParam,
+    value: &str,
+    text: &mut String,
+    options: Vec<String>,
+) {
+    egui::ComboBox::from_id_salt(format!("{id} {}", p.flag))
+        .selected_text(format!("{}: {value}", p.flag))
+        .show_ui(ui, |ui| {
+            for o in options {
+                let chosen = text.split(':').next() == Some(o.as_str());
+                if ui.selectable_label(chosen, o.as_str()).clicked() {
+                    *text = o;
+                }
+            }
+        })
+        .response
+        .on_hover_text(p.doc);
 }
 
 #[cfg(test)]

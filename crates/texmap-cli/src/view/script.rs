@@ -24,7 +24,9 @@ pub const VERSUS_WARMUP: usize = 2;
 pub struct Round {
     pub view_ms: f64,
     /// Frame start to the scene's submit: bookkeeping, acquiring the
-    /// surface texture, recording.
+    /// surface texture, recording (on the one frame in eight that writes
+    /// timestamps, also reading them, which waits for the GPU; medians
+    /// leave those out).
     pub view_lead_ms: f64,
     /// The scene's submit to the GPU going idle; the UI's CPU work and its
     /// pass fall inside.
