@@ -676,40 +676,6 @@ fn render_bad_scene_files() {
 }
 
 #[test]
-fn render_planned_technique_is_not_implemented() {
-    // The README's planned techniques that have not landed yet (the list
-    // shrinks as they do; "pom" was the first example).
-    let Some(&planned) = texmap::surface::SurfaceTechnique::PLANNED.first() else {
-        println!("skipped: every planned surface technique is implemented");
-        return;
-    };
-    let quoted = format!("'{planned}'");
-    let c = Case {
-        what: "planned technique",
-        args: render_args(&["--surface", planned]),
-        code: 1,
-        needles: &[&quoted, "not implemented"],
-    };
-    check_case(&c, Some("out.png"), &no_setup);
-}
-
-#[test]
-fn render_planned_shadow_is_not_implemented() {
-    let Some(&planned) = texmap::shadow::technique::PLANNED.first() else {
-        println!("skipped: every planned shadow technique is implemented");
-        return;
-    };
-    let quoted = format!("'{planned}'");
-    let c = Case {
-        what: "planned shadow",
-        args: render_args(&["--shadow", planned]),
-        code: 1,
-        needles: &[&quoted, "not implemented"],
-    };
-    check_case(&c, Some("out.png"), &no_setup);
-}
-
-#[test]
 fn render_io_error_is_not_repeated() {
     let c = Case {
         what: "missing scene file",
@@ -1655,12 +1621,11 @@ fn eval_shadow_default_views_are_never_vacuous() {
         .iter()
         .filter(|r| r["scene"] == "town_model_jpg")
         .count();
-    match std::env::var_os("TEXMAP_ASSETS") {
-        Some(_) => assert!(
+    if texmap::assets::dir("the truck town's eval shadow rows").is_some() {
+        assert!(
             town > 0,
             "the truck town is a default scene with TEXMAP_ASSETS"
-        ),
-        None => println!("truck town left out: TEXMAP_ASSETS not set"),
+        );
     }
 }
 
@@ -1920,8 +1885,8 @@ fn bench_json_is_complete_for_every_technique() {
     for p in texmap::surface::Preset::ALL {
         assert!(has("preset", p.name()), "no row for preset {}", p.name());
     }
-    for n in texmap::shadow::technique::NAMES {
-        assert!(has("shadow", n), "no row for shadow {n}");
+    for n in texmap::shadow::technique::names() {
+        assert!(has("shadow", &n), "no row for shadow {n}");
     }
     assert!(rows.iter().any(|r| r["pass_ms"].get("moments").is_some()));
     let bakers: Vec<&str> = v["bakers"]
@@ -2040,7 +2005,7 @@ fn gallery_writes_every_scene_and_technique() {
     // No shadow row it prints is vacuous (a dash in place of its scores).
     assert!(!report.contains("| — |"), "a vacuous row in the report");
     assert!(!text(&o.stderr).contains("vacuous"), "{}", text(&o.stderr));
-    if std::env::var_os("TEXMAP_ASSETS").is_some() {
+    if texmap::assets::dir("the truck town's gallery rows").is_some() {
         assert!(
             report.contains("| town_model_jpg | pssm |"),
             "the truck town's shadow rows"
@@ -2205,18 +2170,14 @@ fn every_command_runs_on_gl() {
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
     assert!(!v["results"].as_array().unwrap().is_empty(), "{v}");
     run(&["eval", "aliasing", "--depths", "4"]);
-    match std::env::var_os("TEXMAP_ASSETS") {
-        Some(dir) => {
-            let model =
-                Path::new(&dir).join("khronos/NormalTangentTest/glTF/NormalTangentTest.gltf");
-            let model = model.to_str().unwrap();
-            run(&[
-                &["eval", "tangents", "--model", model, "--size", "128"][..],
-                &gl,
-            ]
-            .concat());
-        }
-        None => println!("skipped eval tangents on GL: TEXMAP_ASSETS not set"),
+    if let Some(dir) = texmap::assets::dir("eval tangents on GL") {
+        let model = dir.join("khronos/NormalTangentTest/glTF/NormalTangentTest.gltf");
+        let model = model.to_str().unwrap();
+        run(&[
+            &["eval", "tangents", "--model", model, "--size", "128"][..],
+            &gl,
+        ]
+        .concat());
     }
     run(&[&["gallery", "--out", "g", "--size", "32x32"][..], &gl].concat());
     let report = std::fs::read_to_string(d.path("g/report.md")).unwrap();

@@ -9,7 +9,7 @@ use glam::Vec3;
 use std::hint::black_box;
 use texmap::reference::raytrace::Bvh;
 use texmap::scene::{BuiltinParams, BuiltinScene};
-use texmap::shadow::pass::plan_maps;
+use texmap::shadow::plan::plan_maps;
 use texmap::shadow::{split_distances, ShadowSettings, ShadowTechnique, SplitScheme};
 
 fn splits(c: &mut Criterion) {

@@ -6,7 +6,7 @@
 use texmap::eval::shadow::{compare_cost, ShadowEval};
 use texmap::gpu::{BackendChoice, GpuContext};
 use texmap::scene::{BuiltinParams, BuiltinScene};
-use texmap::shadow::{ShadowFilter, ShadowTechnique};
+use texmap::shadow::{filters, ShadowFilter, ShadowTechnique};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -22,7 +22,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if techniques.is_empty() {
         techniques = vec![
             ShadowTechnique {
-                filter: ShadowFilter::Pcf { kernel: 7 },
+                filter: ShadowFilter::new(&filters::pcf::PCF).with(&filters::pcf::KERNEL, 7u32),
                 splits: None,
                 ..ShadowTechnique::BASIC
             },

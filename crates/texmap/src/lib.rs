@@ -13,11 +13,13 @@
 //! CPU-only parts (math, bakers, references, shader validation) run without a GPU.
 
 pub mod about;
+pub mod assets;
 pub mod bake;
 pub mod error;
 pub mod eval;
 pub mod gpu;
 pub mod image_io;
+pub mod param_value;
 pub mod reference;
 pub mod render;
 pub mod scene;

@@ -10,9 +10,8 @@ use texmap::scene::{BuiltinParams, BuiltinScene, Scene};
 use texmap::shadow::MomentPrecision;
 use texmap::surface::SurfaceTechnique;
 
-/// Mean FLIP a golden render may differ by (software rasterisers on
-/// different versions or backends differ in filtering rounding).
-const GOLDEN_FLIP: f32 = 0.02;
+/// Mean FLIP a golden render may differ by (see the constant's docs).
+const GOLDEN_FLIP: f32 = golden::TOLERANCE;
 const SIZE: u32 = 256;
 
 fn small_params() -> BuiltinParams {
@@ -382,24 +381,24 @@ fn debug_views_draw_what_they_name() {
     assert!(seen.len() >= 2, "split colours: {seen:?}");
 }
 
-/// A copy of the crate's WGSL sources (`src/*/*.wgsl`) in a fresh
+/// A copy of the crate's WGSL sources (`src/**/*.wgsl`) in a fresh
 /// directory, for shader hot reload.
 fn copy_of_the_shader_sources(name: &str) -> std::path::PathBuf {
-    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    let dir = std::env::temp_dir().join(format!("texmap-reload-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    for entry in std::fs::read_dir(&src).unwrap().flatten() {
-        let Ok(files) = std::fs::read_dir(entry.path()) else {
-            continue;
-        };
-        for f in files.flatten() {
-            if f.path().extension().is_some_and(|e| e == "wgsl") {
-                let to = dir.join(entry.file_name()).join(f.file_name());
-                std::fs::create_dir_all(to.parent().unwrap()).unwrap();
-                std::fs::copy(f.path(), to).unwrap();
+    fn copy_wgsl(from: &std::path::Path, to: &std::path::Path) {
+        for entry in std::fs::read_dir(from).unwrap().flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                copy_wgsl(&path, &to.join(entry.file_name()));
+            } else if path.extension().is_some_and(|e| e == "wgsl") {
+                std::fs::create_dir_all(to).unwrap();
+                std::fs::copy(&path, to.join(entry.file_name())).unwrap();
             }
         }
     }
+    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let dir = std::env::temp_dir().join(format!("texmap-reload-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    copy_wgsl(&src, &dir);
     dir
 }
 

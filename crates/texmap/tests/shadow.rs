@@ -11,7 +11,8 @@ use texmap::scene::{BuiltinParams, BuiltinScene, Light};
 use texmap::shadow::{MomentPrecision, ShadowFilter, ShadowSettings, ShadowTechnique, SplitScheme};
 use texmap::surface::SurfaceTechnique;
 
-const GOLDEN_FLIP: f32 = 0.02;
+/// Mean FLIP a golden render may differ by (see the constant's docs).
+const GOLDEN_FLIP: f32 = golden::TOLERANCE;
 
 fn technique(name: &str) -> ShadowTechnique {
     ShadowTechnique::parse(name).unwrap().unwrap()
@@ -34,7 +35,7 @@ fn splits_pay_on_city() {
         ..BuiltinParams::default()
     });
     let pssm = ShadowTechnique {
-        filter: ShadowFilter::Hard,
+        filter: ShadowFilter::new(&texmap::shadow::filters::basic::BASIC),
         splits: Some((3, SplitScheme::Practical { lambda: 0.5 })),
         ..ShadowTechnique::BASIC
     };
@@ -158,7 +159,7 @@ fn psm_beats_basic_on_city() {
 /// against basic's 0.36, 0.43, 0.36, 0.57 and 1.83%).
 #[test]
 fn golden_psm_light_cases_city() {
-    use texmap::shadow::focus::WarpOutcome;
+    use texmap::shadow::WarpOutcome;
     let Some((ctx, _guard)) = common::gpu() else {
         return;
     };
@@ -178,7 +179,7 @@ fn golden_psm_light_cases_city() {
     for (name, light, case) in psm_light_cases(&camera) {
         let mut sh = ShadowSettings::new(technique("psm"));
         sh.resolution = 1024;
-        let plan = texmap::shadow::pass::plan_maps(
+        let plan = texmap::shadow::plan::plan_maps(
             &sh,
             &camera,
             1.0,

@@ -218,3 +218,246 @@ fn a_technique_described_outside_the_crate_renders() {
     assert!(same > n / 5, "{same} of {n} pixels match normal mapping");
     assert!(darker > n / 5, "{darker} of {n} pixels are shadowed");
 }
+
+// ---------------------------------------------------------------------------
+// A shadow filter described outside the crate.
+
+use texmap::shadow::descriptor::{ShadowDescriptor, ShadowPart, SHADOW_RES};
+use texmap::shadow::filters::{FilterDescriptor, FilterMap};
+use texmap::shadow::{ShadowFilter, ShadowSettings, ShadowTechnique};
+
+/// `basic`'s one nearest-texel comparison under another name.
+static COPY: FilterDescriptor = FilterDescriptor {
+    part: ShadowDescriptor {
+        about: About {
+            name: "copy",
+            description: "basic's comparison, described by a test",
+            citation: "",
+            cost: "1 tap",
+            artifacts: "",
+        },
+        part: ShadowPart::Filter,
+        needs_directional_light: false,
+        params: &[&SHADOW_RES],
+    },
+    wgsl: "#import texmap::shadow_bindings::{shadow, shadow_map, shadow_bilinear, ShadowCoord}
+fn filter_copy(c: ShadowCoord, layer: u32) -> f32 {
+    let centre = (floor(c.uv * shadow.resolution) + 0.5) / shadow.resolution;
+    return textureSampleCompareLevel(shadow_map, shadow_bilinear, centre, layer, c.depth);
+}
+",
+    entry: "filter_copy",
+    map: FilterMap::Depth,
+    normal_offset: 0.5,
+    size_param: None,
+    eval_sizes: &[],
+    pack: |_, _| Default::default(),
+};
+
+/// Lit where the receiver's depth in the map falls in an even band of 32,
+/// whatever the map holds.
+static EVEN: FilterDescriptor = FilterDescriptor {
+    part: ShadowDescriptor {
+        about: About {
+            name: "even",
+            description: "lit where the depth is even",
+            citation: "",
+            cost: "no tap",
+            artifacts: "stripes",
+        },
+        part: ShadowPart::Filter,
+        needs_directional_light: false,
+        params: &[&SHADOW_RES],
+    },
+    wgsl: "#import texmap::shadow_bindings::{shadow, ShadowCoord}
+fn filter_even(c: ShadowCoord, layer: u32) -> f32 {
+    let band = u32(floor(c.depth * shadow.filter_params.a.x));
+    return select(0.0, 1.0, band % 2u == 0u);
+}
+",
+    entry: "filter_even",
+    map: FilterMap::Depth,
+    normal_offset: 0.5,
+    size_param: None,
+    eval_sizes: &[],
+    pack: |_, _| [[32.0, 0.0, 0.0, 0.0], [0.0; 4]],
+};
+
+fn city() -> Scene {
+    BuiltinScene::City.build(&BuiltinParams {
+        texture_size: 128,
+        ..BuiltinParams::default()
+    })
+}
+
+fn render_with(
+    ctx: &GpuContext,
+    renderer: &mut Renderer,
+    gpu: &GpuScene,
+    scene: &Scene,
+    filter: ShadowFilter,
+) -> image::RgbaImage {
+    let mut s = settings(scene, SurfaceTechnique::FLAT);
+    let mut sh = ShadowSettings::new(ShadowTechnique::single(filter));
+    sh.resolution = 512;
+    s.shadow = Some(sh);
+    renderer.render(ctx, gpu, &s).unwrap().color
+}
+
+/// A filter written in the test renders through the renderer and scores
+/// through `eval shadow` as its twin in the crate does.
+#[test]
+fn a_filter_described_outside_the_crate_renders_and_scores() {
+    let Some((ctx, _guard)) = common::gpu() else {
+        return;
+    };
+    let scene = city();
+    let mut renderer = Renderer::new(ctx);
+    let gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();
+    let basic = ShadowFilter::new(&texmap::shadow::filters::basic::BASIC);
+    let ours = render_with(ctx, &mut renderer, &gpu, &scene, ShadowFilter::new(&COPY));
+    let theirs = render_with(ctx, &mut renderer, &gpu, &scene, basic);
+    assert_eq!(ours, theirs, "the copy draws as basic");
+    let stripes = render_with(ctx, &mut renderer, &gpu, &scene, ShadowFilter::new(&EVEN));
+    let differ = stripes
+        .pixels()
+        .zip(theirs.pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(
+        differ > 100,
+        "the even filter draws as basic ({differ} pixels differ)"
+    );
+
+    let eval = texmap::eval::shadow::ShadowEval {
+        width: 192,
+        height: 108,
+        budget: 512,
+        techniques: vec![
+            ShadowTechnique::single(basic),
+            ShadowTechnique::single(ShadowFilter::new(&COPY)),
+            ShadowTechnique::single(ShadowFilter::new(&EVEN)),
+        ],
+        repeats: 0,
+        ..Default::default()
+    };
+    let camera = scene.camera.unwrap();
+    let rows = texmap::eval::shadow::evaluate(ctx, &scene, camera, scene.lights[0], &eval, |_| {})
+        .unwrap();
+    let names: Vec<&str> = rows.iter().map(|r| r.technique.as_str()).collect();
+    assert_eq!(names, ["basic", "copy", "even"]);
+    assert_eq!(rows[0].misclassified_pct, rows[1].misclassified_pct);
+    assert!(
+        rows[2].misclassified_pct > rows[0].misclassified_pct + 10.0,
+        "stripes score as well as basic: {} against {}",
+        rows[2].misclassified_pct,
+        rows[0].misclassified_pct
+    );
+}
+
+// ---------------------------------------------------------------------------
+// A shadow-map warp described outside the crate.
+
+use texmap::shadow::frustum::LightFrustum;
+use texmap::shadow::warps::{SunWarp, WarpDescriptor, WarpOutcome};
+use texmap::shadow::ShadowWarp;
+
+/// The sun's map as the light-space box of the focus bodies, with no edge
+/// margin: an unwarped fit written by the test.
+static BOX: WarpDescriptor = WarpDescriptor {
+    part: ShadowDescriptor {
+        about: About {
+            name: "box",
+            description: "the bodies' light-space box, described by a test",
+            citation: "",
+            cost: "as basic",
+            artifacts: "",
+        },
+        part: ShadowPart::Warp,
+        needs_directional_light: true,
+        params: &[],
+    },
+    sun: Some(box_fit),
+    punctual: None,
+};
+
+fn box_fit(w: &SunWarp<'_>) -> Option<(LightFrustum, WarpOutcome)> {
+    let points: Vec<glam::Vec3> = w
+        .body
+        .iter()
+        .map(|p| w.world_to_light.transform_point3(*p))
+        .collect();
+    let min = points.iter().copied().reduce(glam::Vec3::min)?;
+    let max = points.iter().copied().reduce(glam::Vec3::max)?;
+    // Casters up to the scene's side nearest the light; 1% of depth behind
+    // the farthest receiver.
+    let top = w.scene_in_light.max.z;
+    let far = -min.z + 0.01 * (top - min.z);
+    let light_to_clip = glam::Mat4::orthographic_rh(min.x, max.x, min.y, max.y, -top, far);
+    let texel = ((max - min).truncate() / w.resolution as f32).max_element();
+    let frustum = LightFrustum::new(w.world_to_light, light_to_clip, texel);
+    Some((frustum, WarpOutcome::Other("box")))
+}
+
+/// A warp written in the test plans, renders and scores through the
+/// library: its maps hold the shadows that basic's hold.
+#[test]
+fn a_warp_described_outside_the_crate_plans_renders_and_scores() {
+    let scene = city();
+    let camera = scene.camera.unwrap();
+    let boxed = ShadowTechnique {
+        warp: ShadowWarp::of(&BOX),
+        ..ShadowTechnique::BASIC
+    };
+    assert_eq!(boxed.name(), "box");
+    let mut sh = ShadowSettings::new(boxed);
+    sh.resolution = 512;
+    let objects: Vec<texmap::scene::Aabb> = scene.instance_bounds();
+    let plan = texmap::shadow::plan::plan_maps(
+        &sh,
+        &camera,
+        1.0,
+        &scene.bounds(),
+        &objects,
+        &scene.lights[0],
+    )
+    .unwrap();
+    assert_eq!(plan.warps, vec![WarpOutcome::Other("box")]);
+
+    let Some((ctx, _guard)) = common::gpu() else {
+        return;
+    };
+    let mut renderer = Renderer::new(ctx);
+    let gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();
+    let mut s = settings(&scene, SurfaceTechnique::FLAT);
+    let unshadowed = renderer.render(ctx, &gpu, &s).unwrap().color;
+    s.shadow = Some(sh);
+    let shadowed = renderer.render(ctx, &gpu, &s).unwrap().color;
+    let darker = shadowed
+        .pixels()
+        .zip(unshadowed.pixels())
+        .filter(|(a, b)| u32::from(a.0[1]) + 8 < u32::from(b.0[1]))
+        .count();
+    assert!(
+        darker > 500,
+        "the box warp casts no shadow ({darker} pixels darker)"
+    );
+
+    let eval = texmap::eval::shadow::ShadowEval {
+        width: 192,
+        height: 108,
+        budget: 512,
+        techniques: vec![ShadowTechnique::BASIC, boxed],
+        repeats: 0,
+        ..Default::default()
+    };
+    let rows = texmap::eval::shadow::evaluate(ctx, &scene, camera, scene.lights[0], &eval, |_| {})
+        .unwrap();
+    assert_eq!(rows[1].technique, "box");
+    assert!(
+        rows[1].misclassified_pct < rows[0].misclassified_pct + 5.0,
+        "box misclassifies {}%, basic {}%",
+        rows[1].misclassified_pct,
+        rows[0].misclassified_pct
+    );
+}

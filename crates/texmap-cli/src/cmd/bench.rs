@@ -147,7 +147,7 @@ fn surface_sweep(scene: &str) -> Vec<Config> {
 /// relief under every shadow technique.
 fn shadow_sweep() -> Result<Vec<Config>> {
     let mut v = Vec::new();
-    for name in texmap::shadow::technique::NAMES {
+    for name in &texmap::shadow::technique::names() {
         let Some(sh) = shadow(name)? else { continue };
         v.push(Config {
             shadow: Some(sh),
@@ -155,7 +155,7 @@ fn shadow_sweep() -> Result<Vec<Config>> {
         });
     }
     for (light_name, light) in texmap::scene::builtin::city_punctual_lights() {
-        for name in texmap::shadow::technique::NAMES {
+        for name in &texmap::shadow::technique::names() {
             let Some(sh) = shadow(name)? else { continue };
             if sh.technique.needs_directional_light() {
                 continue;
@@ -171,7 +171,7 @@ fn shadow_sweep() -> Result<Vec<Config>> {
             });
         }
     }
-    for name in texmap::shadow::technique::NAMES {
+    for name in &texmap::shadow::technique::names() {
         v.push(Config {
             shadow: shadow(name)?,
             ..Config::new("wall", SurfaceTechnique::RELIEF)

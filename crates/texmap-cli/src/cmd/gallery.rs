@@ -317,9 +317,6 @@ fn surface_report(rows: &[texmap::eval::surface::SurfaceRow]) -> String {
     r
 }
 
-/// Shadow names shown in the gallery, plus the split debug view.
-const SHADOWS: &[&str] = texmap::shadow::technique::NAMES;
-
 /// The gallery's render settings for `scene`: its lights and ambient, 4x MSAA.
 fn render_settings(
     scene: &Scene,
@@ -373,8 +370,11 @@ impl Shots<'_> {
             kind.name(),
             surface.name()
         );
-        for (i, name) in SHADOWS.iter().chain(["pssm"].iter()).enumerate() {
-            let debug = i == SHADOWS.len();
+        let mut names = shadow_names();
+        let shadows = names.len();
+        names.push("pssm".into());
+        for (i, name) in names.iter().enumerate() {
+            let debug = i == shadows;
             let mut s = render_settings(scene, self.size, surface, scene.camera.unwrap());
             s.shadow = ShadowTechnique::parse(name)?.map(|t| ShadowSettings {
                 debug_splits: debug,
@@ -405,7 +405,7 @@ impl Shots<'_> {
             html,
             "<tr><th>city<br><small>{light_name} light</small></th>"
         );
-        for name in SHADOWS {
+        for name in &shadow_names() {
             let Some(t) = ShadowTechnique::parse(name)? else {
                 html.push_str("<td></td>");
                 continue;
@@ -426,6 +426,11 @@ impl Shots<'_> {
     }
 }
 
+/// Every shadow technique's name, from the descriptors.
+fn shadow_names() -> Vec<String> {
+    texmap::shadow::technique::names()
+}
+
 /// Renders `city` and `wall` with every shadow technique and runs
 /// `eval shadow` on city; returns the HTML table and the report section.
 fn shadow_section(
@@ -442,7 +447,7 @@ fn shadow_section(
         size,
     };
     let mut html = String::from("<h2>Shadows</h2><p>Shadow techniques on the first (sun) light; the last column colours pssm's splits.</p><table><tr><th></th>");
-    for n in SHADOWS {
+    for n in shadow_names() {
         let _ = write!(html, "<th>{n}</th>");
     }
     html.push_str("<th>pssm splits</th></tr>");
@@ -836,7 +841,8 @@ fn punctual_md(ctx: &GpuContext, city: &Scene, settings: &ShadowEval) -> Result<
 /// without timestamp queries.
 fn cost_md(ctx: &GpuContext, city: &Scene) -> Result<String> {
     let pcf7 = ShadowTechnique {
-        filter: texmap::shadow::ShadowFilter::Pcf { kernel: 7 },
+        filter: texmap::shadow::ShadowFilter::new(&texmap::shadow::filters::pcf::PCF)
+            .with(&texmap::shadow::filters::pcf::KERNEL, 7u32),
         splits: None,
         ..ShadowTechnique::BASIC
     };

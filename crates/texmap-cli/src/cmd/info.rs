@@ -30,8 +30,8 @@ pub fn run(a: InfoArgs) -> Result<()> {
                 "techniques": texmap::surface::SurfaceTechnique::ALL.iter().map(|t| t.name()).collect::<Vec<_>>(),
                 "surface_techniques": texmap::surface::SurfaceTechnique::ALL.iter().map(|t| t.descriptor().to_json()).collect::<Vec<_>>(),
                 "surface_params": texmap::surface::SurfaceTechnique::all_params().iter().map(|p| p.to_json()).collect::<Vec<_>>(),
-                "shadow_techniques": texmap::shadow::technique::NAMES,
-                "shadow_parts": texmap::shadow::descriptor::PARTS.iter().map(|d| d.to_json()).collect::<Vec<_>>() }]),
+                "shadow_techniques": texmap::shadow::technique::names(),
+                "shadow_parts": texmap::shadow::descriptor::parts().iter().map(|d| d.to_json()).collect::<Vec<_>>() }]),
         );
         return Ok(());
     }

@@ -73,7 +73,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
         .filter(|t| t.needs_directional_light())
     {
         if a.lights.punctual() {
-            bail!("unsupported: {} with a point or spot light (splits and warps follow a directional light; use basic, pcf, vsm or evsm)", t.name());
+            bail!("unsupported: {} with a point or spot light (splits and warps follow a directional light; use {})", t.name(), texmap::shadow::filters::names_prose());
         }
     }
     let overrides = TextureOverrides::load(

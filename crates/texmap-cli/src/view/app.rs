@@ -218,19 +218,20 @@ struct ShaderWatch {
 }
 
 impl ShaderWatch {
-    /// Newest modification time of the `.wgsl` files one level under `dir`.
+    /// Newest modification time of the `.wgsl` files under `dir`, at any
+    /// depth (filters sit in `shadow/filters/`).
     fn newest(dir: &std::path::Path) -> Option<std::time::SystemTime> {
         let mut newest = None;
-        for sub in std::fs::read_dir(dir).ok()?.flatten() {
-            let Ok(files) = std::fs::read_dir(sub.path()) else {
-                continue;
+        for entry in std::fs::read_dir(dir).ok()?.flatten() {
+            let path = entry.path();
+            let t = if path.is_dir() {
+                Self::newest(&path)
+            } else if path.extension().is_some_and(|e| e == "wgsl") {
+                entry.metadata().and_then(|m| m.modified()).ok()
+            } else {
+                None
             };
-            for f in files.flatten() {
-                if f.path().extension().is_some_and(|e| e == "wgsl") {
-                    let t = f.metadata().and_then(|m| m.modified()).ok();
-                    newest = newest.max(t);
-                }
-            }
+            newest = newest.max(t);
         }
         newest
     }

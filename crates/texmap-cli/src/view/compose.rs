@@ -3,6 +3,7 @@
 
 use bytemuck::{Pod, Zeroable};
 use texmap::gpu::GpuContext;
+use texmap::shadow::filters::MomentDisplay;
 use texmap::shadow::pass::ShadowMaps;
 
 #[repr(C)]
@@ -205,18 +206,12 @@ impl Composer {
                     mode = 1;
                     t
                 }
-                ShadowMaps::Moments {
-                    texture,
-                    evsm,
-                    split,
-                } => {
+                ShadowMaps::Moments { texture, display } => {
                     moments = array_view(texture, "viewer inset moment maps");
-                    mode = if *evsm {
-                        4
-                    } else if *split {
-                        3
-                    } else {
-                        2
+                    mode = match display {
+                        MomentDisplay::Depth => 2,
+                        MomentDisplay::SplitDepth => 3,
+                        MomentDisplay::Exponential => 4,
                     };
                     texture
                 }

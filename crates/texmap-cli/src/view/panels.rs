@@ -2,7 +2,8 @@
 //! added to `texmap::surface` or `texmap::shadow::descriptor` appears here,
 //! with its parameters, without viewer code.
 
-use texmap::shadow::descriptor::{self as sd, ShadowParam, ShadowPart};
+use texmap::shadow::descriptor::{self as sd, ShadowPart};
+use texmap::shadow::param::{ShadowParam, ShadowParamKind};
 use texmap::shadow::{ShadowSettings, ShadowTechnique};
 use texmap::surface::{Param, ParamKind, ParamValue, Preset, SurfaceParams, SurfaceTechnique};
 
@@ -30,8 +31,7 @@ impl Config {
     }
 }
 
-/// The control a shadow parameter gets, read from its descriptor's kind and
-/// range text.
+/// The control a shadow parameter gets, read from its descriptor's kind.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Control {
     Check,
@@ -56,74 +56,39 @@ pub enum Control {
 }
 
 impl Control {
-    /// `u32` with "1, 3, 5, 7" is a choice, with "1 to 8" a slider, with
-    /// "16 to the device's texture limit" powers of two; `f32` with
-    /// "[0, 0.5]" or "[0, 1)" a slider (an open end stops short of it);
-    /// `name` with "auto, f32, f16" a choice of its plain words, and with
-    /// "uniform, practical, practical:LAMBDA (LAMBDA in [0, 1])" also a
-    /// slider for practical's number.
+    /// The control of `p`'s kind: a switch, a choice of whole numbers or
+    /// words (with a slider for a word that takes a number, such as
+    /// `practical:LAMBDA`), a slider for a range, or powers of two for a
+    /// texture side (an open end of a range stops just short of it).
     pub fn of(p: &ShadowParam) -> Control {
-        let words: Vec<&str> = p.range.split(',').map(str::trim).collect();
         match p.kind {
-            "bool" => Control::Check,
-            "u32" => {
-                if let Some((lo, hi)) = p.range.split_once(" to ") {
-                    let lo = lo.trim().parse().unwrap_or(1);
-                    match hi.trim().parse() {
-                        Ok(hi) => Control::Whole(lo, hi),
-                        Err(_) => Control::PowerOfTwo(lo),
-                    }
+            ShadowParamKind::Bool => Control::Check,
+            ShadowParamKind::Choice(c) => Control::Choice(c.iter().map(u32::to_string).collect()),
+            ShadowParamKind::Whole { min, max } => Control::Whole(min, max),
+            ShadowParamKind::Size { min } => Control::PowerOfTwo(min),
+            ShadowParamKind::Number { min, max, open_max } => {
+                let hi = if open_max {
+                    max - (max - min) * 1e-3
                 } else {
-                    Control::Choice(words.iter().map(|w| w.to_string()).collect())
-                }
+                    max
+                };
+                Control::Number(min, hi)
             }
-            "f32" => {
-                let inner = p.range.trim_matches(|c| "[]()".contains(c));
-                let (lo, hi) = inner.split_once(',').unwrap_or(("0", "1"));
-                let lo: f32 = lo.trim().parse().unwrap_or(0.0);
-                let mut hi: f32 = hi.trim().parse().unwrap_or(1.0);
-                if p.range.ends_with(')') {
-                    hi -= (hi - lo) * 1e-3;
-                }
-                Control::Number(lo, hi)
-            }
-            _ => {
-                let options = words
-                    .iter()
-                    .filter(|w| {
-                        w.chars()
-                            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit())
-                    })
-                    .map(|w| w.to_string())
-                    .collect();
-                match numbered_word(p.range) {
-                    Some((word, arg, lo, hi)) => Control::ChoiceAndNumber {
+            ShadowParamKind::Words { words, numbered } => {
+                let options = words.iter().map(|w| w.to_string()).collect();
+                match numbered {
+                    Some(n) => Control::ChoiceAndNumber {
                         options,
-                        word,
-                        arg,
-                        lo,
-                        hi,
+                        word: n.word.to_string(),
+                        arg: n.arg.to_lowercase(),
+                        lo: n.lo,
+                        hi: n.hi,
                     },
                     None => Control::Choice(options),
                 }
             }
         }
     }
-}
-
-/// `word`, `arg`, `lo`, `hi` from a range holding "word:ARG (ARG in [lo, hi])".
-fn numbered_word(range: &str) -> Option<(String, String, f32, f32)> {
-    let (head, interval) = range.split_once(" in [")?;
-    let (lo, hi) = interval.split_once(']')?.0.split_once(',')?;
-    let entry = head.rsplit(',').next()?.trim();
-    let (word, arg) = entry.split_once(':')?;
-    let arg = arg.split_whitespace().next()?;
-    Some((
-        word.to_string(),
-        arg.to_lowercase(),
-        lo.trim().parse().ok()?,
-        hi.trim().parse().ok()?,
-    ))
 }
 
 /// The surface panel: technique, preset and the technique's parameters.
@@ -191,8 +156,8 @@ fn surface_param(ui: &mut egui::Ui, p: &'static Param, params: &mut SurfaceParam
 
 /// The names of the shadow parts of one kind, from the descriptors.
 fn parts(kind: fn(&ShadowPart) -> bool) -> Vec<&'static str> {
-    sd::PARTS
-        .iter()
+    sd::parts()
+        .into_iter()
         .filter(|d| kind(&d.part))
         .map(|d| d.about.name)
         .collect()
@@ -211,14 +176,14 @@ pub fn shadow_panel(
 ) -> bool {
     let before = c.shadow;
     let current = c.shadow.map(|s| s.technique);
-    let filter_of = |t: &ShadowTechnique| sd::filter_descriptor(t.filter).about.name;
+    let filter_of = |t: &ShadowTechnique| t.filter.name();
     let mut filter = current.as_ref().map(filter_of).unwrap_or("none");
     let mut split = current.is_some_and(|t| t.splits.is_some());
     let mut warp = current
         .and_then(|t| {
-            sd::parts_of(&t)
+            t.parts()
                 .into_iter()
-                .find(|d| matches!(d.part, ShadowPart::Warp(_)))
+                .find(|d| matches!(d.part, ShadowPart::Warp))
         })
         .map(|d| d.about.name)
         .unwrap_or("none");
@@ -226,7 +191,7 @@ pub fn shadow_panel(
         .selected_text(filter)
         .show_ui(ui, |ui| {
             ui.selectable_value(&mut filter, "none", "none");
-            for name in parts(|p| matches!(p, ShadowPart::Filter(_))) {
+            for name in parts(|p| matches!(p, ShadowPart::Filter)) {
                 ui.selectable_value(&mut filter, name, name);
             }
         });
@@ -239,8 +204,8 @@ pub fn shadow_panel(
             .selected_text(format!("warp: {warp}"))
             .show_ui(ui, |ui| {
                 ui.selectable_value(&mut warp, "none", "none");
-                for name in parts(|p| matches!(p, ShadowPart::Warp(_))) {
-                    let needs_sun = sd::PARTS
+                for name in parts(|p| matches!(p, ShadowPart::Warp)) {
+                    let needs_sun = sd::parts()
                         .iter()
                         .any(|d| d.about.name == name && d.needs_directional_light);
                     ui.add_enabled_ui(directional || !needs_sun, |ui| {
@@ -262,7 +227,7 @@ pub fn shadow_panel(
     }
     if let Some(s) = &mut c.shadow {
         let t = s.technique;
-        for d in sd::parts_of(&t) {
+        for d in t.parts() {
             ui.label(
                 egui::RichText::new(format!("{}: {}", d.about.name, d.about.citation))
                     .small()
@@ -400,7 +365,7 @@ mod tests {
     /// its default, and every composed name parses.
     #[test]
     fn every_shadow_parameter_gets_a_control_holding_its_default() {
-        for d in sd::PARTS {
+        for d in sd::parts() {
             for p in d.params {
                 match Control::of(p) {
                     Control::Check => assert!(["true", "false"].contains(&p.default)),
@@ -428,7 +393,7 @@ mod tests {
                 }
             }
         }
-        for filter in parts(|p| matches!(p, ShadowPart::Filter(_))) {
+        for filter in parts(|p| matches!(p, ShadowPart::Filter)) {
             for split in [false, true] {
                 for warp in ["none", "lispsm", "psm"] {
                     let name = compose_name(filter, split, warp);
@@ -441,14 +406,14 @@ mod tests {
     #[test]
     fn ranges_read_as_the_controls_they_describe() {
         assert_eq!(
-            Control::of(&sd::PCF_KERNEL),
+            Control::of(&texmap::shadow::filters::pcf::KERNEL),
             Control::Choice(vec!["1".into(), "3".into(), "5".into(), "7".into()])
         );
         assert_eq!(Control::of(&sd::SPLITS), Control::Whole(1, 8));
         assert_eq!(Control::of(&sd::SHADOW_RES), Control::PowerOfTwo(16));
         assert_eq!(Control::of(&sd::SPLIT_BLEND), Control::Number(0.0, 0.5));
         assert!(
-            matches!(Control::of(&sd::BLEED), Control::Number(lo, hi) if lo == 0.0 && hi < 1.0)
+            matches!(Control::of(&texmap::shadow::filters::vsm::BLEED), Control::Number(lo, hi) if lo == 0.0 && hi < 1.0)
         );
         assert_eq!(
             Control::of(&sd::SPLIT_SCHEME),

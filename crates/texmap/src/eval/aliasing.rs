@@ -14,11 +14,11 @@
 //! the largest over a `grid`² lattice (65² by default, fine enough to meet a
 //! 40 m tall city 2 km away) across the image plane at that depth,
 //! over the lattice points inside the scene's bounds and on their split's
-//! map. The matrices are the renderer's own ([`crate::shadow::pass::plan_maps`]),
+//! map. The matrices are the renderer's own ([`crate::shadow::plan::plan_maps`]),
 //! so no GPU is needed.
 
 use crate::scene::{Camera, Instance, Light, Material, Scene};
-use crate::shadow::pass::plan_maps;
+use crate::shadow::plan::plan_maps;
 use crate::shadow::{LightFrustum, ShadowSettings, ShadowTechnique, SplitScheme};
 use crate::{Error, Result};
 use glam::{Mat4, Vec3};

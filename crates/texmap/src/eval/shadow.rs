@@ -10,8 +10,8 @@ use crate::gpu::GpuContext;
 use crate::reference::raytrace::Bvh;
 use crate::render::{GpuScene, RenderSettings, Renderer};
 use crate::scene::{Camera, Light, Scene};
-use crate::shadow::technique::NAMES;
-use crate::shadow::{MomentPrecision, ShadowFilter, ShadowSettings, ShadowTechnique, ShadowWarp};
+use crate::shadow::technique::names;
+use crate::shadow::{MomentPrecision, ShadowSettings, ShadowTechnique, ShadowWarp};
 use crate::surface::SurfaceTechnique;
 use crate::{Error, Result};
 use glam::{Vec2, Vec3, Vec4};
@@ -105,44 +105,35 @@ impl Default for ShadowEval {
     }
 }
 
-/// basic, pcf 3/5/7, pssm (3 practical splits, λ = 0.5), pssm+pcf, vsm,
-/// evsm, pssm+vsm and pssm+evsm (5×5 blur), psm, lispsm and pssm+lispsm: every
-/// technique of [`NAMES`] with its defaults, the unwarped depth maps first
-/// (single-map pcf at three kernels), then the moment maps and the warped
-/// ones, each group in `NAMES`'s order.
+/// Every technique of [`names`] with its defaults: the unwarped depth maps
+/// first (each single-map filter also at its descriptor's `eval_sizes`:
+/// pcf 3, 5 and 7), then the moment maps and the warped ones, each group in
+/// the order of `names`.
 pub fn default_techniques() -> Vec<ShadowTechnique> {
-    let (depth, others): (Vec<_>, Vec<_>) = NAMES
+    let (depth, others): (Vec<_>, Vec<_>) = names()
         .iter()
         .filter_map(|n| ShadowTechnique::parse(n).expect("every listed name parses"))
-        .partition(|t| {
-            matches!(t.filter, ShadowFilter::Hard | ShadowFilter::Pcf { .. })
-                && t.warp == ShadowWarp::None
-        });
-    let pcf_kernels = |t: ShadowTechnique| match t.filter {
-        ShadowFilter::Pcf { .. } if t.splits.is_none() => [3, 5, 7]
-            .map(|kernel| ShadowTechnique {
-                filter: ShadowFilter::Pcf { kernel },
-                ..t
-            })
-            .to_vec(),
-        _ => vec![t],
+        .partition(|t| t.filter.descriptor().moments().is_none() && t.warp == ShadowWarp::NONE);
+    let sizes = |t: ShadowTechnique| {
+        let d = t.filter.descriptor();
+        match d.size_param {
+            Some(p) if t.splits.is_none() && !d.eval_sizes.is_empty() => d
+                .eval_sizes
+                .iter()
+                .map(|&k| ShadowTechnique {
+                    filter: t.filter.with(p, k),
+                    ..t
+                })
+                .collect(),
+            _ => vec![t],
+        }
     };
-    depth
-        .into_iter()
-        .flat_map(pcf_kernels)
-        .chain(others)
-        .collect()
+    depth.into_iter().flat_map(sizes).chain(others).collect()
 }
 
 /// A technique's name with its kernel (`pcf 5x5`).
 pub fn label(t: &ShadowTechnique) -> String {
-    match t.filter {
-        ShadowFilter::Pcf { kernel } => format!("{} {kernel}x{kernel}", t.name()),
-        ShadowFilter::Vsm { blur, .. } | ShadowFilter::Evsm { blur, .. } => {
-            format!("{} {blur}x{blur}", t.name())
-        }
-        ShadowFilter::Hard => t.name(),
-    }
+    t.label()
 }
 
 /// The reference per pixel: `None` where the camera ray misses, the surface

@@ -136,7 +136,7 @@ fn finest_texel(
     let (bounds, objects) = (scene.bounds(), scene.instance_bounds());
     let mut finest = f32::INFINITY;
     for s in settings {
-        let plan = crate::shadow::pass::plan_maps(s, camera, aspect, &bounds, &objects, light)?;
+        let plan = crate::shadow::plan::plan_maps(s, camera, aspect, &bounds, &objects, light)?;
         for f in &plan.frusta {
             if f.texel_world_size > 0.0 {
                 finest = finest.min(f.texel_world_size);
@@ -159,7 +159,7 @@ pub fn variants(settings: &StabilityEval, light: &Light) -> Vec<ShadowSettings> 
     let mut v = Vec::new();
     for t in &settings.techniques {
         for stabilize in [false, true] {
-            if stabilize && t.warp != ShadowWarp::None {
+            if stabilize && t.warp != ShadowWarp::NONE {
                 continue;
             }
             let mut s = ShadowSettings::with_light_budget(*t, settings.budget, light);
@@ -201,7 +201,7 @@ pub fn evaluate(
         .collect();
     let unwarped: Vec<ShadowSettings> = runs
         .iter()
-        .filter(|s| s.technique.warp == ShadowWarp::None)
+        .filter(|s| s.technique.warp == ShadowWarp::NONE)
         .copied()
         .collect();
     let sizing = if unwarped.is_empty() {

@@ -8,6 +8,14 @@
 
 use std::path::{Path, PathBuf};
 
+/// The mean FLIP a golden render may differ by. The goldens were rendered
+/// on several machines of one kind (lavapipe, Mesa 22.3.6, different CPUs
+/// under it); against renders on another, the largest difference measured
+/// was 0.0069 (`shadow-city-point-pcf`), most read 0.0005 to 0.0021, and
+/// Vulkan against GL at most 0.0006. A golden that needs more on some
+/// platform gets its own tolerance beside its test, with the reason.
+pub const TOLERANCE: f32 = 0.01;
+
 /// Environment variable that makes [`check`] write references.
 pub const UPDATE_ENV: &str = "TEXMAP_UPDATE_GOLDEN";
 

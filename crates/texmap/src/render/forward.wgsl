@@ -5,7 +5,8 @@
 // displaced depth.
 
 #import texmap::shared::{Object, Frame, GpuLight, MaterialParams, VertexIn, MAX_LIGHTS, FLAG_DEPTH_BIAS, FLAG_SELF_SHADOW, FLAG_PARALLAX_OFFSET, LIGHT_DIRECTIONAL, LIGHT_SPOT, world_position, world_normal}
-#import texmap::shadow_lookup::{shadow, shadow_visibility, split_tint, shadow_texel_at}
+#import texmap::shadow_bindings::shadow
+#import texmap::shadow_lookup::{shadow_visibility, split_tint, shadow_texel_at}
 
 @group(0) @binding(0) var<uniform> frame: Frame;
 @group(1) @binding(0) var<uniform> object: Object;

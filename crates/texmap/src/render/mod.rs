@@ -1594,3 +1594,81 @@ fn material_uniform(m: &crate::scene::Material) -> MaterialUniform {
         height_is_depth: (m.height_convention == crate::scene::HeightConvention::Depth) as u32,
     }
 }
+
+#[cfg(test)]
+mod layout_tests {
+    use super::*;
+
+    /// Every uniform struct the forward pass writes has naga's layout of
+    /// its WGSL twin in `shader/shared.wgsl`: size and every field's offset.
+    #[test]
+    fn forward_uniforms_match_their_wgsl_structs() {
+        let forward = crate::surface::compose_variant(crate::surface::ShaderVariant {
+            technique: crate::surface::SurfaceTechnique::POM,
+            write_depth: true,
+            lookup: Default::default(),
+            normal_map: false,
+        })
+        .unwrap();
+        crate::shader::assert_layout!(
+            forward,
+            "GpuLight",
+            GpuLight,
+            [vector, color, cone, cone_scale]
+        );
+        crate::shader::assert_layout!(
+            forward,
+            "SurfaceParams",
+            SurfaceParamsUniform,
+            [
+                min_steps,
+                max_steps,
+                binary_steps,
+                flags,
+                shadow_softness,
+                shadow_steps,
+                cone_steps
+            ]
+        );
+        crate::shader::assert_layout!(
+            forward,
+            "Frame",
+            FrameUniform,
+            [
+                world_to_clip,
+                world_to_view,
+                eye,
+                ambient,
+                light_count,
+                debug_view,
+                lights,
+                surface
+            ]
+        );
+        crate::shader::assert_layout!(
+            forward,
+            "Object",
+            ObjectUniform,
+            [model_to_world, normal_to_world, shadow_offset]
+        );
+        crate::shader::assert_layout!(
+            forward,
+            "MaterialParams",
+            MaterialUniform,
+            [
+                base_color,
+                height_texel,
+                height_scale,
+                normal_scale,
+                specular,
+                shininess,
+                uv_scale,
+                normal_y_sign,
+                has_base,
+                has_normal,
+                has_height,
+                height_is_depth
+            ]
+        );
+    }
+}

@@ -1,6 +1,7 @@
 //! WGSL composition. Shared structs, constants and functions live in WGSL
-//! modules with an import path (`texmap::shared`, `texmap::shadow_lookup`,
-//! `texmap::split_moments`), composed by naga_oil (the composer Bevy's
+//! modules with an import path (`texmap::shared`, `texmap::split_moments`,
+//! `texmap::shadow_bindings`; a caller adds its own, such as the shadow
+//! lookup and its filter), composed by naga_oil (the composer Bevy's
 //! renderer is built on, here on the same naga as wgpu 30). Every shader is
 //! composed and validated by naga on the CPU before it reaches a device, so
 //! `cargo test` checks every variant without a GPU.
@@ -12,12 +13,24 @@ use naga_oil::compose::{
 };
 use std::collections::HashMap;
 
-/// The importable modules, in dependency order.
+/// The importable modules every shader can use, in dependency order.
 const MODULES: &[(&str, &str)] = &[
     ("shader/shared.wgsl", include_str!("shared.wgsl")),
     ("shadow/split.wgsl", include_str!("../shadow/split.wgsl")),
-    ("shadow/lookup.wgsl", include_str!("../shadow/lookup.wgsl")),
+    (
+        "shadow/bindings.wgsl",
+        include_str!("../shadow/bindings.wgsl"),
+    ),
 ];
+
+/// A module a caller adds to [`MODULES`] for one composition (it starts
+/// with `#define_import_path`).
+#[derive(Clone, Debug)]
+pub struct Module {
+    /// Its file, for messages.
+    pub file: String,
+    pub source: String,
+}
 
 /// A composed shader: naga's module, ready for the device or validation.
 #[derive(Clone)]
@@ -53,10 +66,27 @@ pub fn compose_from(
     defs: &[&str],
     dir: Option<&std::path::Path>,
 ) -> Result<Composed> {
+    compose_with(path, source_text, defs, dir, &[])
+}
+
+/// [`compose_from`] with `extra` modules added after the shared ones, in
+/// their order.
+pub fn compose_with(
+    path: &str,
+    source_text: &str,
+    defs: &[&str],
+    dir: Option<&std::path::Path>,
+    extra: &[Module],
+) -> Result<Composed> {
     let source = source_text;
     let mut composer = Composer::default();
+    let mut modules = Vec::new();
     for (file, built_in) in MODULES {
-        let src = &self::source(dir, file, built_in)?;
+        modules.push((file.to_string(), self::source(dir, file, built_in)?));
+    }
+    modules.extend(extra.iter().map(|m| (m.file.clone(), m.source.clone())));
+    for (file, src) in &modules {
+        let (file, src) = (file.as_str(), src.as_str());
         let added = composer
             .add_composable_module(ComposableModuleDescriptor {
                 source: src,

@@ -4,13 +4,6 @@
 // Each uniform struct mirrors a Rust struct; `shader::tests` checks that
 // their sizes and offsets agree.
 
-// Shadow lookup filters (`shadow::modes` on the Rust side).
-const SHADOW_NONE: u32 = 0u;
-const SHADOW_HARD: u32 = 1u;
-const SHADOW_PCF: u32 = 2u;
-const SHADOW_VSM: u32 = 3u;
-const SHADOW_EVSM: u32 = 4u;
-
 // What a shadow map's light is (`ShadowParams.light.w`).
 const SHADOW_LIGHT_DIRECTIONAL: u32 = 0u;
 const SHADOW_LIGHT_SPOT: u32 = 1u;
@@ -36,6 +29,13 @@ struct Object {
     // x: how far shadow passes push casters along their normals (world
     // units), to the bottom of a relief.
     shadow_offset: vec4<f32>,
+}
+
+// A shadow filter's parameters (`shadow::filters::FilterBlock`), packed
+// by its descriptor; each filter's WGSL says what its members hold.
+struct FilterParams {
+    a: vec4<f32>,
+    b: vec4<f32>,
 }
 
 // One view of a shadow pass.

@@ -18,7 +18,12 @@
 //! that are inside in exact arithmetic still project inside after f32
 //! rounding. Every function returns finite matrices, whatever its input.
 
-use super::technique::ShadowWarp;
+use super::frustum::{
+    camera_world_to_view, finite_or_zero, least_parallel_axis, light_direction, unit_direction,
+    with_edge_margin, MIN_DEPTH,
+};
+pub use super::frustum::{LightFrustum, DEPTH_HEADROOM, EDGE_MARGIN_TEXELS};
+use super::warps::{ShadowWarp, SunWarp, WarpOutcome};
 use crate::scene::{Aabb, Camera};
 use glam::{Mat4, Vec2, Vec3};
 use std::f32::consts::{FRAC_PI_2, PI};
@@ -32,7 +37,6 @@ const MAX_FOV_Y: f32 = PI - 1e-3;
 const FALLBACK_FOV_Y: f32 = FRAC_PI_2;
 const MIN_ASPECT: f32 = 1e-4;
 const MAX_ASPECT: f32 = 1e4;
-const MIN_DEPTH: f32 = 1e-6;
 const MAX_DEPTH: f32 = 1e9;
 /// Stabilised extents are rounded up to one of this many steps per octave,
 /// so rounding noise in the padding does not change the texel size.
@@ -50,50 +54,6 @@ const CUBE_FACES: [(Vec3, Vec3); 6] = [
     (Vec3::Z, Vec3::NEG_Y),
     (Vec3::NEG_Z, Vec3::NEG_Y),
 ];
-
-/// The matrices of one shadow map: world → light view → light clip.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LightFrustum {
-    /// World space to the light's right-handed view space (looking along −Z).
-    pub world_to_light: Mat4,
-    /// Light view space to light clip space (wgpu: depth in [0, 1]).
-    pub light_to_clip: Mat4,
-    /// `light_to_clip * world_to_light`, what the shadow pass and lookup use.
-    pub world_to_clip: Mat4,
-    /// The world-space width of one shadow-map texel at the map's resolution,
-    /// the scale of a normal-offset bias. Orthographic maps: constant.
-    /// Warped (lispsm) maps: the widest texel, at the far end (the lookup
-    /// takes each receiver's own from the projection's Jacobian).
-    /// Perspective maps: the width at distance 1 from the light; multiply by
-    /// the receiver's view depth from the light.
-    pub texel_world_size: f32,
-}
-
-impl LightFrustum {
-    /// Builds a frustum from its two halves; `world_to_clip` is their product.
-    pub fn new(world_to_light: Mat4, light_to_clip: Mat4, texel_world_size: f32) -> Self {
-        LightFrustum {
-            world_to_light,
-            light_to_clip,
-            world_to_clip: light_to_clip * world_to_light,
-            texel_world_size,
-        }
-    }
-
-    /// Whether every matrix entry and the texel size are finite.
-    pub fn is_finite(&self) -> bool {
-        self.world_to_light.is_finite()
-            && self.light_to_clip.is_finite()
-            && self.world_to_clip.is_finite()
-            && self.texel_world_size.is_finite()
-    }
-
-    /// A world point in light clip space, after the perspective divide:
-    /// inside the map when x, y are in [−1, 1] and z in [0, 1].
-    pub fn world_to_clip_point(&self, p: Vec3) -> Vec3 {
-        self.world_to_clip.project_point3(p)
-    }
-}
 
 /// The eight world-space corners of the camera's view-frustum slice between
 /// view depths `near` and `far`: the near quad then the far quad, each as
@@ -190,7 +150,7 @@ pub fn focus_split(
         direction,
         resolution,
         stabilize,
-        ShadowWarp::None,
+        ShadowWarp::NONE,
     )
 }
 
@@ -209,7 +169,7 @@ pub fn focus_split(
 /// wastes the least area. Stabilised maps keep [`directional_world_to_light`],
 /// which depends on the light alone, so their texel grid stays put.
 ///
-/// With [`ShadowWarp::Lispsm`] (and no `stabilize`) the map is warped
+/// With [`ShadowWarp::LISPSM`] (and no `stabilize`) the map is warped
 /// around the same bodies ([`super::lispsm::fit`], the bodies' view depths
 /// as z_n..z_f); where the view looks too nearly along the light it is the
 /// orthographic fit.
@@ -239,19 +199,6 @@ pub fn focus_split_on(
     .0
 }
 
-/// What became of the warp a map asked for.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum WarpOutcome {
-    /// None was asked for (or the map is stabilised).
-    Unwarped,
-    Lispsm,
-    /// A perspective shadow map, with the light's post-perspective case.
-    Psm(super::psm::LightCase),
-    /// The warp degenerated for this view and light; the map is the
-    /// orthographic fit.
-    FellBack,
-}
-
 /// [`focus_split_on`], and what became of the warp.
 #[allow(clippy::too_many_arguments)]
 pub fn focus_split_warped(
@@ -265,6 +212,7 @@ pub fn focus_split_warped(
     stabilize: bool,
     (warp, psm): (ShadowWarp, super::psm::PsmParams),
 ) -> (LightFrustum, WarpOutcome) {
+    let sun_fit = warp.sun_fit().filter(|_| !stabilize);
     let world_to_light = if stabilize {
         directional_world_to_light(direction)
     } else {
@@ -280,7 +228,7 @@ pub fn focus_split_warped(
         slice_world.grow(*c);
     }
     let slice_world = padded(slice_world);
-    let warped = warp != ShadowWarp::None && !stabilize;
+    let warped = sun_fit.is_some();
     let mut in_slice = Aabb::EMPTY;
     let mut body_points = Vec::new();
     // Objects whose box misses the slice's box are skipped before the
@@ -299,25 +247,19 @@ pub fn focus_split_warped(
             }
         }
     }
-    if warped {
-        let fitted = match warp {
-            ShadowWarp::Lispsm => warped_fit(
-                camera,
-                world_to_light,
-                direction,
-                &body_points,
-                &scene_ls,
-                resolution,
-            )
-            .map(|f| (f, WarpOutcome::Lispsm)),
-            _ => {
-                let light = super::psm::homogeneous_light(Some(-light_direction(direction)), None);
-                let casters = super::body::caster_region(&slice, &padded(*scene_bounds), light);
-                super::psm::fit(camera, &body_points, &casters, light, resolution, psm)
-                    .map(|f| (f.frustum, WarpOutcome::Psm(f.case)))
-            }
+    if let Some(fit) = sun_fit {
+        let input = SunWarp {
+            camera,
+            world_to_light,
+            direction,
+            body: &body_points,
+            slice: &slice,
+            scene_bounds: &padded(*scene_bounds),
+            scene_in_light: &scene_ls,
+            resolution,
+            psm,
         };
-        if let Some(fitted) = fitted {
+        if let Some(fitted) = fit(&input) {
             return fitted;
         }
     }
@@ -388,38 +330,6 @@ pub fn view_slice(
     let (near, far) = sane_slice(near, far);
     let (near, far) = clamp_slice_to_scene(camera, near, far, scene_bounds);
     frustum_corners_world(camera, aspect, near, far)
-}
-
-/// The LiSPSM map around the world-space `body` points, or `None` where the
-/// warp degenerates.
-fn warped_fit(
-    camera: &Camera,
-    world_to_light: Mat4,
-    direction: Vec3,
-    body: &[Vec3],
-    scene_ls: &Aabb,
-    resolution: u32,
-) -> Option<LightFrustum> {
-    let world_to_view = camera_world_to_view(camera);
-    let depths = body.iter().map(|p| -world_to_view.transform_point3(*p).z);
-    let (z_n, z_f) = depths.fold((f32::INFINITY, 0f32), |(lo, hi), d| (lo.min(d), hi.max(d)));
-    let z_n = z_n.max(MIN_DEPTH).max(camera.near.min(z_f * 0.5));
-    let view = unit_direction(camera.target - camera.eye, Vec3::NEG_Z);
-    let sin_gamma = view.cross(light_direction(direction)).length();
-    let body_ls: Vec<Vec3> = body
-        .iter()
-        .map(|p| world_to_light.transform_point3(*p))
-        .collect();
-    let eye = world_to_light.transform_point3(finite_or_zero(camera.eye));
-    super::lispsm::fit(
-        world_to_light,
-        &body_ls,
-        scene_ls.max.z,
-        eye,
-        (z_n, z_f),
-        sin_gamma,
-        resolution,
-    )
 }
 
 /// The world_to_light rotation of a directional light along `direction`
@@ -557,22 +467,6 @@ pub fn perspective_range(position: Vec3, range: f32, bounds: &Aabb) -> (f32, f32
     (far * 1e-3, far)
 }
 
-/// The camera's world_to_view, or a look along its forward direction from a
-/// finite eye with a safe up when the camera cannot give a finite one (eye
-/// equal to target, non-finite fields).
-fn camera_world_to_view(camera: &Camera) -> Mat4 {
-    let world_to_view = camera.world_to_view();
-    if world_to_view.is_finite() {
-        return world_to_view;
-    }
-    let forward = unit_direction(camera.target - camera.eye, Vec3::NEG_Z);
-    Mat4::look_to_rh(
-        finite_or_zero(camera.eye),
-        forward,
-        least_parallel_axis(forward),
-    )
-}
-
 /// The orthographic light_to_clip around `receivers` (light space): x, y
 /// from the receivers (or a texel-snapped `stable_side` box), far plane at
 /// the farthest receiver, near plane at the nearest receiver or caster.
@@ -600,33 +494,6 @@ fn fit_orthographic(
     let light_to_clip = Mat4::orthographic_rh(min.x, max.x, min.y, max.y, -nearest, far);
     let texel_world_size = ((max - min) / res).max_element();
     LightFrustum::new(world_to_light, light_to_clip, texel_world_size)
-}
-
-/// The share of an orthographic map's depth range added behind its
-/// farthest receiver.
-pub const DEPTH_HEADROOM: f32 = 0.01;
-
-/// Texels left free around the receivers on each side of a fitted map, so
-/// that a receiver moved by the normal offset (up to 1.5 texels by
-/// default, [`super::ShadowBias`]) still lands on the map; lookups off the
-/// map count as lit.
-pub const EDGE_MARGIN_TEXELS: f32 = 2.0;
-
-/// `lo..hi` grown so that [`EDGE_MARGIN_TEXELS`] of a `resolution` map lie
-/// outside it on each side, in f64 (the warps' light spaces).
-pub(super) fn with_margin(lo: f64, hi: f64, resolution: u32) -> (f64, f64) {
-    let res = f64::from(resolution.max(2));
-    let free = (res - 2.0 * f64::from(EDGE_MARGIN_TEXELS)).max(1.0);
-    let m = (hi - lo) / free * f64::from(EDGE_MARGIN_TEXELS);
-    (lo - m, hi + m)
-}
-
-/// `min..max` grown so that [`EDGE_MARGIN_TEXELS`] of the map's own texels
-/// lie outside it on every side.
-fn with_edge_margin(min: Vec2, max: Vec2, res: f32) -> (Vec2, Vec2) {
-    let free = (res - 2.0 * EDGE_MARGIN_TEXELS).max(1.0);
-    let margin = (max - min) / free * EDGE_MARGIN_TEXELS;
-    (min - margin, max + margin)
 }
 
 /// An x, y box of `side` (at least the receivers' extent, grown by one texel
@@ -777,14 +644,6 @@ fn valid_or_tiny(b: Aabb, centre: Vec3) -> Aabb {
     padded(Aabb { min: c, max: c })
 }
 
-fn finite_or_zero(v: Vec3) -> Vec3 {
-    if v.is_finite() {
-        v
-    } else {
-        Vec3::ZERO
-    }
-}
-
 /// `frustum` if it is finite, otherwise a unit box around the light origin
 /// (only reached for absurd inputs such as coordinates near f32::MAX).
 fn finite_or_fallback(frustum: LightFrustum, resolution: u32) -> LightFrustum {
@@ -798,35 +657,6 @@ fn finite_or_fallback(frustum: LightFrustum, resolution: u32) -> LightFrustum {
     };
     let unit = Mat4::orthographic_rh(-1.0, 1.0, -1.0, 1.0, -1.0, 1.0);
     LightFrustum::new(world_to_light, unit, 2.0 / resolution.max(1) as f32)
-}
-
-/// The unit direction a light travels; straight down when `direction` is
-/// zero or not finite.
-fn light_direction(direction: Vec3) -> Vec3 {
-    unit_direction(direction, Vec3::NEG_Y)
-}
-
-/// `v` normalised, or `fallback` when it is zero or not finite. Scaled first
-/// so huge and tiny vectors normalise too.
-fn unit_direction(v: Vec3, fallback: Vec3) -> Vec3 {
-    let scale = v.abs().max_element();
-    if scale > 0.0 && scale.is_finite() {
-        (v / scale).normalize_or(fallback)
-    } else {
-        fallback
-    }
-}
-
-/// The world axis least parallel to `dir`: a safe up vector.
-fn least_parallel_axis(dir: Vec3) -> Vec3 {
-    let a = dir.abs();
-    if a.x <= a.y && a.x <= a.z {
-        Vec3::X
-    } else if a.y <= a.z {
-        Vec3::Y
-    } else {
-        Vec3::Z
-    }
 }
 
 fn sane_fov(fov_y: f32) -> f32 {

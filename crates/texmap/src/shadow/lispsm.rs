@@ -20,7 +20,7 @@
 //! map (finer near the viewer, coarser far away); depth is compared in the
 //! warped space, so the slope bias's world size varies with it.
 
-use super::focus::{with_margin, LightFrustum, DEPTH_HEADROOM};
+use super::frustum::{with_margin, LightFrustum, DEPTH_HEADROOM};
 use glam::{DMat4, DVec3, DVec4, Mat4, Vec3};
 
 /// Below this sin γ (about 3°) the warp would be negligible and its

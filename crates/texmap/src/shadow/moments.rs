@@ -12,6 +12,7 @@
 //! valid. A mip texel is one fetch at the corner its four source texels
 //! share.
 
+use super::filters::{FilterBlock, FilterDescriptor, MapSetup, MomentMap};
 use super::MomentPrecision;
 use crate::gpu::objects::{float_texture_entry, sampler_entry, uniform_entry};
 use crate::gpu::GpuContext;
@@ -19,11 +20,11 @@ use crate::shader::{self, Composed};
 use crate::{Error, Result};
 use bytemuck::{Pod, Zeroable};
 
-/// The moment format for `precision`: RG32Float (vsm) or RGBA32Float
-/// (evsm), else RGBA16Float (see [`MomentPrecision`]).
+/// The moment format for `precision`: RG32Float (two channels) or
+/// RGBA32Float (four), else RGBA16Float (see [`MomentPrecision`]).
 pub fn moment_format(
     ctx: &GpuContext,
-    evsm: bool,
+    map: &MomentMap,
     precision: MomentPrecision,
 ) -> Result<wgpu::TextureFormat> {
     let f32_ok = ctx.features.float32_filterable;
@@ -38,24 +39,30 @@ pub fn moment_format(
             )))
         }
     };
-    Ok(match (half, evsm) {
-        (false, false) => wgpu::TextureFormat::Rg32Float,
-        (false, true) => wgpu::TextureFormat::Rgba32Float,
+    Ok(match (half, map.channels) {
+        (false, 2) => wgpu::TextureFormat::Rg32Float,
+        (false, _) => wgpu::TextureFormat::Rgba32Float,
         (true, _) => wgpu::TextureFormat::Rgba16Float,
     })
 }
 
-/// Whether vsm moments in `format` are stored split into two halves each.
-pub fn split_moments(format: wgpu::TextureFormat, evsm: bool) -> bool {
-    format == wgpu::TextureFormat::Rgba16Float && !evsm
+/// How moments in `format` are stored.
+pub fn map_setup(format: wgpu::TextureFormat) -> MapSetup {
+    MapSetup {
+        half: format == wgpu::TextureFormat::Rgba16Float,
+    }
+}
+
+/// Whether moments of `map` in `format` are stored split into two halves
+/// each.
+pub fn split_moments(format: wgpu::TextureFormat, map: &MomentMap) -> bool {
+    map_setup(format).half && map.split_at_half
 }
 
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
 struct MomentParams {
-    exponents: [f32; 2],
-    split: u32,
-    mode: u32,
+    filter_params: FilterBlock,
 }
 
 /// Parameters of one blur or downsample pass, one 256-byte slot each.
@@ -105,17 +112,23 @@ pub fn linear_taps(radius: u32) -> Vec<(f32, f32)> {
     taps
 }
 
-/// The moment pass shader.
-pub fn moment_pass_shader() -> Result<Composed> {
-    moment_pass_shader_from(None)
+/// The moment pass shader of the moment filter `filter`.
+pub fn moment_pass_shader(filter: &FilterDescriptor) -> Result<Composed> {
+    moment_pass_shader_from(filter, None)
 }
 
 /// [`moment_pass_shader`] with its sources read from `dir` when given
 /// (shader hot reload; see [`shader::source`]).
-pub fn moment_pass_shader_from(dir: Option<&std::path::Path>) -> Result<Composed> {
+pub fn moment_pass_shader_from(
+    filter: &FilterDescriptor,
+    dir: Option<&std::path::Path>,
+) -> Result<Composed> {
     let file = "shadow/moments.wgsl";
     let src = shader::source(dir, file, include_str!("moments.wgsl"))?;
-    shader::compose_from(file, &src, &[], dir)
+    let module = super::filters::moment_module(filter, dir)?
+        .ok_or_else(|| Error::Gpu(format!("{} reads no moment map", filter.name())))?;
+    let path = format!("{file} + {}", filter.name());
+    shader::compose_with(&path, &src, &[], dir, &[module])
 }
 
 /// The prefilter shader for a radius, its taps as constants; `split`: the
@@ -166,6 +179,7 @@ pub(crate) struct MomentTargets {
 }
 
 pub(crate) struct MomentPipelines {
+    pub filter: &'static FilterDescriptor,
     pub format: wgpu::TextureFormat,
     /// Moments stored as two halves each ([`split_moments`]).
     pub split: bool,
@@ -185,6 +199,7 @@ pub(crate) struct MomentPipelines {
 impl MomentPipelines {
     pub fn new(
         ctx: &GpuContext,
+        filter: &'static FilterDescriptor,
         format: wgpu::TextureFormat,
         split: bool,
         view_layout: &wgpu::BindGroupLayout,
@@ -202,9 +217,9 @@ impl MomentPipelines {
             std::mem::size_of::<MomentParams>() as u64,
             &params_layout,
         );
-        let raster_module = match &shaders {
-            Some(s) => s.moments.clone(),
-            None => shader::builtin(moment_pass_shader()),
+        let raster_module = match shaders.as_ref().and_then(|s| s.moments(filter)) {
+            Some(m) => m,
+            None => shader::builtin(moment_pass_shader(filter)),
         };
         let raster = raster_pipeline(
             ctx,
@@ -240,6 +255,7 @@ impl MomentPipelines {
         };
         let downsample = filter_pipeline(ctx, &filter_layout, module(0), format, "fs_downsample");
         MomentPipelines {
+            filter,
             format,
             split,
             raster,
@@ -347,28 +363,22 @@ impl MomentPipelines {
         depth: &wgpu::Texture,
         view_bind_group: &wgpu::BindGroup,
         view_stride: u64,
-        evsm: Option<(f32, f32)>,
+        block: FilterBlock,
         blur_radius: u32,
         draw: &dyn Fn(&mut wgpu::RenderPass<'_>),
         between: &mut dyn FnMut(&mut wgpu::CommandEncoder),
     ) {
         let p = MomentParams {
-            exponents: evsm.map(|(a, b)| [a, b]).unwrap_or([0.0; 2]),
-            split: self.split as u32,
-            mode: if evsm.is_some() {
-                super::modes::EVSM
-            } else {
-                super::modes::VSM
-            },
+            filter_params: block,
         };
         ctx.queue
             .write_buffer(&self.params, 0, bytemuck::bytes_of(&p));
         // Empty texels hold the moments of the far plane (depth 1), so the
         // blur does not pull phantom occluders in at silhouettes.
-        let far = match evsm {
-            Some(e) => super::vsm::evsm_moments(1.0, e),
-            None => [1.0, 1.0, 0.0, 0.0],
-        };
+        let far = self
+            .filter
+            .moments()
+            .map_or([1.0, 1.0, 0.0, 0.0], |m| (m.far)(&block));
         let clear = wgpu::Color {
             r: far[0] as f64,
             g: far[1] as f64,
@@ -575,8 +585,8 @@ mod layout_tests {
 
     #[test]
     fn moment_params_match_wgsl() {
-        let s = moment_pass_shader().unwrap();
-        crate::shader::assert_layout!(s, "MomentParams", MomentParams, [exponents, split, mode]);
+        let s = moment_pass_shader(&super::super::filters::vsm::VSM).unwrap();
+        crate::shader::assert_layout!(s, "MomentParams", MomentParams, [filter_params]);
         let b = blur_shader(2, false).unwrap();
         crate::shader::assert_layout!(b, "PassParams", PassParams, [step, layer]);
     }

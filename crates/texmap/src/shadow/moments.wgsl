@@ -1,15 +1,14 @@
-// Variance shadow maps (Donnelly & Lauritzen 2006) and exponential VSM
-// (Lauritzen & McCool 2008): the moment pass (`mode`: SHADOW_VSM or SHADOW_EVSM).
+// The moment pass of moment shadow filters (`shadow::filters`, whose
+// `MomentMap` supplies the moments of one depth, composed in as
+// `texmap::moment_filter`): casters rasterised from the light, each
+// fragment's moments stored.
 
-#import texmap::shared::{Object, LightView, VertexIn, caster_position, SHADOW_EVSM}
-#import texmap::split_moments::split_moments
+#import texmap::shared::{Object, LightView, VertexIn, FilterParams, caster_position}
+#import texmap::moment_filter::filter_moments
 
 struct MomentParams {
-    // EVSM exponents (positive, negative); depth range mapping for VSM.
-    exponents: vec2<f32>,
-    // 1: 16-bit vsm, each moment stored as a rounded half and its residual.
-    split: u32,
-    mode: u32,
+    // The filter's parameters, as the lookup reads them.
+    filter_params: FilterParams,
 }
 
 @group(0) @binding(0) var<uniform> light: LightView;
@@ -29,7 +28,6 @@ fn vs_moments(v: VertexIn) -> MomentVertex {
     return out;
 }
 
-
 @fragment
 fn fs_moments(v: MomentVertex) -> @location(0) vec4<f32> {
     // Directional lights: the map's depth. Perspective lights: distance to
@@ -38,16 +36,5 @@ fn fs_moments(v: MomentVertex) -> @location(0) vec4<f32> {
     if light.light.w > 0.0 {
         depth = distance(v.world, light.light.xyz) * light.light.w;
     }
-    if moment.mode == SHADOW_EVSM {
-        let d = depth * 2.0 - 1.0;
-        let pos = exp(moment.exponents.x * d);
-        let neg = -exp(-moment.exponents.y * d);
-        return vec4(pos, pos * pos, neg, neg * neg);
-    }
-    let m = vec2(depth, depth * depth);
-    if moment.split != 0u {
-        return split_moments(m);
-    }
-    return vec4(m, 0.0, 0.0);
+    return filter_moments(depth, moment.filter_params);
 }
-

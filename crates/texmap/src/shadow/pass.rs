@@ -7,7 +7,9 @@
 //! forward shader (`shadow_visibility` in `forward.wgsl`) picks a layer by
 //! view depth, applies the normal offset and filters.
 
-use super::{focus, modes, split_distances, ShadowFilter, ShadowSettings};
+use super::filters::{FilterBlock, FilterDescriptor};
+use super::plan::{plan_maps, MapPlan};
+use super::{modes, ShadowSettings};
 use crate::gpu::GpuContext;
 use crate::scene::{Aabb, Camera, Light};
 use crate::{Error, Result};
@@ -17,10 +19,6 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 pub const MAX_LAYERS: usize = 8;
-/// A spot's shadow frustum is this much wider than its cone.
-const SPOT_FOV_MARGIN: f32 = 1.05;
-/// The widest spot frustum (170°): wider cones lose their rim.
-const SPOT_MAX_FOV: f32 = 2.967;
 /// One light view of the depth and moment passes (`LightView` in
 /// shared.wgsl).
 #[repr(C)]
@@ -57,7 +55,8 @@ const BLUR_RADII: std::ops::RangeInclusive<u32> = 0..=4;
 #[derive(Clone)]
 pub struct ShadowShaders {
     depth: crate::shader::Composed,
-    pub(crate) moments: crate::shader::Composed,
+    /// The moment pass of each built-in moment filter, by name.
+    moments: HashMap<&'static str, crate::shader::Composed>,
     /// By (radius, split moments).
     blur: HashMap<(u32, bool), crate::shader::Composed>,
 }
@@ -74,16 +73,27 @@ impl ShadowShaders {
                 blur.insert((radius, split), valid(c)?);
             }
         }
+        let mut moments = HashMap::new();
+        for f in super::filters::ALL.iter().filter(|f| f.moments().is_some()) {
+            let c = super::moments::moment_pass_shader_from(f, dir)?;
+            moments.insert(f.name(), valid(c)?);
+        }
         Ok(ShadowShaders {
             depth: valid(depth_shader_from(dir)?)?,
-            moments: valid(super::moments::moment_pass_shader_from(dir)?)?,
+            moments,
             blur,
         })
     }
 
     /// How many shaders the set holds.
     pub fn count(&self) -> usize {
-        2 + self.blur.len()
+        1 + self.moments.len() + self.blur.len()
+    }
+
+    /// The moment pass of `filter`, where the set has one (a filter that is
+    /// not built in gets its built-in shader).
+    pub(crate) fn moments(&self, filter: &FilterDescriptor) -> Option<crate::shader::Composed> {
+        self.moments.get(filter.name()).cloned()
     }
 
     /// The prefilter for `radius` (clamped to the radii composed).
@@ -101,28 +111,23 @@ pub struct ShadowUniform {
     world_to_clip: [[[f32; 4]; 4]; MAX_LAYERS],
     split_far: [[f32; 4]; 2],
     texel_world: [[f32; 4]; 2],
-    /// The filter, one of [`super::modes`].
-    mode: u32,
     layers: u32,
-    kernel: u32,
     debug_splits: u32,
     normal_offset: f32,
     resolution: f32,
-    bleed: f32,
-    min_variance: f32,
-    exponents: [f32; 2],
-    split_moments: u32,
     light_far: f32,
-    /// Perspective lights: position, and 1 spot / 2 point in w; directional
-    /// lights: the unit direction toward the light, and 0.
-    light: [f32; 4],
     split_blend: f32,
     /// 1 where a point or spot light's map is a projective (psm) one: the
     /// lookup takes its texel from the Jacobian and compares map depth.
     projective: u32,
-    _pad: [f32; 2],
+    _pad: f32,
+    /// Perspective lights: position, and 1 spot / 2 point in w; directional
+    /// lights: the unit direction toward the light, and 0.
+    light: [f32; 4],
     /// World point → view depth of the camera the splits were cut for.
     split_depth: [f32; 4],
+    /// The filter's own parameters ([`FilterDescriptor::pack`]).
+    filter_params: FilterBlock,
 }
 
 impl ShadowUniform {
@@ -163,7 +168,9 @@ pub struct ShadowPass {
     moment_samplers: HashMap<u16, wgpu::Sampler>,
     object_layout: wgpu::BindGroupLayout,
     view_layout: wgpu::BindGroupLayout,
-    moment_pipelines: HashMap<(wgpu::TextureFormat, bool), super::moments::MomentPipelines>,
+    /// By (filter, format, split moments).
+    moment_pipelines:
+        HashMap<(&'static str, wgpu::TextureFormat, bool), super::moments::MomentPipelines>,
     moment_targets: Option<super::moments::MomentTargets>,
     /// Shaders from the last reload, else the built-in ones.
     shaders: Option<Arc<ShadowShaders>>,
@@ -178,12 +185,11 @@ pub struct ShadowPass {
 pub enum ShadowMaps {
     /// Depth maps, one layer per split or cube face (Depth32Float array).
     Depth(wgpu::Texture),
-    /// vsm's or evsm's filtered moment maps (a float array with mips):
-    /// vsm keeps depth in x (split f16 moments: x + y), evsm exp(c·depth).
+    /// A moment filter's filtered moment maps (a float array with mips),
+    /// and how depth reads back from them.
     Moments {
         texture: wgpu::Texture,
-        evsm: bool,
-        split: bool,
+        display: super::filters::MomentDisplay,
     },
 }
 
@@ -575,11 +581,16 @@ impl ShadowPass {
             (layers, draw),
             between_moments,
         );
+        let display = match filter.split {
+            true => super::filters::MomentDisplay::SplitDepth,
+            false => filter
+                .descriptor
+                .moments()
+                .map_or(super::filters::MomentDisplay::Depth, |m| m.display),
+        };
         self.last_maps = Some(ShadowMaps::Moments {
             texture: moments.clone(),
-            evsm: matches!(settings.technique.filter, super::ShadowFilter::Evsm { .. }),
-            split: format != wgpu::TextureFormat::Rg32Float
-                && matches!(settings.technique.filter, super::ShadowFilter::Vsm { .. }),
+            display,
         });
         let anisotropy = settings.vsm_anisotropy;
         self.moment_samplers
@@ -600,12 +611,7 @@ impl ShadowPass {
         let light = view.light;
         let perspective = plan.perspective;
         let mut u = ShadowUniform::none();
-        u.mode = filter.mode;
-        u.kernel = filter.kernel;
-        u.bleed = filter.bleed;
-        u.min_variance = super::DEFAULT_MIN_VARIANCE;
-        u.exponents = [filter.exponents.0, filter.exponents.1];
-        u.split_moments = filter.split as u32;
+        u.filter_params = filter.block;
         u.layers = plan.frusta.len() as u32;
         // Perspective lights: their position; directional: the way to the light.
         let towards = match *light {
@@ -718,10 +724,11 @@ impl ShadowPass {
         let res = settings.resolution;
         let pipelines = self
             .moment_pipelines
-            .entry((format, filter.split))
+            .entry((filter.descriptor.name(), format, filter.split))
             .or_insert_with(|| {
                 super::moments::MomentPipelines::new(
                     ctx,
+                    filter.descriptor,
                     format,
                     filter.split,
                     &self.view_layout,
@@ -743,8 +750,8 @@ impl ShadowPass {
             map,
             &self.view_bind_group,
             VIEW_STRIDE,
-            filter.evsm.then_some(filter.exponents),
-            filter.kernel / 2,
+            filter.block,
+            filter.blur / 2,
             draw,
             between,
         );
@@ -765,197 +772,47 @@ pub struct ShadowView<'a> {
 
 /// How a technique's filter is set up on this device.
 struct FilterSetup {
-    /// One of [`modes`].
-    mode: u32,
-    /// PCF kernel or moment blur size.
-    kernel: u32,
-    bleed: f32,
-    evsm: bool,
+    descriptor: &'static FilterDescriptor,
+    /// The prefilter's kernel width (moment maps).
+    blur: u32,
     moment_format: Option<wgpu::TextureFormat>,
-    exponents: (f32, f32),
+    /// Its uniform block.
+    block: FilterBlock,
     /// Moments stored as two halves each.
     split: bool,
 }
 
 impl FilterSetup {
     fn new(ctx: &GpuContext, settings: &ShadowSettings) -> Result<Self> {
-        let mode = settings.technique.filter.lookup_mode();
-        let (kernel, bleed, evsm) = match settings.technique.filter {
-            ShadowFilter::Hard => (1, 0.0, false),
-            ShadowFilter::Pcf { kernel } => (kernel, 0.0, false),
-            ShadowFilter::Vsm { blur, bleed } => (blur, bleed, false),
-            ShadowFilter::Evsm { blur, bleed } => (blur, bleed, true),
-        };
-        let moment_format = if mode >= modes::VSM {
-            Some(super::moments::moment_format(
+        let filter = settings.technique.filter;
+        let descriptor = filter.descriptor();
+        let moments = descriptor.moments();
+        let moment_format = match moments {
+            Some(m) => Some(super::moments::moment_format(
                 ctx,
-                evsm,
+                m,
                 settings.moment_precision,
-            )?)
-        } else {
-            None
+            )?),
+            None => None,
         };
-        let exponents = match moment_format {
-            Some(wgpu::TextureFormat::Rgba16Float) => super::HALF_EVSM_EXPONENTS,
-            _ => super::DEFAULT_EVSM_EXPONENTS,
+        let setup = moment_format.map_or(super::filters::MapSetup { half: false }, |f| {
+            super::moments::map_setup(f)
+        });
+        let blur = moments
+            .and_then(|m| filter.get(m.blur))
+            .map_or(1, |v| v.as_u32());
+        let split = match (moment_format, moments) {
+            (Some(f), Some(m)) => super::moments::split_moments(f, m),
+            _ => false,
         };
-        let split = moment_format.is_some_and(|f| super::moments::split_moments(f, evsm));
         Ok(FilterSetup {
-            mode,
-            kernel,
-            bleed,
-            evsm,
+            descriptor,
+            blur,
             moment_format,
-            exponents,
+            block: filter.pack(setup),
             split,
         })
     }
-}
-
-/// Where a frame's shadow maps look: the split depths and one light frustum
-/// per layer, as [`ShadowPass::prepare`] draws them. Pure CPU work, so
-/// evaluations can study the maps' parameterisation without a GPU.
-#[derive(Clone, Debug)]
-pub struct MapPlan {
-    /// View depths C_0..C_m of the splits ([near, far] for one map).
-    pub cuts: Vec<f32>,
-    pub frusta: Vec<focus::LightFrustum>,
-    /// (position, far, kind) of a perspective light; kind is one of
-    /// [`modes`]' `LIGHT_*`.
-    pub perspective: (Vec3, f32, u32),
-    /// A point or spot light's one map drawn in the camera's
-    /// post-perspective space (psm), compared in map depth.
-    pub projective: bool,
-    /// Maps whose warp degenerated and fell back to the unwarped fit.
-    pub warp_fallbacks: u32,
-    /// What became of each map's warp.
-    pub warps: Vec<focus::WarpOutcome>,
-}
-
-/// The [`MapPlan`] of `settings` for `camera` (image aspect `aspect`) over a
-/// scene with bounds `bounds` and per-object boxes `objects`, lit by
-/// `light`. Errors where the technique needs a directional light and
-/// `light` is not one.
-pub fn plan_maps(
-    settings: &ShadowSettings,
-    camera: &Camera,
-    aspect: f32,
-    bounds: &Aabb,
-    objects: &[Aabb],
-    light: &Light,
-) -> Result<MapPlan> {
-    let t = settings.technique;
-    let res = settings.resolution;
-    let (near, far) = view_range(camera, bounds);
-    let cuts: Vec<f32> = match t.splits {
-        Some((n, scheme)) => split_distances(near, far, n, scheme)?,
-        None => vec![near, far],
-    };
-    if t.needs_directional_light() && !matches!(light, Light::Directional { .. }) {
-        return Err(crate::Error::Unsupported(format!(
-            "{} with a point or spot light (splits and warps follow a directional light; use basic, pcf, vsm or evsm)",
-            t.name()
-        )));
-    }
-    let mut perspective = (Vec3::ZERO, 0.0, modes::LIGHT_DIRECTIONAL);
-    let mut warps = Vec::new();
-    if let (super::ShadowWarp::Psm, Some(position)) = (t.warp, light.position()) {
-        let (_, far) = focus::perspective_range(position, light_range(light), bounds);
-        let kind = match light {
-            Light::Point { .. } => modes::LIGHT_POINT,
-            _ => modes::LIGHT_SPOT,
-        };
-        let body = focus::view_body(camera, aspect, (cuts[0], cuts[1]), bounds, objects);
-        let homogeneous = super::psm::homogeneous_light(None, Some(position));
-        let slice = focus::view_slice(camera, aspect, (cuts[0], cuts[1]), bounds);
-        let casters = super::body::caster_region(&slice, bounds, homogeneous);
-        if let Some(fit) = super::psm::fit(camera, &body, &casters, homogeneous, res, settings.psm)
-        {
-            return Ok(MapPlan {
-                cuts,
-                frusta: vec![fit.frustum],
-                perspective: (position, far, kind),
-                projective: true,
-                warp_fallbacks: 0,
-                warps: vec![focus::WarpOutcome::Psm(fit.case)],
-            });
-        }
-        warps.push(focus::WarpOutcome::FellBack);
-    }
-    let frusta: Vec<focus::LightFrustum> = match *light {
-        Light::Directional { direction, .. } => (0..t.layers() as usize)
-            .map(|i| {
-                let (frustum, outcome) = focus::focus_split_warped(
-                    camera,
-                    aspect,
-                    (cuts[i], cuts[i + 1]),
-                    bounds,
-                    objects,
-                    direction,
-                    res,
-                    settings.stabilize,
-                    (t.warp, settings.psm),
-                );
-                warps.push(outcome);
-                frustum
-            })
-            .collect(),
-        Light::Spot {
-            position,
-            direction,
-            range,
-            outer_angle,
-            ..
-        } => {
-            let (near, far) = focus::perspective_range(position, range, bounds);
-            perspective = (position, far, modes::LIGHT_SPOT);
-            // A little wider than the cone, so filters at its rim stay inside.
-            let fov = (2.0 * outer_angle * SPOT_FOV_MARGIN).min(SPOT_MAX_FOV);
-            vec![focus::perspective_light(
-                position, direction, fov, near, far, res,
-            )]
-        }
-        Light::Point {
-            position, range, ..
-        } => {
-            let (near, far) = focus::perspective_range(position, range, bounds);
-            perspective = (position, far, modes::LIGHT_POINT);
-            focus::point_light_faces(position, near, far, res).to_vec()
-        }
-    };
-    Ok(MapPlan {
-        cuts,
-        frusta,
-        perspective,
-        projective: false,
-        warp_fallbacks: warps
-            .iter()
-            .filter(|w| **w == focus::WarpOutcome::FellBack)
-            .count() as u32,
-        warps,
-    })
-}
-
-fn light_range(light: &Light) -> f32 {
-    match *light {
-        Light::Point { range, .. } | Light::Spot { range, .. } => range,
-        Light::Directional { .. } => f32::INFINITY,
-    }
-}
-
-/// The camera's depth range clamped to the scene: splits are placed over the
-/// part of the view that can hold receivers.
-fn view_range(camera: &Camera, bounds: &Aabb) -> (f32, f32) {
-    if bounds.is_empty() {
-        return (camera.near, camera.far);
-    }
-    let view = camera.world_to_view();
-    let mut far_needed = 0f32;
-    for c in bounds.corners() {
-        far_needed = far_needed.max(-(view.transform_point3(c)).z);
-    }
-    let far = far_needed.clamp(camera.near * 2.0, camera.far);
-    (camera.near, far)
 }
 
 #[cfg(test)]
@@ -979,21 +836,16 @@ mod layout_tests {
                 world_to_clip,
                 split_far,
                 texel_world,
-                mode,
                 layers,
-                kernel,
                 debug_splits,
                 normal_offset,
                 resolution,
-                bleed,
-                min_variance,
-                exponents,
-                split_moments,
                 light_far,
-                light,
                 split_blend,
                 projective,
+                light,
                 split_depth,
+                filter_params,
             ]
         );
         let depth = depth_shader().unwrap();

@@ -11,7 +11,7 @@ use super::focus::{
     uniform_directional, LightFrustum,
 };
 use super::splits::{split_distances, SplitScheme};
-use super::technique::ShadowWarp;
+use super::warps::ShadowWarp;
 use crate::scene::{Aabb, Camera};
 use glam::Vec3;
 use proptest::prelude::*;
@@ -305,8 +305,14 @@ fn check_casters(
     Ok(())
 }
 
+/// No warp, or any built-in one.
 fn warp() -> impl Strategy<Value = ShadowWarp> {
-    prop::sample::select(vec![ShadowWarp::None, ShadowWarp::Lispsm, ShadowWarp::Psm])
+    let warps = super::warps::ALL.iter().map(|w| ShadowWarp::of(w));
+    prop::sample::select(
+        std::iter::once(ShadowWarp::NONE)
+            .chain(warps)
+            .collect::<Vec<_>>(),
+    )
 }
 
 fn scheme() -> impl Strategy<Value = SplitScheme> {

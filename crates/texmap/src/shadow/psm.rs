@@ -45,7 +45,7 @@
 //! with the light near the view direction the map degenerates to the
 //! fallback.
 
-use super::focus::{with_margin, LightFrustum, DEPTH_HEADROOM};
+use super::frustum::{with_margin, LightFrustum, DEPTH_HEADROOM};
 use crate::scene::Camera;
 use glam::{DMat4, DVec3, DVec4, Vec3, Vec4};
 

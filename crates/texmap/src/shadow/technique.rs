@@ -10,52 +10,11 @@
 //! | `lispsm` | as `basic`; the fit warps the map with a perspective in light space | texel density varies across the map; degenerates to `basic` when the view looks along the light | Wimmer et al. 2004 |
 //! | `psm` | as `basic`; the map is drawn in the camera's post-perspective space | little gain for lights from behind; falls back to `basic` where the light's vanishing point nears the image | Stamminger & Drettakis 2002 |
 
+use super::descriptor::{self as sd, ShadowDescriptor};
+use super::filters::{self, FilterDescriptor, ShadowFilter};
 use super::splits::SplitScheme;
+use super::warps::{self, ShadowWarp, WarpDescriptor};
 use crate::{Error, Result};
-
-/// How a shadow map is filtered at lookup.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum ShadowFilter {
-    /// One nearest-texel depth comparison (Williams 1978).
-    Hard,
-    /// Percentage-closer filtering: `kernel`² bilinear comparison taps with
-    /// tent weights (kernel 1 = one bilinear tap).
-    Pcf { kernel: u32 },
-    /// Variance shadow maps (Donnelly & Lauritzen 2006): depth and depth²,
-    /// prefiltered with a separable `blur`×`blur` Gaussian, mip-mapped, and
-    /// Chebyshev's bound with light-bleeding reduction `bleed` (linstep).
-    Vsm { blur: u32, bleed: f32 },
-    /// Exponential VSM (Lauritzen & McCool 2008): positive and negative
-    /// exponential warps, the smaller of the two bounds.
-    Evsm { blur: u32, bleed: f32 },
-}
-
-impl ShadowFilter {
-    /// The lookup's filter id ([`super::modes`]).
-    pub fn lookup_mode(&self) -> u32 {
-        match self {
-            ShadowFilter::Hard => super::modes::HARD,
-            ShadowFilter::Pcf { .. } => super::modes::PCF,
-            ShadowFilter::Vsm { .. } => super::modes::VSM,
-            ShadowFilter::Evsm { .. } => super::modes::EVSM,
-        }
-    }
-}
-
-/// How a directional light's map is projected before it is fitted.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum ShadowWarp {
-    /// An orthographic map along the light.
-    #[default]
-    None,
-    /// Light-space perspective shadow maps (Wimmer et al. 2004): a
-    /// perspective along the view direction projected onto the map, with
-    /// its near plane at n_opt ([`super::lispsm`]).
-    Lispsm,
-    /// Perspective shadow maps (Stamminger & Drettakis 2002): the map is
-    /// drawn in the camera's post-perspective space ([`super::psm`]).
-    Psm,
-}
 
 /// A shadow technique: a filter, optionally on parallel splits, optionally
 /// warped.
@@ -69,32 +28,48 @@ pub struct ShadowTechnique {
     pub warp: ShadowWarp,
 }
 
-/// Every implemented technique's name with its default filter settings, in
-/// the order galleries and reports list them (more combinations parse:
-/// `lispsm+pcf`, `pssm+lispsm+vsm`, …).
-pub const NAMES: &[&str] = &[
-    "none",
-    "basic",
-    "pcf",
-    "vsm",
-    "evsm",
-    "pssm",
-    "pssm+pcf",
-    "pssm+vsm",
-    "pssm+evsm",
-    "psm",
-    "lispsm",
-    "pssm+lispsm",
-];
+/// Every technique's name with its default settings, in the order
+/// galleries and reports list them, from the descriptors: `none`, each
+/// filter, `pssm` with each filter, each warp, and `pssm` with each warp
+/// that follows the sun. More combinations parse (`lispsm+pcf`,
+/// `pssm+lispsm+vsm`, …).
+pub fn names() -> Vec<String> {
+    let mut v = vec!["none".to_string()];
+    let plain = filters::ALL.iter().map(|f| f.name().to_string());
+    v.extend(plain);
+    let basic = filters::basic::BASIC.name();
+    let split = sd::PSSM.about.name;
+    v.push(split.to_string());
+    let split_filters = filters::ALL.iter().filter(|f| f.name() != basic);
+    v.extend(split_filters.map(|f| format!("{split}+{}", f.name())));
+    let warps: Vec<&ShadowDescriptor> = warps::ALL.iter().map(|w| &w.part).collect();
+    v.extend(warps.iter().map(|d| d.about.name.to_string()));
+    let sun_warps = warps.iter().filter(|d| d.needs_directional_light);
+    v.extend(sun_warps.map(|d| format!("{split}+{}", d.about.name)));
+    v
+}
 
-/// Names the contract plans that are not implemented yet.
-pub const PLANNED: &[&str] = &[];
+/// The names the command line takes, for help and errors.
+pub fn known_names() -> String {
+    let filters: Vec<&str> = filters::ALL.iter().map(|f| f.name()).collect();
+    let warps: Vec<String> = warps::ALL
+        .iter()
+        .map(|w| format!("{}+", w.name()))
+        .collect();
+    format!(
+        "{}, and [{}+][{}] before {}",
+        names().join(", "),
+        sd::PSSM.about.name,
+        warps.join("|"),
+        filters.join(", ")
+    )
+}
 
 impl ShadowTechnique {
     pub const BASIC: ShadowTechnique = ShadowTechnique {
-        filter: ShadowFilter::Hard,
+        filter: ShadowFilter::new(&filters::basic::BASIC),
         splits: None,
-        warp: ShadowWarp::None,
+        warp: ShadowWarp::NONE,
     };
 
     /// A filter on one orthographic map.
@@ -102,60 +77,54 @@ impl ShadowTechnique {
         ShadowTechnique {
             filter,
             splits: None,
-            warp: ShadowWarp::None,
+            warp: ShadowWarp::NONE,
         }
     }
 
-    /// Parses `none`, or `[pssm+][lispsm+|psm+]filter` where the filter is
-    /// `basic` (left out after a prefix), `pcf`, `vsm` or `evsm`: `pssm`,
+    /// Parses `none`, or `[pssm+][warp+]filter` where the warp is one of
+    /// the warp descriptors (`lispsm`, `psm`) and the filter one of
+    /// [`filters::ALL`] (`basic` may be left out after a prefix): `pssm`,
     /// `pssm+pcf`, `lispsm`, `pssm+lispsm`, `lispsm+vsm`, … `None` means no
     /// shadows.
     pub fn parse(s: &str) -> Result<Option<ShadowTechnique>> {
+        Self::parse_with(s, filters::ALL)
+    }
+
+    /// [`ShadowTechnique::parse`] over the filters `filters` (a program's
+    /// own filter among them).
+    pub fn parse_with(
+        s: &str,
+        filters: &[&'static FilterDescriptor],
+    ) -> Result<Option<ShadowTechnique>> {
         let parts: Vec<&str> = s.split('+').map(str::trim).collect();
-        let known = "none, basic, pcf, vsm, evsm, pssm, psm, lispsm, pssm+lispsm, and [pssm+][lispsm+|psm+] before pcf, vsm or evsm";
         if parts == ["none"] {
             return Ok(None);
         }
         let mut rest = parts.as_slice();
         let mut t = ShadowTechnique::BASIC;
-        if let ["pssm", tail @ ..] = rest {
-            t.splits = Some((3, SplitScheme::default()));
-            rest = tail;
-        }
-        match rest {
-            ["lispsm", tail @ ..] => {
-                t.warp = ShadowWarp::Lispsm;
+        if let [first, tail @ ..] = rest {
+            if *first == sd::PSSM.about.name {
+                t.splits = Some((3, SplitScheme::default()));
                 rest = tail;
             }
-            ["psm", tail @ ..] => {
-                t.warp = ShadowWarp::Psm;
+        }
+        if let [first, tail @ ..] = rest {
+            if let Some(w) = WarpDescriptor::by_name(first) {
+                t.warp = ShadowWarp::of(w);
                 rest = tail;
             }
-            _ => {}
         }
-        let prefixed = t.splits.is_some() || t.warp != ShadowWarp::None;
-        let filter = |name: &str| {
-            super::descriptor::PARTS.iter().find_map(|d| match d.part {
-                super::descriptor::ShadowPart::Filter(f) if d.about.name == name => Some(f),
-                _ => None,
-            })
-        };
+        let prefixed = t.splits.is_some() || t.warp != ShadowWarp::NONE;
+        let filter = |name: &str| filters.iter().copied().find(|d| d.name() == name);
         t.filter = match rest {
-            [] if prefixed => ShadowFilter::Hard,
-            [name] if filter(name).is_some() => filter(name).expect("just found"),
-            _ if parts.iter().any(|p| PLANNED.contains(p))
-                && parts.iter().all(|p| {
-                    PLANNED.contains(p) || ["pssm", "pcf", "basic", "vsm", "evsm"].contains(p)
-                }) =>
-            {
-                return Err(Error::Unsupported(format!(
-                    "shadow technique '{s}' is not implemented yet (available: {known})"
-                )))
+            [] if prefixed => ShadowFilter::new(&filters::basic::BASIC),
+            [name] if filter(name).is_some() => {
+                ShadowFilter::new(filter(name).expect("just found"))
             }
             _ => {
                 return Err(Error::param(
                     "shadow technique",
-                    format!("'{s}' is not one of {known}"),
+                    format!("'{s}' is not one of {}", known_names()),
                 ))
             }
         };
@@ -165,14 +134,13 @@ impl ShadowTechnique {
     /// The stable name, from the descriptors of its parts; a filter
     /// after a prefix is left out when it is `basic`.
     pub fn name(&self) -> String {
-        let parts = super::descriptor::parts_of(self);
+        let parts = self.parts();
         let n = parts.len();
+        let basic = filters::basic::BASIC.name();
         parts
             .iter()
             .enumerate()
-            .filter(|(i, d)| {
-                n == 1 || *i + 1 < n || d.about.name != super::descriptor::BASIC.about.name
-            })
+            .filter(|(i, d)| n == 1 || *i + 1 < n || d.about.name != basic)
             .map(|(_, d)| d.about.name)
             .collect::<Vec<_>>()
             .join("+")
@@ -181,9 +149,27 @@ impl ShadowTechnique {
     /// Whether the technique follows a directional light only (splits and
     /// warps are built from the sun's direction and the view).
     pub fn needs_directional_light(&self) -> bool {
-        super::descriptor::parts_of(self)
-            .iter()
-            .any(|d| d.needs_directional_light)
+        self.parts().iter().any(|d| d.needs_directional_light)
+    }
+
+    /// The descriptors it is made of: splits, warp, filter.
+    pub fn parts(&self) -> Vec<&'static ShadowDescriptor> {
+        let mut v = Vec::new();
+        if self.splits.is_some() {
+            v.push(&sd::PSSM);
+        }
+        v.extend(self.warp.descriptor().map(|w| &w.part));
+        v.push(&self.filter.descriptor().part);
+        v
+    }
+
+    /// Its name with the filter's kernel (`pcf 5x5`), as reports label
+    /// rows.
+    pub fn label(&self) -> String {
+        match self.filter.size() {
+            Some(k) => format!("{} {k}x{k}", self.name()),
+            None => self.name(),
+        }
     }
 
     /// Number of layers of the shadow map array.
@@ -192,234 +178,19 @@ impl ShadowTechnique {
     }
 }
 
-/// Bias against shadow acne, with its defaults.
-///
-/// The defaults give neither acne nor visible peter-panning on the built-in
-/// scenes (checked by the wall acne test and scored against the ray-traced
-/// reference on city): a slope-scaled depth bias of 1.5 and a constant of 2
-/// (in the depth format's units, applied by the rasteriser in the shadow
-/// pass), plus a normal offset (Holbert 2011: the receiver is moved along
-/// its normal before the lookup, by `normal_offset` shadow-map texel widths
-/// times 1 − N·L, so surfaces facing the light are not moved and leak no
-/// light under occluders).
-///
-/// The normal offset is 0.5 texels for single-tap and moment lookups and 1.5
-/// for PCF, whose taps reach up to 3 texels from the receiver and need the
-/// receiver lifted further. The values were chosen against the reference
-/// (`texmap eval shadow` on city, the scene's view and eight sun azimuths at
-/// 30° elevation): going from 1.5 to 0.5 cut the summed misclassification of
-/// basic from 102.5 to 85.3 and of pssm from 35.6 to 26.6 (and of vsm, evsm
-/// and their pssm combinations alike), while PCF at 0.5 has acne on the wall
-/// at grazing light.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ShadowBias {
-    pub constant: i32,
-    pub slope: f32,
-    /// In shadow-map texels, at grazing light (scaled by 1 − N·L).
-    pub normal_offset: f32,
-}
-
-impl Default for ShadowBias {
-    /// The bias of single-tap lookups (`basic`, `pssm`).
-    fn default() -> Self {
-        ShadowBias {
-            constant: 2,
-            slope: 1.5,
-            normal_offset: 0.5,
-        }
-    }
-}
-
-impl ShadowBias {
-    /// The default bias of a filter (see the type's docs).
-    pub fn for_filter(filter: ShadowFilter) -> Self {
-        let normal_offset = match filter {
-            ShadowFilter::Pcf { .. } => 1.5,
-            _ => 0.5,
-        };
-        ShadowBias {
-            normal_offset,
-            ..ShadowBias::default()
-        }
-    }
-}
-
-/// Everything the renderer needs to draw shadows.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ShadowSettings {
-    pub technique: ShadowTechnique,
-    /// Side of each shadow map (each split's layer for pssm).
-    pub resolution: u32,
-    pub bias: ShadowBias,
-    /// Snap split frusta to texels so shadows do not swim.
-    pub stabilize: bool,
-    /// Colour pixels by split (pssm debug view).
-    pub debug_splits: bool,
-    /// Storage of vsm and evsm moments.
-    pub moment_precision: MomentPrecision,
-    /// pssm: the share of each split's depth range, at its far end, over
-    /// which it fades into the next split, hiding the seam; 0 (the
-    /// default) switches sharply. In [0, 0.5].
-    pub split_blend: f32,
-    /// vsm/evsm: anisotropic filtering of the moment map, up to this many
-    /// taps (1, 2, 4, 8 or 16; default 1, trilinear only). Sharper shadows
-    /// at grazing angles, for up to that many trilinear fetches per lookup.
-    pub vsm_anisotropy: u16,
-    /// psm: the virtual camera's slide ([`super::psm::PsmParams`]).
-    pub psm: super::psm::PsmParams,
-}
-
-/// How variance shadow maps store their moments.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum MomentPrecision {
-    /// 32-bit floats where the adapter can filter them, else 16-bit.
-    #[default]
-    Auto,
-    /// RG32Float (vsm) or RGBA32Float (evsm); needs FLOAT32_FILTERABLE.
-    F32,
-    /// RGBA16Float, half the memory of `F32` for evsm. vsm keeps each moment
-    /// as a sum of two halves (a rounded value and its residual), which
-    /// filters linearly and keeps about 22 bits; evsm uses all four channels
-    /// for its two warps, so its exponents drop from 40 to 5.
-    F16,
-}
-
-impl std::str::FromStr for MomentPrecision {
-    type Err = Error;
-    fn from_str(s: &str) -> Result<Self> {
-        match s {
-            "auto" => Ok(MomentPrecision::Auto),
-            "f32" => Ok(MomentPrecision::F32),
-            "f16" => Ok(MomentPrecision::F16),
-            _ => Err(Error::param(
-                "moment precision",
-                format!("'{s}' is not auto, f32 or f16"),
-            )),
-        }
-    }
-}
-
-impl ShadowSettings {
-    pub fn new(technique: ShadowTechnique) -> Self {
-        ShadowSettings {
-            technique,
-            resolution: 2048,
-            bias: ShadowBias::for_filter(technique.filter),
-            stabilize: false,
-            debug_splits: false,
-            moment_precision: MomentPrecision::Auto,
-            split_blend: 0.0,
-            vsm_anisotropy: 1,
-            psm: Default::default(),
-        }
-    }
-
-    /// A texel budget of `budget²` shared by the layers: one 2048² map
-    /// against three 1182² splits.
-    pub fn with_budget(technique: ShadowTechnique, budget: u32) -> Self {
-        let layers = technique.layers() as f32;
-        let mut s = ShadowSettings::new(technique);
-        s.resolution = ((budget as f32) / layers.sqrt()).floor().max(1.0) as u32;
-        s
-    }
-
-    /// [`ShadowSettings::with_budget`] under `light`: a point light's six
-    /// cube faces share the budget as splits do.
-    pub fn with_light_budget(
-        technique: ShadowTechnique,
-        budget: u32,
-        light: &crate::scene::Light,
-    ) -> Self {
-        let mut s = ShadowSettings::with_budget(technique, budget);
-        if matches!(light, crate::scene::Light::Point { .. }) {
-            s.resolution = ((budget as f32) / 6f32.sqrt()).floor().max(1.0) as u32;
-        }
-        s
-    }
-
-    pub fn texels(&self) -> u64 {
-        self.resolution as u64 * self.resolution as u64 * self.technique.layers() as u64
-    }
-
-    pub fn validate(&self, max_dim: u32) -> Result<()> {
-        if self.resolution == 0 || self.resolution > max_dim {
-            return Err(Error::param(
-                "shadow resolution",
-                format!("{} must be in 1..={max_dim}", self.resolution),
-            ));
-        }
-        if let ShadowFilter::Pcf { kernel } = self.technique.filter {
-            if !matches!(kernel, 1 | 3 | 5 | 7) {
-                return Err(Error::param(
-                    "pcf kernel",
-                    format!("{kernel} is not 1, 3, 5 or 7"),
-                ));
-            }
-        }
-        if let ShadowFilter::Vsm { blur, bleed } | ShadowFilter::Evsm { blur, bleed } =
-            self.technique.filter
-        {
-            if !matches!(blur, 1 | 3 | 5 | 7 | 9) {
-                return Err(Error::param(
-                    "vsm blur",
-                    format!("{blur} is not 1, 3, 5, 7 or 9"),
-                ));
-            }
-            if !(0.0..1.0).contains(&bleed) {
-                return Err(Error::param(
-                    "bleed reduction",
-                    format!("{bleed} is not in [0, 1)"),
-                ));
-            }
-        }
-        if !matches!(self.vsm_anisotropy, 1 | 2 | 4 | 8 | 16) {
-            return Err(Error::param(
-                "vsm anisotropy",
-                format!("{} is not 1, 2, 4, 8 or 16", self.vsm_anisotropy),
-            ));
-        }
-        if !(0.0..=0.5).contains(&self.split_blend) {
-            return Err(Error::param(
-                "split blend",
-                format!("{} is not in [0, 0.5]", self.split_blend),
-            ));
-        }
-        let near = self.psm.near_ratio;
-        if !(0.001..1.0).contains(&near) {
-            return Err(Error::param(
-                "psm near ratio",
-                format!("{near} is not in [0.001, 1)"),
-            ));
-        }
-        if let Some((n, scheme)) = self.technique.splits {
-            super::splits::split_distances(1.0, 2.0, n, scheme)?;
-        }
-        if self.stabilize && self.technique.warp != ShadowWarp::None {
-            return Err(Error::param(
-                "stabilize",
-                format!(
-                    "{} warps its maps with the view, so there is no fixed texel grid to snap to",
-                    self.technique.name()
-                ),
-            ));
-        }
-        if !(self.bias.slope.is_finite() && self.bias.normal_offset.is_finite()) {
-            return Err(Error::param("shadow bias", "must be finite"));
-        }
-        Ok(())
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::shadow::ShadowSettings;
 
     #[test]
     fn every_listed_name_parses_back_to_itself() {
-        for n in NAMES {
+        let names = names();
+        assert!(names.len() >= 12, "{names:?}");
+        for n in &names {
             match ShadowTechnique::parse(n).unwrap() {
-                None => assert_eq!(*n, "none"),
-                Some(t) => assert_eq!(t.name(), *n),
+                None => assert_eq!(n, "none"),
+                Some(t) => assert_eq!(&t.name(), n),
             }
         }
     }

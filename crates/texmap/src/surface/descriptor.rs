@@ -146,23 +146,7 @@ pub enum ParamKind {
     Bool,
 }
 
-/// A parameter's value.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum ParamValue {
-    U32(u32),
-    F32(f32),
-    Bool(bool),
-}
-
-impl std::fmt::Display for ParamValue {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            ParamValue::U32(v) => write!(f, "{v}"),
-            ParamValue::F32(v) => write!(f, "{v}"),
-            ParamValue::Bool(v) => write!(f, "{v}"),
-        }
-    }
-}
+pub use crate::param_value::ParamValue;
 
 /// One parameter of [`SurfaceParams`], with its accessors.
 pub struct Param {

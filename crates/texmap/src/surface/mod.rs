@@ -78,11 +78,6 @@ impl SurfaceTechnique {
         Self::RELIEF_CURVED,
     ];
 
-    /// Names of every technique planned by the command-line contract that is
-    /// not implemented yet, so the CLI can say "not implemented" rather than
-    /// "unknown".
-    pub const PLANNED: &'static [&'static str] = &[];
-
     /// A technique described outside this crate.
     pub const fn custom(descriptor: &'static SurfaceDescriptor) -> SurfaceTechnique {
         SurfaceTechnique(descriptor)
@@ -193,12 +188,6 @@ impl std::str::FromStr for SurfaceTechnique {
             return Ok(t);
         }
         let known: Vec<&str> = Self::ALL.iter().map(|t| t.name()).collect();
-        if Self::PLANNED.contains(&s) {
-            return Err(Error::Unsupported(format!(
-                "surface technique '{s}' is not implemented yet (available: {})",
-                known.join(", ")
-            )));
-        }
         Err(Error::param(
             "surface technique",
             format!("'{s}' is not one of {}", known.join(", ")),
@@ -311,11 +300,12 @@ pub fn compose_variant_from(
         defs.push("NORMAL_MAP".into());
     }
     let defs: Vec<&str> = defs.iter().map(String::as_str).collect();
-    crate::shader::compose_from(
+    crate::shader::compose_with(
         &format!("forward.wgsl + {}", d.about.name),
         &src,
         &defs,
         dir,
+        &variant.lookup.modules(dir)?,
     )
 }
 
@@ -342,7 +332,7 @@ mod tests {
     }
 
     #[test]
-    fn names_round_trip_and_planned_names_are_distinguished() {
+    fn names_round_trip_and_unknown_names_are_refused() {
         for &t in SurfaceTechnique::ALL {
             assert_eq!(t.name().parse::<SurfaceTechnique>().unwrap(), t);
             assert_eq!(

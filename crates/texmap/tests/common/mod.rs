@@ -33,13 +33,9 @@ pub fn gpu() -> Option<(&'static GpuContext, MutexGuard<'static, ()>)> {
     }
 }
 
-/// The assets folder from `TEXMAP_ASSETS`, or `None` after printing one line.
+/// The assets folder from `TEXMAP_ASSETS`, or `None` after printing one
+/// line (a failure with `TEXMAP_REQUIRE_ASSETS=1`, see [`texmap::assets`]).
 pub fn assets() -> Option<std::path::PathBuf> {
-    match std::env::var_os("TEXMAP_ASSETS").map(std::path::PathBuf::from) {
-        Some(p) if p.is_dir() => Some(p),
-        _ => {
-            println!("skipped: TEXMAP_ASSETS not set");
-            None
-        }
-    }
+    let test = std::thread::current();
+    texmap::assets::dir(test.name().unwrap_or("asset test"))
 }

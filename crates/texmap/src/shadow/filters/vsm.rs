@@ -1,0 +1,77 @@
+//! `vsm`: variance shadow maps (Donnelly & Lauritzen 2006). Depth and
+//! depth² are rendered, blurred and mip-mapped, and Chebyshev's bound
+//! turns one trilinear tap into a soft visibility. Costs a moment pass, one
+//! prefilter pass and the mips per map; light bleeds where occluders
+//! overlap at different depths. The CPU side of the math is in
+//! [`crate::shadow::vsm`].
+
+use super::{FilterBlock, FilterDescriptor, FilterMap, MapSetup, MomentDisplay, MomentMap, ShadowFilter};
+use crate::about::About;
+use crate::param_value::ParamValue;
+use crate::shadow::descriptor::{
+    ShadowDescriptor, ShadowPart, MOMENTS, SHADOW_RES, STABILIZE, VSM_ANISOTROPY,
+};
+use crate::shadow::param::{Access, ShadowParam, ShadowParamKind};
+use crate::shadow::vsm::{DEFAULT_BLEED_REDUCTION, DEFAULT_MIN_VARIANCE};
+
+/// The moment prefilter of moment filters.
+pub static BLUR: ShadowParam = ShadowParam {
+    flag: "vsm-blur",
+    doc: "Separable Gaussian prefilter of the moments.",
+    kind: ShadowParamKind::Choice(&[1, 3, 5, 7, 9]),
+    default: "5",
+    access: Access::Filter,
+};
+
+/// Light-bleeding reduction of moment filters.
+pub static BLEED: ShadowParam = ShadowParam {
+    flag: "bleed",
+    doc: "Light-bleeding reduction (linstep of Chebyshev's bound).",
+    kind: ShadowParamKind::Number {
+        min: 0.0,
+        max: 1.0,
+        open_max: true,
+    },
+    default: "0.2",
+    access: Access::Filter,
+};
+
+/// The bleed reduction of a moment filter.
+pub fn bleed_of(f: &ShadowFilter) -> f32 {
+    f.get(&BLEED)
+        .map_or(DEFAULT_BLEED_REDUCTION, ParamValue::as_f32)
+}
+
+pub static VSM: FilterDescriptor = FilterDescriptor {
+    part: ShadowDescriptor {
+        about: About {
+            name: "vsm",
+            description: "variance shadow maps: prefiltered depth moments, Chebyshev's bound",
+            citation: "Donnelly & Lauritzen 2006",
+            cost: "moment pass, one prefilter pass and mips, 1 trilinear tap",
+            artifacts: "light bleeding where occluders overlap",
+        },
+        part: ShadowPart::Filter,
+        needs_directional_light: false,
+        params: &[&SHADOW_RES, &STABILIZE, &BLUR, &BLEED, &VSM_ANISOTROPY, &MOMENTS],
+    },
+    wgsl: include_str!("vsm.wgsl"),
+    entry: "filter_vsm",
+    map: FilterMap::Moments(MomentMap {
+        channels: 2,
+        split_at_half: true,
+        entry: "moments_vsm",
+        far: |_| [1.0, 1.0, 0.0, 0.0],
+        blur: &BLUR,
+        display: MomentDisplay::Depth,
+    }),
+    normal_offset: 0.5,
+    size_param: Some(&BLUR),
+    eval_sizes: &[],
+    pack,
+};
+
+fn pack(f: &ShadowFilter, setup: MapSetup) -> FilterBlock {
+    let split = if setup.half { 1.0 } else { 0.0 };
+    [[bleed_of(f), DEFAULT_MIN_VARIANCE, split, 0.0], [0.0; 4]]
+}
