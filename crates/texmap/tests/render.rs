@@ -449,8 +449,8 @@ fn shadow_shaders_reload_from_a_directory_and_survive_errors() {
     assert_eq!(draw(&vsm), first_vsm, "the last good shaders keep drawing");
 
     let far = good_depth.replace(
-        "return light.world_to_clip * vec4(caster_position(object, v), 1.0);",
-        "let c = light.world_to_clip * vec4(caster_position(object, v), 1.0);\n    return vec4(c.xy, 0.999 * c.w, c.w);",
+        "return light.world_to_clip * vec4(caster_position(object, v, light.caster), 1.0);",
+        "let c = light.world_to_clip * vec4(caster_position(object, v, light.caster), 1.0);\n    return vec4(c.xy, 0.999 * c.w, c.w);",
     );
     assert_ne!(far, good_depth, "the edit applies");
     std::fs::write(&depth, far).unwrap();

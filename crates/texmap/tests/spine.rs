@@ -461,3 +461,57 @@ fn a_warp_described_outside_the_crate_plans_renders_and_scores() {
         rows[0].misclassified_pct
     );
 }
+
+// ---------------------------------------------------------------------------
+// Renderers keep their per-frame state to themselves.
+
+/// Two renderers with different settings (technique, height scale, normal
+/// convention, shadow filter) prepare, then encode into one encoder and one
+/// submission over one uploaded scene: each image is the one it draws alone.
+#[test]
+fn two_renderers_encode_into_one_submission() {
+    let Some((ctx, _guard)) = common::gpu() else {
+        return;
+    };
+    let scene = wall();
+    let format = texmap::render::COLOR_FORMAT;
+    let with = |technique, scale, flip, shadow: &str| {
+        let mut s = settings(&scene, technique);
+        s.height_scale = Some(scale);
+        s.flip_normal_y = flip;
+        let t = ShadowTechnique::parse(shadow).unwrap().unwrap();
+        let mut sh = ShadowSettings::new(t);
+        sh.resolution = 256;
+        s.shadow = Some(sh);
+        s
+    };
+    let a = with(SurfaceTechnique::POM, 0.02, false, "pcf");
+    let b = with(SurfaceTechnique::RELIEF, 0.09, true, "vsm");
+    let solo = |s: &RenderSettings| {
+        let mut r = Renderer::new(ctx);
+        let gpu = GpuScene::upload(ctx, &r, &scene).unwrap();
+        r.render(ctx, &gpu, s).unwrap().color.into_raw()
+    };
+    let (alone_a, alone_b) = (solo(&a), solo(&b));
+    assert_ne!(alone_a, alone_b, "the two settings draw alike");
+
+    let mut first = Renderer::new(ctx);
+    let mut second = Renderer::new(ctx);
+    let gpu = GpuScene::upload(ctx, &first, &scene).unwrap();
+    let (ta, tb) = (caller_texture(ctx, format), caller_texture(ctx, format));
+    first.prepare(ctx, &gpu, &a, format).unwrap();
+    second.prepare(ctx, &gpu, &b, format).unwrap();
+    let mut enc = ctx.device.create_command_encoder(&Default::default());
+    let view = |t: &wgpu::Texture| t.create_view(&Default::default());
+    first
+        .encode(ctx, &mut enc, &gpu, &a, &view(&ta), format)
+        .unwrap();
+    second
+        .encode(ctx, &mut enc, &gpu, &b, &view(&tb), format)
+        .unwrap();
+    ctx.queue.submit([enc.finish()]);
+    ctx.check().unwrap();
+    let read = |t: &wgpu::Texture| texmap::gpu::readback::read_texture(ctx, t, 4).unwrap();
+    assert!(read(&ta) == alone_a, "the first renderer's image changed");
+    assert!(read(&tb) == alone_b, "the second renderer's image changed");
+}

@@ -102,7 +102,7 @@ fn surface_unchanged(s: SurfaceInput) -> SurfaceOutput {
 }
 
 fn height_scale() -> f32 {
-    return material.height_scale;
+    return select(material.height_scale, frame.height_scale, frame.height_scale >= 0.0);
 }
 
 // Height (white = high, in [0, 1]) at an explicit mip level, so it may be
@@ -151,7 +151,7 @@ fn detail_normal(s: SurfaceInput, uv: vec2<f32>) -> vec3<f32> {
 #ifdef NORMAL_MAP
     let texel = textureSampleGrad(normal_tex, tex_sampler, uv, s.duvdx, s.duvdy).xyz;
     var nt = texel * 2.0 - 1.0;
-    nt = vec3(nt.xy * material.normal_scale * vec2(1.0, material.normal_y_sign), nt.z);
+    nt = vec3(nt.xy * material.normal_scale * vec2(1.0, frame.normal_y_sign), nt.z);
     return normalize(nt.x * s.tangent + nt.y * s.bitangent + nt.z * s.normal);
 #else
     if material.has_height != 0u {

@@ -85,7 +85,9 @@ struct FrameUniform {
     ambient: [f32; 4],
     light_count: u32,
     debug_view: u32,
-    _pad: [u32; 2],
+    /// Every material's height scale (negative: each material's own).
+    height_scale: f32,
+    normal_y_sign: f32,
     lights: [GpuLight; MAX_LIGHTS],
     surface: SurfaceParamsUniform,
 }
@@ -95,8 +97,10 @@ struct FrameUniform {
 struct ObjectUniform {
     model_to_world: [[f32; 4]; 4],
     normal_to_world: [[f32; 4]; 4],
-    /// x: how far the shadow pass pushes this object's casters along their
-    /// normals (world units; see `GpuScene::set_shadow_offsets`).
+    /// x: the depth of the object's relief (its material's height scale),
+    /// y: 1 where the material has a height map; the shadow passes push
+    /// such casters to the bottom of their relief for displacing
+    /// techniques (`LightView.caster`).
     shadow_offset: [f32; 4],
 }
 
@@ -110,7 +114,7 @@ struct MaterialUniform {
     specular: f32,
     shininess: f32,
     uv_scale: f32,
-    normal_y_sign: f32,
+    _pad: f32,
     has_base: u32,
     has_normal: u32,
     has_height: u32,
@@ -185,8 +189,8 @@ pub struct GpuScene {
     meshes: Vec<GpuMesh>,
     materials: Vec<GpuMaterial>,
     instances: Vec<GpuInstance>,
-    objects: wgpu::Buffer,
-    object_uniforms: Vec<ObjectUniform>,
+    /// Kept with the bind group that reads it.
+    _objects: wgpu::Buffer,
     objects_bind_group: wgpu::BindGroup,
     /// The scene's lights, camera and ambient as imported (for defaults).
     pub lights: Vec<Light>,
@@ -196,10 +200,6 @@ pub struct GpuScene {
     pub bounds: crate::scene::Aabb,
     /// World bounds of each instance (splits focus on those they hold).
     pub instance_bounds: Vec<crate::scene::Aabb>,
-    /// What the object uniforms' shadow offsets were last written for
-    /// (technique displaces, height-scale override), so they are uploaded
-    /// only when that changes.
-    shadow_offsets_for: std::sync::Mutex<Option<(bool, Option<u32>)>>,
 }
 
 /// What to draw and how.
@@ -711,7 +711,6 @@ impl Renderer {
             0,
             bytemuck::bytes_of(&frame_uniform(settings)),
         );
-        scene.write_material_uniforms(ctx, settings);
         Ok(())
     }
 
@@ -815,7 +814,6 @@ impl Renderer {
         let (Some(sh), Some(light)) = (settings.shadow, settings.lights.first()) else {
             return Ok((self.shadow.disabled(ctx), None));
         };
-        scene.set_shadow_offsets(ctx, settings.technique, settings.height_scale);
         let draw = |pass: &mut wgpu::RenderPass<'_>| scene.draw_geometry(pass);
         let view = crate::shadow::pass::ShadowView {
             camera: settings.shadow_camera.as_ref().unwrap_or(&settings.camera),
@@ -823,6 +821,10 @@ impl Renderer {
             bounds: &scene.bounds,
             objects: &scene.instance_bounds,
             light,
+            casters: crate::shadow::pass::CasterOffset {
+                relief: settings.technique.displaces(),
+                height_scale: settings.height_scale,
+            },
         };
         let (bg, info) = if ctx.features.timestamp_query_inside_encoders {
             // A mark between moment rasterising and filtering.
@@ -1079,7 +1081,8 @@ fn frame_uniform(s: &RenderSettings) -> FrameUniform {
         ambient: s.ambient.extend(0.0).to_array(),
         light_count: s.lights.len().min(MAX_LIGHTS) as u32,
         debug_view: s.debug_view.id(),
-        _pad: [0; 2],
+        height_scale: s.height_scale.unwrap_or(-1.0),
+        normal_y_sign: if s.flip_normal_y { -1.0 } else { 1.0 },
         lights,
         surface: (&s.surface).into(),
     }
@@ -1253,47 +1256,6 @@ impl GpuScene {
         kinds
     }
 
-    /// Height-field techniques show points up to the height scale below the
-    /// polygon; if the shadow pass drew the polygon itself, those points
-    /// would be shadowed by their own surface. So casters with a height map
-    /// are pushed to the bottom of their relief volume for displacing
-    /// techniques (self-occlusion inside the relief is the technique's own
-    /// self-shadowing), and drawn as they are otherwise.
-    fn set_shadow_offsets(
-        &self,
-        ctx: &GpuContext,
-        technique: SurfaceTechnique,
-        height_scale: Option<f32>,
-    ) {
-        let key = (technique.displaces(), height_scale.map(f32::to_bits));
-        {
-            let mut last = self
-                .shadow_offsets_for
-                .lock()
-                .unwrap_or_else(|e| e.into_inner());
-            if *last == Some(key) {
-                return;
-            }
-            *last = Some(key);
-        }
-        let mut bytes = vec![0u8; self.object_uniforms.len().max(1) * OBJECT_STRIDE as usize];
-        for (i, (inst, u)) in self.instances.iter().zip(&self.object_uniforms).enumerate() {
-            let m = &self.materials[inst.material].base;
-            let scale = height_scale.unwrap_or(m.height_scale);
-            let offset = if technique.displaces() && m.has_height != 0 {
-                -scale
-            } else {
-                0.0
-            };
-            let mut u = *u;
-            u.shadow_offset = [offset, 0.0, 0.0, 0.0];
-            let off = i * OBJECT_STRIDE as usize;
-            bytes[off..off + std::mem::size_of::<ObjectUniform>()]
-                .copy_from_slice(bytemuck::bytes_of(&u));
-        }
-        ctx.queue.write_buffer(&self.objects, 0, &bytes);
-    }
-
     /// Draws every instance's geometry (no material), for depth-only passes
     /// whose bind group 1 is the object layout.
     pub(crate) fn draw_geometry(&self, pass: &mut wgpu::RenderPass<'_>) {
@@ -1334,18 +1296,6 @@ impl GpuScene {
     }
 
     /// Writes each material's uniform with the frame's overrides.
-    fn write_material_uniforms(&self, ctx: &GpuContext, settings: &RenderSettings) {
-        for m in &self.materials {
-            let mut u = m.base;
-            if let Some(s) = settings.height_scale {
-                u.height_scale = s;
-            }
-            u.normal_y_sign = if settings.flip_normal_y { -1.0 } else { 1.0 };
-            ctx.queue
-                .write_buffer(&m.uniform, 0, bytemuck::bytes_of(&u));
-        }
-    }
-
     /// Material `index`'s bind group for `technique`: the plain one, or one
     /// with the technique's baked maps at bindings
     /// [`FIRST_BAKED_BINDING`]… (made once per technique).
@@ -1406,19 +1356,19 @@ impl GpuScene {
         }
         let mut object_bytes =
             vec![0u8; (scene.instances.len().max(1) as u64 * OBJECT_STRIDE) as usize];
-        let mut object_uniforms = Vec::with_capacity(scene.instances.len());
         for (i, inst) in scene.instances.iter().enumerate() {
             let m = inst.model_to_world;
             let n = Mat4::from_mat3(glam::Mat3::from_mat4(m).inverse().transpose());
+            let material = scene.materials.get(inst.material).map(material_uniform);
+            let relief = material.map_or([0.0; 2], |u| [u.height_scale, u.has_height as f32]);
             let u = ObjectUniform {
                 model_to_world: mat4_cols(m),
                 normal_to_world: mat4_cols(n),
-                shadow_offset: [0.0; 4],
+                shadow_offset: [relief[0], relief[1], 0.0, 0.0],
             };
             let off = i * OBJECT_STRIDE as usize;
             object_bytes[off..off + std::mem::size_of::<ObjectUniform>()]
                 .copy_from_slice(bytemuck::bytes_of(&u));
-            object_uniforms.push(u);
         }
         let objects = dev.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("object uniforms"),
@@ -1448,15 +1398,13 @@ impl GpuScene {
             meshes,
             materials,
             instances,
-            objects,
-            object_uniforms,
+            _objects: objects,
             objects_bind_group,
             lights: scene.lights.clone(),
             camera: scene.camera,
             ambient: scene.ambient,
             bounds: scene.bounds(),
             instance_bounds: scene.instance_bounds(),
-            shadow_offsets_for: std::sync::Mutex::new(None),
         })
     }
 }
@@ -1587,7 +1535,7 @@ fn material_uniform(m: &crate::scene::Material) -> MaterialUniform {
         specular: m.specular,
         shininess: m.shininess.max(1.0),
         uv_scale: m.uv_scale,
-        normal_y_sign: 1.0,
+        _pad: 0.0,
         has_base: m.base_color_texture.is_some() as u32,
         has_normal: m.normal_texture.is_some() as u32,
         has_height: m.height_map.is_some() as u32,
@@ -1663,7 +1611,6 @@ mod layout_tests {
                 specular,
                 shininess,
                 uv_scale,
-                normal_y_sign,
                 has_base,
                 has_normal,
                 has_height,

@@ -26,8 +26,10 @@ struct Object {
     model_to_world: mat4x4<f32>,
     // Inverse-transpose of model_to_world's upper 3x3, in a 4x4.
     normal_to_world: mat4x4<f32>,
-    // x: how far shadow passes push casters along their normals (world
-    // units), to the bottom of a relief.
+    // x: the depth of the object's relief (its material's height scale, in
+    // world units), y: 1 where its material has a height map. Shadow passes
+    // push such casters along their normals to the bottom of their relief
+    // for displacing techniques (`LightView.caster`).
     shadow_offset: vec4<f32>,
 }
 
@@ -43,6 +45,10 @@ struct LightView {
     world_to_clip: mat4x4<f32>,
     // Perspective lights: position and 1 / far (w = 0: directional).
     light: vec4<f32>,
+    // x: 1 where casters with a height map are pushed to the bottom of their
+    // relief (the frame's technique displaces); y: the frame's height scale
+    // for every material (negative: each material's own).
+    caster: vec4<f32>,
 }
 
 struct GpuLight {
@@ -79,8 +85,10 @@ struct Frame {
     light_count: u32,
     // render::DebugView: 0 shades, others draw one quantity.
     debug_view: u32,
-    pad_b: u32,
-    pad_c: u32,
+    // The height scale of every material (negative: each material's own).
+    height_scale: f32,
+    // -1 flips the green channel of normal maps (DirectX convention).
+    normal_y_sign: f32,
     lights: array<GpuLight, 4>,
     surface: SurfaceParams,
 }
@@ -93,8 +101,7 @@ struct MaterialParams {
     specular: f32,
     shininess: f32,
     uv_scale: f32,
-    // -1 flips the normal map's green channel (a control that must fail).
-    normal_y_sign: f32,
+    pad_a: f32,
     has_base: u32,
     has_normal: u32,
     has_height: u32,
@@ -121,7 +128,15 @@ fn world_normal(o: Object, v: VertexIn) -> vec3<f32> {
 
 // A shadow caster's vertex: pushed along its normal by the object's shadow
 // offset.
-fn caster_position(o: Object, v: VertexIn) -> vec3<f32> {
+fn caster_position(o: Object, v: VertexIn, caster: vec4<f32>) -> vec3<f32> {
     let n = normalize(world_normal(o, v) + vec3(1e-12));
-    return world_position(o, v) + n * o.shadow_offset.x;
+    return world_position(o, v) + n * caster_offset(o, caster);
+}
+
+// How far a caster is pushed along its normal (`LightView.caster`).
+fn caster_offset(o: Object, caster: vec4<f32>) -> f32 {
+    if caster.x == 0.0 || o.shadow_offset.y == 0.0 {
+        return 0.0;
+    }
+    return -select(o.shadow_offset.x, caster.y, caster.y >= 0.0);
 }

@@ -7,5 +7,5 @@
 
 @vertex
 fn vs_depth(v: VertexIn) -> @builtin(position) vec4<f32> {
-    return light.world_to_clip * vec4(caster_position(object, v), 1.0);
+    return light.world_to_clip * vec4(caster_position(object, v, light.caster), 1.0);
 }

@@ -23,7 +23,7 @@ struct MomentVertex {
 @vertex
 fn vs_moments(v: VertexIn) -> MomentVertex {
     var out: MomentVertex;
-    out.world = caster_position(object, v);
+    out.world = caster_position(object, v, light.caster);
     out.clip = light.world_to_clip * vec4(out.world, 1.0);
     return out;
 }

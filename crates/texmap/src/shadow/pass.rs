@@ -27,6 +27,10 @@ pub(crate) struct LightViewUniform {
     world_to_clip: [[f32; 4]; 4],
     /// Perspective lights: position and 1 / far (w = 0: directional).
     light: [f32; 4],
+    /// x: 1 where casters with a height map are pushed to the bottom of
+    /// their relief; y: every material's height scale (negative: each
+    /// material's own). See [`CasterOffset`].
+    caster: [f32; 4],
 }
 const VIEW_SIZE: u64 = std::mem::size_of::<LightViewUniform>() as u64;
 const VIEW_STRIDE: u64 = 256;
@@ -643,12 +647,14 @@ impl ShadowPass {
                 f32::MAX
             };
             u.texel_world[i / 4][i % 4] = f.texel_world_size;
-            let view = LightViewUniform {
+            let light_view = LightViewUniform {
                 world_to_clip: f.world_to_clip.to_cols_array_2d(),
                 light: [p.x, p.y, p.z, inv_far],
+                caster: view.casters.uniform(),
             };
             let off = i * VIEW_STRIDE as usize;
-            view_bytes[off..off + VIEW_SIZE as usize].copy_from_slice(bytemuck::bytes_of(&view));
+            view_bytes[off..off + VIEW_SIZE as usize]
+                .copy_from_slice(bytemuck::bytes_of(&light_view));
         }
         ctx.queue
             .write_buffer(&self.uniform, 0, bytemuck::bytes_of(&u));
@@ -759,6 +765,30 @@ impl ShadowPass {
     }
 }
 
+/// How the shadow passes place casters that have a height map.
+///
+/// Height-field techniques show points up to the height scale below the
+/// polygon; if the shadow pass drew the polygon itself, those points would
+/// be shadowed by their own surface. So for displacing techniques such
+/// casters are pushed along their normals to the bottom of their relief
+/// volume (self-occlusion inside the relief is the technique's own
+/// self-shadowing), and drawn as they are otherwise.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CasterOffset {
+    /// The frame's technique displaces.
+    pub relief: bool,
+    /// The frame's height scale for every material; `None`: each
+    /// material's own.
+    pub height_scale: Option<f32>,
+}
+
+impl CasterOffset {
+    fn uniform(&self) -> [f32; 4] {
+        let relief = if self.relief { 1.0 } else { 0.0 };
+        [relief, self.height_scale.unwrap_or(-1.0), 0.0, 0.0]
+    }
+}
+
 /// What the camera and scene are for one frame's shadow maps.
 pub struct ShadowView<'a> {
     pub camera: &'a Camera,
@@ -768,6 +798,7 @@ pub struct ShadowView<'a> {
     /// Each object's world box (splits focus on the objects inside them).
     pub objects: &'a [Aabb],
     pub light: &'a Light,
+    pub casters: CasterOffset,
 }
 
 /// How a technique's filter is set up on this device.
@@ -849,6 +880,11 @@ mod layout_tests {
             ]
         );
         let depth = depth_shader().unwrap();
-        crate::shader::assert_layout!(depth, "LightView", LightViewUniform, [world_to_clip, light]);
+        crate::shader::assert_layout!(
+            depth,
+            "LightView",
+            LightViewUniform,
+            [world_to_clip, light, caster]
+        );
     }
 }
