@@ -12,7 +12,7 @@
 //! written file and a failed write leaves an existing target untouched.
 
 use crate::error::{Error, Result};
-use crate::scene::{HeightConvention, HeightMap, RgbaImage};
+use crate::maps::{HeightConvention, HeightMap, RgbaImage};
 use image::{DynamicImage, ImageBuffer, ImageError, ImageReader, Luma};
 use std::io::Write;
 use std::path::{Path, PathBuf};

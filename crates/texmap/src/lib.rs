@@ -19,6 +19,7 @@ pub mod error;
 pub mod eval;
 pub mod gpu;
 pub mod image_io;
+pub mod maps;
 pub mod param_value;
 pub mod reference;
 pub mod render;

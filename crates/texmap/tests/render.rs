@@ -38,7 +38,7 @@ fn render_from(
 ) -> image::RgbaImage {
     let mut renderer = Renderer::new(ctx);
     let mut scene = scene.clone();
-    texmap::bake::at_load::bake_missing(&mut scene, technique, None, &|_, _, _| {}).unwrap();
+    texmap::surface::at_load::bake_missing(&mut scene, technique, None, &|_, _, _| {}).unwrap();
     let gpu = GpuScene::upload(ctx, &renderer, &scene).expect("upload");
     let mut s = RenderSettings::new(SIZE, SIZE, technique, camera);
     s.lights = scene.lights.clone();
@@ -307,7 +307,7 @@ fn debug_views_draw_what_they_name() {
         return;
     };
     let mut scene = BuiltinScene::Shapes.build(&small_params());
-    texmap::bake::at_load::bake_missing(&mut scene, SurfaceTechnique::POM, None, &|_, _, _| {})
+    texmap::surface::at_load::bake_missing(&mut scene, SurfaceTechnique::POM, None, &|_, _, _| {})
         .unwrap();
     let mut renderer = Renderer::new(ctx);
     let gpu = GpuScene::upload(ctx, &renderer, &scene).expect("upload");

@@ -164,7 +164,7 @@ fn a_technique_described_outside_the_crate_renders() {
         return;
     };
     let technique = SurfaceTechnique::custom(&SHADE_MAP);
-    texmap::surface::validate_shader(texmap::surface::ShaderVariant {
+    texmap::render::variant::validate_shader(texmap::render::variant::ShaderVariant {
         technique,
         write_depth: false,
         lookup: Default::default(),

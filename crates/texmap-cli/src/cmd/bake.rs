@@ -164,7 +164,7 @@ impl DelayedBar {
 }
 
 /// Bakes the maps `technique` needs that the scene's materials lack
-/// (cached, see [`texmap::bake::at_load`]), with a progress bar for bakes
+/// (cached, see [`texmap::surface::at_load`]), with a progress bar for bakes
 /// over a second.
 pub fn bake_for(
     scene: &mut texmap::scene::Scene,
@@ -175,9 +175,9 @@ pub fn bake_for(
         bar.set_message(format!("baking {name} maps"));
         bar.update(done, total);
     };
-    let cache = texmap::bake::at_load::cache_dir();
+    let cache = texmap::surface::at_load::cache_dir();
     let reports =
-        texmap::bake::at_load::bake_missing(scene, technique, cache.as_deref(), &progress)?;
+        texmap::surface::at_load::bake_missing(scene, technique, cache.as_deref(), &progress)?;
     bar.finish();
     for r in reports {
         log::info!(

@@ -420,7 +420,7 @@ fn run_surface(a: SurfaceArgs) -> Result<()> {
             .as_deref()
             .map(parse_elevations)
             .transpose()?,
-        bake_cache: texmap::bake::at_load::cache_dir(),
+        bake_cache: texmap::surface::at_load::cache_dir(),
         ..Default::default()
     };
     if let Some(t) = &a.techniques {

@@ -31,7 +31,7 @@ pub fn run(a: InfoArgs) -> Result<()> {
                 "surface_techniques": texmap::surface::SurfaceTechnique::ALL.iter().map(|t| t.descriptor().to_json()).collect::<Vec<_>>(),
                 "surface_params": texmap::surface::SurfaceTechnique::all_params().iter().map(|p| p.to_json()).collect::<Vec<_>>(),
                 "shadow_techniques": texmap::shadow::technique::names(),
-                "shadow_parts": texmap::shadow::descriptor::parts().iter().map(|d| d.to_json()).collect::<Vec<_>>() }]),
+                "shadow_parts": texmap::shadow::technique::parts().iter().map(|d| d.to_json()).collect::<Vec<_>>() }]),
         );
         return Ok(());
     }

@@ -63,7 +63,7 @@ mod descriptor_flag_tests {
             .iter()
             .map(|p| p.flag())
             .collect();
-        for d in texmap::shadow::descriptor::parts() {
+        for d in texmap::shadow::technique::parts() {
             wanted.extend(d.params.iter().map(|p| p.flag.to_string()));
         }
         for w in wanted {

@@ -20,7 +20,7 @@ pub struct ShadowArgs {
 /// flag group, whose meaning differs between commands).
 fn all_params() -> Vec<&'static ShadowParam> {
     let mut out: Vec<&'static ShadowParam> = Vec::new();
-    for d in sd::parts() {
+    for d in texmap::shadow::technique::parts() {
         for &p in d.params {
             if p.flag != sd::SHADOW_RES.flag && !out.iter().any(|q| q.flag == p.flag) {
                 out.push(p);
@@ -33,7 +33,7 @@ fn all_params() -> Vec<&'static ShadowParam> {
 /// The parts that take `p`, for the error when a technique lacks it.
 fn parts_with(p: &ShadowParam) -> Vec<&'static str> {
     let has = |d: &&ShadowDescriptor| d.params.iter().any(|q| q.flag == p.flag);
-    sd::parts()
+    texmap::shadow::technique::parts()
         .into_iter()
         .filter(has)
         .map(|d| d.about.name)

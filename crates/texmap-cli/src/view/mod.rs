@@ -6,12 +6,21 @@
 mod app;
 mod camera;
 mod compose;
+mod draw;
+mod gpu;
+mod input;
+mod jobs;
 mod light;
 mod live_error;
 mod live_uv;
 mod panel_cache;
 mod panels;
+mod reload;
 mod script;
+mod state;
+mod stats;
+mod ui;
+mod window;
 
 use crate::cmd::groups::{CameraArgs, LightArgs, SceneArgs};
 use crate::cmd::{GpuArgs, ShadowArgs, SurfaceArgs};

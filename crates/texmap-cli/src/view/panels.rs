@@ -2,7 +2,7 @@
 //! added to `texmap::surface` or `texmap::shadow::descriptor` appears here,
 //! with its parameters, without viewer code.
 
-use texmap::shadow::descriptor::{self as sd, ShadowPart};
+use texmap::shadow::descriptor::ShadowPart;
 use texmap::shadow::param::{ShadowParam, ShadowParamKind};
 use texmap::shadow::{ShadowSettings, ShadowTechnique};
 use texmap::surface::{Param, ParamKind, ParamValue, Preset, SurfaceParams, SurfaceTechnique};
@@ -156,7 +156,7 @@ fn surface_param(ui: &mut egui::Ui, p: &'static Param, params: &mut SurfaceParam
 
 /// The names of the shadow parts of one kind, from the descriptors.
 fn parts(kind: fn(&ShadowPart) -> bool) -> Vec<&'static str> {
-    sd::parts()
+    texmap::shadow::technique::parts()
         .into_iter()
         .filter(|d| kind(&d.part))
         .map(|d| d.about.name)
@@ -205,7 +205,7 @@ pub fn shadow_panel(
             .show_ui(ui, |ui| {
                 ui.selectable_value(&mut warp, "none", "none");
                 for name in parts(|p| matches!(p, ShadowPart::Warp)) {
-                    let needs_sun = sd::parts()
+                    let needs_sun = texmap::shadow::technique::parts()
                         .iter()
                         .any(|d| d.about.name == name && d.needs_directional_light);
                     ui.add_enabled_ui(directional || !needs_sun, |ui| {
@@ -360,12 +360,13 @@ fn choice_box(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use texmap::shadow::descriptor as sd;
 
     /// Every shadow parameter of every part gets a control that can show
     /// its default, and every composed name parses.
     #[test]
     fn every_shadow_parameter_gets_a_control_holding_its_default() {
-        for d in sd::parts() {
+        for d in texmap::shadow::technique::parts() {
             for p in d.params {
                 match Control::of(p) {
                     Control::Check => assert!(["true", "false"].contains(&p.default)),

@@ -32,7 +32,7 @@
 
 use super::normal::Progress;
 use super::Edges;
-use crate::scene::{HeightMap, RgbaImage};
+use crate::maps::{HeightMap, RgbaImage};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU64, Ordering};
 

@@ -30,7 +30,7 @@
 
 use super::normal::Progress;
 pub use super::Edges;
-use crate::scene::{HeightMap, RgbaImage};
+use crate::maps::{HeightMap, RgbaImage};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU64, Ordering};
 

@@ -1,6 +1,5 @@
 //! CPU bakers (multi-threaded with rayon).
 
-pub mod at_load;
 pub mod cone;
 pub mod horizon;
 pub mod normal;

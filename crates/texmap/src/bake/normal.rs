@@ -12,7 +12,7 @@
 //! N out of the surface. For a surface z = scale * h(u, v) the normal is
 //! `normalize(-dh/du, +dh/dv, 1)` (with the slopes in width units), encoded
 //! as `rgb = n * 0.5 + 0.5`, alpha 255.
-use crate::scene::{HeightMap, RgbaImage};
+use crate::maps::{HeightMap, RgbaImage};
 use glam::Vec3;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU64, Ordering};

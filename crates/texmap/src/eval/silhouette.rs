@@ -86,7 +86,7 @@ pub fn evaluate(
         let reference_gpu = GpuScene::upload(ctx, &renderer, &reference)?;
         let mut scene = kind.build(&params);
         for c in &settings.candidates {
-            crate::bake::at_load::bake_missing(&mut scene, c.technique, None, &|_, _, _| {})?;
+            crate::surface::at_load::bake_missing(&mut scene, c.technique, None, &|_, _, _| {})?;
         }
         let scene_gpu = GpuScene::upload(ctx, &renderer, &scene)?;
         for &elevation in &settings.elevations_deg {

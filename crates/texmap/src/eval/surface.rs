@@ -86,7 +86,7 @@ pub struct SurfaceEval {
     pub light_elevations: Option<Vec<f32>>,
     pub candidates: Vec<Candidate>,
     /// Where bakes of the maps a candidate needs are cached (see
-    /// [`crate::bake::at_load::bake_missing`]); `None` bakes them afresh.
+    /// [`crate::surface::at_load::bake_missing`]); `None` bakes them afresh.
     pub bake_cache: Option<std::path::PathBuf>,
 }
 
@@ -172,7 +172,7 @@ pub fn evaluate(
     let mut test = test_scene(source, margin);
     for c in &settings.candidates {
         let cache = settings.bake_cache.as_deref();
-        crate::bake::at_load::bake_missing(&mut test, c.technique, cache, &|_, _, _| {})?;
+        crate::surface::at_load::bake_missing(&mut test, c.technique, cache, &|_, _, _| {})?;
     }
     let test_gpu = GpuScene::upload(ctx, &renderer, &test)?;
     let mut rows = Vec::new();

@@ -38,7 +38,7 @@ mod tests {
     /// at their locations and with their component counts.
     #[test]
     fn wgsl_vertex_input_matches_the_layout() {
-        let c = crate::shader::builtin(crate::shadow::pass::depth_shader());
+        let c = crate::shader::builtin(crate::shadow::shaders::depth_shader());
         let members = c
             .module
             .types

@@ -153,7 +153,7 @@ impl GpuScene {
     }
 
     /// Fails, in one line, when a drawn material lacks a map `technique`
-    /// requires (bake them with `bake::at_load` and upload again).
+    /// requires (bake them with `surface::at_load` and upload again).
     pub fn check_needs(&self, technique: SurfaceTechnique) -> Result<()> {
         for inst in &self.instances {
             self.materials[inst.material].check_needs(technique)?;

@@ -12,6 +12,7 @@ mod settings;
 mod targets;
 mod textures;
 mod uniforms;
+pub mod variant;
 
 pub use debug_view::DebugView;
 pub use gpu_scene::GpuScene;
@@ -26,8 +27,8 @@ pub use targets::{COLOR_FORMAT, DEPTH_FORMAT};
 use uniforms::{frame_uniform, FrameUniform, ObjectUniform, MAX_LIGHTS};
 
 use crate::gpu::GpuContext;
+use crate::render::variant::ShaderVariant;
 use crate::scene::Scene;
-use crate::surface::ShaderVariant;
 use crate::{Error, Result};
 use std::collections::HashMap;
 use std::time::Instant;
@@ -124,9 +125,11 @@ impl Renderer {
     fn pipeline(&mut self, ctx: &GpuContext, key: PipelineKey) -> Result<&wgpu::RenderPipeline> {
         if !self.pipelines.contains_key(&key) {
             if !self.modules.contains_key(&key.variant) {
-                let module =
-                    crate::surface::compose_variant_from(key.variant, self.shader_dir.as_deref())?
-                        .create(&ctx.device);
+                let module = crate::render::variant::compose_variant_from(
+                    key.variant,
+                    self.shader_dir.as_deref(),
+                )?
+                .create(&ctx.device);
                 ctx.check()?;
                 self.modules.insert(key.variant, module);
             }
@@ -141,7 +144,7 @@ impl Renderer {
     }
 
     /// Reads the forward shaders from `dir`, the crate's `src/` (see
-    /// [`crate::surface::compose_variant_from`]), from the next
+    /// [`crate::render::variant::compose_variant_from`]), from the next
     /// [`Renderer::reload_shaders`] or new variant on; `None` goes back to
     /// the built-in sources.
     pub fn set_shader_dir(&mut self, dir: Option<std::path::PathBuf>) {
@@ -164,10 +167,10 @@ impl Renderer {
     /// none).
     pub fn compose_reload(&self) -> Result<ShaderReload> {
         let dir = self.shader_dir.as_deref();
-        let shadow = crate::shadow::pass::ShadowShaders::compose(dir)?;
+        let shadow = crate::shadow::shaders::ShadowShaders::compose(dir)?;
         let mut forward = Vec::new();
         for &variant in self.modules.keys() {
-            let composed = crate::surface::compose_variant_from(variant, dir)?;
+            let composed = crate::render::variant::compose_variant_from(variant, dir)?;
             composed.validate().map_err(Error::Gpu)?;
             forward.push((variant, composed));
         }

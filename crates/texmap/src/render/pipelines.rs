@@ -6,10 +6,10 @@ use super::settings::RenderSettings;
 use super::targets::DEPTH_FORMAT;
 use super::targets::{NORMALS_AUX_FORMAT, SURFACE_AUX_FORMAT};
 use super::uniforms::MaterialUniform;
+use super::variant::{FragmentOutputs, ShaderVariant};
 use crate::gpu::vertex::GpuVertex;
 use crate::gpu::GpuContext;
 use crate::surface::FIRST_BAKED_BINDING;
-use crate::surface::{FragmentOutputs, ShaderVariant};
 use std::collections::HashMap;
 
 #[derive(Clone, Copy, PartialEq, Eq, Hash)]

@@ -1,9 +1,10 @@
 //! What to draw and how ([`RenderSettings`]), and what a frame gives back.
 
 use super::debug_view::DebugView;
+use super::variant::ShaderVariant;
 use crate::gpu::GpuContext;
 use crate::scene::{Camera, Light};
-use crate::surface::{ShaderVariant, SurfaceParams, SurfaceTechnique};
+use crate::surface::{SurfaceParams, SurfaceTechnique};
 use crate::{Error, Result};
 use glam::Vec3;
 
@@ -139,7 +140,7 @@ pub struct RenderOutput {
 /// Shaders composed and validated for [`Renderer::apply_reload`].
 pub struct ShaderReload {
     pub(super) forward: Vec<(ShaderVariant, crate::shader::Composed)>,
-    pub(super) shadow: crate::shadow::pass::ShadowShaders,
+    pub(super) shadow: crate::shadow::shaders::ShadowShaders,
 }
 
 /// Wall-clock phases of one [`Renderer::render`] call, in milliseconds.

@@ -193,13 +193,14 @@ mod layout_tests {
     /// its WGSL twin in `shader/shared.wgsl`: size and every field's offset.
     #[test]
     pub(super) fn forward_uniforms_match_their_wgsl_structs() {
-        let forward = crate::surface::compose_variant(crate::surface::ShaderVariant {
-            technique: crate::surface::SurfaceTechnique::POM,
-            write_depth: true,
-            lookup: Default::default(),
-            normal_map: false,
-        })
-        .unwrap();
+        let forward =
+            crate::render::variant::compose_variant(crate::render::variant::ShaderVariant {
+                technique: crate::surface::SurfaceTechnique::POM,
+                write_depth: true,
+                lookup: Default::default(),
+                normal_map: false,
+            })
+            .unwrap();
         crate::shader::assert_layout!(
             forward,
             "GpuLight",

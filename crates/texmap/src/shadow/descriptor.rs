@@ -114,15 +114,6 @@ pub static PSSM: ShadowDescriptor = ShadowDescriptor {
     params: &[&SPLITS, &SPLIT_SCHEME, &SPLIT_BLEND, &DEBUG_SPLITS],
 };
 
-/// Every part, in the order names are written: splits, every built-in
-/// warp ([`super::warps::ALL`]), then every built-in filter
-/// ([`super::filters::ALL`]).
-pub fn parts() -> Vec<&'static ShadowDescriptor> {
-    let warps = super::warps::ALL.iter().map(|w| &w.part);
-    let filters = super::filters::ALL.iter().map(|f| &f.part);
-    std::iter::once(&PSSM).chain(warps).chain(filters).collect()
-}
-
 impl ShadowDescriptor {
     /// A JSON description for `info --json` and tools.
     pub fn to_json(&self) -> serde_json::Value {

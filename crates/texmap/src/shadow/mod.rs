@@ -22,12 +22,14 @@ pub mod filters;
 pub mod focus;
 pub mod frustum;
 pub mod lispsm;
+pub mod maps;
 pub mod moments;
 pub mod param;
 pub mod pass;
 pub mod plan;
 pub mod psm;
 pub mod settings;
+pub mod shaders;
 pub mod splits;
 pub mod technique;
 pub mod vsm;
@@ -146,13 +148,13 @@ mod shader_tests {
     use crate::shader::Composed;
 
     fn every_shadow_shader() -> Vec<Composed> {
-        let mut v = vec![super::pass::depth_shader().unwrap()];
+        let mut v = vec![super::shaders::depth_shader().unwrap()];
         for f in super::filters::ALL.iter().filter(|f| f.moments().is_some()) {
-            v.push(super::moments::moment_pass_shader(f).unwrap());
+            v.push(super::shaders::moment_pass_shader(f).unwrap());
         }
         for radius in 0..=4 {
             for split in [false, true] {
-                v.push(super::moments::blur_shader(radius, split).unwrap());
+                v.push(super::shaders::blur_shader(radius, split).unwrap());
             }
         }
         v

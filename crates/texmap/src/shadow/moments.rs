@@ -13,10 +13,11 @@
 //! share.
 
 use super::filters::{FilterBlock, FilterDescriptor, MapSetup, MomentMap};
+use super::shaders::{blur_shader, moment_pass_shader};
 use super::MomentPrecision;
 use crate::gpu::objects::{float_texture_entry, sampler_entry, uniform_entry};
 use crate::gpu::GpuContext;
-use crate::shader::{self, Composed};
+use crate::shader;
 use crate::{Error, Result};
 use bytemuck::{Pod, Zeroable};
 
@@ -77,91 +78,6 @@ struct PassParams {
 
 const PARAM_STRIDE: u64 = 256;
 
-/// Normalised Gaussian weights for offsets 0..=radius (σ = radius / 2, the
-/// usual choice for a kernel of 2·radius + 1 taps).
-pub fn gaussian_weights(radius: u32) -> [f32; 5] {
-    let r = radius.min(4) as i32;
-    let sigma = (r as f32 / 2.0).max(0.5);
-    let mut w = [0f32; 5];
-    for (i, slot) in w.iter_mut().enumerate().take(r as usize + 1) {
-        *slot = (-(i as f32).powi(2) / (2.0 * sigma * sigma)).exp();
-    }
-    let total: f32 = w[0] + 2.0 * w[1..].iter().sum::<f32>();
-    w.map(|x| x / total)
-}
-
-/// The bilinear fetches of a radius-`radius` Gaussian on one side of the
-/// centre, as (offset in texels, weight); the first is the centre itself.
-/// Taps k and k + 1 merge into one fetch at (k·w_k + (k+1)·w_{k+1}) /
-/// (w_k + w_{k+1}) with weight w_k + w_{k+1}.
-pub fn linear_taps(radius: u32) -> Vec<(f32, f32)> {
-    let r = radius.min(4) as usize;
-    let w = gaussian_weights(radius);
-    let mut taps = vec![(0.0, w[0])];
-    let mut k = 1;
-    while k <= r {
-        if k < r {
-            let sum = w[k] + w[k + 1];
-            taps.push(((k as f32 * w[k] + (k + 1) as f32 * w[k + 1]) / sum, sum));
-            k += 2;
-        } else {
-            taps.push((k as f32, w[k]));
-            k += 1;
-        }
-    }
-    taps
-}
-
-/// The moment pass shader of the moment filter `filter`.
-pub fn moment_pass_shader(filter: &FilterDescriptor) -> Result<Composed> {
-    moment_pass_shader_from(filter, None)
-}
-
-/// [`moment_pass_shader`] with its sources read from `dir` when given
-/// (shader hot reload; see [`shader::source`]).
-pub fn moment_pass_shader_from(
-    filter: &FilterDescriptor,
-    dir: Option<&std::path::Path>,
-) -> Result<Composed> {
-    let file = "shadow/moments.wgsl";
-    let src = shader::source(dir, file, include_str!("moments.wgsl"))?;
-    let module = super::filters::moment_module(filter, dir)?
-        .ok_or_else(|| Error::Gpu(format!("{} reads no moment map", filter.name())))?;
-    let path = format!("{file} + {}", filter.name());
-    shader::compose_with(&path, &src, &[], dir, &[module])
-}
-
-/// The prefilter shader for a radius, its taps as constants; `split`: the
-/// moments are stored as two halves each (see `split.wgsl`).
-pub fn blur_shader(radius: u32, split: bool) -> Result<Composed> {
-    blur_shader_from(radius, split, None)
-}
-
-/// [`blur_shader`] with its sources read from `dir` when given.
-pub fn blur_shader_from(
-    radius: u32,
-    split: bool,
-    dir: Option<&std::path::Path>,
-) -> Result<Composed> {
-    let taps = linear_taps(radius);
-    let mut offsets = [0f32; 3];
-    let mut weights = [0f32; 3];
-    for (i, (o, w)) in taps.iter().enumerate() {
-        offsets[i] = *o;
-        weights[i] = *w;
-    }
-    let list = |v: [f32; 3]| v.map(|x| format!("{x:?}")).join(", ");
-    let constants = format!(
-        "\nconst TAPS: i32 = {};\nconst SPLIT: bool = {split};\nconst OFFSETS = array<f32, 3>({});\nconst WEIGHTS = array<f32, 3>({});\n",
-        taps.len(),
-        list(offsets),
-        list(weights)
-    );
-    let file = "shadow/blur.wgsl";
-    let source = shader::source(dir, file, include_str!("blur.wgsl"))? + &constants;
-    shader::compose_from(file, &source, &[], dir)
-}
-
 /// Moment maps of one size, format and layer count, with the bind groups
 /// of every blur and downsample pass, made once.
 pub(crate) struct MomentTargets {
@@ -193,7 +109,7 @@ pub(crate) struct MomentPipelines {
     downsample: wgpu::RenderPipeline,
     sampler: wgpu::Sampler,
     /// Shaders from a reload, else the built-in ones.
-    shaders: Option<std::sync::Arc<super::pass::ShadowShaders>>,
+    shaders: Option<std::sync::Arc<super::shaders::ShadowShaders>>,
 }
 
 impl MomentPipelines {
@@ -204,7 +120,7 @@ impl MomentPipelines {
         split: bool,
         view_layout: &wgpu::BindGroupLayout,
         object_layout: &wgpu::BindGroupLayout,
-        shaders: Option<std::sync::Arc<super::pass::ShadowShaders>>,
+        shaders: Option<std::sync::Arc<super::shaders::ShadowShaders>>,
     ) -> Self {
         let dev = &ctx.device;
         let params_layout = dev.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -286,7 +202,7 @@ impl MomentPipelines {
     pub fn targets(&self, ctx: &GpuContext, size: u32, layers: u32) -> MomentTargets {
         let mips = 32 - size.leading_zeros();
         let array =
-            |mips, label| super::pass::moment_array(ctx, size, layers, mips, self.format, label);
+            |mips, label| super::maps::moment_array(ctx, size, layers, mips, self.format, label);
         let (moments, raw) = (array(mips, "moment map"), array(1, "raw moments"));
         let params = ctx.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("moment filter params"),
@@ -480,7 +396,7 @@ fn raster_pipeline(
         },
         primitive: Default::default(),
         depth_stencil: Some(wgpu::DepthStencilState {
-            format: super::pass::SHADOW_FORMAT,
+            format: super::maps::SHADOW_FORMAT,
             depth_write_enabled: Some(true),
             depth_compare: Some(wgpu::CompareFunction::Less),
             stencil: Default::default(),
@@ -551,40 +467,12 @@ fn array_view(t: &wgpu::Texture, mip: u32) -> wgpu::TextureView {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn linear_taps_reproduce_the_discrete_gaussian() {
-        for radius in 0..=4u32 {
-            let w = gaussian_weights(radius);
-            let taps = linear_taps(radius);
-            assert_eq!(taps.len(), radius as usize / 2 + radius as usize % 2 + 1);
-            // A bilinear fetch at offset o splits its weight between the
-            // texels floor(o) and floor(o) + 1; summing the fetches must give
-            // back the discrete weights.
-            let mut rebuilt = [0f32; 6];
-            for (o, wt) in &taps {
-                let k = o.floor() as usize;
-                let f = o - o.floor();
-                rebuilt[k] += wt * (1.0 - f);
-                rebuilt[k + 1] += wt * f;
-            }
-            for k in 0..5 {
-                assert!((rebuilt[k] - w[k]).abs() < 1e-6, "radius {radius}, tap {k}");
-            }
-            let total: f32 = taps[0].1 + 2.0 * taps[1..].iter().map(|t| t.1).sum::<f32>();
-            assert!((total - 1.0).abs() < 1e-5);
-        }
-    }
-}
-
-#[cfg(test)]
 mod layout_tests {
     use super::*;
 
     #[test]
     fn moment_params_match_wgsl() {
+        use crate::shadow::shaders::{blur_shader, moment_pass_shader};
         let s = moment_pass_shader(&super::super::filters::vsm::VSM).unwrap();
         crate::shader::assert_layout!(s, "MomentParams", MomentParams, [filter_params]);
         let b = blur_shader(2, false).unwrap();

@@ -8,11 +8,14 @@
 //! view depth, applies the normal offset and filters.
 
 use super::filters::{FilterBlock, FilterDescriptor};
+use super::maps::{depth_array, moment_array, SHADOW_FORMAT};
 use super::plan::{plan_maps, MapPlan};
+use super::shaders::depth_shader;
+use super::shaders::ShadowShaders;
 use super::{modes, ShadowSettings};
 use crate::gpu::GpuContext;
 use crate::scene::{Aabb, Camera, Light};
-use crate::{Error, Result};
+use crate::Result;
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 use std::collections::HashMap;
@@ -34,78 +37,6 @@ pub(crate) struct LightViewUniform {
 }
 const VIEW_SIZE: u64 = std::mem::size_of::<LightViewUniform>() as u64;
 const VIEW_STRIDE: u64 = 256;
-pub const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
-
-/// The depth pass shader.
-pub fn depth_shader() -> Result<crate::shader::Composed> {
-    depth_shader_from(None)
-}
-
-/// [`depth_shader`] with its sources read from `dir` when given (shader
-/// hot reload; see [`crate::shader::source`]).
-pub fn depth_shader_from(dir: Option<&std::path::Path>) -> Result<crate::shader::Composed> {
-    let file = "shadow/depth.wgsl";
-    let src = crate::shader::source(dir, file, include_str!("depth.wgsl"))?;
-    crate::shader::compose_from(file, &src, &[], dir)
-}
-
-/// Blur radii the moment prefilter has shaders for (`gaussian_weights`
-/// stops at 4).
-const BLUR_RADII: std::ops::RangeInclusive<u32> = 0..=4;
-
-/// Every shadow-pass shader (depth, moments, each blur), composed from a
-/// source tree and validated up front, so that pipelines made from them
-/// later cannot fail (shader hot reload).
-#[derive(Clone)]
-pub struct ShadowShaders {
-    depth: crate::shader::Composed,
-    /// The moment pass of each built-in moment filter, by name.
-    moments: HashMap<&'static str, crate::shader::Composed>,
-    /// By (radius, split moments).
-    blur: HashMap<(u32, bool), crate::shader::Composed>,
-}
-
-impl ShadowShaders {
-    /// Reads and composes every shadow shader from `dir`, and validates each
-    /// with naga: the first error, naming its file, fails the whole set.
-    pub fn compose(dir: Option<&std::path::Path>) -> Result<ShadowShaders> {
-        let valid = |c: crate::shader::Composed| c.validate().map(|_| c).map_err(Error::Gpu);
-        let mut blur = HashMap::new();
-        for radius in BLUR_RADII {
-            for split in [false, true] {
-                let c = super::moments::blur_shader_from(radius, split, dir)?;
-                blur.insert((radius, split), valid(c)?);
-            }
-        }
-        let mut moments = HashMap::new();
-        for f in super::filters::ALL.iter().filter(|f| f.moments().is_some()) {
-            let c = super::moments::moment_pass_shader_from(f, dir)?;
-            moments.insert(f.name(), valid(c)?);
-        }
-        Ok(ShadowShaders {
-            depth: valid(depth_shader_from(dir)?)?,
-            moments,
-            blur,
-        })
-    }
-
-    /// How many shaders the set holds.
-    pub fn count(&self) -> usize {
-        1 + self.moments.len() + self.blur.len()
-    }
-
-    /// The moment pass of `filter`, where the set has one (a filter that is
-    /// not built in gets its built-in shader).
-    pub(crate) fn moments(&self, filter: &FilterDescriptor) -> Option<crate::shader::Composed> {
-        self.moments.get(filter.name()).cloned()
-    }
-
-    /// The prefilter for `radius` (clamped to the radii composed).
-    pub(crate) fn blur(&self, radius: u32, split: bool) -> crate::shader::Composed {
-        let r = radius.min(*BLUR_RADII.end());
-        self.blur[&(r, split)].clone()
-    }
-}
 
 /// The lookup uniform (group 3, binding 0); layout matches `ShadowParams`
 /// in lookup.wgsl.
@@ -214,82 +145,6 @@ fn lookup_layout(ctx: &GpuContext) -> wgpu::BindGroupLayout {
                 sampler_entry(4, wgpu::SamplerBindingType::Filtering),
             ],
         })
-}
-
-/// Layers to allocate for an array of `layers`: wgpu's GL backend guesses
-/// a texture's view dimension from its shape, taking one layer for a plain
-/// 2D texture and a square texture with a multiple of six layers for a cube
-/// map (point lights' six faces, six splits), so array textures get at
-/// least two layers there and never a multiple of six.
-fn array_layers(ctx: &GpuContext, layers: u32) -> u32 {
-    if ctx.summary.backend != "gl" {
-        return layers;
-    }
-    let l = layers.max(2);
-    if l.is_multiple_of(6) {
-        l + 1
-    } else {
-        l
-    }
-}
-
-/// A square 2D array texture for shadow data (see [`array_layers`]).
-fn array_texture(
-    ctx: &GpuContext,
-    size: u32,
-    layers: u32,
-    mips: u32,
-    format: wgpu::TextureFormat,
-    usage: wgpu::TextureUsages,
-    label: &str,
-) -> wgpu::Texture {
-    ctx.device.create_texture(&wgpu::TextureDescriptor {
-        label: Some(label),
-        size: wgpu::Extent3d {
-            width: size,
-            height: size,
-            depth_or_array_layers: array_layers(ctx, layers),
-        },
-        mip_level_count: mips,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage: usage
-            | wgpu::TextureUsages::RENDER_ATTACHMENT
-            | wgpu::TextureUsages::TEXTURE_BINDING,
-        view_formats: &[],
-    })
-}
-
-fn depth_array(ctx: &GpuContext, size: u32, layers: u32, label: &str) -> wgpu::Texture {
-    array_texture(
-        ctx,
-        size,
-        layers,
-        1,
-        SHADOW_FORMAT,
-        wgpu::TextureUsages::empty(),
-        label,
-    )
-}
-
-pub(crate) fn moment_array(
-    ctx: &GpuContext,
-    size: u32,
-    layers: u32,
-    mips: u32,
-    format: wgpu::TextureFormat,
-    label: &str,
-) -> wgpu::Texture {
-    array_texture(
-        ctx,
-        size,
-        layers,
-        mips,
-        format,
-        wgpu::TextureUsages::empty(),
-        label,
-    )
 }
 
 /// The sampler of moment maps: trilinear, with anisotropic filtering up to
@@ -852,13 +707,14 @@ mod layout_tests {
 
     #[test]
     fn uniforms_match_their_wgsl_structs() {
-        let forward = crate::surface::compose_variant(crate::surface::ShaderVariant {
-            technique: crate::surface::SurfaceTechnique::FLAT,
-            write_depth: false,
-            lookup: Default::default(),
-            normal_map: false,
-        })
-        .unwrap();
+        let forward =
+            crate::render::variant::compose_variant(crate::render::variant::ShaderVariant {
+                technique: crate::surface::SurfaceTechnique::FLAT,
+                write_depth: false,
+                lookup: Default::default(),
+                normal_map: false,
+            })
+            .unwrap();
         crate::shader::assert_layout!(
             forward,
             "ShadowParams",

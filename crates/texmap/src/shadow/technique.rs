@@ -49,6 +49,18 @@ pub fn names() -> Vec<String> {
     v
 }
 
+/// Every part, in the order names are written: splits, every built-in
+/// warp ([`warps::ALL`]), then every built-in filter
+/// ([`filters::ALL`]).
+pub fn parts() -> Vec<&'static ShadowDescriptor> {
+    let warps = warps::ALL.iter().map(|w| &w.part);
+    let filters = filters::ALL.iter().map(|f| &f.part);
+    std::iter::once(&sd::PSSM)
+        .chain(warps)
+        .chain(filters)
+        .collect()
+}
+
 /// The names the command line takes, for help and errors.
 pub fn known_names() -> String {
     let filters: Vec<&str> = filters::ALL.iter().map(|f| f.name()).collect();

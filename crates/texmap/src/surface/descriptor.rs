@@ -45,7 +45,7 @@ pub struct BakedMap {
     pub name: &'static str,
     pub doc: &'static str,
     /// How the map is baked from a material's height field when the
-    /// material lacks it ([`crate::bake::at_load`]); `None` for a map only
+    /// material lacks it ([`crate::surface::at_load`]); `None` for a map only
     /// its maker can supply.
     pub baker: Option<&'static Baker>,
 }

@@ -6,9 +6,10 @@
 //! keyed by a hash of the heights, the scale and the baker's name and
 //! version, and read back the next time instead of baked again.
 
-use super::normal::Progress;
-use crate::scene::{HeightMap, RgbaImage, Scene};
-use crate::surface::{Baker, SurfaceTechnique};
+use super::{Baker, SurfaceTechnique};
+use crate::bake::normal::Progress;
+use crate::maps::{HeightMap, RgbaImage};
+use crate::scene::Scene;
 use crate::Result;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
