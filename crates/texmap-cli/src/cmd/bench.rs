@@ -34,6 +34,10 @@ pub struct BenchArgs {
     /// one configuration).
     #[command(flatten)]
     pub params: super::SurfaceArgs,
+    /// Every shadow parameter flag of `render`, set on each configuration
+    /// whose shadow technique takes it; `--shadow-res` only where given.
+    #[command(flatten)]
+    pub shadow_params: super::ShadowArgs,
     /// Two configurations SURFACE[/SHADOW][@PRESET] drawn alternately,
     /// frame by frame, with the per-round ratio of B to A (parameter flags
     /// apply to both).
@@ -225,7 +229,10 @@ pub fn run(a: BenchArgs) -> Result<()> {
     if let Some(pair) = &a.compare {
         return run_compare(&a, &ctx, pair);
     }
-    let configs = configs(&a)?;
+    let mut configs = configs(&a)?;
+    let mut shadows: Vec<&mut Option<ShadowSettings>> =
+        configs.iter_mut().map(|c| &mut c.shadow).collect();
+    a.shadow_params.apply_to(&mut shadows)?;
     let bakers = !a.no_bakers
         && a.scene.scene.is_none()
         && a.surface.is_none()
@@ -301,6 +308,8 @@ fn run_compare(a: &BenchArgs, ctx: &texmap::gpu::GpuContext, pair: &[String]) ->
     }
     let name = a.scene.scene.as_deref().unwrap_or(SceneArgs::DEFAULT);
     let (mut ca, mut cb) = (parse_config(&pair[0], name)?, parse_config(&pair[1], name)?);
+    a.shadow_params
+        .apply_to(&mut [&mut ca.shadow, &mut cb.shadow])?;
     // Parameter flags apply to both sides, over each one's preset.
     for c in [&mut ca, &mut cb] {
         let base = c.preset.map_or_else(Default::default, |p| p.params());

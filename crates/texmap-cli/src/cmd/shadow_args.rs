@@ -12,6 +12,8 @@ use texmap::shadow::{ShadowSettings, ShadowTechnique};
 #[derive(Clone, Debug)]
 pub struct ShadowArgs {
     pub res: ShadowResArgs,
+    /// Whether `--shadow-res` was given (not its default).
+    res_given: bool,
     /// The flags given, with their text, in the order of the descriptors.
     values: Vec<(&'static ShadowParam, String)>,
 }
@@ -78,6 +80,7 @@ impl FromArgMatches for ShadowArgs {
     fn from_arg_matches(m: &ArgMatches) -> Result<Self, clap::Error> {
         let mut s = ShadowArgs {
             res: ShadowResArgs::from_arg_matches(m)?,
+            res_given: false,
             values: Vec::new(),
         };
         s.update_from_arg_matches(m)?;
@@ -86,6 +89,8 @@ impl FromArgMatches for ShadowArgs {
 
     fn update_from_arg_matches(&mut self, m: &ArgMatches) -> Result<(), clap::Error> {
         self.res.update_from_arg_matches(m)?;
+        self.res_given |=
+            m.value_source("shadow_res") == Some(clap::parser::ValueSource::CommandLine);
         for p in all_params() {
             let value = match p.kind {
                 ShadowParamKind::Bool => m.get_flag(p.flag).then(|| "true".to_string()),
@@ -126,6 +131,38 @@ impl ShadowArgs {
     }
 }
 
+impl ShadowArgs {
+    /// Sets each flag given on every one of `settings` whose technique
+    /// takes it, and `--shadow-res` where it was given (`bench`, where two
+    /// configurations share the flags); a flag that none of them takes is
+    /// an error.
+    pub fn apply_to(&self, settings: &mut [&mut Option<ShadowSettings>]) -> anyhow::Result<()> {
+        for (p, value) in &self.values {
+            let mut used = false;
+            for s in settings.iter_mut().filter_map(|s| s.as_mut()) {
+                if s.params().iter().any(|q| q.flag == p.flag) {
+                    s.set_param(p, value, u32::MAX)?;
+                    used = true;
+                }
+            }
+            if !used {
+                anyhow::bail!(
+                    "invalid arguments: --{} needs {}",
+                    p.flag,
+                    parts_with(p).join(" or ")
+                );
+            }
+        }
+        if self.res_given {
+            let res = self.res.resolution()?;
+            for s in settings.iter_mut().filter_map(|s| s.as_mut()) {
+                s.resolution = res;
+            }
+        }
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -147,5 +184,25 @@ mod tests {
         let bad = parse(&["t", "--bleed", "2"]);
         assert!(bad.settings("vsm").is_err());
         assert!(parse(&["t"]).settings("none").unwrap().is_none());
+    }
+
+    #[test]
+    fn apply_to_sets_the_techniques_that_take_a_flag_and_refuses_when_none_does() {
+        let a = parse(&["t", "--pcf-kernel", "7"]);
+        let technique = |n| {
+            Some(ShadowSettings::new(
+                ShadowTechnique::parse(n).unwrap().unwrap(),
+            ))
+        };
+        let (mut pcf, mut vsm) = (technique("pcf"), technique("vsm"));
+        a.apply_to(&mut [&mut pcf, &mut vsm]).unwrap();
+        assert_eq!(pcf.unwrap().technique.filter.size(), Some(7));
+        assert_eq!(vsm.unwrap().technique.filter.size(), Some(5));
+        assert_eq!(pcf.unwrap().resolution, 2048);
+        let e = a.apply_to(&mut [&mut vsm]).unwrap_err().to_string();
+        assert!(e.contains("--pcf-kernel needs pcf"), "{e}");
+        let res = parse(&["t", "--shadow-res", "512"]);
+        res.apply_to(&mut [&mut vsm]).unwrap();
+        assert_eq!(vsm.unwrap().resolution, 512);
     }
 }
