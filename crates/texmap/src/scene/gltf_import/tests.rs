@@ -279,7 +279,11 @@ fn garbage_and_missing_files_error() {
     for (name, bytes) in [
         ("garbage.gltf", b"\x00\x01 this is not json".to_vec()),
         ("empty.gltf", Vec::new()),
-        ("truncated.gltf", b"{\"asset\": {\"vers".to_vec()),
+        // The first 16 bytes of a whole document.
+        (
+            "truncated.gltf",
+            b"{\"asset\": {\"version\": \"2.0\"}}"[..16].to_vec(),
+        ),
         (
             "garbage.glb",
             b"glTF\x02\x00\x00\x00\xff\xff\xff\xff garbage".to_vec(),

@@ -138,24 +138,6 @@ impl FilterDescriptor {
             .copied()
             .filter(|p| p.access == Access::Filter)
     }
-
-    /// The built-in filter named `name`.
-    pub fn by_name(name: &str) -> Option<&'static FilterDescriptor> {
-        ALL.iter().copied().find(|d| d.name() == name)
-    }
-
-    /// A JSON description for `info --json` and tools.
-    pub fn to_json(&self) -> serde_json::Value {
-        let mut v = self.part.to_json();
-        if let Some(m) = v.as_object_mut() {
-            let map = match &self.map {
-                FilterMap::Depth => "depth".to_string(),
-                FilterMap::Moments(m) => format!("moments ({} channels)", m.channels),
-            };
-            m.insert("map".into(), map.into());
-        }
-        v
-    }
 }
 
 /// Most parameters a filter may keep.
@@ -225,14 +207,6 @@ impl ShadowFilter {
     pub fn size(&self) -> Option<u32> {
         self.get(self.descriptor.size_param?)
             .map(ParamValue::as_u32)
-    }
-
-    /// The name with its kernel (`pcf 5x5`), as reports label rows.
-    pub fn label(&self) -> String {
-        match self.size() {
-            Some(k) => format!("{} {k}x{k}", self.name()),
-            None => self.name().to_string(),
-        }
     }
 
     /// Its uniform block.

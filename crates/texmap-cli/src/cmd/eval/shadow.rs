@@ -1,0 +1,242 @@
+//! `texmap eval shadow`: shadow-map techniques against ray-traced shadows,
+//! and the tables the gallery shares.
+
+use crate::cmd::groups::{CameraArgs, LightArgs, SceneArgs, ShadowResArgs};
+use crate::cmd::GpuArgs;
+use anyhow::{Context, Result};
+use glam::Vec3;
+
+/// A scene with an optional camera (eye, target) and sun direction.
+pub(super) type ShadowCase = (texmap::scene::Scene, Option<(Vec3, Vec3)>, Option<Vec3>);
+
+/// The scene `eval shadow` and `eval aliasing` measure without `--scene`
+/// (the first of [`default_shadow_scenes`]).
+pub const DEFAULT_SHADOW_SCENE: &str = "city";
+
+pub use texmap::eval::shadow::{TRUCK_TOWN_SUN, TRUCK_TOWN_VIEW};
+
+/// What both shadow evaluations look at: the scene, its lights, the view
+/// and the texel budget.
+#[derive(clap::Args, Debug)]
+pub struct ShadowSetupArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    #[command(flatten)]
+    pub lights: LightArgs,
+    #[command(flatten)]
+    pub view: CameraArgs,
+    #[command(flatten)]
+    pub res: ShadowResArgs,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct ShadowEvalArgs {
+    #[command(flatten)]
+    pub setup: ShadowSetupArgs,
+    /// Timed frames per technique (the median is reported); 0 renders one
+    /// untimed frame per technique, to score alone.
+    #[arg(long, default_value_t = 3)]
+    pub repeats: u32,
+    /// vsm/evsm moment storage: auto, f32 or f16.
+    #[arg(long, default_value = "auto")]
+    pub moments: String,
+    /// Write an error map per technique into DIR (red: reference lit, green:
+    /// technique lit; pure red is false shadow, pure green false light).
+    #[arg(long, value_name = "DIR")]
+    pub error_maps: Option<std::path::PathBuf>,
+    /// Score each technique under the scene's sun turned to N azimuths
+    /// evenly spaced from 0° at the sun's elevation; rows carry
+    /// `sun_azimuth_deg`, and the table ends with each technique's mean.
+    #[arg(long, value_name = "N", conflicts_with_all = ["light", "point_light", "spot_light"],
+          value_parser = clap::value_parser!(u32).range(1..=360))]
+    pub sun_azimuths: Option<u32>,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub gpu: GpuArgs,
+}
+
+/// The scenes `eval shadow` runs on by default, with their cameras and suns.
+pub fn default_shadow_scenes(params: &texmap::scene::BuiltinParams) -> Result<Vec<ShadowCase>> {
+    let mut v = vec![(texmap::scene::BuiltinScene::City.build(params), None, None)];
+    if let Some(dir) = std::env::var_os("TEXMAP_ASSETS") {
+        let path = std::path::Path::new(&dir).join("godot-truck-town/model/town_model_jpg.gltf");
+        if path.exists() {
+            let scene = texmap::scene::gltf_import::load(&path)?;
+            // A low sun (20° up, from +X and −Z) and a view from
+            // 20 m up at the west edge across the houses and hills, where
+            // shadows are long and splits and warps matter. Upstream's sun
+            // (SOURCE.md), 55° up, leaves 2% of this view in shadow.
+            v.push((scene, Some(TRUCK_TOWN_VIEW), Some(TRUCK_TOWN_SUN)));
+        }
+    }
+    Ok(v)
+}
+
+pub(super) fn run_shadow(a: ShadowEvalArgs) -> Result<()> {
+    use texmap::eval::shadow::{evaluate, ShadowEval};
+    let budget = a.setup.res.resolution()?;
+    let scenes = match &a.setup.scene.scene {
+        Some(_) => vec![(a.setup.scene.load()?, None, None)],
+        None => default_shadow_scenes(&a.setup.scene.params())?,
+    };
+    let ctx = crate::args::open_gpu(a.gpu.backend)?;
+    let settings = ShadowEval {
+        width: a.setup.view.size.0,
+        height: a.setup.view.size.1,
+        budget,
+        repeats: a.repeats,
+        moment_precision: a.moments.parse()?,
+        error_maps: a.error_maps.clone(),
+        ..ShadowEval::default()
+    };
+    let mut rows = Vec::new();
+    for (scene, cam, sun) in scenes {
+        let camera = a.setup.view.camera_or(&scene, cam);
+        let light = a.setup.lights.sun(&scene, sun);
+        let progress = |m: &str| eprintln!("{}: {m}", scene.name);
+        match (a.sun_azimuths, light) {
+            (Some(count), texmap::scene::Light::Directional { direction, .. }) => {
+                let elevation = texmap::eval::shadow::sun_elevation_deg(direction)
+                    .filter(|e| *e > 0.0)
+                    .with_context(|| format!("{}: the sun is not above the horizon", scene.name))?;
+                rows.extend(texmap::eval::shadow::sun_sweep(
+                    &ctx, &scene, camera, elevation, count, &settings, progress,
+                )?);
+            }
+            _ => rows.extend(evaluate(&ctx, &scene, camera, light, &settings, progress)?),
+        }
+    }
+    warn_vacuous(&rows);
+    if a.json {
+        crate::cmd::print_json(&ctx.summary, serde_json::to_value(&rows)?);
+    } else {
+        print!("{}", shadow_table(&rows));
+        if a.sun_azimuths.is_some() {
+            print!("\n{}", mean_table(&rows));
+        }
+    }
+    Ok(())
+}
+
+/// The rows as a Markdown table (with a sun azimuth column for a sweep). A
+/// vacuous row shows a dash for each score.
+pub fn shadow_table(rows: &[texmap::eval::shadow::ShadowRow]) -> String {
+    let sweep = rows.iter().any(|r| r.sun_azimuth_deg.is_some());
+    let (head, rule) = if sweep {
+        ("| sun azimuth ", "|---")
+    } else {
+        ("", "")
+    };
+    let mut t = format!("{head}| scene | technique | texels | reference shadowed % | misclassified % | false lit % | false shadow % | umbra bleeding % | warp fallbacks | GPU ms |\n{rule}|---|---|---|---|---|---|---|---|---|---|\n");
+    for r in rows {
+        if sweep {
+            t.push_str(&format!("| {}° ", r.sun_azimuth_deg.unwrap_or(f32::NAN)));
+        }
+        let scores = [
+            r.misclassified_pct,
+            r.false_lit_pct,
+            r.false_shadow_pct,
+            r.umbra_bleeding_pct,
+        ]
+        .map(|v| {
+            if r.vacuous {
+                "—".to_string()
+            } else {
+                format!("{v:.2}")
+            }
+        })
+        .join(" | ");
+        t.push_str(&format!(
+            "| {} | {} | {} ({}x {}²) | {:.1} | {scores} | {} | {} |\n",
+            r.scene,
+            r.technique,
+            r.texels,
+            r.layers,
+            r.resolution,
+            r.reference_shadowed_pct,
+            r.warp_fallbacks,
+            r.gpu_ms
+                .map(|v| format!("{v:.2}"))
+                .unwrap_or_else(|| "-".into()),
+        ));
+    }
+    t
+}
+
+/// One stderr line per scene with vacuous views: how many, and what to try.
+pub fn warn_vacuous(rows: &[texmap::eval::shadow::ShadowRow]) {
+    let mut scenes: Vec<&str> = rows.iter().map(|r| r.scene.as_str()).collect();
+    scenes.dedup();
+    for scene in scenes {
+        let of: Vec<_> = rows.iter().filter(|r| r.scene == scene).collect();
+        let Some(first) = of.iter().find(|r| r.vacuous) else {
+            continue;
+        };
+        let views = of.iter().filter(|r| r.vacuous).count();
+        eprintln!(
+            "warning: {scene}: {views} of {} rows are vacuous (the reference has {:.1}% of receiver pixels in shadow, {:.1}% lit; under {}% of either measures nothing): pick a view with --camera EX,EY,EZ:TX,TY,TZ or a sun with --light DX,DY,DZ",
+            of.len(),
+            first.reference_shadowed_pct,
+            100.0 - first.reference_shadowed_pct,
+            texmap::eval::shadow::VACUOUS_PCT,
+        );
+    }
+}
+
+/// Each scene and technique's mean misclassification over a sun sweep, and
+/// its ratio to basic's.
+pub fn mean_table(rows: &[texmap::eval::shadow::ShadowRow]) -> String {
+    use texmap::eval::shadow::mean_misclassified;
+    let mut t = String::from(
+        "| scene | technique | suns | mean misclassified % | to basic | suns with warp fallbacks |\n|---|---|---|---|---|---|\n",
+    );
+    let mut seen = Vec::new();
+    for r in rows {
+        if seen.contains(&(&r.scene, &r.technique)) {
+            continue;
+        }
+        seen.push((&r.scene, &r.technique));
+        let of_scene: Vec<_> = rows
+            .iter()
+            .filter(|x| x.scene == r.scene)
+            .cloned()
+            .collect();
+        let suns = of_scene
+            .iter()
+            .filter(|x| x.technique == r.technique)
+            .count();
+        let Some(mean) = mean_misclassified(&of_scene, &r.technique) else {
+            t.push_str(&format!(
+                "| {} | {} | {suns} | — | — | — |\n",
+                r.scene, r.technique
+            ));
+            continue;
+        };
+        let ratio = mean_misclassified(&of_scene, "basic")
+            .map(|b| format!("{:.3}", mean / b.max(1e-9)))
+            .unwrap_or_else(|| "-".into());
+        let fell_back = of_scene
+            .iter()
+            .filter(|x| x.technique == r.technique && x.warp_fallbacks > 0)
+            .count();
+        t.push_str(&format!(
+            "| {} | {} | {suns} | {mean:.2} | {ratio} | {fell_back} |\n",
+            r.scene, r.technique
+        ));
+    }
+    t
+}
+
+/// `--techniques a,b,c`: each a shadow technique other than `none`.
+pub(super) fn parse_techniques(list: &str) -> Result<Vec<texmap::shadow::ShadowTechnique>> {
+    list.split(',')
+        .map(|n| {
+            texmap::shadow::ShadowTechnique::parse(n)?.ok_or_else(|| {
+                texmap::Error::param("shadow technique", "'none' casts no shadows to measure")
+                    .into()
+            })
+        })
+        .collect()
+}
