@@ -1557,6 +1557,69 @@ fn shadow_rows(d: &TempDir, extra: &[&str]) -> (Vec<serde_json::Value>, String) 
     )
 }
 
+/// The shadow evaluations take every shadow parameter's flag, generated
+/// from the descriptors, and set it on the techniques that take it; a flag
+/// none of the techniques measured takes is refused in one line.
+#[test]
+fn shadow_evals_take_the_generated_parameter_flags() {
+    if !have_gpu("eval shadow parameter flags") {
+        return;
+    }
+    let d = TempDir::new("eval-flags");
+    let small = ["--scene", "city", "--size", "96x54", "--shadow-res", "256"];
+    let (rows, _) = shadow_rows(
+        &d,
+        &[
+            &small[..],
+            &["--techniques", "pcf,pssm+vsm", "--pcf-kernel", "3"],
+        ]
+        .concat(),
+    );
+    let names: Vec<&str> = rows
+        .iter()
+        .map(|r| r["technique"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["pcf 3x3", "pssm+vsm 5x5"], "{rows:?}");
+    let (split_rows, _) = shadow_rows(
+        &d,
+        &[&small[..], &["--techniques", "pssm", "--splits", "2"]].concat(),
+    );
+    assert_eq!(split_rows[0]["layers"], 2, "{split_rows:?}");
+    let refused = [
+        (
+            vec!["eval", "shadow", "--techniques", "pcf", "--bleed", "0.3"],
+            "bleed",
+        ),
+        (
+            vec!["eval", "aliasing", "--techniques", "basic", "--splits", "2"],
+            "splits",
+        ),
+        (
+            vec!["eval", "stability", "--techniques", "pcf", "--stabilize"],
+            "stabilize",
+        ),
+    ];
+    for (args, needle) in refused {
+        let o = texmap(&d.0, &[&args[..], &small[..]].concat());
+        assert_error(&args.join(" "), &o, 1, &[needle]);
+    }
+    let o = texmap(
+        &d.0,
+        &[
+            "eval",
+            "aliasing",
+            "--techniques",
+            "pssm",
+            "--splits",
+            "2",
+            "--depths",
+            "4",
+            "--json",
+        ],
+    );
+    assert!(o.status.success(), "{}", text(&o.stderr));
+}
+
 #[test]
 fn eval_shadow_flags_views_that_measure_nothing() {
     if !have_gpu("eval shadow vacuous views") {

@@ -514,7 +514,7 @@ fn shaders_reload_from_a_directory_and_survive_errors() {
 
     std::fs::write(
         &flat,
-        "fn surface_flat(s: SurfaceInput) -> SurfaceOutput {\n    var out = surface_unchanged(s);\n    out.self_shadow = 0.0;\n    return out;\n}\n",
+        "#import texmap::surface_api::{SurfaceInput, SurfaceOutput, surface_unchanged}\nfn surface_flat(s: SurfaceInput) -> SurfaceOutput {\n    var out = surface_unchanged(s);\n    out.self_shadow = 0.0;\n    return out;\n}\n",
     )
     .unwrap();
     assert!(renderer.reload_shaders(ctx).unwrap() >= 1);

@@ -138,6 +138,10 @@ static SHADE_MAP: SurfaceDescriptor = SurfaceDescriptor {
         artifacts: "none; a test technique",
     },
     wgsl: "
+#import texmap::forward_bindings::tex_sampler
+#import texmap::surface_api::{SurfaceInput, SurfaceOutput, surface_unchanged, detail_normal}
+#import texmap::baked_maps::shade_tex
+
 fn surface_shade_map(s: SurfaceInput) -> SurfaceOutput {
     var out = surface_unchanged(s);
     out.normal = detail_normal(s, s.uv);

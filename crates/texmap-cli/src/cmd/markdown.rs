@@ -4,6 +4,16 @@
 
 use super::chart::escape;
 
+/// A Markdown table: the header row, the rule and a row for each of `rows`
+/// (cells as written).
+pub fn table(head: &[&str], rows: impl IntoIterator<Item = Vec<String>>) -> String {
+    let mut t = format!("| {} |\n|{}\n", head.join(" | "), "---|".repeat(head.len()));
+    for row in rows {
+        t.push_str(&format!("| {} |\n", row.join(" | ")));
+    }
+    t
+}
+
 /// `md` as an HTML fragment.
 pub fn to_html(md: &str) -> String {
     let mut out = String::new();

@@ -44,7 +44,7 @@ pub fn print_json_with(
 
 pub use surface_args::SurfaceArgs;
 
-pub use shadow_args::ShadowArgs;
+pub use shadow_args::{ShadowArgs, ShadowParamArgs};
 
 #[cfg(test)]
 mod descriptor_flag_tests {

@@ -14,8 +14,15 @@ pub struct ShadowArgs {
     pub res: ShadowResArgs,
     /// Whether `--shadow-res` was given (not its default).
     res_given: bool,
+    pub params: ShadowParamArgs,
+}
+
+/// Every shadow parameter's flag but `--shadow-res` (whose meaning differs
+/// between commands: one map's side, or the evaluations' texel budget).
+#[derive(Clone, Debug, Default)]
+pub struct ShadowParamArgs {
     /// The flags given, with their text, in the order of the descriptors.
-    values: Vec<(&'static ShadowParam, String)>,
+    pub values: Vec<(&'static ShadowParam, String)>,
 }
 
 /// Every parameter of every part, each once, but the resolution (its own
@@ -62,9 +69,8 @@ fn arg_for(p: &'static ShadowParam) -> Arg {
     }
 }
 
-impl Args for ShadowArgs {
-    fn augment_args(cmd: Command) -> Command {
-        let mut cmd = ShadowResArgs::augment_args(cmd);
+impl Args for ShadowParamArgs {
+    fn augment_args(mut cmd: Command) -> Command {
         for p in all_params() {
             cmd = cmd.arg(arg_for(p));
         }
@@ -76,21 +82,14 @@ impl Args for ShadowArgs {
     }
 }
 
-impl FromArgMatches for ShadowArgs {
+impl FromArgMatches for ShadowParamArgs {
     fn from_arg_matches(m: &ArgMatches) -> Result<Self, clap::Error> {
-        let mut s = ShadowArgs {
-            res: ShadowResArgs::from_arg_matches(m)?,
-            res_given: false,
-            values: Vec::new(),
-        };
+        let mut s = ShadowParamArgs::default();
         s.update_from_arg_matches(m)?;
         Ok(s)
     }
 
     fn update_from_arg_matches(&mut self, m: &ArgMatches) -> Result<(), clap::Error> {
-        self.res.update_from_arg_matches(m)?;
-        self.res_given |=
-            m.value_source("shadow_res") == Some(clap::parser::ValueSource::CommandLine);
         for p in all_params() {
             let value = match p.kind {
                 ShadowParamKind::Bool => m.get_flag(p.flag).then(|| "true".to_string()),
@@ -105,6 +104,35 @@ impl FromArgMatches for ShadowArgs {
     }
 }
 
+impl Args for ShadowArgs {
+    fn augment_args(cmd: Command) -> Command {
+        ShadowParamArgs::augment_args(ShadowResArgs::augment_args(cmd))
+    }
+
+    fn augment_args_for_update(cmd: Command) -> Command {
+        Self::augment_args(cmd)
+    }
+}
+
+impl FromArgMatches for ShadowArgs {
+    fn from_arg_matches(m: &ArgMatches) -> Result<Self, clap::Error> {
+        let mut s = ShadowArgs {
+            res: ShadowResArgs::from_arg_matches(m)?,
+            res_given: false,
+            params: ShadowParamArgs::default(),
+        };
+        s.update_from_arg_matches(m)?;
+        Ok(s)
+    }
+
+    fn update_from_arg_matches(&mut self, m: &ArgMatches) -> Result<(), clap::Error> {
+        self.res.update_from_arg_matches(m)?;
+        self.res_given |=
+            m.value_source("shadow_res") == Some(clap::parser::ValueSource::CommandLine);
+        self.params.update_from_arg_matches(m)
+    }
+}
+
 impl ShadowArgs {
     /// The settings for `--shadow NAME`, or `None` for `none`: each flag
     /// given is set through its descriptor (`ShadowSettings::set_param`).
@@ -115,7 +143,7 @@ impl ShadowArgs {
         let mut s = ShadowSettings::new(t);
         s.resolution = self.res.resolution()?;
         let has = s.params();
-        for (p, value) in &self.values {
+        for (p, value) in &self.params.values {
             if !has.iter().any(|q| q.flag == p.flag) {
                 anyhow::bail!(
                     "invalid arguments: --{} needs {}",
@@ -137,7 +165,7 @@ impl ShadowArgs {
     /// configurations share the flags); a flag that none of them takes is
     /// an error.
     pub fn apply_to(&self, settings: &mut [&mut Option<ShadowSettings>]) -> anyhow::Result<()> {
-        for (p, value) in &self.values {
+        for (p, value) in &self.params.values {
             let mut used = false;
             for s in settings.iter_mut().filter_map(|s| s.as_mut()) {
                 if s.params().iter().any(|q| q.flag == p.flag) {

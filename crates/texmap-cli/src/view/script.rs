@@ -96,22 +96,19 @@ pub fn capture_target(
     format: wgpu::TextureFormat,
     (w, h): (u32, u32),
 ) -> wgpu::Texture {
-    ctx.device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("viewer screenshot"),
-        size: wgpu::Extent3d {
-            width: w,
-            height: h,
-            depth_or_array_layers: 1,
+    texmap::gpu::objects::texture_2d(
+        ctx,
+        &texmap::gpu::objects::Texture2d {
+            label: "viewer screenshot",
+            size: (w, h),
+            mips: 1,
+            samples: 1,
+            format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::COPY_SRC
+                | wgpu::TextureUsages::COPY_DST,
         },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-            | wgpu::TextureUsages::COPY_SRC
-            | wgpu::TextureUsages::COPY_DST,
-        view_formats: &[],
-    })
+    )
 }
 
 /// Reads a capture target back as RGBA (BGRA formats swapped).

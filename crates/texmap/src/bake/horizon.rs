@@ -139,8 +139,7 @@ pub fn bake(
     check(height, directions)?;
     let (w, h) = (height.width as usize, height.height as usize);
     let m = directions as usize;
-    let mut angles = vec![0f32; w * h * m];
-    let mut distances = vec![0f32; w * h * m];
+    let mut map = HorizonMap::flat(height, directions);
     let per_direction: Vec<Vec<usize>> = (0..directions)
         .map(|k| line_starts(w, h, direction_step(k, directions), edges))
         .collect();
@@ -159,22 +158,15 @@ pub fn bake(
             })
             .collect();
         for (line, out) in swept {
-            for (texel, (a, d)) in line.into_iter().zip(out) {
-                angles[texel * m + k] = a;
-                distances[texel * m + k] = d;
+            for (texel, horizon) in line.into_iter().zip(out) {
+                map.set(texel * m + k, horizon);
             }
         }
     }
     if let Some(p) = progress {
         p(total, total);
     }
-    Ok(HorizonMap {
-        width: height.width,
-        height: height.height,
-        directions,
-        angles,
-        distances,
-    })
+    Ok(map)
 }
 
 fn report(progress: Option<Progress>, done: &AtomicU64, total: u64) {
@@ -303,12 +295,11 @@ pub fn bake_naive(
     rows: Option<&[u32]>,
 ) -> crate::Result<HorizonMap> {
     check(height, directions)?;
-    let (w, h) = (height.width as i64, height.height as i64);
+    let w = height.width as i64;
     let all: Vec<u32> = (0..height.height).collect();
     let rows = rows.unwrap_or(&all);
     let m = directions as usize;
-    let mut angles = vec![0f32; (w * h) as usize * m];
-    let mut distances = vec![0f32; (w * h) as usize * m];
+    let mut map = HorizonMap::flat(height, directions);
     let per_row: Vec<(u32, Vec<Horizon>)> = rows
         .par_iter()
         .map(|&y| {
@@ -329,18 +320,11 @@ pub fn bake_naive(
         .collect();
     for (y, row) in per_row {
         let at = y as usize * w as usize * m;
-        for (i, (a, d)) in row.into_iter().enumerate() {
-            angles[at + i] = a;
-            distances[at + i] = d;
+        for (i, horizon) in row.into_iter().enumerate() {
+            map.set(at + i, horizon);
         }
     }
-    Ok(HorizonMap {
-        width: height.width,
-        height: height.height,
-        directions,
-        angles,
-        distances,
-    })
+    Ok(map)
 }
 
 fn march(
@@ -401,6 +385,24 @@ fn lcm(a: i64, b: i64) -> i64 {
 }
 
 impl HorizonMap {
+    /// A map of `height`'s size with every horizon flat and no distance.
+    fn flat(height: &HeightMap, directions: u32) -> HorizonMap {
+        let len = (height.width * height.height * directions) as usize;
+        HorizonMap {
+            width: height.width,
+            height: height.height,
+            directions,
+            angles: vec![0.0; len],
+            distances: vec![0.0; len],
+        }
+    }
+
+    /// Sets entry `i` (texel-major, direction-minor) to `(angle, distance)`.
+    fn set(&mut self, i: usize, (angle, distance): Horizon) {
+        self.angles[i] = angle;
+        self.distances[i] = distance;
+    }
+
     /// The UV-space azimuths of its directions ([`direction_azimuths`]).
     pub fn azimuths(&self) -> Vec<f32> {
         direction_azimuths(self.directions, self.width, self.height)

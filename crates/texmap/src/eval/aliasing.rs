@@ -54,6 +54,9 @@ pub struct AliasingEval {
     pub grid: u32,
     /// How the error is measured.
     pub measure: Measure,
+    /// Parameters set on every technique that takes them (the split
+    /// count and scheme, psm's near bound, …); each must be taken by one.
+    pub params: Vec<crate::shadow::settings::ParamText>,
 }
 
 /// The error a curve plots.
@@ -80,6 +83,7 @@ impl Default for AliasingEval {
             depths: 32,
             grid: 65,
             measure: Measure::TexelsPerPixel,
+            params: Vec::new(),
         }
     }
 }
@@ -224,6 +228,7 @@ pub fn evaluate(
             "is orthographic; eval aliasing measures perspective aliasing, which needs a perspective view (give one with --camera)",
         ));
     }
+    crate::shadow::settings::check_taken(&settings.params, &settings.techniques)?;
     let aspect = settings.width as f32 / settings.height as f32;
     let bounds = scene.bounds();
     let objects = scene.instance_bounds();
@@ -233,7 +238,7 @@ pub fn evaluate(
     let mut rows = Vec::new();
     let forward = (camera.target - camera.eye).normalize_or(Vec3::NEG_Z);
     for t in &settings.techniques {
-        let sh = match settings.measure {
+        let mut sh = match settings.measure {
             Measure::TexelsPerPixel => {
                 ShadowSettings::with_light_budget(*t, settings.budget, &light)
             }
@@ -243,6 +248,7 @@ pub fn evaluate(
                 s
             }
         };
+        sh.set_taken(&settings.params, u32::MAX)?;
         sh.validate(u32::MAX)?;
         let plan = plan_maps(&sh, &camera, aspect, &bounds, &objects, &light)?;
         let (near, far) = (plan.cuts[0], *plan.cuts.last().expect("two cuts"));

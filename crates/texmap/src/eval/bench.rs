@@ -118,20 +118,17 @@ impl<'a> Bench<'a> {
 
     fn view(&mut self, w: u32, h: u32) -> wgpu::TextureView {
         if !matches!(&self.target, Some((tw, th, _)) if *tw == w && *th == h) {
-            let t = self.ctx.device.create_texture(&wgpu::TextureDescriptor {
-                label: Some("bench target"),
-                size: wgpu::Extent3d {
-                    width: w,
-                    height: h,
-                    depth_or_array_layers: 1,
+            let t = crate::gpu::objects::texture_2d(
+                self.ctx,
+                &crate::gpu::objects::Texture2d {
+                    label: "bench target",
+                    size: (w, h),
+                    mips: 1,
+                    samples: 1,
+                    format: FORMAT,
+                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
                 },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: FORMAT,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-                view_formats: &[],
-            });
+            );
             self.target = Some((w, h, t));
         }
         let (_, _, t) = self.target.as_ref().expect("just made");

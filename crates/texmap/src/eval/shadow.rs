@@ -10,6 +10,7 @@ use crate::gpu::GpuContext;
 use crate::reference::raytrace::Bvh;
 use crate::render::{GpuScene, RenderSettings, Renderer};
 use crate::scene::{Camera, Light, Scene};
+use crate::shadow::settings::{check_taken, ParamText};
 use crate::shadow::technique::names;
 use crate::shadow::{MomentPrecision, ShadowSettings, ShadowTechnique, ShadowWarp};
 use crate::surface::SurfaceTechnique;
@@ -89,6 +90,10 @@ pub struct ShadowEval {
     /// visibility. Yellow and black agree; pure red is false shadow, pure
     /// green false light.
     pub error_maps: Option<std::path::PathBuf>,
+    /// Parameters set on every technique that takes them
+    /// ([`ShadowSettings::set_param`]), after the budget and the moment
+    /// storage; each must be taken by at least one technique.
+    pub params: Vec<ParamText>,
 }
 
 impl Default for ShadowEval {
@@ -101,7 +106,20 @@ impl Default for ShadowEval {
             repeats: 3,
             moment_precision: MomentPrecision::Auto,
             error_maps: None,
+            params: Vec::new(),
         }
+    }
+}
+
+impl ShadowEval {
+    /// Fails, in one line, on a parameter that no technique takes or a
+    /// value out of its range.
+    fn check_params(&self, light: &Light) -> Result<()> {
+        check_taken(&self.params, &self.techniques)?;
+        for t in &self.techniques {
+            budgeted(t, self, light)?;
+        }
+        Ok(())
     }
 }
 
@@ -199,10 +217,11 @@ pub fn reference_visibility_in(
 /// Renders every technique and scores it against the reference.
 /// The settings of `t` within the texel budget: a point light's six cube
 /// faces share it as splits do.
-fn budgeted(t: &ShadowTechnique, settings: &ShadowEval, light: &Light) -> ShadowSettings {
+fn budgeted(t: &ShadowTechnique, settings: &ShadowEval, light: &Light) -> Result<ShadowSettings> {
     let mut s = ShadowSettings::with_light_budget(*t, settings.budget, light);
     s.moment_precision = settings.moment_precision;
-    s
+    s.set_taken(&settings.params, u32::MAX)?;
+    Ok(s)
 }
 
 /// A timed frame of `t` within the budget, the scene's surfaces flat.
@@ -211,7 +230,7 @@ fn timed_frame(
     settings: &ShadowEval,
     camera: Camera,
     light: Light,
-) -> RenderSettings {
+) -> Result<RenderSettings> {
     let mut s = RenderSettings::new(
         settings.width,
         settings.height,
@@ -220,8 +239,8 @@ fn timed_frame(
     );
     s.lights = vec![light];
     s.timing = true;
-    s.shadow = Some(budgeted(t, settings, &light));
-    s
+    s.shadow = Some(budgeted(t, settings, &light)?);
+    Ok(s)
 }
 
 fn light_travel(light: &Light) -> Vec3 {
@@ -279,6 +298,7 @@ fn evaluate_in(
             ),
         ));
     }
+    settings.check_params(&light)?;
     if let Some(dir) = &settings.error_maps {
         crate::image_io::ensure_dir(dir)?;
     }
@@ -296,11 +316,12 @@ fn evaluate_in(
             ));
             continue;
         }
-        progress(&label(t));
-        let sh = budgeted(t, settings, &light);
-        let mut s = timed_frame(t, settings, camera, light);
+        let mut s = timed_frame(t, settings, camera, light)?;
         s.aux = true;
-        s.shadow = Some(sh);
+        let sh = s.shadow.expect("timed frames have a shadow");
+        // With the parameters given, which may change the kernel.
+        let name = label(&sh.technique);
+        progress(&name);
         let out = scored_frame(ctx, renderer, gpu, &mut s, settings.repeats)?;
         let aux = out.aux.expect("aux requested");
         if let Some(dir) = &settings.error_maps {
@@ -322,13 +343,13 @@ fn evaluate_in(
             let file = dir.join(format!(
                 "{}-{}.png",
                 scene.name,
-                label(t).replace([' ', '+'], "-")
+                name.replace([' ', '+'], "-")
             ));
             crate::image_io::save_png_atomic(&file, &img)?;
         }
         let mut row = score_aux(&reference, &reference_lit, &umbra, &aux);
         row.scene = scene.name.clone();
-        row.technique = label(t);
+        row.technique = name;
         row.texels = out.shadow.as_ref().map_or(sh.texels(), |i| i.texels);
         row.resolution = sh.resolution;
         row.layers = (row.texels / (sh.resolution as u64).pow(2)) as u32;
@@ -581,17 +602,16 @@ pub fn compare_cost(
         .techniques
         .iter()
         .map(|t| timed_frame(t, settings, camera, light))
-        .collect();
+        .collect::<Result<_>>()?;
     let Some(costs) = super::timing::interleaved(ctx, &mut renderer, &gpu, &frames, rounds)? else {
         return Ok(None);
     };
     Ok(Some(
-        settings
-            .techniques
+        frames
             .iter()
             .zip(costs)
-            .map(|(t, c)| CostRow {
-                technique: label(t),
+            .map(|(f, c)| CostRow {
+                technique: f.shadow.map(|sh| label(&sh.technique)).unwrap_or_default(),
                 gpu_ms: c.gpu_ms,
                 shadow_ms: c.shadow_ms,
                 ratio_to_first: c.ratio_to_first,

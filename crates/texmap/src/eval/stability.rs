@@ -71,6 +71,9 @@ pub struct StabilityEval {
     /// maps' texels vary across the map), or of all maps where none is
     /// unwarped.
     pub step: Option<f32>,
+    /// Parameters set on every technique that takes them; each must be
+    /// taken by one. Stabilisation is this evaluation's own to switch.
+    pub params: Vec<crate::shadow::settings::ParamText>,
 }
 
 impl Default for StabilityEval {
@@ -82,6 +85,7 @@ impl Default for StabilityEval {
             techniques: super::shadow::default_techniques(),
             frames: 16,
             step: None,
+            params: Vec::new(),
         }
     }
 }
@@ -155,7 +159,18 @@ fn finest_texel(
 
 /// The settings to run: every technique without `--stabilize`, and those
 /// whose maps are not warped with it too.
-pub fn variants(settings: &StabilityEval, light: &Light) -> Vec<ShadowSettings> {
+pub fn variants(settings: &StabilityEval, light: &Light) -> Result<Vec<ShadowSettings>> {
+    crate::shadow::settings::check_taken(&settings.params, &settings.techniques)?;
+    if let Some((p, _)) = settings
+        .params
+        .iter()
+        .find(|(p, _)| p.flag == crate::shadow::descriptor::STABILIZE.flag)
+    {
+        return Err(Error::param(
+            p.flag,
+            "eval stability runs every technique with and without it",
+        ));
+    }
     let mut v = Vec::new();
     for t in &settings.techniques {
         for stabilize in [false, true] {
@@ -163,11 +178,12 @@ pub fn variants(settings: &StabilityEval, light: &Light) -> Vec<ShadowSettings> 
                 continue;
             }
             let mut s = ShadowSettings::with_light_budget(*t, settings.budget, light);
+            s.set_taken(&settings.params, u32::MAX)?;
             s.stabilize = stabilize;
             v.push(s);
         }
     }
-    v
+    Ok(v)
 }
 
 /// Renders and scores every technique, with and without stabilisation,
@@ -195,7 +211,7 @@ pub fn evaluate(
         }
     }
     let aspect = settings.width as f32 / settings.height as f32;
-    let runs: Vec<ShadowSettings> = variants(settings, &light)
+    let runs: Vec<ShadowSettings> = variants(settings, &light)?
         .into_iter()
         .filter(|s| !(s.technique.needs_directional_light() && light.position().is_some()))
         .collect();

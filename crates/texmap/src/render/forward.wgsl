@@ -1,20 +1,15 @@
 // The forward renderer: vertex transform, the surface-technique dispatch and
-// Blinn-Phong lighting in linear space. The technique's function and
-// `apply_surface`, which calls it, are appended by `surface::shader_source`;
-// the shader def WRITE_DEPTH makes the fragment entry points write the
-// displaced depth.
+// Blinn-Phong lighting in linear space. `apply_surface` calls the frame's
+// technique, composed in as the module `texmap::technique`
+// (`render::variant`); the shader def WRITE_DEPTH makes the fragment entry
+// points write the displaced depth.
 
-#import texmap::shared::{Object, Frame, GpuLight, MaterialParams, VertexIn, MAX_LIGHTS, FLAG_DEPTH_BIAS, FLAG_SELF_SHADOW, FLAG_PARALLAX_OFFSET, LIGHT_DIRECTIONAL, LIGHT_SPOT, world_position, world_normal}
+#import texmap::shared::{VertexIn, world_position, world_normal}
+#import texmap::forward_bindings::{frame, object, material, base_tex, tex_sampler, GpuLight, MAX_LIGHTS, LIGHT_DIRECTIONAL, LIGHT_SPOT}
+#import texmap::surface_api::{SurfaceInput, SurfaceOutput, height_reads, height_scale, height_lod_from}
+#import texmap::apply_surface::apply_surface
 #import texmap::shadow_bindings::shadow
 #import texmap::shadow_lookup::{shadow_visibility, split_tint, shadow_texel_at}
-
-@group(0) @binding(0) var<uniform> frame: Frame;
-@group(1) @binding(0) var<uniform> object: Object;
-@group(2) @binding(0) var<uniform> material: MaterialParams;
-@group(2) @binding(1) var base_tex: texture_2d<f32>;
-@group(2) @binding(2) var normal_tex: texture_2d<f32>;
-@group(2) @binding(3) var height_tex: texture_2d<f32>;
-@group(2) @binding(4) var tex_sampler: sampler;
 
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
@@ -42,134 +37,6 @@ fn vs_main(v: VertexIn) -> VertexOut {
     let b_len = length((object.model_to_world * vec4(b_model, 0.0)).xyz) / max(length(b_model), 1e-12);
     out.curvature = v.curvature / vec2(max(t_len, 1e-12), max(b_len, 1e-12));
     return out;
-}
-
-// What a surface technique sees of the pixel.
-struct SurfaceInput {
-    uv: vec2<f32>,
-    duvdx: vec2<f32>,
-    duvdy: vec2<f32>,
-    world_pos: vec3<f32>,
-    dpdx: vec3<f32>,
-    dpdy: vec3<f32>,
-    // Unit interpolated vertex normal, facing the viewer on double-sided faces.
-    normal: vec3<f32>,
-    // Interpolated tangent frame (not renormalised, as MikkTSpace expects).
-    tangent: vec3<f32>,
-    bitangent: vec3<f32>,
-    // Unit vector from the surface to the eye.
-    to_eye: vec3<f32>,
-    // Unit vector toward the first light (zero when there is none).
-    to_light: vec3<f32>,
-    // World-space gradients of u and v on the surface (zero where the
-    // parametrisation degenerates); grad_u . dP/du = 1.
-    grad_u: vec3<f32>,
-    grad_v: vec3<f32>,
-    // Mip level for height reads inside loops.
-    height_lod: f32,
-    // The surface's quadric z = a x² + b y² in the tangent frame (x along
-    // the tangent, y along the bitangent), 1 / world units, interpolated.
-    curvature: vec2<f32>,
-}
-
-// What a surface technique returns.
-struct SurfaceOutput {
-    // UV at which colour is looked up (displaced by parallax techniques).
-    uv: vec2<f32>,
-    // Unit world-space shading normal.
-    normal: vec3<f32>,
-    // Depth below the polygon (in units of the height scale) of the point
-    // seen; 0 for techniques that do not displace.
-    depth: f32,
-    // 1 = lit, 0 = self-shadowed, for the first light.
-    self_shadow: f32,
-    // False where the view ray leaves the relief without meeting it (the
-    // pixel is discarded: curved silhouettes).
-    covered: bool,
-}
-
-// Height-map reads of this invocation, reported by `eval`.
-var<private> height_reads: f32 = 0.0;
-
-fn surface_unchanged(s: SurfaceInput) -> SurfaceOutput {
-    var out: SurfaceOutput;
-    out.uv = s.uv;
-    out.normal = s.normal;
-    out.depth = 0.0;
-    out.self_shadow = 1.0;
-    out.covered = true;
-    return out;
-}
-
-fn height_scale() -> f32 {
-    return select(material.height_scale, frame.height_scale, frame.height_scale >= 0.0);
-}
-
-// Height (white = high, in [0, 1]) at an explicit mip level, so it may be
-// read inside loops.
-fn height_at(uv: vec2<f32>, lod: f32) -> f32 {
-    height_reads = height_reads + 1.0;
-    let h = textureSampleLevel(height_tex, tex_sampler, uv, lod).r;
-    return select(h, 1.0 - h, material.height_is_depth != 0u);
-}
-
-// Depth below the polygon (1 - height), in [0, 1].
-fn depth_at(uv: vec2<f32>, lod: f32) -> f32 {
-    return 1.0 - height_at(uv, lod);
-}
-
-// The mip level for height reads inside loops, chosen as 4x anisotropic
-// filtering would: from the footprint's minor axis, but never more than 4
-// times finer than the major axis asks for. One tap at that level keeps
-// grazing views sharp without the shimmer of always reading level 0.
-const HEIGHT_MAX_ANISOTROPY: f32 = 4.0;
-// Half a level sharper than the footprint asks (a common sharpening bias).
-const HEIGHT_LOD_BIAS: f32 = -0.5;
-
-fn height_lod_from(duvdx: vec2<f32>, duvdy: vec2<f32>) -> f32 {
-    let size = 1.0 / material.height_texel;
-    let lx = dot(duvdx * size, duvdx * size);
-    let ly = dot(duvdy * size, duvdy * size);
-    let major = max(lx, ly);
-    let minor = max(min(lx, ly), major / (HEIGHT_MAX_ANISOTROPY * HEIGHT_MAX_ANISOTROPY));
-    return max(0.5 * log2(max(minor, 1e-12)) + HEIGHT_LOD_BIAS, 0.0);
-}
-
-// UV change per unit of depth (in height-scale units) along a world-space
-// direction `dir` that points into the surface (dot(dir, N) < 0). This is the
-// tangent-space ratio e.xy / e.z of the parallax papers, exact for any affine
-// parametrisation.
-fn uv_per_depth(s: SurfaceInput, dir: vec3<f32>) -> vec2<f32> {
-    let down = max(-dot(dir, s.normal), 1e-4);
-    return height_scale() * vec2(dot(dir, s.grad_u), dot(dir, s.grad_v)) / down;
-}
-
-// Shading normal at a (possibly displaced) uv: the normal map where the
-// material has one, else normals from the height map's derivatives.
-// NORMAL_MAP is defined for materials with one (`material.has_normal`).
-fn detail_normal(s: SurfaceInput, uv: vec2<f32>) -> vec3<f32> {
-#ifdef NORMAL_MAP
-    let texel = textureSampleGrad(normal_tex, tex_sampler, uv, s.duvdx, s.duvdy).xyz;
-    var nt = texel * 2.0 - 1.0;
-    nt = vec3(nt.xy * material.normal_scale * vec2(1.0, frame.normal_y_sign), nt.z);
-    return normalize(nt.x * s.tangent + nt.y * s.bitangent + nt.z * s.normal);
-#else
-    if material.has_height != 0u {
-        return height_gradient_normal(s, uv);
-    }
-    return s.normal;
-#endif
-}
-
-// Blinn 1978: N - grad_s(h) with h's partial derivatives from central
-// differences of the height map.
-fn height_gradient_normal(s: SurfaceInput, uv: vec2<f32>) -> vec3<f32> {
-    let ts = material.height_texel;
-    let lod = s.height_lod;
-    let hu = (height_at(uv + vec2(ts.x, 0.0), lod) - height_at(uv - vec2(ts.x, 0.0), lod)) / (2.0 * ts.x);
-    let hv = (height_at(uv + vec2(0.0, ts.y), lod) - height_at(uv - vec2(0.0, ts.y), lod)) / (2.0 * ts.y);
-    let grad_h = height_scale() * (hu * s.grad_u + hv * s.grad_v);
-    return normalize(s.normal - grad_h);
 }
 
 fn light_contribution(l: GpuLight, p: vec3<f32>, n: vec3<f32>, to_eye: vec3<f32>, albedo: vec3<f32>) -> vec3<f32> {

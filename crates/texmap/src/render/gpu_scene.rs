@@ -86,6 +86,9 @@ pub(super) struct GpuInstance {
 
 /// A scene's geometry and materials on the GPU.
 pub struct GpuScene {
+    /// Unique among the scenes of this process ([`Renderer::encode`] checks
+    /// it drew the scene it prepared).
+    pub(super) id: u64,
     pub(super) meshes: Vec<GpuMesh>,
     pub(super) materials: Vec<GpuMaterial>,
     pub(super) instances: Vec<GpuInstance>,
@@ -264,7 +267,9 @@ impl GpuScene {
             .map(|m| upload_material(ctx, layouts.materials, &mut cache, m))
             .collect::<Result<Vec<_>>>()?;
         ctx.check()?;
+        static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
         Ok(GpuScene {
+            id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
             meshes,
             materials,
             instances,

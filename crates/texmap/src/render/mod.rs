@@ -21,7 +21,9 @@ pub use settings::{
 };
 
 use gpu_scene::SceneLayouts;
-use pipelines::{create_pipeline, pipeline_key, uniform_entry, MaterialLayouts, PipelineKey};
+use pipelines::{
+    create_pipeline, pipeline_key, uniform_entry, MaterialKind, MaterialLayouts, PipelineKey,
+};
 use targets::{attachment_key, target, AttachmentKey, Targets};
 pub use targets::{COLOR_FORMAT, DEPTH_FORMAT};
 use uniforms::{frame_uniform, FrameUniform, ObjectUniform, MAX_LIGHTS};
@@ -51,6 +53,22 @@ pub struct Renderer {
     readback: Option<wgpu::Texture>,
     /// Where shaders are read from instead of the built-in sources.
     shader_dir: Option<std::path::PathBuf>,
+    /// What the last [`Renderer::prepare`] resolved.
+    prepared: Option<Prepared>,
+}
+
+/// What [`Renderer::prepare`] resolves once from its settings, scene and
+/// format, so that [`Renderer::encode`] looks nothing up by technique.
+struct Prepared {
+    /// The frame's pipeline key with a plain material kind, the attachment
+    /// key and the scene: what `encode` checks it is given again.
+    frame_key: PipelineKey,
+    attachments: AttachmentKey,
+    scene: u64,
+    /// By instance: its pipeline and its material's bind group (with the
+    /// technique's baked maps).
+    draws: Vec<(PipelineKey, wgpu::BindGroup)>,
+    casters: crate::shadow::pass::CasterOffset,
 }
 
 impl GpuScene {
@@ -113,6 +131,7 @@ impl Renderer {
             targets: None,
             readback: None,
             shader_dir: None,
+            prepared: None,
             object_layout,
             materials,
             modules: HashMap::new(),
@@ -208,7 +227,8 @@ impl Renderer {
                 settings.lights.len()
             );
         }
-        scene.check_needs(settings.technique)?;
+        let technique = settings.technique;
+        scene.check_needs(technique)?;
         for kind in scene.material_kinds() {
             self.pipeline(ctx, pipeline_key(settings, format, kind))?;
         }
@@ -216,6 +236,26 @@ impl Renderer {
         if self.targets.as_ref().map(|t| t.0) != Some(key) {
             self.targets = Some((key, Targets::new(ctx, &key)));
         }
+        let draws = scene
+            .instances
+            .iter()
+            .map(|inst| {
+                let kind = scene.materials[inst.material].kind();
+                let bind_group =
+                    scene.material_bind_group(ctx, &self.materials, inst.material, technique);
+                (pipeline_key(settings, format, kind), bind_group)
+            })
+            .collect();
+        self.prepared = Some(Prepared {
+            frame_key: pipeline_key(settings, format, MaterialKind::PLAIN),
+            attachments: key,
+            scene: scene.id,
+            draws,
+            casters: crate::shadow::pass::CasterOffset {
+                relief: technique.displaces(),
+                height_scale: settings.height_scale,
+            },
+        });
         ctx.queue.write_buffer(
             &self.frame.0,
             0,
@@ -238,16 +278,15 @@ impl Renderer {
         target: &wgpu::TextureView,
         format: wgpu::TextureFormat,
     ) -> Result<EncodedFrame> {
-        let key = attachment_key(settings, format);
-        let prepared = self.targets.as_ref().is_some_and(|t| t.0 == key)
-            && scene.material_kinds().into_iter().all(|kind| {
-                self.pipelines
-                    .contains_key(&pipeline_key(settings, format, kind))
-            });
+        let prepared = self.prepared.as_ref().is_some_and(|p| {
+            p.scene == scene.id
+                && p.attachments == attachment_key(settings, format)
+                && p.frame_key == pipeline_key(settings, format, MaterialKind::PLAIN)
+        });
         if !prepared {
             return Err(Error::param(
                 "frame",
-                "Renderer::encode needs Renderer::prepare with the same settings and format first",
+                "Renderer::encode needs Renderer::prepare with the same scene, settings and format first",
             ));
         }
         // With timestamps inside encoders, one pair of marks spans the
@@ -280,17 +319,10 @@ impl Renderer {
             let mut pass = targets.begin_pass(enc, target, settings.clear, writes);
             pass.set_bind_group(0, &self.frame.1, &[]);
             pass.set_bind_group(3, &shadow_bg, &[]);
-            for (i, inst) in scene.instances.iter().enumerate() {
-                let mat = &scene.materials[inst.material];
-                let key = pipeline_key(settings, format, mat.kind());
-                pass.set_pipeline(&self.pipelines[&key]);
-                let bg = scene.material_bind_group(
-                    ctx,
-                    &self.materials,
-                    inst.material,
-                    settings.technique,
-                );
-                scene.draw_instance(&mut pass, i, Some(&bg));
+            let prepared = self.prepared.as_ref().expect("checked above");
+            for (i, (key, bind_group)) in prepared.draws.iter().enumerate() {
+                pass.set_pipeline(&self.pipelines[key]);
+                scene.draw_instance(&mut pass, i, Some(bind_group));
             }
         }
         if let Some(t) = timer.as_mut() {
@@ -331,10 +363,7 @@ impl Renderer {
             bounds: &scene.bounds,
             objects: &scene.instance_bounds,
             light,
-            casters: crate::shadow::pass::CasterOffset {
-                relief: settings.technique.displaces(),
-                height_scale: settings.height_scale,
-            },
+            casters: self.prepared.as_ref().expect("prepared").casters,
         };
         let (bg, info) = if ctx.features.timestamp_query_inside_encoders {
             // A mark between moment rasterising and filtering.

@@ -28,6 +28,14 @@ pub(super) struct MaterialKind {
     pub(super) normal_map: bool,
 }
 
+impl MaterialKind {
+    /// Single-sided, without a normal map.
+    pub(super) const PLAIN: MaterialKind = MaterialKind {
+        double_sided: false,
+        normal_map: false,
+    };
+}
+
 pub(super) fn pipeline_key(
     s: &RenderSettings,
     format: wgpu::TextureFormat,

@@ -1,9 +1,11 @@
-//! The forward pass's uniform blocks as Rust mirrors of `shader/shared.wgsl`
-//! (a naga layout test checks each), and how a frame and a material fill them.
+//! The forward pass's uniform blocks as Rust mirrors of
+//! `render/bindings.wgsl` (a naga layout test checks each), and how a frame
+//! and a material fill them. The surface parameters' block is packed and
+//! checked by `surface::param_block`.
 
 use super::settings::RenderSettings;
 use crate::scene::Light;
-use crate::surface::SurfaceParams;
+use crate::surface::param_block::{self, ParamBlock};
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3};
 
@@ -22,36 +24,6 @@ pub(super) struct GpuLight {
     pub(super) cone_scale: [f32; 4],
 }
 
-impl From<&SurfaceParams> for SurfaceParamsUniform {
-    fn from(p: &SurfaceParams) -> Self {
-        SurfaceParamsUniform {
-            min_steps: p.min_steps,
-            max_steps: p.max_steps,
-            binary_steps: p.binary_steps,
-            flags: p.depth_bias as u32
-                | (p.self_shadow as u32) << 1
-                | (p.parallax_offset as u32) << 2,
-            shadow_softness: p.shadow_softness,
-            shadow_steps: p.shadow_steps,
-            cone_steps: p.cone_steps,
-            _pad: 0,
-        }
-    }
-}
-
-#[repr(C)]
-#[derive(Clone, Copy, Pod, Zeroable)]
-pub(super) struct SurfaceParamsUniform {
-    pub(super) min_steps: u32,
-    pub(super) max_steps: u32,
-    pub(super) binary_steps: u32,
-    pub(super) flags: u32,
-    pub(super) shadow_softness: f32,
-    pub(super) shadow_steps: u32,
-    pub(super) cone_steps: u32,
-    pub(super) _pad: u32,
-}
-
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
 pub(super) struct FrameUniform {
@@ -65,7 +37,8 @@ pub(super) struct FrameUniform {
     pub(super) height_scale: f32,
     pub(super) normal_y_sign: f32,
     pub(super) lights: [GpuLight; MAX_LIGHTS],
-    pub(super) surface: SurfaceParamsUniform,
+    /// The surface parameters, packed from their descriptors.
+    pub(super) surface: ParamBlock,
 }
 
 #[repr(C)]
@@ -159,7 +132,7 @@ pub(super) fn frame_uniform(s: &RenderSettings) -> FrameUniform {
         height_scale: s.height_scale.unwrap_or(-1.0),
         normal_y_sign: if s.flip_normal_y { -1.0 } else { 1.0 },
         lights,
-        surface: (&s.surface).into(),
+        surface: param_block::pack(&s.surface),
     }
 }
 
@@ -190,7 +163,7 @@ mod layout_tests {
     use super::*;
 
     /// Every uniform struct the forward pass writes has naga's layout of
-    /// its WGSL twin in `shader/shared.wgsl`: size and every field's offset.
+    /// its WGSL twin in `render/bindings.wgsl` or `shader/shared.wgsl`: size and every field's offset.
     #[test]
     pub(super) fn forward_uniforms_match_their_wgsl_structs() {
         let forward =
@@ -206,20 +179,6 @@ mod layout_tests {
             "GpuLight",
             GpuLight,
             [vector, color, cone, cone_scale]
-        );
-        crate::shader::assert_layout!(
-            forward,
-            "SurfaceParams",
-            SurfaceParamsUniform,
-            [
-                min_steps,
-                max_steps,
-                binary_steps,
-                flags,
-                shadow_softness,
-                shadow_steps,
-                cone_steps
-            ]
         );
         crate::shader::assert_layout!(
             forward,

@@ -1,7 +1,8 @@
 //! The forward shader's variants ([`ShaderVariant`]): which technique,
 //! depth output, shadow lookup and material kind a pipeline is compiled for,
-//! and how each is composed from `render/forward.wgsl`, the technique's WGSL
-//! and the shadow lookup's modules.
+//! and how each is composed from `render/forward.wgsl`, the forward
+//! bindings and surface API modules, the technique's WGSL and the shadow
+//! lookup's modules.
 
 use crate::surface::{SurfaceTechnique, FIRST_BAKED_BINDING};
 use crate::Result;
@@ -56,49 +57,66 @@ impl ShaderVariant {
     }
 }
 
-/// The forward shader for one variant: `render/forward.wgsl` with the
-/// technique's WGSL and `apply_surface`, which calls its entry point,
-/// appended, and each baked map bound (group 2, from binding 5), composed
-/// with the shared modules.
+/// The forward shader for one variant: `render/forward.wgsl` composed with
+/// the forward bindings, the surface API and march helpers, the technique's
+/// WGSL as the module `texmap::technique`, its baked maps (group 2, from
+/// binding 5) as `texmap::baked_maps`, the generated surface parameters and
+/// the shadow lookup's modules.
 pub fn compose_variant(variant: ShaderVariant) -> Result<crate::shader::Composed> {
     compose_variant_from(variant, None)
 }
 
+/// The WGSL files of the forward shader's own modules, under the crate's
+/// `src/`, in dependency order, with their built-in text.
+const FORWARD_MODULES: &[(&str, &str)] = &[
+    ("render/bindings.wgsl", include_str!("bindings.wgsl")),
+    ("surface/api.wgsl", include_str!("../surface/api.wgsl")),
+    ("surface/march.wgsl", include_str!("../surface/march.wgsl")),
+];
+
 /// [`compose_variant`] with the WGSL read from `dir`, the crate's `src/`
-/// (shader hot reload): `render/forward.wgsl`, `surface/march.wgsl`, the
-/// technique's `surface/<name>.wgsl` (dashes as underscores; a technique
-/// whose file is not there keeps its descriptor's WGSL) and the shared
-/// modules.
+/// (shader hot reload): `render/forward.wgsl`, the modules of
+/// [`FORWARD_MODULES`], the technique's `surface/<name>.wgsl` (dashes as
+/// underscores; a technique whose file is not there keeps its descriptor's
+/// WGSL) and the shared modules.
 pub fn compose_variant_from(
     variant: ShaderVariant,
     dir: Option<&std::path::Path>,
 ) -> Result<crate::shader::Composed> {
-    use crate::shader::source;
+    use crate::shader::{source, Module};
     let d = variant.technique.descriptor();
     let own = format!("surface/{}.wgsl", d.about.name.replace('-', "_"));
     let technique_src = match dir {
         Some(dir) if dir.join(&own).is_file() => source(Some(dir), &own, d.wgsl)?,
         _ => d.wgsl.to_string(),
     };
-    let mut src = source(dir, "render/forward.wgsl", include_str!("forward.wgsl"))?;
-    for (i, map) in d.needs.baked_maps.iter().enumerate() {
-        src.push_str(&format!(
-            "\n@group(2) @binding({}) var {}_tex: texture_2d<f32>;",
-            FIRST_BAKED_BINDING + i as u32,
-            map.name
-        ));
+    let mut modules = vec![crate::surface::param_block::shader_module()];
+    for (file, built_in) in FORWARD_MODULES {
+        modules.push(Module {
+            file: file.to_string(),
+            source: source(dir, file, built_in)?,
+        });
     }
-    src.push('\n');
-    src.push_str(&source(
-        dir,
-        "surface/march.wgsl",
-        include_str!("../surface/march.wgsl"),
-    )?);
-    src.push_str(&technique_src);
-    src.push_str(&format!(
-        "\nfn apply_surface(s: SurfaceInput) -> SurfaceOutput {{\n    return {}(s);\n}}\n",
-        d.entry
-    ));
+    modules.push(Module {
+        file: "baked maps (generated)".into(),
+        source: baked_maps_module(d),
+    });
+    modules.push(Module {
+        file: own.clone(),
+        source: format!("#define_import_path texmap::technique\n{technique_src}"),
+    });
+    modules.push(Module {
+        file: "apply_surface (generated)".into(),
+        source: format!(
+            "#define_import_path texmap::apply_surface\n\
+             #import texmap::surface_api::{{SurfaceInput, SurfaceOutput}}\n\
+             #import texmap::technique::{0}\n\
+             fn apply_surface(s: SurfaceInput) -> SurfaceOutput {{\n    return {0}(s);\n}}\n",
+            d.entry
+        ),
+    });
+    modules.extend(variant.lookup.modules(dir)?);
+    let src = source(dir, "render/forward.wgsl", include_str!("forward.wgsl"))?;
     let mut defs = variant.lookup.defs();
     if variant.write_depth {
         defs.push("WRITE_DEPTH".into());
@@ -112,8 +130,22 @@ pub fn compose_variant_from(
         &src,
         &defs,
         dir,
-        &variant.lookup.modules(dir)?,
+        &modules,
     )
+}
+
+/// The module `texmap::baked_maps`: each baked map `m` the technique reads,
+/// bound as `m_tex` in group 2 from [`FIRST_BAKED_BINDING`].
+fn baked_maps_module(d: &crate::surface::SurfaceDescriptor) -> String {
+    let mut src = String::from("#define_import_path texmap::baked_maps\n");
+    for (i, map) in d.needs.baked_maps.iter().enumerate() {
+        src.push_str(&format!(
+            "@group(2) @binding({}) var {}_tex: texture_2d<f32>;\n",
+            FIRST_BAKED_BINDING + i as u32,
+            map.name
+        ));
+    }
+    src
 }
 
 /// Composes and validates a technique's shader with naga, as the GPU would

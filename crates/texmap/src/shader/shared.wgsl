@@ -9,18 +9,6 @@ const SHADOW_LIGHT_DIRECTIONAL: u32 = 0u;
 const SHADOW_LIGHT_SPOT: u32 = 1u;
 const SHADOW_LIGHT_POINT: u32 = 2u;
 
-// What a shaded light is (`GpuLight.vector.w`).
-const LIGHT_DIRECTIONAL: f32 = 0.0;
-const LIGHT_POINT: f32 = 1.0;
-const LIGHT_SPOT: f32 = 2.0;
-
-const MAX_LIGHTS: u32 = 4u;
-
-// Bits of `SurfaceParams.flags`.
-const FLAG_DEPTH_BIAS: u32 = 1u;
-const FLAG_SELF_SHADOW: u32 = 2u;
-const FLAG_PARALLAX_OFFSET: u32 = 4u;
-
 // One instance (group 1, dynamic offset), for every pass.
 struct Object {
     model_to_world: mat4x4<f32>,
@@ -49,63 +37,6 @@ struct LightView {
     // relief (the frame's technique displaces); y: the frame's height scale
     // for every material (negative: each material's own).
     caster: vec4<f32>,
-}
-
-struct GpuLight {
-    // xyz: travel direction (directional) or position (point, spot); w: the
-    // kind, LIGHT_*.
-    vector: vec4<f32>,
-    // rgb: colour * intensity; a: range (point and spot lights).
-    color: vec4<f32>,
-    // Spot lights: the direction it shines, cos(outer angle).
-    cone: vec4<f32>,
-    // Spot lights: x = 1 / (cos inner - cos outer).
-    cone_scale: vec4<f32>,
-}
-
-// Parameters of the height-field techniques (see `surface::SurfaceParams`).
-struct SurfaceParams {
-    min_steps: u32,
-    max_steps: u32,
-    binary_steps: u32,
-    // FLAG_* bits.
-    flags: u32,
-    shadow_softness: f32,
-    shadow_steps: u32,
-    cone_steps: u32,
-    pad: u32,
-}
-
-struct Frame {
-    world_to_clip: mat4x4<f32>,
-    world_to_view: mat4x4<f32>,
-    // A point (w = 1), or toward the viewer for an orthographic camera (w = 0).
-    eye: vec4<f32>,
-    ambient: vec4<f32>,
-    light_count: u32,
-    // render::DebugView: 0 shades, others draw one quantity.
-    debug_view: u32,
-    // The height scale of every material (negative: each material's own).
-    height_scale: f32,
-    // -1 flips the green channel of normal maps (DirectX convention).
-    normal_y_sign: f32,
-    lights: array<GpuLight, 4>,
-    surface: SurfaceParams,
-}
-
-struct MaterialParams {
-    base_color: vec4<f32>,
-    height_texel: vec2<f32>,
-    height_scale: f32,
-    normal_scale: f32,
-    specular: f32,
-    shininess: f32,
-    uv_scale: f32,
-    pad_a: f32,
-    has_base: u32,
-    has_normal: u32,
-    has_height: u32,
-    height_is_depth: u32,
 }
 
 // The one vertex layout (`render::vertex::GpuVertex`).

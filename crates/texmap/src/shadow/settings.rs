@@ -200,6 +200,26 @@ impl ShadowSettings {
     }
 }
 
+/// A parameter and its value as its flag takes it (`("pcf-kernel", "7")`).
+pub type ParamText = (&'static ShadowParam, String);
+
+/// Fails, in one line, on a value that none of `techniques` takes.
+pub fn check_taken(values: &[ParamText], techniques: &[ShadowTechnique]) -> Result<()> {
+    for (p, _) in values {
+        if !techniques.iter().any(|t| ShadowSettings::new(*t).takes(p)) {
+            let names: Vec<String> = techniques.iter().map(|t| t.name()).collect();
+            return Err(Error::param(
+                p.flag,
+                format!(
+                    "none of the techniques measured ({}) takes it",
+                    names.join(", ")
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 impl ShadowSettings {
     /// The parameters of the technique's parts, each once, in the order of
     /// its parts (splits, warp, filter).
@@ -217,6 +237,23 @@ impl ShadowSettings {
             out.insert(0, &sd::SHADOW_RES);
         }
         out
+    }
+
+    /// Whether the technique has the parameter `p`.
+    pub fn takes(&self, p: &ShadowParam) -> bool {
+        self.params().iter().any(|q| q.flag == p.flag)
+    }
+
+    /// Sets each of `values` that the technique takes (see
+    /// [`ShadowSettings::set_param`]) and leaves the rest to others: the
+    /// evaluations give one set of flags to many techniques.
+    pub fn set_taken(&mut self, values: &[ParamText], max_dim: u32) -> Result<()> {
+        for (p, value) in values {
+            if self.takes(p) {
+                self.set_param(p, value, max_dim)?;
+            }
+        }
+        Ok(())
     }
 
     /// `p`'s value in the text its flag takes; `None` where the technique

@@ -3,6 +3,10 @@
 // gradient grad_s(h) = h_u grad(u) + h_v grad(v) is built from the height
 // map's partial derivatives (central differences, taken on the fly) and the
 // surface's parametrisation (from screen-space derivatives).
+
+#import texmap::forward_bindings::{material}
+#import texmap::surface_api::{SurfaceInput, SurfaceOutput, surface_unchanged, height_gradient_normal}
+
 fn surface_bump(s: SurfaceInput) -> SurfaceOutput {
     var out = surface_unchanged(s);
     if material.has_height != 0u {

@@ -3,7 +3,7 @@
 //! cone map is baked by [`crate::bake::cone`].
 
 use super::descriptor::{BakedMap, Baker, MapUse, Needs, SurfaceDescriptor};
-use super::params;
+use super::params::{BINARY_STEPS, CONE_STEPS, DEPTH_WRITE, SELF_SHADOW, SHADOW_STEPS};
 use crate::about::About;
 use crate::bake::{cone, Edges};
 
@@ -49,11 +49,5 @@ pub static CONE: SurfaceDescriptor = SurfaceDescriptor {
     },
     displaces: true,
     self_shadows: true,
-    params: &[
-        &params::CONE_STEPS,
-        &params::BINARY_STEPS,
-        &params::SELF_SHADOW,
-        &params::SHADOW_STEPS,
-        &params::DEPTH_WRITE,
-    ],
+    params: &[&CONE_STEPS, &BINARY_STEPS, &SELF_SHADOW, &SHADOW_STEPS, &DEPTH_WRITE],
 };

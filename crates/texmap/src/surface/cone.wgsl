@@ -17,6 +17,11 @@
 // moves at least a texel (or 1/32 of the depth), so a feature thinner than
 // that can be stepped over.
 
+#import texmap::forward_bindings::{frame, material, tex_sampler}
+#import texmap::surface_api::{SurfaceInput, SurfaceOutput, height_reads, surface_unchanged, depth_at}
+#import texmap::surface_march::{view_uv_per_depth, displaced, light_uv_per_rise, faces_light}
+#import texmap::baked_maps::{cone_tex}
+
 // Steps move the ray at least this many texels across the map, or this
 // deep, whichever is less.
 const CONE_MIN_STEP_TEXELS: f32 = 1.0;

@@ -12,9 +12,11 @@ pub struct SurfaceDescriptor {
     /// Name, description, citation, cost and artifacts.
     pub about: About,
     /// WGSL defining `entry`, a function `(SurfaceInput) -> SurfaceOutput`.
-    /// It sees the forward shader's bindings and helpers (`height_at`,
-    /// `detail_normal`, `linear_march`, …) and each baked map `m` of
-    /// [`Needs::baked_maps`] as `m_tex`.
+    /// It is composed as the module `texmap::technique` and imports what it
+    /// uses: the forward bindings (`texmap::forward_bindings`), the surface
+    /// API (`texmap::surface_api`: `height_at`, `detail_normal`, …), the
+    /// march helpers (`texmap::surface_march`: `linear_march`, …) and each
+    /// baked map `m` of [`Needs::baked_maps`] as `texmap::baked_maps::m_tex`.
     pub wgsl: &'static str,
     pub entry: &'static str,
     pub needs: Needs,

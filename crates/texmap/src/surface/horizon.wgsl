@@ -34,6 +34,11 @@
 // resolution up to 2048 texels), so shadow edges move by up to about a
 // texel.
 
+#import texmap::forward_bindings::{frame, material, tex_sampler}
+#import texmap::surface_api::{SurfaceInput, SurfaceOutput, surface_unchanged, height_scale, height_at, depth_at, detail_normal}
+#import texmap::surface_march::{limited_parallax_offset, faces_light}
+#import texmap::baked_maps::{horizon_a_tex, horizon_b_tex, horizon_basis_a_tex, horizon_basis_b_tex, horizon_dist_a_tex, horizon_dist_b_tex}
+
 const HORIZON_BAND: f32 = 0.0175; // 1° in radians
 const HALF_PI: f32 = 1.5707964;
 // Angles are capped below 90° before their tangents are taken (89°).
@@ -53,7 +58,7 @@ const HORIZON_GATE: f32 = 0.035;
 fn surface_horizon(s: SurfaceInput) -> SurfaceOutput {
     var out = surface_unchanged(s);
     var uv = s.uv;
-    if material.has_height != 0u && (frame.surface.flags & FLAG_PARALLAX_OFFSET) != 0u {
+    if material.has_height != 0u && frame.surface.parallax_offset != 0u {
         uv = s.uv + limited_parallax_offset(s, depth_at(s.uv, s.height_lod));
         out.uv = uv;
     }

@@ -3,6 +3,10 @@
 // Depth is measured below the polygon in units of the height scale: the
 // polygon is the top of the relief (height 1), the deepest point is at 1.
 
+#define_import_path texmap::surface_march
+#import texmap::forward_bindings::{frame}
+#import texmap::surface_api::{SurfaceInput, SurfaceOutput, surface_unchanged, height_scale, depth_at, uv_per_depth, detail_normal}
+
 // A linear search along the view ray: the last sample above the surface and
 // the first one below it.
 struct March {
@@ -77,7 +81,7 @@ fn light_uv_per_rise(s: SurfaceInput) -> vec2<f32> {
 
 fn faces_light(s: SurfaceInput) -> bool {
     return frame.light_count > 0u && dot(s.normal, s.to_light) > 1e-3
-        && (frame.surface.flags & FLAG_SELF_SHADOW) != 0u;
+        && frame.surface.self_shadow != 0u;
 }
 
 // Relief's hard shadow ray (Policarpo et al. 2005), shared by the techniques

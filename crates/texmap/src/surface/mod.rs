@@ -31,6 +31,7 @@ pub mod horizon;
 mod normal;
 mod parallax;
 mod parallax_limited;
+pub mod param_block;
 pub mod params;
 mod pom;
 mod relief;

@@ -3,6 +3,11 @@
 // exceeds the height scale, however grazing the view. Cost: 1 height read.
 // Artifacts: underestimates the shift at oblique angles (the relief looks
 // flatter), but never smears.
+
+#import texmap::forward_bindings::{material}
+#import texmap::surface_api::{SurfaceInput, SurfaceOutput, surface_unchanged, depth_at}
+#import texmap::surface_march::{limited_parallax_offset, displaced}
+
 fn surface_parallax_limited(s: SurfaceInput) -> SurfaceOutput {
     if material.has_height == 0u {
         return surface_unchanged(s);

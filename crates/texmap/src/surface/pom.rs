@@ -1,7 +1,7 @@
 //! `pom`: Tatarchuk 2006. The shader is `pom.wgsl`; its comment says how it works.
 
 use super::descriptor::{MapUse, Needs, SurfaceDescriptor};
-use super::params;
+use super::params::{DEPTH_WRITE, MAX_STEPS, MIN_STEPS, SELF_SHADOW, SOFTNESS};
 use crate::about::About;
 
 pub static POM: SurfaceDescriptor = SurfaceDescriptor {
@@ -18,10 +18,10 @@ pub static POM: SurfaceDescriptor = SurfaceDescriptor {
     displaces: true,
     self_shadows: true,
     params: &[
-        &params::MIN_STEPS,
-        &params::MAX_STEPS,
-        &params::SELF_SHADOW,
-        &params::SOFTNESS,
-        &params::DEPTH_WRITE,
+        &MIN_STEPS,
+        &MAX_STEPS,
+        &SELF_SHADOW,
+        &SOFTNESS,
+        &DEPTH_WRITE,
     ],
 };

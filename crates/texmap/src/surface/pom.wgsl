@@ -15,6 +15,10 @@
 // Artifacts: the linear fit rounds sharp corners; thin features can be
 // missed between samples.
 
+#import texmap::forward_bindings::{frame, material}
+#import texmap::surface_api::{SurfaceInput, SurfaceOutput, surface_unchanged, depth_at}
+#import texmap::surface_march::{linear_march, steps_for_angle, view_uv_per_depth, displaced, light_uv_per_rise, faces_light}
+
 // Line fits that place the light ray's start (one height read each).
 const POM_SHADOW_FITS: u32 = 2u;
 
@@ -81,6 +85,6 @@ fn pom_soft_shadow(s: SurfaceInput, uv: vec2<f32>, d: f32) -> f32 {
         // How far the surface rises above the ray, fading with distance.
         occlusion = max(occlusion, (ray - surf) * (1.0 - 0.5 * f));
     }
-    let softness = max(frame.surface.shadow_softness, 1e-4);
+    let softness = max(frame.surface.softness, 1e-4);
     return 1.0 - clamp(occlusion / softness, 0.0, 1.0);
 }

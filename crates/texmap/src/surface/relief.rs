@@ -1,7 +1,9 @@
 //! `relief`: Policarpo, Oliveira & Comba 2005. The shader is `relief.wgsl`; its comment says how it works.
 
 use super::descriptor::{MapUse, Needs, SurfaceDescriptor};
-use super::params;
+use super::params::{
+    BINARY_STEPS, DEPTH_BIAS, DEPTH_WRITE, MAX_STEPS, MIN_STEPS, SELF_SHADOW, SHADOW_STEPS,
+};
 use crate::about::About;
 
 pub static RELIEF: SurfaceDescriptor = SurfaceDescriptor {
@@ -17,13 +19,15 @@ pub static RELIEF: SurfaceDescriptor = SurfaceDescriptor {
     needs: Needs::maps(MapUse::Optional, MapUse::Optional),
     displaces: true,
     self_shadows: true,
+    // In the order the shader applies them: the bias scales the ray, then
+    // the searches, the shadow ray and the depth written.
     params: &[
-        &params::MIN_STEPS,
-        &params::MAX_STEPS,
-        &params::BINARY_STEPS,
-        &params::DEPTH_BIAS,
-        &params::SELF_SHADOW,
-        &params::SHADOW_STEPS,
-        &params::DEPTH_WRITE,
+        &DEPTH_BIAS,
+        &MIN_STEPS,
+        &MAX_STEPS,
+        &BINARY_STEPS,
+        &SELF_SHADOW,
+        &SHADOW_STEPS,
+        &DEPTH_WRITE,
     ],
 };

@@ -8,12 +8,17 @@
 // flattens the relief there but hides the linear search's misses.
 // Cost: up to max_steps + binary_steps reads, plus the shadow march.
 // Artifacts: features thinner than one linear step can be missed.
+
+#import texmap::forward_bindings::{frame, material}
+#import texmap::surface_api::{SurfaceInput, SurfaceOutput, surface_unchanged, depth_at}
+#import texmap::surface_march::{linear_march, steps_for_angle, view_uv_per_depth, displaced, faces_light, relief_hard_shadow}
+
 fn surface_relief(s: SurfaceInput) -> SurfaceOutput {
     if material.has_height == 0u {
         return surface_unchanged(s);
     }
     var uv_per_d = view_uv_per_depth(s);
-    if (frame.surface.flags & FLAG_DEPTH_BIAS) != 0u {
+    if frame.surface.depth_bias != 0u {
         let cos_view = clamp(dot(s.to_eye, s.normal), 0.0, 1.0);
         var db = 1.0 - cos_view;
         db = db * db;

@@ -3,7 +3,7 @@
 //! fitted per vertex at load ([`crate::scene::curvature`]).
 
 use super::descriptor::{MapUse, Needs, SurfaceDescriptor, VertexAttribute};
-use super::params;
+use super::params::{BINARY_STEPS, DEPTH_WRITE, MAX_STEPS, MIN_STEPS, SELF_SHADOW, SHADOW_STEPS};
 use crate::about::About;
 
 pub static RELIEF_CURVED: SurfaceDescriptor = SurfaceDescriptor {
@@ -31,12 +31,5 @@ pub static RELIEF_CURVED: SurfaceDescriptor = SurfaceDescriptor {
     },
     displaces: true,
     self_shadows: true,
-    params: &[
-        &params::MIN_STEPS,
-        &params::MAX_STEPS,
-        &params::BINARY_STEPS,
-        &params::SELF_SHADOW,
-        &params::SHADOW_STEPS,
-        &params::DEPTH_WRITE,
-    ],
+    params: &[&MIN_STEPS, &MAX_STEPS, &BINARY_STEPS, &SELF_SHADOW, &SHADOW_STEPS, &DEPTH_WRITE],
 };

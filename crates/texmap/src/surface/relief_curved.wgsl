@@ -15,6 +15,10 @@
 // tangent frame follows the principal directions; UVs follow the tangent
 // plane, so texture spacing stretches slightly toward the silhouette.
 
+#import texmap::forward_bindings::{frame, material}
+#import texmap::surface_api::{SurfaceInput, SurfaceOutput, surface_unchanged, height_scale, depth_at}
+#import texmap::surface_march::{steps_for_angle, view_uv_per_depth, displaced, faces_light, relief_hard_shadow}
+
 fn surface_relief_curved(s: SurfaceInput) -> SurfaceOutput {
     if material.has_height == 0u {
         return surface_unchanged(s);

@@ -13,6 +13,9 @@ pub struct StabilityArgs {
     /// runs); each runs without and, unless warped, with --stabilize.
     #[arg(long)]
     pub techniques: Option<String>,
+    /// Shadow parameters, set on every technique that takes them.
+    #[command(flatten)]
+    pub shadow_params: crate::cmd::ShadowParamArgs,
     /// Frames per motion (16 along a dolly, 16 of yaw by default).
     #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u32).range(2..=256))]
     pub frames: u32,
@@ -35,6 +38,9 @@ pub struct AliasingArgs {
     /// pssm+lispsm).
     #[arg(long)]
     pub techniques: Option<String>,
+    /// Shadow parameters, set on every technique that takes them.
+    #[command(flatten)]
+    pub shadow_params: crate::cmd::ShadowParamArgs,
     /// View depths sampled, spaced logarithmically.
     #[arg(long, default_value_t = 32, value_parser = clap::value_parser!(u32).range(2..=1024))]
     pub depths: u32,
@@ -58,6 +64,7 @@ pub(super) fn run_stability(a: StabilityArgs) -> Result<()> {
         budget: a.setup.res.resolution()?,
         frames: a.frames,
         step: a.step,
+        params: a.shadow_params.values.clone(),
         ..StabilityEval::default()
     };
     if let Some(list) = &a.techniques {
@@ -103,11 +110,13 @@ pub(super) fn run_aliasing(a: AliasingArgs) -> Result<()> {
         height: a.setup.view.size.1,
         budget: a.setup.res.resolution()?,
         depths: a.depths,
+        params: a.shadow_params.values.clone(),
         ..AliasingEval::default()
     };
     if let Some(list) = &a.techniques {
         settings.techniques = parse_techniques(list)?;
     }
+    texmap::shadow::settings::check_taken(&settings.params, &settings.techniques)?;
     if a.setup.lights.punctual() {
         if let Some(t) = settings
             .techniques

@@ -37,9 +37,13 @@ pub struct ShadowEvalArgs {
     /// untimed frame per technique, to score alone.
     #[arg(long, default_value_t = 3)]
     pub repeats: u32,
-    /// vsm/evsm moment storage: auto, f32 or f16.
-    #[arg(long, default_value = "auto")]
-    pub moments: String,
+    /// Shadow techniques, comma-separated (`pcf,pssm+vsm`; default: every
+    /// one, pcf at each of its kernel sizes).
+    #[arg(long)]
+    pub techniques: Option<String>,
+    /// Shadow parameters, set on every technique that takes them.
+    #[command(flatten)]
+    pub shadow_params: crate::cmd::ShadowParamArgs,
     /// Write an error map per technique into DIR (red: reference lit, green:
     /// technique lit; pure red is false shadow, pure green false light).
     #[arg(long, value_name = "DIR")]
@@ -82,15 +86,18 @@ pub(super) fn run_shadow(a: ShadowEvalArgs) -> Result<()> {
         None => default_shadow_scenes(&a.setup.scene.params())?,
     };
     let ctx = crate::args::open_gpu(a.gpu.backend)?;
-    let settings = ShadowEval {
+    let mut settings = ShadowEval {
         width: a.setup.view.size.0,
         height: a.setup.view.size.1,
         budget,
         repeats: a.repeats,
-        moment_precision: a.moments.parse()?,
         error_maps: a.error_maps.clone(),
+        params: a.shadow_params.values.clone(),
         ..ShadowEval::default()
     };
+    if let Some(list) = &a.techniques {
+        settings.techniques = parse_techniques(list)?;
+    }
     let mut rows = Vec::new();
     for (scene, cam, sun) in scenes {
         let camera = a.setup.view.camera_or(&scene, cam);

@@ -249,47 +249,74 @@ pub fn silhouette_rows(
 
 /// Silhouette rows as a Markdown table.
 pub fn silhouette_table(rows: &[texmap::eval::silhouette::SilhouetteRow]) -> String {
-    let mut t = String::from("| scene | technique | preset | camera elevation | silhouette IoU | extra px | missing px |\n|---|---|---|---|---|---|---|\n");
-    for r in rows {
-        t.push_str(&format!(
-            "| {} | {} | {} | {}° | {:.4} | {} | {} |\n",
-            r.scene,
-            r.technique,
-            r.preset.as_deref().unwrap_or("-"),
-            r.elevation_deg,
-            r.silhouette_iou,
-            r.extra_pixels,
-            r.missing_pixels
-        ));
-    }
-    t
+    let head = [
+        "scene",
+        "technique",
+        "preset",
+        "camera elevation",
+        "silhouette IoU",
+        "extra px",
+        "missing px",
+    ];
+    crate::cmd::markdown::table(
+        &head,
+        rows.iter().map(|r| {
+            vec![
+                r.scene.clone(),
+                r.technique.clone(),
+                r.preset.clone().unwrap_or_else(|| "-".into()),
+                format!("{}°", r.elevation_deg),
+                format!("{:.4}", r.silhouette_iou),
+                r.extra_pixels.to_string(),
+                r.missing_pixels.to_string(),
+            ]
+        }),
+    )
 }
 
 /// The rows as a Markdown table.
 pub fn surface_table(rows: &[texmap::eval::surface::SurfaceRow]) -> String {
-    let mut t = String::from("| height field | technique | preset | angle | light elevation | mean uv err (texels) | p95 uv err | coverage mismatch % | shadow agreement % | samples/px | max offset / scale | GPU ms |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-    for r in rows {
-        t.push_str(&format!(
-            "| {} | {} | {} | {} | {:.1}° | {:.2} | {:.2} | {:.2} | {} | {:.1} | {:.2} | {} |\n",
-            r.height_field,
-            r.technique,
-            r.preset.as_deref().unwrap_or("-"),
-            r.angle_deg,
-            r.light_elevation_deg,
-            r.mean_uv_error_texels,
-            r.p95_uv_error_texels,
-            r.coverage_mismatch_pct,
-            match (r.shadow_agreement_pct, r.shadow_term_agreement_pct) {
-                (Some(v), Some(term)) => format!("{v:.1} (term alone {term:.1})"),
-                (Some(v), None) => format!("{v:.1}"),
-                _ => "-".into(),
-            },
-            r.samples_per_pixel,
-            r.max_offset_over_scale,
-            r.gpu_ms
-                .map(|v| format!("{v:.2}"))
-                .unwrap_or_else(|| "-".into()),
-        ));
-    }
-    t
+    let head = [
+        "height field",
+        "technique",
+        "preset",
+        "angle",
+        "light elevation",
+        "mean uv err (texels)",
+        "p95 uv err",
+        "coverage mismatch %",
+        "shadow agreement %",
+        "samples/px",
+        "max offset / scale",
+        "GPU ms",
+    ];
+    let shadow = |r: &texmap::eval::surface::SurfaceRow| match (
+        r.shadow_agreement_pct,
+        r.shadow_term_agreement_pct,
+    ) {
+        (Some(v), Some(term)) => format!("{v:.1} (term alone {term:.1})"),
+        (Some(v), None) => format!("{v:.1}"),
+        _ => "-".into(),
+    };
+    crate::cmd::markdown::table(
+        &head,
+        rows.iter().map(|r| {
+            vec![
+                r.height_field.clone(),
+                r.technique.clone(),
+                r.preset.clone().unwrap_or_else(|| "-".into()),
+                r.angle_deg.to_string(),
+                format!("{:.1}°", r.light_elevation_deg),
+                format!("{:.2}", r.mean_uv_error_texels),
+                format!("{:.2}", r.p95_uv_error_texels),
+                format!("{:.2}", r.coverage_mismatch_pct),
+                shadow(r),
+                format!("{:.1}", r.samples_per_pixel),
+                format!("{:.2}", r.max_offset_over_scale),
+                r.gpu_ms
+                    .map(|v| format!("{v:.2}"))
+                    .unwrap_or_else(|| "-".into()),
+            ]
+        }),
+    )
 }
