@@ -90,6 +90,7 @@ pub fn parse_point_light(s: &str) -> Result<texmap::scene::Light, String> {
         return Err(format!("'{s}' is not PX,PY,PZ[:RANGE]"));
     }
     Ok(texmap::scene::Light::Point {
+        radius: 0.0,
         position,
         color: Vec3::splat(punctual_intensity(range)),
         range,
@@ -143,6 +144,24 @@ pub fn parse_positive(s: &str) -> Result<f32, String> {
 }
 
 /// `ELEVATION,AZIMUTH` in degrees.
+/// A sun's angular diameter in degrees, `0` to
+/// [`texmap::scene::light::MAX_LIGHT_SIZE_DEG`].
+pub fn parse_light_size(s: &str) -> Result<f32, String> {
+    let max = texmap::scene::light::MAX_LIGHT_SIZE_DEG;
+    match s.trim().parse::<f32>() {
+        Ok(v) if v.is_finite() && (0.0..=max).contains(&v) => Ok(v),
+        _ => Err(format!("'{s}' is not an angle in [0, {max}] degrees")),
+    }
+}
+
+/// A length of at least 0 (a light's radius).
+pub fn parse_radius(s: &str) -> Result<f32, String> {
+    match s.trim().parse::<f32>() {
+        Ok(v) if v.is_finite() && (0.0..=1e6).contains(&v) => Ok(v),
+        _ => Err(format!("'{s}' is not a radius in [0, 1e6]")),
+    }
+}
+
 pub fn parse_sun(s: &str) -> Result<(f32, f32), String> {
     let (e, a) = s
         .split_once(',')

@@ -1620,6 +1620,57 @@ fn shadow_evals_take_the_generated_parameter_flags() {
     assert!(o.status.success(), "{}", text(&o.stderr));
 }
 
+/// `eval shadow --soft` scores against the area-light reference: rows gain
+/// `visibility_mae` and `penumbra_mae`, a sun without a size is 1.5°
+/// across, and bad sizes and sample counts are refused in one line.
+#[test]
+fn eval_shadow_soft_scores_against_an_area_light() {
+    if !have_gpu("eval shadow --soft") {
+        return;
+    }
+    let d = TempDir::new("eval-soft");
+    let small = ["--scene", "city", "--size", "96x54", "--shadow-res", "256"];
+    let (rows, stderr) = shadow_rows(
+        &d,
+        &[
+            &small[..],
+            &[
+                "--techniques",
+                "basic,pcf",
+                "--soft",
+                "--reference-samples",
+                "16",
+            ],
+        ]
+        .concat(),
+    );
+    assert!(stderr.contains("16 rays a pixel"), "{stderr}");
+    for r in &rows {
+        let v = r["visibility_mae"].as_f64().expect("visibility_mae");
+        assert!(v > 0.0 && v < 0.5, "{r}");
+        assert!(r["penumbra_mae"].as_f64().is_some_and(|p| p > 0.0), "{r}");
+    }
+    let (hard, _) = shadow_rows(&d, &[&small[..], &["--techniques", "basic"]].concat());
+    assert!(hard[0].get("visibility_mae").is_none(), "{hard:?}");
+    for (args, needle) in [
+        (vec!["--reference-samples", "16"], "--soft"),
+        (
+            vec!["--soft", "--reference-samples", "2000"],
+            "reference-samples",
+        ),
+        (vec!["--soft", "--light-size", "30"], "light-size"),
+        (vec!["--soft", "--point-light", "0,5,0"], "--light-radius"),
+    ] {
+        let o = texmap(
+            &d.0,
+            &[&["eval", "shadow"][..], &small[..], &args[..]].concat(),
+        );
+        let code = o.status.code();
+        assert!(code == Some(1) || code == Some(2), "{args:?}: {code:?}");
+        assert_error(&args.join(" "), &o, code.unwrap(), &[needle]);
+    }
+}
+
 #[test]
 fn eval_shadow_flags_views_that_measure_nothing() {
     if !have_gpu("eval shadow vacuous views") {

@@ -985,13 +985,14 @@ fn check_scene_file_bytes(what: &str, d: &TempDir, bytes: &[u8]) -> Option<Scene
             }
             for l in &scene.lights {
                 let finite = match *l {
-                    texmap::scene::Light::Directional { direction, color } => {
-                        direction.is_normalized() && color.is_finite()
-                    }
+                    texmap::scene::Light::Directional {
+                        direction, color, ..
+                    } => direction.is_normalized() && color.is_finite(),
                     texmap::scene::Light::Point {
                         position,
                         color,
                         range,
+                        ..
                     } => position.is_finite() && color.is_finite() && range > 0.0,
                     texmap::scene::Light::Spot {
                         position,

@@ -152,6 +152,7 @@ fn the_documented_shape_loads_with_procedural_textures() {
             position,
             range,
             color,
+            ..
         }] => {
             assert_eq!(position, Vec3::new(2.0, 1.0, -1.1));
             assert_eq!(range, DEFAULT_RANGE);
@@ -362,9 +363,11 @@ mesh = "cube"
             range,
             inner_angle,
             outer_angle,
+            ..
         }, Light::Directional {
             direction: d,
             color: c,
+            ..
         }, Light::Point { .. }] => {
             assert_eq!(
                 (position, direction, range),
@@ -392,6 +395,49 @@ mesh = "cube"
             .unwrap()
             .shadow_light
     );
+}
+
+/// Light sizes for the area-light reference and soft shadows: `size_deg`
+/// for suns, `radius` for point and spot lights, each refused on the other
+/// kind and out of range; both 0 when absent.
+#[test]
+fn lights_take_their_sizes() {
+    let s = load_text(
+        "[[light]]\nkind = \"directional\"\ndirection = [0, -1, 0]\nsize_deg = 1.5\n\
+         [[light]]\nkind = \"point\"\nposition = [0, 2, 0]\nradius = 0.25\n\
+         [[light]]\nkind = \"spot\"\nposition = [0, 2, 0]\ntarget = [0, 0, 0]\ncone_deg = 30\n\
+         [[object]]\nmesh = \"cube\"\n",
+    )
+    .unwrap();
+    let sizes: Vec<f32> = s.lights.iter().map(Light::size).collect();
+    assert!((sizes[0] - 1.5f32.to_radians()).abs() < 1e-7, "{sizes:?}");
+    assert_eq!(sizes[1..], [0.25, 0.0]);
+    let light = |extra: &str| format!("[[light]]\n{extra}\n[[object]]\nmesh = \"cube\"\n");
+    for (bad, needle) in [
+        (
+            "kind = \"directional\"\ndirection = [0, -1, 0]\nsize_deg = 25",
+            "size_deg",
+        ),
+        (
+            "kind = \"directional\"\ndirection = [0, -1, 0]\nsize_deg = -1",
+            "size_deg",
+        ),
+        (
+            "kind = \"directional\"\ndirection = [0, -1, 0]\nradius = 1",
+            "radius",
+        ),
+        (
+            "kind = \"point\"\nposition = [0, 1, 0]\nsize_deg = 1",
+            "size_deg",
+        ),
+        (
+            "kind = \"point\"\nposition = [0, 1, 0]\nradius = -0.5",
+            "radius",
+        ),
+    ] {
+        let e = error(&light(bad));
+        assert!(e.contains(needle), "{bad}: {e}");
+    }
 }
 
 /// A minimal glTF: one triangle in a `data:` buffer with a named material.

@@ -234,6 +234,7 @@ fn psm_light_cases(
     let up = right.cross(forward);
     let level = Vec3::new(forward.x, 0.0, forward.z).normalize();
     let sun = |travel: Vec3| Light::Directional {
+        angular_diameter: 0.0,
         direction: travel.normalize(),
         color: Vec3::splat(3.0),
     };

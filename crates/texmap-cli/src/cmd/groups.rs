@@ -91,6 +91,16 @@ pub struct LightArgs {
     /// target, cone half-angle).
     #[arg(long, value_parser = parse_spot_light, conflicts_with_all = ["light", "point_light"])]
     pub spot_light: Option<Light>,
+    /// Angular diameter of the directional lights, degrees, for the
+    /// area-light reference and soft shadows (the real sun: 0.53)
+    /// [default: the scene's, else 0, a hard-edged light; eval shadow
+    /// --soft: 1.5].
+    #[arg(long, value_name = "DEG", value_parser = crate::args::parse_light_size)]
+    pub light_size: Option<f32>,
+    /// Radius of the point and spot lights, world units, as --light-size
+    /// [default: the scene's, else 0].
+    #[arg(long, value_name = "M", value_parser = crate::args::parse_radius)]
+    pub light_radius: Option<f32>,
 }
 
 impl LightArgs {
@@ -100,6 +110,16 @@ impl LightArgs {
             .map(|d| Light::sun(d, SUN_INTENSITY))
             .or(self.point_light)
             .or(self.spot_light)
+            .map(|l| self.sized(l))
+    }
+
+    /// `l` with the size `--light-size` or `--light-radius` gives its kind.
+    pub fn sized(&self, l: Light) -> Light {
+        let size = match l {
+            Light::Directional { .. } => self.light_size.map(f32::to_radians),
+            _ => self.light_radius,
+        };
+        size.map_or(l, |s| l.with_size(s))
     }
 
     /// Whether `--point-light` or `--spot-light` is given.
@@ -112,8 +132,8 @@ impl LightArgs {
     pub fn lights(&self, scene: &Scene) -> Vec<Light> {
         match self.given() {
             Some(l) => vec![l],
-            None if scene.lights.is_empty() => vec![Light::default_sun()],
-            None => scene.lights.clone(),
+            None if scene.lights.is_empty() => vec![self.sized(Light::default_sun())],
+            None => scene.lights.iter().map(|&l| self.sized(l)).collect(),
         }
     }
 
@@ -127,7 +147,8 @@ impl LightArgs {
     /// (a direction), else the scene's first directional light, else the
     /// default sun.
     pub fn sun(&self, scene: &Scene, fallback: Option<Vec3>) -> Light {
-        self.given().unwrap_or_else(|| sun_or(scene, fallback))
+        self.given()
+            .unwrap_or_else(|| self.sized(sun_or(scene, fallback)))
     }
 }
 

@@ -130,6 +130,7 @@ mod tests {
     fn dragging_a_point_light_follows_the_cursor() {
         let cam = Camera::look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO);
         let mut l = Light::Point {
+            radius: 0.0,
             position: Vec3::ZERO,
             color: Vec3::ONE,
             range: 10.0,
@@ -140,6 +141,7 @@ mod tests {
         // Half the view height dragged moves it by half the view's height
         // at its depth.
         let mut l2 = Light::Point {
+            radius: 0.0,
             position: Vec3::ZERO,
             color: Vec3::ONE,
             range: 10.0,

@@ -69,6 +69,14 @@ pub struct ShadowRow {
     /// The sun's azimuth (degrees clockwise from −Z) in a [`sun_sweep`].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sun_azimuth_deg: Option<f32>,
+    /// Against the area-light reference ([`ShadowEval::soft_samples`]):
+    /// mean absolute visibility error over the scored pixels.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub visibility_mae: Option<f64>,
+    /// The same over the pixels whose reference lies strictly inside
+    /// [`PENUMBRA`]; `None` where the view has none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub penumbra_mae: Option<f64>,
 }
 
 /// What to evaluate.
@@ -94,6 +102,11 @@ pub struct ShadowEval {
     /// ([`ShadowSettings::set_param`]), after the budget and the moment
     /// storage; each must be taken by at least one technique.
     pub params: Vec<ParamText>,
+    /// Score against the area-light reference with this many shadow rays a
+    /// pixel ([`crate::reference::area_light`]; the light's size sets the
+    /// disk), adding `visibility_mae` and `penumbra_mae`; `None`: the hard
+    /// reference, one ray a pixel.
+    pub soft_samples: Option<u32>,
 }
 
 impl Default for ShadowEval {
@@ -107,6 +120,7 @@ impl Default for ShadowEval {
             moment_precision: MomentPrecision::Auto,
             error_maps: None,
             params: Vec::new(),
+            soft_samples: None,
         }
     }
 }
@@ -176,6 +190,38 @@ pub fn reference_visibility_in(
     width: u32,
     height: u32,
 ) -> Vec<Option<(bool, Vec3)>> {
+    per_receiver(bvh, camera, light, width, height, |p, n, _| {
+        bvh.point_lit(p, n, light)
+    })
+}
+
+/// The area-light reference: as [`reference_visibility_in`], with the
+/// share of the light's disk each pixel sees
+/// ([`Bvh::light_fraction`], `samples` rays a pixel, rotated per pixel).
+pub fn reference_fraction_in(
+    bvh: &Bvh,
+    camera: &Camera,
+    light: &Light,
+    (width, height): (u32, u32),
+    samples: u32,
+) -> Vec<Option<(f32, Vec3)>> {
+    use crate::reference::area_light::pixel_rotation;
+    per_receiver(bvh, camera, light, width, height, |p, n, i| {
+        bvh.light_fraction(p, n, light, samples, pixel_rotation(i))
+    })
+}
+
+/// For each pixel whose camera ray hits a surface facing `light` inside
+/// its reach, `f(point, normal, pixel index)` and the triangle's unit
+/// normal (facing the camera); `None` elsewhere. In parallel.
+fn per_receiver<T: Send>(
+    bvh: &Bvh,
+    camera: &Camera,
+    light: &Light,
+    width: u32,
+    height: u32,
+    f: impl Fn(Vec3, Vec3, u32) -> T + Sync,
+) -> Vec<Option<(T, Vec3)>> {
     let aspect = width as f32 / height as f32;
     let clip_to_world = camera.world_to_clip(aspect).inverse();
     (0..width * height)
@@ -209,7 +255,7 @@ pub fn reference_visibility_in(
             if !facing || !light.reaches(p) {
                 return None;
             }
-            Some((bvh.point_lit(p, n, light), n))
+            Some((f(p, n, i), n))
         })
         .collect()
 }
@@ -302,8 +348,27 @@ fn evaluate_in(
     if let Some(dir) = &settings.error_maps {
         crate::image_io::ensure_dir(dir)?;
     }
-    progress("ray tracing the reference");
-    let reference = reference_visibility(scene, &camera, &light, settings.width, settings.height);
+    let size = (settings.width, settings.height);
+    let fractions = match settings.soft_samples {
+        Some(samples) => {
+            progress(&format!(
+                "ray tracing the area-light reference ({samples} rays a pixel)"
+            ));
+            reference_fraction_in(&Bvh::build(scene), &camera, &light, size, samples)
+        }
+        None => {
+            progress("ray tracing the reference");
+            reference_visibility(scene, &camera, &light, size.0, size.1)
+                .into_iter()
+                .map(|r| r.map(|(lit, n)| (if lit { 1.0 } else { 0.0 }, n)))
+                .collect()
+        }
+    };
+    // Hard scores threshold the reference at one half.
+    let reference: Vec<Option<(bool, Vec3)>> = fractions
+        .iter()
+        .map(|r| r.map(|(f, n)| (f >= 0.5, n)))
+        .collect();
     let reference_lit: Vec<Option<bool>> =
         reference.iter().map(|r| r.map(|(lit, _)| lit)).collect();
     let umbra = deep_umbra(&reference_lit, settings.width, settings.height);
@@ -333,9 +398,8 @@ fn evaluate_in(
                 } else {
                     0.0
                 };
-                let r = match reference_lit[i] {
-                    Some(true) => 255,
-                    Some(false) => 0,
+                let r = match fractions[i] {
+                    Some((f, _)) => (f * 255.0).round() as u8,
                     None => 80,
                 };
                 image::Rgba([r, (v * 255.0) as u8, 0, 255])
@@ -348,6 +412,11 @@ fn evaluate_in(
             crate::image_io::save_png_atomic(&file, &img)?;
         }
         let mut row = score_aux(&reference, &reference_lit, &umbra, &aux);
+        if settings.soft_samples.is_some() {
+            let (visibility, penumbra) = soft_errors(&fractions, &aux);
+            row.visibility_mae = Some(visibility);
+            row.penumbra_mae = penumbra;
+        }
         row.scene = scene.name.clone();
         row.technique = name;
         row.texels = out.shadow.as_ref().map_or(sh.texels(), |i| i.texels);
@@ -439,6 +508,34 @@ pub fn score_frame(
     Ok(row)
 }
 
+/// The reference's visibility strictly inside the penumbra (Fernando 2005's
+/// soft edge), for `penumbra_mae`.
+pub const PENUMBRA: std::ops::Range<f32> = 0.05..0.95;
+
+/// Mean absolute visibility error against the area-light reference over
+/// the scored pixels, and over those of them in its penumbra (`None`
+/// where there are none).
+fn soft_errors(
+    fractions: &[Option<(f32, Vec3)>],
+    aux: &crate::render::AuxImages,
+) -> (f64, Option<f64>) {
+    let (mut all, mut penumbra) = ((0.0, 0u64), (0.0, 0u64));
+    for (i, r) in fractions.iter().enumerate() {
+        let Some((want, normal)) = *r else { continue };
+        let gpu_normal = Vec3::from_slice(&aux.normals[i][..3]);
+        if !aux.covered(i) || gpu_normal.dot(normal) < SAME_SURFACE_COS {
+            continue;
+        }
+        let err = (aux.surface[i][3] - want).abs() as f64;
+        all = (all.0 + err, all.1 + 1);
+        if PENUMBRA.contains(&want) && want > PENUMBRA.start {
+            penumbra = (penumbra.0 + err, penumbra.1 + 1);
+        }
+    }
+    let mean = |(sum, n): (f64, u64)| (n > 0).then(|| sum / n as f64);
+    (mean(all).unwrap_or(0.0), mean(penumbra))
+}
+
 /// Reference-shadowed pixels whose 5×5 neighbourhood is all shadowed.
 fn deep_umbra(reference: &[Option<bool>], w: u32, h: u32) -> Vec<bool> {
     (0..reference.len())
@@ -500,6 +597,8 @@ fn score(
         gpu_ms: None,
         warp_fallbacks: 0,
         sun_azimuth_deg: None,
+        visibility_mae: None,
+        penumbra_mae: None,
     }
 }
 

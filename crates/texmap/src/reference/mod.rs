@@ -2,6 +2,7 @@
 //!
 //! Metrics here are CPU-only and independent of the shaders they judge.
 
+pub mod area_light;
 pub mod golden;
 pub mod heightfield;
 pub mod raytrace;

@@ -552,6 +552,7 @@ mod tests {
     fn point_light_shadows_and_range() {
         let bvh = Bvh::build(&box_on_plane(1.0));
         let light = |position| Light::Point {
+            radius: 0.0,
             position,
             color: Vec3::ONE,
             range: 100.0,

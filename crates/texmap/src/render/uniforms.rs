@@ -89,7 +89,9 @@ pub(super) fn frame_uniform(s: &RenderSettings) -> FrameUniform {
     let mut lights = [GpuLight::zeroed(); MAX_LIGHTS];
     for (slot, l) in lights.iter_mut().zip(&s.lights) {
         *slot = match *l {
-            Light::Directional { direction, color } => GpuLight {
+            Light::Directional {
+                direction, color, ..
+            } => GpuLight {
                 vector: [direction.x, direction.y, direction.z, 0.0],
                 color: [color.x, color.y, color.z, 0.0],
                 ..GpuLight::zeroed()
@@ -98,6 +100,7 @@ pub(super) fn frame_uniform(s: &RenderSettings) -> FrameUniform {
                 position,
                 color,
                 range,
+                ..
             } => GpuLight {
                 vector: [position.x, position.y, position.z, 1.0],
                 color: [color.x, color.y, color.z, range],
@@ -110,6 +113,7 @@ pub(super) fn frame_uniform(s: &RenderSettings) -> FrameUniform {
                 range,
                 inner_angle,
                 outer_angle,
+                ..
             } => {
                 let d = direction.normalize_or(Vec3::NEG_Y);
                 let (cos_inner, cos_outer) = (inner_angle.cos(), outer_angle.cos());

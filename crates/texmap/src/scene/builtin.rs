@@ -520,6 +520,7 @@ pub fn city_punctual_lights() -> [(&'static str, Light); 2] {
         (
             "point",
             Light::Point {
+                radius: 0.0,
                 position,
                 color: Vec3::splat(250.0),
                 range: 120.0,
@@ -695,7 +696,9 @@ pub(crate) mod tests {
             assert!(!scene.lights.is_empty(), "{s}");
             for l in &scene.lights {
                 match l {
-                    Light::Directional { direction, color } => {
+                    Light::Directional {
+                        direction, color, ..
+                    } => {
                         assert!((direction.length() - 1.0).abs() < 1e-4, "{s}");
                         assert!(
                             color.x >= 2.5

@@ -10,17 +10,32 @@ pub const DEFAULT_SUN_AZIMUTH_DEG: f32 = 210.0;
 /// Irradiance of [`Light::default_sun`] and of `--light` suns.
 pub const DEFAULT_SUN_INTENSITY: f32 = 2.5;
 
+/// The largest angular diameter a sun may have, degrees (scene files and
+/// `--light-size`): past it the "distant light" of a shadow map is a poor
+/// model of the sky it stands for.
+pub const MAX_LIGHT_SIZE_DEG: f32 = 20.0;
+
 /// A light source. Colours are linear and premultiplied by intensity.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Light {
     /// A light infinitely far away. `direction` is the way the light travels
     /// (from the light into the scene), in world space.
-    Directional { direction: Vec3, color: Vec3 },
+    /// `angular_diameter` (radians) is the sun's disk as seen from the
+    /// scene: 0 for a hard-edged light, about 0.0093 (0.53°) for the real
+    /// sun. Only the ray-traced reference and soft-shadow filters read it.
+    Directional {
+        direction: Vec3,
+        color: Vec3,
+        angular_diameter: f32,
+    },
     /// A point light with inverse-square falloff, windowed to zero at `range`.
+    /// `radius` is the emitting sphere's (0: a point; read by the reference
+    /// and soft-shadow filters).
     Point {
         position: Vec3,
         color: Vec3,
         range: f32,
+        radius: f32,
     },
     /// A point light limited to a cone around `direction` (the way it
     /// shines), fading from full at `inner_angle` to zero at `outer_angle`
@@ -32,6 +47,8 @@ pub enum Light {
         range: f32,
         inner_angle: f32,
         outer_angle: f32,
+        /// As a point light's.
+        radius: f32,
     },
 }
 
@@ -53,7 +70,30 @@ impl Light {
             range,
             inner_angle: outer * 0.8,
             outer_angle: outer,
+            radius: 0.0,
         }
+    }
+
+    /// How large the light looks: a sun's angular diameter (radians) or a
+    /// point or spot light's radius (world units). 0: a hard-edged light.
+    pub fn size(&self) -> f32 {
+        match *self {
+            Light::Directional {
+                angular_diameter, ..
+            } => angular_diameter,
+            Light::Point { radius, .. } | Light::Spot { radius, .. } => radius,
+        }
+    }
+
+    /// The light with [`Light::size`] set to `size` (see there).
+    pub fn with_size(mut self, size: f32) -> Light {
+        match &mut self {
+            Light::Directional {
+                angular_diameter, ..
+            } => *angular_diameter = size,
+            Light::Point { radius, .. } | Light::Spot { radius, .. } => *radius = size,
+        }
+        self
     }
 
     /// Where a point or spot light stands; `None` for a directional light.
@@ -102,6 +142,7 @@ impl Light {
         Light::Directional {
             direction: direction.normalize_or(Vec3::NEG_Y),
             color: Vec3::splat(intensity),
+            angular_diameter: 0.0,
         }
     }
 
@@ -163,7 +204,10 @@ mod tests {
 
     #[test]
     fn the_default_sun_stands_at_its_documented_elevation() {
-        let Light::Directional { direction, color } = Light::default_sun() else {
+        let Light::Directional {
+            direction, color, ..
+        } = Light::default_sun()
+        else {
             panic!("the default sun is directional");
         };
         let elevation = (-direction.y).asin().to_degrees();

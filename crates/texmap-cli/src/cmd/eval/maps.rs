@@ -6,16 +6,10 @@ use crate::cmd::GpuArgs;
 use anyhow::Result;
 
 #[derive(clap::Args, Debug)]
+/// Each technique runs without and, unless warped, with --stabilize.
 pub struct StabilityArgs {
     #[command(flatten)]
     pub setup: ShadowSetupArgs,
-    /// Shadow techniques, comma-separated (default: every one eval shadow
-    /// runs); each runs without and, unless warped, with --stabilize.
-    #[arg(long)]
-    pub techniques: Option<String>,
-    /// Shadow parameters, set on every technique that takes them.
-    #[command(flatten)]
-    pub shadow_params: crate::cmd::ShadowParamArgs,
     /// Frames per motion (16 along a dolly, 16 of yaw by default).
     #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u32).range(2..=256))]
     pub frames: u32,
@@ -34,13 +28,6 @@ pub struct StabilityArgs {
 pub struct AliasingArgs {
     #[command(flatten)]
     pub setup: ShadowSetupArgs,
-    /// Shadow techniques, comma-separated (default: basic, psm, pssm, lispsm,
-    /// pssm+lispsm).
-    #[arg(long)]
-    pub techniques: Option<String>,
-    /// Shadow parameters, set on every technique that takes them.
-    #[command(flatten)]
-    pub shadow_params: crate::cmd::ShadowParamArgs,
     /// View depths sampled, spaced logarithmically.
     #[arg(long, default_value_t = 32, value_parser = clap::value_parser!(u32).range(2..=1024))]
     pub depths: u32,
@@ -64,10 +51,10 @@ pub(super) fn run_stability(a: StabilityArgs) -> Result<()> {
         budget: a.setup.res.resolution()?,
         frames: a.frames,
         step: a.step,
-        params: a.shadow_params.values.clone(),
+        params: a.setup.shadow_params.values.clone(),
         ..StabilityEval::default()
     };
-    if let Some(list) = &a.techniques {
+    if let Some(list) = &a.setup.techniques {
         settings.techniques = parse_techniques(list)?;
     }
     let scene = a.setup.scene.load_or(DEFAULT_SHADOW_SCENE)?;
@@ -110,10 +97,10 @@ pub(super) fn run_aliasing(a: AliasingArgs) -> Result<()> {
         height: a.setup.view.size.1,
         budget: a.setup.res.resolution()?,
         depths: a.depths,
-        params: a.shadow_params.values.clone(),
+        params: a.setup.shadow_params.values.clone(),
         ..AliasingEval::default()
     };
-    if let Some(list) = &a.techniques {
+    if let Some(list) = &a.setup.techniques {
         settings.techniques = parse_techniques(list)?;
     }
     texmap::shadow::settings::check_taken(&settings.params, &settings.techniques)?;

@@ -15,8 +15,8 @@ pub const DEFAULT_SHADOW_SCENE: &str = "city";
 
 pub use texmap::eval::shadow::{TRUCK_TOWN_SUN, TRUCK_TOWN_VIEW};
 
-/// What both shadow evaluations look at: the scene, its lights, the view
-/// and the texel budget.
+/// What the shadow evaluations look at and measure: the scene, its lights,
+/// the view, the texel budget, the techniques and their parameters.
 #[derive(clap::Args, Debug)]
 pub struct ShadowSetupArgs {
     #[command(flatten)]
@@ -27,6 +27,14 @@ pub struct ShadowSetupArgs {
     pub view: CameraArgs,
     #[command(flatten)]
     pub res: ShadowResArgs,
+    /// Shadow techniques, comma-separated (`pcf,pssm+vsm`) [default: eval
+    /// shadow and eval stability: every technique, pcf at each of its
+    /// kernel sizes; eval aliasing: basic, psm, pssm, lispsm, pssm+lispsm].
+    #[arg(long)]
+    pub techniques: Option<String>,
+    /// Shadow parameters, set on every technique measured that takes them.
+    #[command(flatten)]
+    pub shadow_params: crate::cmd::ShadowParamArgs,
 }
 
 #[derive(clap::Args, Debug)]
@@ -37,13 +45,6 @@ pub struct ShadowEvalArgs {
     /// untimed frame per technique, to score alone.
     #[arg(long, default_value_t = 3)]
     pub repeats: u32,
-    /// Shadow techniques, comma-separated (`pcf,pssm+vsm`; default: every
-    /// one, pcf at each of its kernel sizes).
-    #[arg(long)]
-    pub techniques: Option<String>,
-    /// Shadow parameters, set on every technique that takes them.
-    #[command(flatten)]
-    pub shadow_params: crate::cmd::ShadowParamArgs,
     /// Write an error map per technique into DIR (red: reference lit, green:
     /// technique lit; pure red is false shadow, pure green false light).
     #[arg(long, value_name = "DIR")]
@@ -54,11 +55,38 @@ pub struct ShadowEvalArgs {
     #[arg(long, value_name = "N", conflicts_with_all = ["light", "point_light", "spot_light"],
           value_parser = clap::value_parser!(u32).range(1..=360))]
     pub sun_azimuths: Option<u32>,
+    /// Score against an area light: the reference sends --reference-samples
+    /// shadow rays a pixel over the light's disk, and rows gain
+    /// `visibility_mae` and `penumbra_mae`. A sun without --light-size (or a
+    /// size in the scene) is 1.5° across; a point or spot light needs
+    /// --light-radius. Not with --sun-azimuths.
+    #[arg(long, conflicts_with = "sun_azimuths")]
+    pub soft: bool,
+    /// Shadow rays a pixel of the area-light reference (with --soft).
+    #[arg(long, value_name = "N", requires = "soft", default_value_t = texmap::reference::area_light::DEFAULT_SAMPLES,
+          value_parser = clap::value_parser!(u32).range(1..=texmap::reference::area_light::MAX_SAMPLES as i64))]
+    pub reference_samples: u32,
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
     #[command(flatten)]
     pub gpu: GpuArgs,
+}
+
+/// The angular diameter `eval shadow --soft` gives a sun without one, degrees.
+pub const SOFT_SUN_DEG: f32 = 1.5;
+
+/// The light to score under: with `--soft`, a sun without a size gets
+/// [`SOFT_SUN_DEG`], and a point or spot light must have a radius.
+fn soft_light(light: texmap::scene::Light, soft: bool) -> Result<texmap::scene::Light> {
+    use texmap::scene::Light;
+    match light {
+        _ if !soft || light.size() > 0.0 => Ok(light),
+        Light::Directional { .. } => Ok(light.with_size(SOFT_SUN_DEG.to_radians())),
+        _ => anyhow::bail!(
+            "invalid arguments: --soft with a point or spot light needs --light-radius (its sphere's radius)"
+        ),
+    }
 }
 
 /// The scenes `eval shadow` runs on by default, with their cameras and suns.
@@ -92,16 +120,17 @@ pub(super) fn run_shadow(a: ShadowEvalArgs) -> Result<()> {
         budget,
         repeats: a.repeats,
         error_maps: a.error_maps.clone(),
-        params: a.shadow_params.values.clone(),
+        params: a.setup.shadow_params.values.clone(),
+        soft_samples: a.soft.then_some(a.reference_samples),
         ..ShadowEval::default()
     };
-    if let Some(list) = &a.techniques {
+    if let Some(list) = &a.setup.techniques {
         settings.techniques = parse_techniques(list)?;
     }
     let mut rows = Vec::new();
     for (scene, cam, sun) in scenes {
         let camera = a.setup.view.camera_or(&scene, cam);
-        let light = a.setup.lights.sun(&scene, sun);
+        let light = soft_light(a.setup.lights.sun(&scene, sun), a.soft)?;
         let progress = |m: &str| eprintln!("{}: {m}", scene.name);
         match (a.sun_azimuths, light) {
             (Some(count), texmap::scene::Light::Directional { direction, .. }) => {
@@ -120,6 +149,9 @@ pub(super) fn run_shadow(a: ShadowEvalArgs) -> Result<()> {
         crate::cmd::print_json(&ctx.summary, serde_json::to_value(&rows)?);
     } else {
         print!("{}", shadow_table(&rows));
+        if a.soft {
+            print!("\n{}", soft_table(&rows));
+        }
         if a.sun_azimuths.is_some() {
             print!("\n{}", mean_table(&rows));
         }
@@ -170,6 +202,22 @@ pub fn shadow_table(rows: &[texmap::eval::shadow::ShadowRow]) -> String {
         ));
     }
     t
+}
+
+/// The area-light scores of `--soft` rows as a Markdown table.
+pub fn soft_table(rows: &[texmap::eval::shadow::ShadowRow]) -> String {
+    let cell = |v: Option<f64>| v.map_or_else(|| "-".into(), |v| format!("{v:.4}"));
+    crate::cmd::markdown::table(
+        &["scene", "technique", "visibility MAE", "penumbra MAE"],
+        rows.iter().map(|r| {
+            vec![
+                r.scene.clone(),
+                r.technique.clone(),
+                cell(r.visibility_mae),
+                cell(r.penumbra_mae),
+            ]
+        }),
+    )
 }
 
 /// One stderr line per scene with vacuous views: how many, and what to try.

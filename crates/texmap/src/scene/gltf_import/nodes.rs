@@ -156,12 +156,14 @@ fn make_light(
     }
     match l.type_ {
         Checked::Valid(Type::Directional) => Ok(Light::Directional {
+            angular_diameter: 0.0,
             direction: world
                 .transform_vector3(Vec3::NEG_Z)
                 .normalize_or(Vec3::NEG_Z),
             color,
         }),
         Checked::Valid(Type::Point) => Ok(Light::Point {
+            radius: 0.0,
             position: world.transform_point3(Vec3::ZERO),
             color,
             range: light_range(l.range),
@@ -184,6 +186,7 @@ fn make_light(
                 ));
             }
             Ok(Light::Spot {
+                radius: 0.0,
                 position: world.transform_point3(Vec3::ZERO),
                 direction: world
                     .transform_vector3(Vec3::NEG_Z)

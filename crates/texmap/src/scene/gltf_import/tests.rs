@@ -472,6 +472,7 @@ fn hierarchy_camera_and_lights() {
             position,
             color,
             range,
+            ..
         } => {
             assert!((position - Vec3::new(0.0, 0.0, 5.0)).length() < 1e-5);
             assert!((color - Vec3::splat(1000.0 / LUMENS_PER_WATT)).length() < 1e-4);
@@ -499,7 +500,9 @@ fn hierarchy_camera_and_lights() {
         other => panic!("{other:?}"),
     }
     match scene.lights[2] {
-        Light::Directional { direction, color } => {
+        Light::Directional {
+            direction, color, ..
+        } => {
             assert!((direction - Vec3::NEG_Y).length() < 1e-5, "{direction}");
             assert!((color - Vec3::new(2.0, 1.0, 0.5)).length() < 1e-5);
         }

@@ -102,6 +102,11 @@ impl Loader<'_> {
                 None => Ok(DEFAULT_RANGE),
             }
         };
+        let radius = || {
+            l.radius.map_or(Ok(0.0), |v| {
+                self.ranged(at, "radius", v, 0.0, MAX_COORD as f64, false)
+            })
+        };
         // The default sun's irradiance at the scene's centre.
         let punctual =
             |p: Vec3| intensity.unwrap_or(DEFAULT_SUN * (p - centre).length_squared().max(1e-2));
@@ -114,6 +119,11 @@ impl Loader<'_> {
                 self.refuse(at, "cone_deg", kind, &l.cone_deg)?;
                 self.refuse(at, "inner_cone_deg", kind, &l.inner_cone_deg)?;
                 self.refuse(at, "range", kind, &l.range)?;
+                self.refuse(at, "radius", kind, &l.radius)?;
+                let size = l.size_deg.map_or(Ok(0.0), |v| {
+                    let max = crate::scene::light::MAX_LIGHT_SIZE_DEG as f64;
+                    self.ranged(at, "size_deg", v, 0.0, max, false)
+                })?;
                 let d = self.vec3(
                     at,
                     "direction",
@@ -123,6 +133,7 @@ impl Loader<'_> {
                     return Err(self.err(at, "direction must not be zero"));
                 }
                 Ok(Light::Directional {
+                    angular_diameter: size.to_radians(),
                     direction: d.normalize(),
                     color: color * intensity.unwrap_or(DEFAULT_SUN),
                 })
@@ -130,6 +141,7 @@ impl Loader<'_> {
             "point" => {
                 let kind = "point light";
                 self.refuse(at, "direction", kind, &l.direction)?;
+                self.refuse(at, "size_deg", kind, &l.size_deg)?;
                 self.refuse(at, "target", kind, &l.target)?;
                 self.refuse(at, "cone_deg", kind, &l.cone_deg)?;
                 self.refuse(at, "inner_cone_deg", kind, &l.inner_cone_deg)?;
@@ -139,6 +151,7 @@ impl Loader<'_> {
                     self.require(at, "position", kind, &l.position)?,
                 )?;
                 Ok(Light::Point {
+                    radius: radius()?,
                     position,
                     color: color * punctual(position),
                     range: range(kind)?,
@@ -147,6 +160,7 @@ impl Loader<'_> {
             "spot" => {
                 let kind = "spot light";
                 self.refuse(at, "direction", kind, &l.direction)?;
+                self.refuse(at, "size_deg", kind, &l.size_deg)?;
                 let position = self.vec3(
                     at,
                     "position",
@@ -177,6 +191,7 @@ impl Loader<'_> {
                     None => outer * 0.8,
                 };
                 Ok(Light::Spot {
+                    radius: radius()?,
                     position,
                     direction: (target - position).normalize(),
                     color: color * punctual(position),

@@ -40,6 +40,10 @@ pub(super) struct RawLight {
     pub(super) color: Option<Vec<f64>>,
     pub(super) intensity: Option<f64>,
     pub(super) shadows: Option<bool>,
+    /// A directional light's angular diameter, degrees.
+    pub(super) size_deg: Option<f64>,
+    /// A point or spot light's radius.
+    pub(super) radius: Option<f64>,
 }
 
 #[derive(Deserialize)]
