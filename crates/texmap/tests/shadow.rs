@@ -387,11 +387,13 @@ fn default_bias_gives_no_acne_on_the_wall() {
         "pssm",
         "vsm",
         "evsm",
+        "msm",
         "lispsm",
         "pssm+lispsm",
         "psm",
         "psm+pcf",
         "psm+vsm",
+        "psm+msm",
     ] {
         let mut s = RenderSettings::new(256, 256, SurfaceTechnique::FLAT, scene.camera.unwrap());
         s.lights = scene.lights.clone();
@@ -429,6 +431,8 @@ fn golden(kind: BuiltinScene, surface: SurfaceTechnique) {
         "evsm",
         "pssm+vsm",
         "pssm+evsm",
+        "msm",
+        "pssm+msm",
         "lispsm",
         "pssm+lispsm",
         "psm",
@@ -509,7 +513,7 @@ fn shadows_darken_and_debug_view_colours_splits() {
 
 /// EVSM bleeds less than VSM where occluders overlap.
 #[test]
-fn evsm_bleeds_less_than_vsm_where_occluders_overlap() {
+fn evsm_and_msm_bleed_less_than_vsm_where_occluders_overlap() {
     let Some((ctx, _guard)) = common::gpu() else {
         return;
     };
@@ -518,7 +522,7 @@ fn evsm_bleeds_less_than_vsm_where_occluders_overlap() {
         width: 640,
         height: 360,
         budget: 2048,
-        techniques: vec![technique("vsm"), technique("evsm")],
+        techniques: vec![technique("vsm"), technique("evsm"), technique("msm")],
         repeats: 0,
         ..Default::default()
     };
@@ -531,10 +535,13 @@ fn evsm_bleeds_less_than_vsm_where_occluders_overlap() {
         |_| {},
     )
     .unwrap();
-    let (vsm, evsm) = (&rows[0], &rows[1]);
+    let (vsm, evsm, msm) = (&rows[0], &rows[1], &rows[2]);
     println!(
-        "umbra bleeding: vsm {:.2}%, evsm {:.2}% (reference shadows {:.1}%)",
-        vsm.umbra_bleeding_pct, evsm.umbra_bleeding_pct, vsm.reference_shadowed_pct
+        "umbra bleeding: vsm {:.2}%, evsm {:.2}%, msm {:.2}% (reference shadows {:.1}%)",
+        vsm.umbra_bleeding_pct,
+        evsm.umbra_bleeding_pct,
+        msm.umbra_bleeding_pct,
+        vsm.reference_shadowed_pct
     );
     assert!(
         vsm.umbra_bleeding_pct > 1.0,
@@ -543,6 +550,16 @@ fn evsm_bleeds_less_than_vsm_where_occluders_overlap() {
     assert!(
         evsm.umbra_bleeding_pct < vsm.umbra_bleeding_pct,
         "evsm bleeds {:.2}%, vsm {:.2}%",
+        evsm.umbra_bleeding_pct,
+        vsm.umbra_bleeding_pct
+    );
+    // Four moments bound the occluded share at least as tightly as evsm's
+    // two warps here (Peters & Klein 2015).
+    assert!(
+        msm.umbra_bleeding_pct <= evsm.umbra_bleeding_pct
+            && msm.umbra_bleeding_pct < vsm.umbra_bleeding_pct,
+        "msm bleeds {:.2}%, evsm {:.2}%, vsm {:.2}%",
+        msm.umbra_bleeding_pct,
         evsm.umbra_bleeding_pct,
         vsm.umbra_bleeding_pct
     );
@@ -662,14 +679,14 @@ fn point_and_spot_shadows_match_ray_traced_ones() {
         let settings = ShadowEval {
             width: 640,
             height: 360,
-            techniques: ["basic", "pcf", "vsm", "evsm", "pssm"]
+            techniques: ["basic", "pcf", "vsm", "evsm", "msm", "pssm"]
                 .map(technique)
                 .to_vec(),
             repeats: 0,
             ..Default::default()
         };
         let rows = evaluate(ctx, &scene, scene.camera.unwrap(), light, &settings, |_| {}).unwrap();
-        assert_eq!(rows.len(), 4, "{name}: pssm should be skipped");
+        assert_eq!(rows.len(), 5, "{name}: pssm should be skipped");
         for r in &rows {
             println!(
                 "{name} {}: {} texels in {} layers, misclassified {:.2}% of which the reference shadows {:.2}%",

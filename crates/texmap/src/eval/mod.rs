@@ -2,6 +2,7 @@
 
 pub mod aliasing;
 pub mod bench;
+pub mod penumbra;
 pub mod shadow;
 pub mod silhouette;
 pub mod stability;

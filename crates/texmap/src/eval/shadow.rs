@@ -77,6 +77,11 @@ pub struct ShadowRow {
     /// [`PENUMBRA`]; `None` where the view has none.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub penumbra_mae: Option<f64>,
+    /// On `poles` with an area light: the correlation between each post's
+    /// penumbra width at its shadow's tip and its height
+    /// ([`super::penumbra`]); near 1 where shadows harden toward contact.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub penumbra_width_corr: Option<f64>,
 }
 
 /// What to evaluate.
@@ -364,6 +369,14 @@ fn evaluate_in(
                 .collect()
         }
     };
+    if settings.soft_samples.is_some() && scene.name == crate::scene::poles::NAME {
+        let widths = super::penumbra::tip_widths(&camera, size, |i| fractions[i].map(|(f, _)| f));
+        if let Some(corr) = super::penumbra::width_correlation(&widths) {
+            progress(&format!(
+                "the reference's penumbra width correlation: {corr:.3}"
+            ));
+        }
+    }
     // Hard scores threshold the reference at one half.
     let reference: Vec<Option<(bool, Vec3)>> = fractions
         .iter()
@@ -416,6 +429,12 @@ fn evaluate_in(
             let (visibility, penumbra) = soft_errors(&fractions, &aux);
             row.visibility_mae = Some(visibility);
             row.penumbra_mae = penumbra;
+            if scene.name == crate::scene::poles::NAME {
+                let widths = super::penumbra::tip_widths(&camera, size, |i| {
+                    fractions[i].and(aux.covered(i).then(|| aux.surface[i][3]))
+                });
+                row.penumbra_width_corr = super::penumbra::width_correlation(&widths);
+            }
         }
         row.scene = scene.name.clone();
         row.technique = name;
@@ -599,6 +618,7 @@ fn score(
         sun_azimuth_deg: None,
         visibility_mae: None,
         penumbra_mae: None,
+        penumbra_width_corr: None,
     }
 }
 
@@ -730,7 +750,7 @@ mod tests {
         assert_eq!(
             names.join(", "),
             "basic, pcf 3x3, pcf 5x5, pcf 7x7, pssm, pssm+pcf 5x5, vsm 5x5, evsm 5x5, \
-             pssm+vsm 5x5, pssm+evsm 5x5, psm, lispsm, pssm+lispsm"
+             msm 5x5, pssm+vsm 5x5, pssm+evsm 5x5, pssm+msm 5x5, psm, lispsm, pssm+lispsm"
         );
         let pssm = Some((3, crate::shadow::SplitScheme::Practical { lambda: 0.5 }));
         for t in &v {

@@ -55,6 +55,7 @@ pub enum BuiltinScene {
     City,
     Sphere,
     Torus,
+    Poles,
 }
 
 /// World size of the wall and shapes quads (metres, square).
@@ -84,13 +85,14 @@ const CITY_GROUND: f32 = 4000.0;
 
 impl BuiltinScene {
     /// Every scene, in gallery order.
-    pub const ALL: [BuiltinScene; 6] = [
+    pub const ALL: [BuiltinScene; 7] = [
         BuiltinScene::Wall,
         BuiltinScene::Shapes,
         BuiltinScene::ShapesGeometry,
         BuiltinScene::City,
         BuiltinScene::Sphere,
         BuiltinScene::Torus,
+        BuiltinScene::Poles,
     ];
 
     /// The scene's name on the command line and in `Scene::name`.
@@ -102,6 +104,7 @@ impl BuiltinScene {
             BuiltinScene::City => "city",
             BuiltinScene::Sphere => "sphere",
             BuiltinScene::Torus => "torus",
+            BuiltinScene::Poles => super::poles::NAME,
         }
     }
 
@@ -127,6 +130,9 @@ impl BuiltinScene {
             }
             BuiltinScene::Sphere => "the brick material on a UV sphere of radius 1 m",
             BuiltinScene::Torus => "the brick material on a torus (radii 1 m and 0.4 m)",
+            BuiltinScene::Poles => {
+                "posts 1.5 m to 4 m tall over a plane under a 1.5° sun: soft shadows whose penumbra grows with height"
+            }
         }
     }
 
@@ -136,7 +142,7 @@ impl BuiltinScene {
         match self {
             BuiltinScene::Wall => WALL_HEIGHT_SCALE,
             BuiltinScene::Shapes | BuiltinScene::ShapesGeometry => SHAPES_HEIGHT_SCALE,
-            BuiltinScene::City => 0.0,
+            BuiltinScene::City | BuiltinScene::Poles => 0.0,
             BuiltinScene::Sphere => SPHERE_HEIGHT_SCALE,
             BuiltinScene::Torus => TORUS_HEIGHT_SCALE,
         }
@@ -151,6 +157,7 @@ impl BuiltinScene {
             BuiltinScene::Shapes => shapes(size, height_scale),
             BuiltinScene::ShapesGeometry => shapes_geometry(size, height_scale),
             BuiltinScene::City => city(size, params),
+            BuiltinScene::Poles => super::poles::poles(),
             BuiltinScene::Sphere => brick_object(
                 procedural::uv_sphere(
                     SPHERE_RADIUS,

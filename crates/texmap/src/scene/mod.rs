@@ -12,6 +12,7 @@ pub mod light;
 pub mod material;
 pub mod mesh;
 pub mod overrides;
+pub mod poles;
 pub mod procedural;
 pub mod scene_file;
 pub mod tangents;

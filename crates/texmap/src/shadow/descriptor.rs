@@ -115,6 +115,16 @@ pub static PSSM: ShadowDescriptor = ShadowDescriptor {
 };
 
 impl ShadowDescriptor {
+    /// A filter's part: it works under every light.
+    pub const fn filter(about: About, params: &'static [&'static ShadowParam]) -> Self {
+        ShadowDescriptor {
+            about,
+            part: ShadowPart::Filter,
+            needs_directional_light: false,
+            params,
+        }
+    }
+
     /// A JSON description for `info --json` and tools.
     pub fn to_json(&self) -> serde_json::Value {
         let part = match self.part {

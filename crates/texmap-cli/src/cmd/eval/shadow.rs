@@ -207,14 +207,22 @@ pub fn shadow_table(rows: &[texmap::eval::shadow::ShadowRow]) -> String {
 /// The area-light scores of `--soft` rows as a Markdown table.
 pub fn soft_table(rows: &[texmap::eval::shadow::ShadowRow]) -> String {
     let cell = |v: Option<f64>| v.map_or_else(|| "-".into(), |v| format!("{v:.4}"));
+    let corr = |v: Option<f64>| v.map_or_else(|| "-".into(), |v| format!("{v:.3}"));
     crate::cmd::markdown::table(
-        &["scene", "technique", "visibility MAE", "penumbra MAE"],
+        &[
+            "scene",
+            "technique",
+            "visibility MAE",
+            "penumbra MAE",
+            "penumbra width corr",
+        ],
         rows.iter().map(|r| {
             vec![
                 r.scene.clone(),
                 r.technique.clone(),
                 cell(r.visibility_mae),
                 cell(r.penumbra_mae),
+                corr(r.penumbra_width_corr),
             ]
         }),
     )

@@ -2,21 +2,19 @@
 
 use super::{FilterBlock, FilterDescriptor, FilterMap};
 use crate::about::About;
-use crate::shadow::descriptor::{ShadowDescriptor, ShadowPart, SHADOW_RES, STABILIZE};
+use crate::shadow::descriptor::{ShadowDescriptor, SHADOW_RES, STABILIZE};
 
 pub static BASIC: FilterDescriptor = FilterDescriptor {
-    part: ShadowDescriptor {
-        about: About {
+    part: ShadowDescriptor::filter(
+        About {
             name: "basic",
             description: "one depth map, one nearest-texel comparison",
             citation: "Williams 1978",
             cost: "1 depth pass, 1 tap",
             artifacts: "aliasing (jagged edges) where texels are large on screen",
         },
-        part: ShadowPart::Filter,
-        needs_directional_light: false,
-        params: &[&SHADOW_RES, &STABILIZE],
-    },
+        &[&SHADOW_RES, &STABILIZE],
+    ),
     wgsl: include_str!("basic.wgsl"),
     entry: "filter_basic",
     map: FilterMap::Depth,

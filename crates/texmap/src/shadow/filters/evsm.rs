@@ -5,29 +5,28 @@
 //! format (40 and 5 at 32 bits, 5 and 5 at 16). The CPU side of the math
 //! is in [`crate::shadow::vsm`].
 
-use super::vsm::{bleed_of, BLEED, BLUR};
-use super::{FilterBlock, FilterDescriptor, FilterMap, MapSetup, MomentDisplay, MomentMap, ShadowFilter};
-use crate::about::About;
-use crate::shadow::descriptor::{
-    ShadowDescriptor, ShadowPart, MOMENTS, SHADOW_RES, STABILIZE, VSM_ANISOTROPY,
+use super::vsm::{bleed_of, BLUR, MOMENT_PARAMS};
+use super::{
+    FilterBlock, FilterDescriptor, FilterMap, MapSetup, MomentDisplay, MomentMap, ShadowFilter,
 };
+use crate::about::About;
+use crate::shadow::descriptor::ShadowDescriptor;
 use crate::shadow::vsm::{
     evsm_moments, DEFAULT_EVSM_EXPONENTS, DEFAULT_MIN_VARIANCE, HALF_EVSM_EXPONENTS,
 };
 
 pub static EVSM: FilterDescriptor = FilterDescriptor {
-    part: ShadowDescriptor {
-        about: About {
+    part: ShadowDescriptor::filter(
+        About {
             name: "evsm",
-            description: "exponential variance shadow maps: both exponential warps, the smaller bound",
+            description:
+                "exponential variance shadow maps: both exponential warps, the smaller bound",
             citation: "Lauritzen & McCool 2008",
             cost: "as vsm with 4 moments",
             artifacts: "far less bleeding; overflow limits the exponents",
         },
-        part: ShadowPart::Filter,
-        needs_directional_light: false,
-        params: &[&SHADOW_RES, &STABILIZE, &BLUR, &BLEED, &VSM_ANISOTROPY, &MOMENTS],
-    },
+        MOMENT_PARAMS,
+    ),
     wgsl: include_str!("evsm.wgsl"),
     entry: "filter_evsm",
     map: FilterMap::Moments(MomentMap {

@@ -21,7 +21,7 @@ macro_rules! filters {
     };
 }
 
-filters![basic::BASIC, pcf::PCF, vsm::VSM, evsm::EVSM];
+filters![basic::BASIC, pcf::PCF, vsm::VSM, evsm::EVSM, msm::MSM];
 
 /// The built-in filters' names as prose: `basic, pcf, vsm or evsm`.
 pub fn names_prose() -> String {

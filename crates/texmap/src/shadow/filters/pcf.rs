@@ -5,7 +5,7 @@
 use super::{FilterDescriptor, FilterMap};
 use crate::about::About;
 use crate::param_value::ParamValue;
-use crate::shadow::descriptor::{ShadowDescriptor, ShadowPart, SHADOW_RES, STABILIZE};
+use crate::shadow::descriptor::{ShadowDescriptor, SHADOW_RES, STABILIZE};
 use crate::shadow::param::{Access, ShadowParam, ShadowParamKind};
 
 pub static KERNEL: ShadowParam = ShadowParam {
@@ -17,18 +17,16 @@ pub static KERNEL: ShadowParam = ShadowParam {
 };
 
 pub static PCF: FilterDescriptor = FilterDescriptor {
-    part: ShadowDescriptor {
-        about: About {
+    part: ShadowDescriptor::filter(
+        About {
             name: "pcf",
             description: "percentage-closer filtering with bilinear compare taps",
             citation: "Reeves, Salesin & Cook 1987",
             cost: "1 depth pass, k² bilinear compare taps",
             artifacts: "soft but uniform-width edges; the kernel widens acne margins",
         },
-        part: ShadowPart::Filter,
-        needs_directional_light: false,
-        params: &[&SHADOW_RES, &STABILIZE, &KERNEL],
-    },
+        &[&SHADOW_RES, &STABILIZE, &KERNEL],
+    ),
     wgsl: include_str!("pcf.wgsl"),
     entry: "filter_pcf",
     map: FilterMap::Depth,

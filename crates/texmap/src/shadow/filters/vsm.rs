@@ -5,12 +5,12 @@
 //! overlap at different depths. The CPU side of the math is in
 //! [`crate::shadow::vsm`].
 
-use super::{FilterBlock, FilterDescriptor, FilterMap, MapSetup, MomentDisplay, MomentMap, ShadowFilter};
+use super::{
+    FilterBlock, FilterDescriptor, FilterMap, MapSetup, MomentDisplay, MomentMap, ShadowFilter,
+};
 use crate::about::About;
 use crate::param_value::ParamValue;
-use crate::shadow::descriptor::{
-    ShadowDescriptor, ShadowPart, MOMENTS, SHADOW_RES, STABILIZE, VSM_ANISOTROPY,
-};
+use crate::shadow::descriptor::{ShadowDescriptor, MOMENTS, SHADOW_RES, STABILIZE, VSM_ANISOTROPY};
 use crate::shadow::param::{Access, ShadowParam, ShadowParamKind};
 use crate::shadow::vsm::{DEFAULT_BLEED_REDUCTION, DEFAULT_MIN_VARIANCE};
 
@@ -36,6 +36,17 @@ pub static BLEED: ShadowParam = ShadowParam {
     access: Access::Filter,
 };
 
+/// The parameters every moment filter takes: the map, its prefilter, the
+/// bleed reduction, anisotropic filtering and the storage.
+pub static MOMENT_PARAMS: &[&ShadowParam] = &[
+    &SHADOW_RES,
+    &STABILIZE,
+    &BLUR,
+    &BLEED,
+    &VSM_ANISOTROPY,
+    &MOMENTS,
+];
+
 /// The bleed reduction of a moment filter.
 pub fn bleed_of(f: &ShadowFilter) -> f32 {
     f.get(&BLEED)
@@ -43,18 +54,16 @@ pub fn bleed_of(f: &ShadowFilter) -> f32 {
 }
 
 pub static VSM: FilterDescriptor = FilterDescriptor {
-    part: ShadowDescriptor {
-        about: About {
+    part: ShadowDescriptor::filter(
+        About {
             name: "vsm",
             description: "variance shadow maps: prefiltered depth moments, Chebyshev's bound",
             citation: "Donnelly & Lauritzen 2006",
             cost: "moment pass, one prefilter pass and mips, 1 trilinear tap",
             artifacts: "light bleeding where occluders overlap",
         },
-        part: ShadowPart::Filter,
-        needs_directional_light: false,
-        params: &[&SHADOW_RES, &STABILIZE, &BLUR, &BLEED, &VSM_ANISOTROPY, &MOMENTS],
-    },
+        MOMENT_PARAMS,
+    ),
     wgsl: include_str!("vsm.wgsl"),
     entry: "filter_vsm",
     map: FilterMap::Moments(MomentMap {

@@ -1,0 +1,73 @@
+//! `msm`: moment shadow maps (Peters & Klein 2015). Four moments of depth,
+//! prefiltered and mip-mapped as `vsm`'s, and the Hamburger 4MSM
+//! reconstruction: the tightest lower bound on the occluded share that
+//! four moments allow. Costs a four-channel moment pass, its prefilter and
+//! mips, and a 3×3 solve a tap; far less light bleeding than `vsm` where
+//! occluders overlap, some left where three or more depths mix.
+//!
+//! 32-bit maps keep the moments as they are; 16-bit maps (no filterable
+//! 32-bit floats, or `--moments f16`) store them through the paper's
+//! optimised quantisation in RGBA16Float, with a larger moment bias. That
+//! fallback bleeds (umbra bleeding 37.5% on `city`, 7.8% at 32 bits): the
+//! paper's 16-bit fixed-point channels are finer near 1 than half floats.
+
+use super::vsm::{bleed_of, BLUR, MOMENT_PARAMS};
+use super::{
+    FilterBlock, FilterDescriptor, FilterMap, MapSetup, MomentDisplay, MomentMap, ShadowFilter,
+};
+use crate::about::About;
+use crate::shadow::descriptor::ShadowDescriptor;
+
+/// The moment bias α (Peters & Klein 2015) for 32-bit and for quantised
+/// 16-bit storage, as measured on `city`: at 32 bits 3e-7 leaves isolated
+/// lit pixels in deep umbra, 3e-5 none; in half floats 1e-3 leaves lit
+/// specks and 5e-3 bleeds over half the umbra, 2e-3 about a third.
+pub const MOMENT_BIAS_F32: f32 = 3e-5;
+pub const MOMENT_BIAS_F16: f32 = 2e-3;
+
+pub static MSM: FilterDescriptor = FilterDescriptor {
+    part: ShadowDescriptor::filter(
+        About {
+            name: "msm",
+            description: "moment shadow maps: four depth moments, the Hamburger 4MSM bound",
+            citation: "Peters & Klein 2015",
+            cost: "as evsm, plus a 3×3 solve a tap",
+            artifacts: "little light bleeding; some where three or more occluder depths mix",
+        },
+        MOMENT_PARAMS,
+    ),
+    wgsl: include_str!("msm.wgsl"),
+    entry: "filter_msm",
+    map: FilterMap::Moments(MomentMap {
+        channels: 4,
+        split_at_half: false,
+        entry: "moments_msm",
+        far: |p| far_moments(p[0][2] != 0.0),
+        blur: &BLUR,
+        // The first stored moment: depth mapped to [-1, 1] at 32 bits.
+        display: MomentDisplay::Depth,
+    }),
+    normal_offset: 0.5,
+    size_param: Some(&BLUR),
+    eval_sizes: &[],
+    pack,
+};
+
+/// The stored moments of the far plane (depth 1, z = 1), quantised or not.
+fn far_moments(quantised: bool) -> [f32; 4] {
+    if !quantised {
+        return [1.0; 4];
+    }
+    // msm_quantise of (1, 1, 1, 1).
+    let s3 = 3f32.sqrt();
+    [1.5 - 2.0 + 0.5, 0.0, 0.5 * s3 - 2.0 * s3 / 9.0 + 0.5, 1.0]
+}
+
+fn pack(f: &ShadowFilter, setup: MapSetup) -> FilterBlock {
+    let (bias, quantised) = if setup.half {
+        (MOMENT_BIAS_F16, 1.0)
+    } else {
+        (MOMENT_BIAS_F32, 0.0)
+    };
+    [[bleed_of(f), bias, quantised, 0.0], [0.0; 4]]
+}
