@@ -2164,9 +2164,21 @@ fn gallery_writes_every_scene_and_technique() {
             "{stem}"
         );
     }
+    // The soft-shadow section's reference and error maps, each shown.
+    let soft: Vec<String> = std::fs::read_dir(g.join("soft"))
+        .expect("the soft-shadow section")
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(soft.iter().any(|n| n == "poles-reference.png"), "{soft:?}");
+    for name in &soft {
+        assert!(
+            html.contains(&format!("src=\"soft/{name}\"")),
+            "soft/{name} not in index.html"
+        );
+    }
     for e in std::fs::read_dir(&g).unwrap() {
         let name = e.unwrap().file_name().to_string_lossy().into_owned();
-        if want.contains(&name) {
+        if want.contains(&name) || name == "soft" {
             continue;
         }
         assert!(

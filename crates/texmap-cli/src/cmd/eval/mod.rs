@@ -4,7 +4,9 @@ mod surface;
 mod tangents;
 
 pub use maps::{aliasing_table, AliasingArgs, StabilityArgs};
-pub use shadow::{default_shadow_scenes, mean_table, shadow_table, warn_vacuous, ShadowEvalArgs};
+pub use shadow::{
+    default_shadow_scenes, mean_table, shadow_table, soft_table, warn_vacuous, ShadowEvalArgs,
+};
 pub use surface::{silhouette_rows, silhouette_table, surface_table, SurfaceArgs};
 pub use tangents::TangentArgs;
 

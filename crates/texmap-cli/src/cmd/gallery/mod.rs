@@ -4,6 +4,7 @@
 mod charts;
 mod shadows;
 mod shots;
+mod soft;
 mod surface;
 
 use super::chart::escape;
@@ -121,12 +122,15 @@ pub fn run(a: GalleryArgs) -> Result<()> {
     let (surface_html, surface_charts_md) = surface_charts(&surface_rows, &a.out)?;
     let (shadow_html, shadow_md) = shadow_section(&ctx, &mut renderer, &a.out, (w, h))?;
     stage("shadows");
+    let (soft_html, soft_md) = soft::soft_section(&ctx, &a.out, (w, h))?;
+    stage("soft shadows");
     let mut report = report_md(&entries, &agreement, &ctx.summary.to_string(), (w, h));
     report.push_str(&surface_report(&surface_rows));
     report.push_str(&surface_charts_md);
     report.push_str("\n## Curved silhouettes against the displaced object\n\n`texmap eval surface` (with the built-in fields): covered pixels of `sphere` and `torus` against the object tessellated 8× finer and really displaced, seen from three elevations; `relief-curved` discards the rays that leave the relief.\n\n");
     report.push_str(&super::eval::silhouette_table(&silhouettes));
     report.push_str(&shadow_md);
+    report.push_str(&soft_md);
     write_atomic(&a.out.join("report.md"), report.as_bytes())?;
     // The index carries the report too, tables in HTML, so nobody has to
     // open report.md.
@@ -135,7 +139,7 @@ pub fn run(a: GalleryArgs) -> Result<()> {
     html = html.replace(
         "</body></html>",
         &format!(
-            "{}{surface_html}{shadow_html}\n{figures}</body></html>",
+            "{}{surface_html}{shadow_html}{soft_html}\n{figures}</body></html>",
             compare_html(&entries)
         ),
     );

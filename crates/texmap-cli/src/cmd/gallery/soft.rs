@@ -1,0 +1,113 @@
+//! The gallery's soft-shadow section: the area-light reference and each
+//! shadow technique's visibility error on `poles` and `city`
+//! (`eval shadow --soft`), and its table.
+
+use anyhow::Result;
+use std::fmt::Write as _;
+use std::path::Path;
+use texmap::eval::shadow::{self as shadow_eval, ShadowEval, ShadowRow};
+use texmap::gpu::GpuContext;
+use texmap::reference::raytrace::Bvh;
+use texmap::scene::{BuiltinParams, BuiltinScene, Light};
+
+/// The techniques shown: a hard map, one uniform filter of each kind, and
+/// pcf with splits.
+const TECHNIQUES: &[&str] = &["basic", "pcf", "vsm", "msm", "pssm+pcf"];
+
+/// Shadow rays a pixel of the reference.
+const SAMPLES: u32 = texmap::reference::area_light::DEFAULT_SAMPLES;
+
+/// Scores [`TECHNIQUES`] on `poles` (its own 1.5° sun) and `city` (its sun
+/// made 1.5° across) against the area-light reference; writes the
+/// reference and an error map per technique under `out/soft/`, and returns
+/// the HTML table and the report section.
+pub(super) fn soft_section(
+    ctx: &GpuContext,
+    out: &Path,
+    (width, height): (u32, u32),
+) -> Result<(String, String)> {
+    let dir = out.join("soft");
+    std::fs::create_dir_all(&dir)?;
+    let techniques = TECHNIQUES
+        .iter()
+        .map(|n| texmap::shadow::ShadowTechnique::parse(n)?.ok_or_else(|| anyhow::anyhow!("{n}")))
+        .collect::<Result<Vec<_>>>()?;
+    let settings = ShadowEval {
+        width,
+        height,
+        techniques,
+        repeats: 0,
+        error_maps: Some(dir.clone()),
+        soft_samples: Some(SAMPLES),
+        ..ShadowEval::default()
+    };
+    let params = BuiltinParams::default();
+    let mut html = String::from(
+        "<h2>Soft shadows</h2><p>The area-light reference (64 shadow rays a pixel over a 1.5° sun) and each technique's error map: red is the reference's visibility, green the technique's; yellow and black agree.</p><table><tr><th></th><th>reference</th>",
+    );
+    for n in TECHNIQUES {
+        let _ = write!(html, "<th>{n}</th>");
+    }
+    html.push_str("</tr>");
+    let mut rows: Vec<ShadowRow> = Vec::new();
+    for kind in [BuiltinScene::Poles, BuiltinScene::City] {
+        let scene = kind.build(&params);
+        let camera = scene.camera.expect("built-in scenes have cameras");
+        let sun = match scene.lights[0] {
+            l @ Light::Directional { .. } if l.size() > 0.0 => l,
+            l => l.with_size(1.5f32.to_radians()),
+        };
+        let reference = format!("{}-reference.png", scene.name);
+        write_reference(
+            &scene,
+            &camera,
+            &sun,
+            (width, height),
+            &dir.join(&reference),
+        )?;
+        let found = shadow_eval::evaluate(ctx, &scene, camera, sun, &settings, |_| {})?;
+        let _ = write!(
+            html,
+            "<tr><th>{}</th><td><img src=\"soft/{reference}\" width=\"{width}\"></td>",
+            scene.name
+        );
+        for r in &found {
+            let file = format!(
+                "{}-{}.png",
+                scene.name,
+                r.technique.replace([' ', '+'], "-")
+            );
+            let _ = write!(html, "<td><img src=\"soft/{file}\" width=\"{width}\"></td>");
+        }
+        html.push_str("</tr>");
+        rows.extend(found);
+    }
+    html.push_str("</table>");
+    let md = format!(
+        "\n## Soft shadows against an area light\n\n`texmap eval shadow --soft` on `poles` and `city` ({width}x{height}): the reference sends {SAMPLES} shadow rays a pixel over a 1.5° sun. Visibility MAE over the scored pixels; penumbra MAE where the reference lies strictly between 0.05 and 0.95; on `poles`, the correlation of each post's penumbra width with its height (the reference reads 1).\n\n{}",
+        super::super::eval::soft_table(&rows)
+    );
+    Ok((html, md))
+}
+
+/// The reference's visibility as a grey image (black: not scored).
+fn write_reference(
+    scene: &texmap::scene::Scene,
+    camera: &texmap::scene::Camera,
+    light: &Light,
+    (w, h): (u32, u32),
+    path: &Path,
+) -> Result<()> {
+    let fractions =
+        shadow_eval::reference_fraction_in(&Bvh::build(scene), camera, light, (w, h), SAMPLES);
+    let bytes: Vec<u8> = fractions
+        .iter()
+        .flat_map(|r| {
+            let v = r.map_or(0, |(f, _)| (40.0 + 215.0 * f).round() as u8);
+            [v, v, v, 255]
+        })
+        .collect();
+    let img = texmap::scene::RgbaImage::from_raw(w, h, bytes)
+        .ok_or_else(|| anyhow::anyhow!("reference image of {w}x{h}"))?;
+    crate::args::save_png(path, &img)
+}
