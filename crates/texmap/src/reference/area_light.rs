@@ -17,6 +17,23 @@ use super::raytrace::Bvh;
 use crate::scene::Light;
 use glam::{Vec2, Vec3};
 
+/// The angular diameter, degrees, that soft-shadow evaluations give a sun
+/// without one (`eval shadow --soft`, the gallery).
+pub const DEFAULT_SUN_DEG: f32 = 1.5;
+
+/// `light` as the area-light reference takes it: a sun without a size
+/// gets [`DEFAULT_SUN_DEG`]; a point or spot light must have a radius.
+pub fn sized_for_soft(light: Light) -> crate::Result<Light> {
+    match light {
+        _ if light.size() > 0.0 => Ok(light),
+        Light::Directional { .. } => Ok(light.with_size(DEFAULT_SUN_DEG.to_radians())),
+        _ => Err(crate::Error::param(
+            "light",
+            "a point or spot light needs a radius for the area-light reference (--light-radius, or `radius` in a scene file)",
+        )),
+    }
+}
+
 /// Samples per pixel of the area-light reference by default, and at most.
 pub const DEFAULT_SAMPLES: u32 = 64;
 pub const MAX_SAMPLES: u32 = 1024;

@@ -494,12 +494,7 @@ fn funnel_deg(d: f32) -> f32 {
 /// looks in under the low plate. `eval shadow`'s light-bleeding test
 /// scene (not a `--scene` name).
 pub fn stacked_plates() -> Scene {
-    use super::procedural::box_mesh;
-    let place = |size: Vec3, at: Vec3| Instance {
-        mesh: Arc::new(box_mesh(size)),
-        material: 0,
-        model_to_world: Mat4::from_translation(at),
-    };
+    let place = procedural::box_at;
     Scene {
         name: "stacked-plates".into(),
         instances: vec![

@@ -4,10 +4,9 @@
 //! scene where contact-hardening soft shadows (Fernando 2005) differ from
 //! filters of one width (`eval::penumbra`).
 
-use super::procedural::box_mesh;
-use super::{Camera, Instance, Light, Material, Scene};
-use glam::{Mat4, Vec3};
-use std::sync::Arc;
+use super::procedural::box_at;
+use super::{Camera, Light, Material, Scene};
+use glam::Vec3;
 
 /// The scene's name (`--scene poles`).
 pub const NAME: &str = "poles";
@@ -56,11 +55,7 @@ pub fn camera() -> Camera {
 
 /// The scene: a 20 m ground, the posts, the sun and [`camera`].
 pub fn poles() -> Scene {
-    let place = |size: Vec3, at: Vec3| Instance {
-        mesh: Arc::new(box_mesh(size)),
-        material: 0,
-        model_to_world: Mat4::from_translation(at),
-    };
+    let place = box_at;
     let mut instances = vec![place(
         Vec3::new(20.0, 0.1, 20.0),
         Vec3::new(0.0, -0.05, 0.0),

@@ -278,6 +278,15 @@ fn parametric(
 /// An axis-aligned box of `size` centred at the origin: 24 vertices, each
 /// face with its own UVs 0..1 (side faces upright, top face with its top edge
 /// towards −Z, bottom face with its top edge towards +Z).
+/// An instance of material 0: a box of `size` centred on `at`.
+pub fn box_at(size: Vec3, at: Vec3) -> super::Instance {
+    super::Instance {
+        mesh: std::sync::Arc::new(box_mesh(size)),
+        material: 0,
+        model_to_world: Mat4::from_translation(at),
+    }
+}
+
 pub fn box_mesh(size: Vec3) -> Mesh {
     let h = size * 0.5;
     let mut m = Mesh::default();

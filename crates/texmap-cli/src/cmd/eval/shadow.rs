@@ -73,22 +73,6 @@ pub struct ShadowEvalArgs {
     pub gpu: GpuArgs,
 }
 
-/// The angular diameter `eval shadow --soft` gives a sun without one, degrees.
-pub const SOFT_SUN_DEG: f32 = 1.5;
-
-/// The light to score under: with `--soft`, a sun without a size gets
-/// [`SOFT_SUN_DEG`], and a point or spot light must have a radius.
-fn soft_light(light: texmap::scene::Light, soft: bool) -> Result<texmap::scene::Light> {
-    use texmap::scene::Light;
-    match light {
-        _ if !soft || light.size() > 0.0 => Ok(light),
-        Light::Directional { .. } => Ok(light.with_size(SOFT_SUN_DEG.to_radians())),
-        _ => anyhow::bail!(
-            "invalid arguments: --soft with a point or spot light needs --light-radius (its sphere's radius)"
-        ),
-    }
-}
-
 /// The scenes `eval shadow` runs on by default, with their cameras and suns.
 pub fn default_shadow_scenes(params: &texmap::scene::BuiltinParams) -> Result<Vec<ShadowCase>> {
     let mut v = vec![(texmap::scene::BuiltinScene::City.build(params), None, None)];
@@ -130,7 +114,10 @@ pub(super) fn run_shadow(a: ShadowEvalArgs) -> Result<()> {
     let mut rows = Vec::new();
     for (scene, cam, sun) in scenes {
         let camera = a.setup.view.camera_or(&scene, cam);
-        let light = soft_light(a.setup.lights.sun(&scene, sun), a.soft)?;
+        let mut light = a.setup.lights.sun(&scene, sun);
+        if a.soft {
+            light = texmap::reference::area_light::sized_for_soft(light)?;
+        }
         let progress = |m: &str| eprintln!("{}: {m}", scene.name);
         match (a.sun_azimuths, light) {
             (Some(count), texmap::scene::Light::Directional { direction, .. }) => {

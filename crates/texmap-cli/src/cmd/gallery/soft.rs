@@ -18,7 +18,7 @@ const TECHNIQUES: &[&str] = &["basic", "pcf", "vsm", "msm", "pssm+pcf"];
 const SAMPLES: u32 = texmap::reference::area_light::DEFAULT_SAMPLES;
 
 /// Scores [`TECHNIQUES`] on `poles` (its own 1.5° sun) and `city` (its sun
-/// made 1.5° across) against the area-light reference; writes the
+/// given [`texmap::reference::area_light::DEFAULT_SUN_DEG`]) against the area-light reference; writes the
 /// reference and an error map per technique under `out/soft/`, and returns
 /// the HTML table and the report section.
 pub(super) fn soft_section(
@@ -53,10 +53,7 @@ pub(super) fn soft_section(
     for kind in [BuiltinScene::Poles, BuiltinScene::City] {
         let scene = kind.build(&params);
         let camera = scene.camera.expect("built-in scenes have cameras");
-        let sun = match scene.lights[0] {
-            l @ Light::Directional { .. } if l.size() > 0.0 => l,
-            l => l.with_size(1.5f32.to_radians()),
-        };
+        let sun = texmap::reference::area_light::sized_for_soft(scene.lights[0])?;
         let reference = format!("{}-reference.png", scene.name);
         write_reference(
             &scene,
