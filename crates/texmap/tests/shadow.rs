@@ -388,6 +388,8 @@ fn default_bias_gives_no_acne_on_the_wall() {
         "vsm",
         "evsm",
         "msm",
+        "pcss",
+        "pssm+pcss",
         "lispsm",
         "pssm+lispsm",
         "psm",
@@ -409,6 +411,20 @@ fn default_bias_gives_no_acne_on_the_wall() {
         println!("{name}: {pct:.3}% of the wall shadowed");
         assert!(pct < 0.1, "{name}: acne on {pct:.3}% of an unoccluded wall");
     }
+}
+
+/// The lights a golden of `technique` is drawn under: for a soft-shadow
+/// filter (`pcss`), the same lights with a 1.5° sun or a 0.5 m radius, so
+/// that its penumbrae show.
+fn soft_for(technique: &str, lights: &[Light]) -> Vec<Light> {
+    if !technique.contains("pcss") {
+        return lights.to_vec();
+    }
+    let size = |l: &Light| match l {
+        Light::Directional { .. } => 1.5f32.to_radians(),
+        _ => 0.5,
+    };
+    lights.iter().map(|l| l.with_size(size(l))).collect()
 }
 
 fn golden(kind: BuiltinScene, surface: SurfaceTechnique) {
@@ -433,6 +449,8 @@ fn golden(kind: BuiltinScene, surface: SurfaceTechnique) {
         "pssm+evsm",
         "msm",
         "pssm+msm",
+        "pcss",
+        "pssm+pcss",
         "lispsm",
         "pssm+lispsm",
         "psm",
@@ -440,7 +458,7 @@ fn golden(kind: BuiltinScene, surface: SurfaceTechnique) {
         "psm+vsm",
     ] {
         let mut s = RenderSettings::new(256, 256, surface, scene.camera.unwrap());
-        s.lights = scene.lights.clone();
+        s.lights = soft_for(name, &scene.lights);
         s.ambient = scene.ambient;
         s.msaa = 4;
         let mut sh = ShadowSettings::new(technique(name));
@@ -666,7 +684,7 @@ fn punctual_lights() -> [(&'static str, Light); 2] {
     texmap::scene::builtin::city_punctual_lights()
 }
 
-/// basic, pcf and vsm (and evsm) take point and spot lights through
+/// basic, pcf, pcss and the moment filters take point and spot lights through
 /// perspective light frusta (six cube faces for a point light), and agree
 /// with the ray-traced shadows; pssm is left out for them.
 #[test]
@@ -679,14 +697,14 @@ fn point_and_spot_shadows_match_ray_traced_ones() {
         let settings = ShadowEval {
             width: 640,
             height: 360,
-            techniques: ["basic", "pcf", "vsm", "evsm", "msm", "pssm"]
+            techniques: ["basic", "pcf", "vsm", "evsm", "msm", "pcss", "pssm"]
                 .map(technique)
                 .to_vec(),
             repeats: 0,
             ..Default::default()
         };
         let rows = evaluate(ctx, &scene, scene.camera.unwrap(), light, &settings, |_| {}).unwrap();
-        assert_eq!(rows.len(), 5, "{name}: pssm should be skipped");
+        assert_eq!(rows.len(), 6, "{name}: pssm should be skipped");
         for r in &rows {
             println!(
                 "{name} {}: {} texels in {} layers, misclassified {:.2}% of which the reference shadows {:.2}%",
@@ -723,10 +741,10 @@ fn golden_point_and_spot_shadows_city() {
     let gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();
     let mut failures = Vec::new();
     for (light_name, light) in punctual_lights() {
-        for name in ["basic", "pcf", "vsm"] {
+        for name in ["basic", "pcf", "vsm", "msm", "pcss"] {
             let mut s =
                 RenderSettings::new(256, 256, SurfaceTechnique::FLAT, scene.camera.unwrap());
-            s.lights = vec![light];
+            s.lights = soft_for(name, &[light]);
             s.ambient = scene.ambient;
             s.msaa = 4;
             let mut sh = ShadowSettings::new(technique(name));
@@ -809,4 +827,47 @@ fn anisotropic_vsm_sampling_renders_close_to_trilinear() {
         .mean;
     println!("FLIP(trilinear, anisotropic 16) = {f:.4}");
     assert!(f < 0.05, "anisotropic sampling differs by mean FLIP {f}");
+}
+
+/// pcss hardens toward contact: on `poles` under its 1.5° sun its
+/// penumbra width follows post height (correlation at least 0.9) and its
+/// penumbra error is at most
+/// half pcf 5×5's, against the area-light reference.
+#[test]
+fn pcss_penumbrae_widen_with_occluder_height_on_poles() {
+    let Some((ctx, _guard)) = common::gpu() else {
+        return;
+    };
+    let scene = BuiltinScene::Poles.build(&BuiltinParams::default());
+    let settings = ShadowEval {
+        width: 640,
+        height: 360,
+        techniques: vec![technique("pcf"), technique("pcss")],
+        repeats: 0,
+        soft_samples: Some(64),
+        ..Default::default()
+    };
+    let sun = texmap::reference::area_light::sized_for_soft(scene.lights[0]).unwrap();
+    let rows = evaluate(ctx, &scene, scene.camera.unwrap(), sun, &settings, |_| {}).unwrap();
+    let (pcf, pcss) = (&rows[0], &rows[1]);
+    let corr = |r: &texmap::eval::shadow::ShadowRow| r.penumbra_width_corr.unwrap_or(f64::NAN);
+    let mae = |r: &texmap::eval::shadow::ShadowRow| r.penumbra_mae.unwrap_or(f64::NAN);
+    println!(
+        "pcf: width corr {:.3}, penumbra MAE {:.4}; pcss: {:.3}, {:.4}",
+        corr(pcf),
+        mae(pcf),
+        corr(pcss),
+        mae(pcss)
+    );
+    assert!(
+        corr(pcss) >= 0.9,
+        "pcss width correlation {:.3}",
+        corr(pcss)
+    );
+    assert!(
+        mae(pcss) <= 0.5 * mae(pcf),
+        "pcss penumbra MAE {:.4}, pcf {:.4}",
+        mae(pcss),
+        mae(pcf)
+    );
 }

@@ -43,6 +43,10 @@ pub struct BenchArgs {
     /// apply to both).
     #[arg(long, num_args = 2, value_names = ["A", "B"])]
     pub compare: Option<Vec<String>>,
+    /// Angular diameter of the scene's directional lights, degrees (soft
+    /// shadow filters widen their kernels by it) [default: the scene's].
+    #[arg(long, value_name = "DEG", value_parser = crate::args::parse_light_size)]
+    pub light_size: Option<f32>,
     /// Skip the bakers (run without flags, bench times them too).
     #[arg(long)]
     pub no_bakers: bool,
@@ -249,6 +253,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
     }
     for (name, group) in by_scene {
         let mut scene = crate::args::load_scene(&name, &a.scene.params())?;
+        size_suns(&mut scene, a.light_size);
         for c in &group {
             super::bake::bake_for(&mut scene, c.surface)?;
         }
@@ -316,6 +321,7 @@ fn run_compare(a: &BenchArgs, ctx: &texmap::gpu::GpuContext, pair: &[String]) ->
         c.params = Some(a.params.over(base)?);
     }
     let mut scene = crate::args::load_scene(name, &a.scene.params())?;
+    size_suns(&mut scene, a.light_size);
     super::bake::bake_for(&mut scene, ca.surface)?;
     super::bake::bake_for(&mut scene, cb.surface)?;
     let renderer = Renderer::new(ctx);
@@ -411,4 +417,15 @@ fn bake_table(rows: &[BakeRow]) -> String {
         ));
     }
     t
+}
+
+/// Gives the scene's directional lights the angular diameter `deg`, where
+/// given.
+fn size_suns(scene: &mut texmap::scene::Scene, deg: Option<f32>) {
+    let Some(deg) = deg else { return };
+    for l in &mut scene.lights {
+        if matches!(l, texmap::scene::Light::Directional { .. }) {
+            *l = l.with_size(deg.to_radians());
+        }
+    }
 }

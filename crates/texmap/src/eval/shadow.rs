@@ -749,8 +749,9 @@ mod tests {
         let names: Vec<String> = v.iter().map(label).collect();
         assert_eq!(
             names.join(", "),
-            "basic, pcf 3x3, pcf 5x5, pcf 7x7, pssm, pssm+pcf 5x5, vsm 5x5, evsm 5x5, \
-             msm 5x5, pssm+vsm 5x5, pssm+evsm 5x5, pssm+msm 5x5, psm, lispsm, pssm+lispsm"
+            "basic, pcf 3x3, pcf 5x5, pcf 7x7, pssm, pssm+pcf 5x5, pcss, vsm 5x5, evsm 5x5, \
+             msm 5x5, pssm+pcss, pssm+vsm 5x5, pssm+evsm 5x5, pssm+msm 5x5, psm, lispsm, \
+             pssm+lispsm"
         );
         let pssm = Some((3, crate::shadow::SplitScheme::Practical { lambda: 0.5 }));
         for t in &v {

@@ -8,6 +8,8 @@
 
 struct ShadowParams {
     world_to_clip: array<mat4x4<f32>, 8>,
+    // The inverse of each `world_to_clip`.
+    clip_to_world: array<mat4x4<f32>, 8>,
     // View depth where each layer ends.
     split_far: array<vec4<f32>, 2>,
     // World width of a texel of each layer.
@@ -26,10 +28,16 @@ struct ShadowParams {
     // 1: a point or spot light's map drawn in the camera's post-perspective
     // space (psm): texel from the Jacobian, map depth compared.
     projective: u32,
-    pad_c: f32,
+    // How much the light widens a penumbra per unit of occluder-receiver
+    // distance: 2 tan(θ/2) for a sun of angular diameter θ; a point or spot
+    // light's diameter, to divide by the occluder's distance from it.
+    light_size: f32,
     light: vec4<f32>,
     // World point -> view depth of the camera the splits were cut for.
     split_depth: vec4<f32>,
+    // The scene's bounds (xyz): no caster lies outside them.
+    bounds_min: vec4<f32>,
+    bounds_max: vec4<f32>,
     // The filter's own parameters (see its WGSL).
     filter_params: FilterParams,
 }
@@ -51,6 +59,12 @@ struct ShadowCoord {
     // trilinear or anisotropic filtering.
     duvdx: vec2<f32>,
     duvdy: vec2<f32>,
+    // Screen-space gradients of `depth`, taken with those of `uv`.
+    ddepth: vec2<f32>,
+    // The receiver, moved by its normal offset, in world space.
+    world: vec3<f32>,
+    // The world width of a map texel at `world`.
+    texel: f32,
 }
 
 // Chebyshev's one-sided bound (Donnelly & Lauritzen 2006):

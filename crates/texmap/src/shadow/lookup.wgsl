@@ -56,6 +56,8 @@ fn shadow_coord(p: vec3<f32>, n: vec3<f32>, layer: u32, kind: u32) -> ShadowCoor
     c.uv = vec2(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
     c.inside = all(c.uv >= vec2(0.0)) && all(c.uv <= vec2(1.0)) && ndc.z <= 1.0;
     c.depth = ndc.z;
+    c.world = offset_p;
+    c.texel = texel;
 #ifdef MOMENT_MAP
     if kind != SHADOW_LIGHT_DIRECTIONAL && shadow.projective == 0u {
         c.depth = distance(offset_p, shadow.light.xyz) / shadow.light_far;
@@ -87,6 +89,7 @@ fn shadow_visibility(p: vec3<f32>, n: vec3<f32>) -> f32 {
     // Gradients taken while control flow is still uniform.
     c.duvdx = dpdx(c.uv);
     c.duvdy = dpdy(c.uv);
+    c.ddepth = vec2(dpdx(c.depth), dpdy(c.depth));
     var v = layer_visibility(c, layer);
 #ifdef SPLIT_BLEND
     if shadow.split_blend > 0.0 && shadow.layers > 1u {
@@ -94,6 +97,7 @@ fn shadow_visibility(p: vec3<f32>, n: vec3<f32>) -> f32 {
         var c2 = shadow_coord(p, n, next, kind);
         c2.duvdx = dpdx(c2.uv);
         c2.duvdy = dpdy(c2.uv);
+        c2.ddepth = vec2(dpdx(c2.depth), dpdy(c2.depth));
         let far = shadow.split_far[layer / 4u][layer % 4u];
         var near = 0.0;
         if layer > 0u {

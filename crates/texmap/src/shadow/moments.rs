@@ -41,6 +41,7 @@ pub fn moment_format(
         }
     };
     Ok(match (half, map.channels) {
+        (false, 1) => wgpu::TextureFormat::R32Float,
         (false, 2) => wgpu::TextureFormat::Rg32Float,
         (false, _) => wgpu::TextureFormat::Rgba32Float,
         (true, _) => wgpu::TextureFormat::Rgba16Float,
@@ -85,13 +86,21 @@ pub(crate) struct MomentTargets {
     pub layers: u32,
     pub format: wgpu::TextureFormat,
     pub moments: wgpu::Texture,
-    /// The unfiltered moments the moment pass renders.
-    raw: wgpu::Texture,
+    /// The unfiltered moments the moment pass renders, where the filter
+    /// reads them prefiltered (else it renders into `moments`).
+    raw: Option<wgpu::Texture>,
     /// Per layer: the blur bind group.
     blur: Vec<wgpu::BindGroup>,
     /// Per layer: downsample bind groups, mip 1 upwards.
     mips: Vec<Vec<wgpu::BindGroup>>,
     _params: wgpu::Buffer,
+}
+
+impl MomentTargets {
+    /// Whether it holds a raw map besides the prefiltered one.
+    pub fn prefiltered(&self) -> bool {
+        self.raw.is_some()
+    }
 }
 
 pub(crate) struct MomentPipelines {
@@ -198,12 +207,24 @@ impl MomentPipelines {
         })
     }
 
+    /// Whether the filter reads prefiltered, mip-mapped moments (else the
+    /// moment pass renders straight into the map it reads).
+    pub fn prefiltered(&self) -> bool {
+        self.filter.moments().is_some_and(|m| m.blur.is_some())
+    }
+
     /// Moment maps for `size`² × `layers`, with their pass bind groups.
     pub fn targets(&self, ctx: &GpuContext, size: u32, layers: u32) -> MomentTargets {
-        let mips = 32 - size.leading_zeros();
+        let prefiltered = self.prefiltered();
+        let mips = if prefiltered {
+            32 - size.leading_zeros()
+        } else {
+            1
+        };
         let array =
             |mips, label| super::maps::moment_array(ctx, size, layers, mips, self.format, label);
-        let (moments, raw) = (array(mips, "moment map"), array(1, "raw moments"));
+        let moments = array(mips, "moment map");
+        let raw = prefiltered.then(|| array(1, "raw moments"));
         let params = ctx.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("moment filter params"),
             size: (layers * mips) as u64 * PARAM_STRIDE,
@@ -245,10 +266,10 @@ impl MomentPipelines {
             })
         };
         let texel = 1.0 / size as f32;
-        let raw_view = array_view(&raw, 0);
         let mut blur = Vec::new();
         let mut mip_groups = Vec::new();
-        for layer in 0..layers {
+        for layer in (0..layers).filter(|_| prefiltered) {
+            let raw_view = array_view(raw.as_ref().expect("prefiltered"), 0);
             blur.push(bind(&raw_view, [texel, texel], layer));
             let chain = (1..mips)
                 .map(|mip| bind(&array_view(&moments, mip - 1), [0.0, 0.0], layer))
@@ -302,7 +323,7 @@ impl MomentPipelines {
             a: far[3] as f64,
         };
         for layer in 0..targets.layers {
-            let color = layer_view(&targets.raw, layer, 0);
+            let color = layer_view(targets.raw.as_ref().unwrap_or(&targets.moments), layer, 0);
             let depth_view = layer_view(depth, layer, 0);
             let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("moment pass"),
@@ -329,6 +350,9 @@ impl MomentPipelines {
             draw(&mut pass);
         }
         between(enc);
+        if targets.raw.is_none() {
+            return;
+        }
         let blur = self.blur_pipeline(ctx, blur_radius.min(4)).clone();
         let run = |enc: &mut wgpu::CommandEncoder,
                    pipeline: &wgpu::RenderPipeline,

@@ -44,6 +44,8 @@ const VIEW_STRIDE: u64 = 256;
 #[derive(Clone, Copy, Pod, Zeroable)]
 pub struct ShadowUniform {
     world_to_clip: [[[f32; 4]; 4]; MAX_LAYERS],
+    /// The inverse of each `world_to_clip`: map coordinates back to world.
+    clip_to_world: [[[f32; 4]; 4]; MAX_LAYERS],
     split_far: [[f32; 4]; 2],
     texel_world: [[f32; 4]; 2],
     layers: u32,
@@ -55,12 +57,17 @@ pub struct ShadowUniform {
     /// 1 where a point or spot light's map is a projective (psm) one: the
     /// lookup takes its texel from the Jacobian and compares map depth.
     projective: u32,
-    _pad: f32,
+    /// The light's size as a filter widens penumbrae by it: 2 tan(θ/2) of
+    /// the sun's angular diameter θ, or a point or spot light's diameter.
+    light_size: f32,
     /// Perspective lights: position, and 1 spot / 2 point in w; directional
     /// lights: the unit direction toward the light, and 0.
     light: [f32; 4],
     /// World point → view depth of the camera the splits were cut for.
     split_depth: [f32; 4],
+    /// The scene's bounds (xyz; w unused): no caster lies outside them.
+    bounds_min: [f32; 4],
+    bounds_max: [f32; 4],
     /// The filter's own parameters ([`FilterDescriptor::pack`]).
     filter_params: FilterBlock,
 }
@@ -71,6 +78,17 @@ impl ShadowUniform {
         u.layers = 1;
         u.resolution = 1.0;
         u
+    }
+}
+
+/// How much a light of `light`'s size widens a penumbra per unit of
+/// occluder-to-receiver distance: 2 tan(θ/2) for a sun of angular diameter
+/// θ; a point or spot light's diameter, which a filter divides by the
+/// occluder's distance from the light (similar triangles, Fernando 2005).
+pub fn penumbra_size(light: &Light) -> f32 {
+    match *light {
+        Light::Directional { .. } => 2.0 * (0.5 * light.size()).tan(),
+        _ => 2.0 * light.size(),
     }
 }
 
@@ -480,6 +498,9 @@ impl ShadowPass {
         u.light = [towards.x, towards.y, towards.z, perspective.2 as f32];
         u.light_far = perspective.1;
         u.projective = plan.projective as u32;
+        u.light_size = penumbra_size(light);
+        u.bounds_min = view.bounds.min.extend(0.0).to_array();
+        u.bounds_max = view.bounds.max.extend(0.0).to_array();
         let forward = view.camera.forward();
         u.split_depth = forward.extend(-forward.dot(view.camera.eye)).to_array();
         u.split_blend = settings.split_blend;
@@ -496,6 +517,7 @@ impl ShadowPass {
         let mut view_bytes = vec![0u8; (VIEW_STRIDE * MAX_LAYERS as u64) as usize];
         for (i, f) in plan.frusta.iter().enumerate() {
             u.world_to_clip[i] = f.world_to_clip.to_cols_array_2d();
+            u.clip_to_world[i] = f.world_to_clip.inverse().to_cols_array_2d();
             u.split_far[i / 4][i % 4] = if settings.technique.splits.is_some() {
                 plan.cuts[i + 1]
             } else {
@@ -598,7 +620,10 @@ impl ShadowPass {
                 )
             });
         let fits = |t: &super::moments::MomentTargets| {
-            t.size == res && t.layers == layers && t.format == format
+            t.size == res
+                && t.layers == layers
+                && t.format == format
+                && t.prefiltered() == pipelines.prefiltered()
         };
         if !self.moment_targets.as_ref().is_some_and(fits) {
             self.moment_targets = Some(pipelines.targets(ctx, res, layers));
@@ -685,7 +710,8 @@ impl FilterSetup {
             super::moments::map_setup(f)
         });
         let blur = moments
-            .and_then(|m| filter.get(m.blur))
+            .and_then(|m| m.blur)
+            .and_then(|p| filter.get(p))
             .map_or(1, |v| v.as_u32());
         let split = match (moment_format, moments) {
             (Some(f), Some(m)) => super::moments::split_moments(f, m),
@@ -721,6 +747,7 @@ mod layout_tests {
             ShadowUniform,
             [
                 world_to_clip,
+                clip_to_world,
                 split_far,
                 texel_world,
                 layers,
@@ -730,8 +757,11 @@ mod layout_tests {
                 light_far,
                 split_blend,
                 projective,
+                light_size,
                 light,
                 split_depth,
+                bounds_min,
+                bounds_max,
                 filter_params,
             ]
         );

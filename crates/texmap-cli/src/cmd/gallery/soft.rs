@@ -12,7 +12,15 @@ use texmap::scene::{BuiltinParams, BuiltinScene, Light};
 
 /// The techniques shown: a hard map, one uniform filter of each kind, and
 /// pcf with splits.
-const TECHNIQUES: &[&str] = &["basic", "pcf", "vsm", "msm", "pssm+pcf"];
+const TECHNIQUES: &[&str] = &[
+    "basic",
+    "pcf",
+    "pcss",
+    "vsm",
+    "msm",
+    "pssm+pcf",
+    "pssm+pcss",
+];
 
 /// Shadow rays a pixel of the reference.
 const SAMPLES: u32 = texmap::reference::area_light::DEFAULT_SAMPLES;

@@ -34,7 +34,7 @@ pub static EVSM: FilterDescriptor = FilterDescriptor {
         split_at_half: false,
         entry: "moments_evsm",
         far: |p| evsm_moments(1.0, (p[0][2], p[0][3])),
-        blur: &BLUR,
+        blur: Some(&BLUR),
         display: MomentDisplay::Exponential,
     }),
     normal_offset: 0.5,

@@ -21,7 +21,14 @@ macro_rules! filters {
     };
 }
 
-filters![basic::BASIC, pcf::PCF, vsm::VSM, evsm::EVSM, msm::MSM];
+filters![
+    basic::BASIC,
+    pcf::PCF,
+    pcss::PCSS,
+    vsm::VSM,
+    evsm::EVSM,
+    msm::MSM,
+];
 
 /// The built-in filters' names as prose: `basic, pcf, vsm or evsm`.
 pub fn names_prose() -> String {
@@ -60,8 +67,8 @@ pub enum FilterMap {
 /// How a moment filter's map is made.
 #[derive(Debug)]
 pub struct MomentMap {
-    /// Channels at 32 bits: 2 (RG32Float) or 4 (RGBA32Float). At 16 bits
-    /// every moment map is RGBA16Float.
+    /// Channels at 32 bits: 1 (R32Float), 2 (RG32Float) or 4
+    /// (RGBA32Float). At 16 bits every moment map is RGBA16Float.
     pub channels: u32,
     /// At 16 bits, two moments are kept as a rounded half and its residual
     /// each (`shadow/split.wgsl`), which the prefilter blurs as sums.
@@ -74,8 +81,10 @@ pub struct MomentMap {
     /// The moments of the far plane (depth 1), which empty texels hold so
     /// the blur pulls no phantom occluders in at silhouettes.
     pub far: fn(&FilterBlock) -> [f32; 4],
-    /// The parameter whose value is the prefilter's kernel width.
-    pub blur: &'static ShadowParam,
+    /// The parameter whose value is the prefilter's kernel width; `None`:
+    /// the filter reads the moments as rasterised, without prefilter or
+    /// mips (`pcss` reads raw depth).
+    pub blur: Option<&'static ShadowParam>,
     /// How the viewer's inset shows the map as depth.
     pub display: MomentDisplay,
 }
@@ -323,8 +332,10 @@ mod tests {
                 assert_eq!(f.get(p), p.default_value(), "{} --{}", d.name(), p.flag);
             }
             if let Some(m) = d.moments() {
-                assert!(d.part.params.iter().any(|p| p.flag == m.blur.flag));
-                assert!(matches!(m.channels, 2 | 4), "{}", d.name());
+                if let Some(blur) = m.blur {
+                    assert!(d.part.params.iter().any(|p| p.flag == blur.flag));
+                }
+                assert!(matches!(m.channels, 1 | 2 | 4), "{}", d.name());
             }
             if let Some(p) = d.size_param {
                 assert!(d.own_params().any(|q| q.flag == p.flag), "{}", d.name());

@@ -43,7 +43,7 @@ pub static MSM: FilterDescriptor = FilterDescriptor {
         split_at_half: false,
         entry: "moments_msm",
         far: |p| far_moments(p[0][2] != 0.0),
-        blur: &BLUR,
+        blur: Some(&BLUR),
         // The first stored moment: depth mapped to [-1, 1] at 32 bits.
         display: MomentDisplay::Depth,
     }),

@@ -71,7 +71,7 @@ pub static VSM: FilterDescriptor = FilterDescriptor {
         split_at_half: true,
         entry: "moments_vsm",
         far: |_| [1.0, 1.0, 0.0, 0.0],
-        blur: &BLUR,
+        blur: Some(&BLUR),
         display: MomentDisplay::Depth,
     }),
     normal_offset: 0.5,
