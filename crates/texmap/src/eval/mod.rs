@@ -6,6 +6,7 @@ pub mod penumbra;
 pub mod shadow;
 pub mod silhouette;
 pub mod stability;
+pub mod sun_pick;
 pub mod surface;
 pub mod tangents;
 pub mod timing;

@@ -114,7 +114,10 @@ pub(super) fn run_shadow(a: ShadowEvalArgs) -> Result<()> {
     let mut rows = Vec::new();
     for (scene, cam, sun) in scenes {
         let camera = a.setup.view.camera_or(&scene, cam);
-        let mut light = a.setup.lights.sun(&scene, sun);
+        let mut light = match (a.setup.lights.given(), sun, has_sun(&scene)) {
+            (None, None, false) => picked_sun(&scene, &camera, &a.setup.lights),
+            _ => a.setup.lights.sun(&scene, sun),
+        };
         if a.soft {
             light = texmap::reference::area_light::sized_for_soft(light)?;
         }
@@ -144,6 +147,44 @@ pub(super) fn run_shadow(a: ShadowEvalArgs) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// Whether `scene` brings a directional light of its own.
+fn has_sun(scene: &texmap::scene::Scene) -> bool {
+    scene
+        .lights
+        .iter()
+        .any(|l| matches!(l, texmap::scene::Light::Directional { .. }))
+}
+
+/// A sun for a scene that brings none and was given none: the first whose
+/// ray-traced preview shadows part of the view
+/// ([`texmap::eval::sun_pick::pick_sun`]), said on stderr; the default sun
+/// where none does.
+fn picked_sun(
+    scene: &texmap::scene::Scene,
+    camera: &texmap::scene::Camera,
+    lights: &LightArgs,
+) -> texmap::scene::Light {
+    use texmap::eval::sun_pick::{pick_sun, PREVIEW, SHADOWED_PCT};
+    let (w, h) = PREVIEW;
+    let (lo, hi) = SHADOWED_PCT;
+    match pick_sun(scene, camera, crate::cmd::groups::SUN_INTENSITY) {
+        Some(p) => {
+            eprintln!(
+                "{}: no sun given or in the scene; picked one {}° up at azimuth {}°, which shadows {:.0}% of a {w}×{h} preview",
+                scene.name, p.elevation_deg, p.azimuth_deg, p.shadowed_pct
+            );
+            lights.sized(p.light)
+        }
+        None => {
+            eprintln!(
+                "{}: no sun tried shadows {lo}–{hi}% of a {w}×{h} preview; using the default sun",
+                scene.name
+            );
+            lights.sun(scene, None)
+        }
+    }
 }
 
 /// The rows as a Markdown table (with a sun azimuth column for a sweep). A
