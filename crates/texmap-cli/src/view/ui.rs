@@ -190,6 +190,34 @@ fn light_controls(ui: &mut egui::Ui, state: &mut State) {
             });
         }
     }
+    light_size_control(ui, light);
+}
+
+/// Largest point or spot light radius the panel offers, world units.
+const MAX_PANEL_RADIUS: f32 = 2.0;
+
+/// The light's size: a sun's angular diameter or a point or spot light's
+/// radius (0: hard-edged). Soft-shadow filters (`pcss`) widen penumbrae by
+/// it.
+fn light_size_control(ui: &mut egui::Ui, light: &mut Light) {
+    match light {
+        Light::Directional {
+            angular_diameter, ..
+        } => {
+            let mut deg = angular_diameter.to_degrees();
+            let max = texmap::scene::light::MAX_LIGHT_SIZE_DEG;
+            if ui
+                .add(egui::Slider::new(&mut deg, 0.0..=max).text("sun size °"))
+                .on_hover_text("angular diameter; the real sun is 0.53°")
+                .changed()
+            {
+                *angular_diameter = deg.to_radians();
+            }
+        }
+        Light::Point { radius, .. } | Light::Spot { radius, .. } => {
+            ui.add(egui::Slider::new(radius, 0.0..=MAX_PANEL_RADIUS).text("light radius m"));
+        }
+    }
 }
 
 fn dropped_image_dialog(ctx: &egui::Context, state: &mut State, path: &std::path::Path) {
