@@ -241,3 +241,32 @@ pub fn check_output(path: &Path) -> Result<()> {
 pub fn save_png(path: &Path, img: &texmap::scene::RgbaImage) -> Result<()> {
     texmap::image_io::save_png_atomic(path, img).with_context(|| "writing the image".to_string())
 }
+
+/// `--surface`'s help, listing every surface technique from its descriptor.
+pub fn surface_help() -> String {
+    let names: Vec<&str> = texmap::surface::SurfaceTechnique::ALL
+        .iter()
+        .map(|t| t.name())
+        .collect();
+    format!("Surface technique ({})", names.join(", "))
+}
+
+/// `--shadow`'s help, listing every shadow technique from its descriptors.
+pub fn shadow_help() -> String {
+    format!(
+        "Shadow technique ({}; a filter also follows a warp or pssm+warp: lispsm+pcf, pssm+lispsm+vsm, …)",
+        texmap::shadow::technique::names().join(", ")
+    )
+}
+
+/// `--scene`'s help, listing every built-in scene.
+pub fn scene_help() -> String {
+    let names: Vec<&str> = texmap::scene::BuiltinScene::ALL
+        .iter()
+        .map(|s| s.name())
+        .collect();
+    format!(
+        "A built-in scene ({}), a .toml scene file or a .gltf/.glb file [default: wall; eval shadow and eval aliasing: city, and eval shadow also the truck town when TEXMAP_ASSETS is set]",
+        names.join(", ")
+    )
+}

@@ -12,11 +12,7 @@ pub const SUN_INTENSITY: f32 = texmap::scene::light::DEFAULT_SUN_INTENSITY;
 /// `--scene` and `--sun`.
 #[derive(clap::Args, Clone, Debug)]
 pub struct SceneArgs {
-    /// A built-in scene (wall, shapes, shapes-geometry, city, sphere,
-    /// torus), a .toml scene file or a .gltf/.glb file [default: wall;
-    /// eval shadow and eval aliasing: city, and eval shadow also the truck
-    /// town when TEXMAP_ASSETS is set].
-    #[arg(long)]
+    #[arg(long, help = crate::args::scene_help())]
     pub scene: Option<String>,
     /// Sun for `city`: ELEVATION,AZIMUTH in degrees [default: 30,40].
     #[arg(long, value_parser = parse_sun)]

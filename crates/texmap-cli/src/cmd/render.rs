@@ -11,11 +11,9 @@ use texmap::surface::SurfaceTechnique;
 pub struct RenderArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
-    /// Surface technique (flat, bump, normal, parallax, parallax-limited, steep, relief, pom).
-    #[arg(long, default_value = "normal")]
+    #[arg(long, default_value = "normal", help = crate::args::surface_help())]
     pub surface: String,
-    /// Shadow technique (none, basic, pcf, vsm, evsm, pssm, lispsm, and pssm+ / lispsm+ / pssm+lispsm+ before pcf, vsm or evsm).
-    #[arg(long, default_value = "none")]
+    #[arg(long, default_value = "none", help = crate::args::shadow_help())]
     pub shadow: String,
     #[command(flatten)]
     pub view: CameraArgs,

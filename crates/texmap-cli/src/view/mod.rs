@@ -73,8 +73,7 @@ pub struct ViewArgs {
     /// Surface technique of the (left) view.
     #[arg(long, default_value = "pom")]
     pub surface: String,
-    /// Shadow technique (none, basic, pcf, vsm, evsm, pssm, psm, lispsm and their combinations).
-    #[arg(long, default_value = "pcf")]
+    #[arg(long, default_value = "pcf", help = crate::args::shadow_help())]
     pub shadow: String,
     /// Split screen: two surface techniques, left and right (A,B), with the
     /// same shadows, camera and light.
