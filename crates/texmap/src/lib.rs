@@ -11,21 +11,30 @@
 //! - [`eval`]: measurements that score techniques against ground truth.
 //!
 //! CPU-only parts (math, bakers, references, shader validation) run without a GPU.
+//! Without the default `gpu` feature the crate is its CPU core alone —
+//! [`scene`], [`bake`], [`maps`], [`reference`], [`image_io`] — and depends
+//! on neither wgpu nor naga.
 
 pub mod about;
 pub mod assets;
 pub mod bake;
 pub mod error;
+#[cfg(feature = "gpu")]
 pub mod eval;
+#[cfg(feature = "gpu")]
 pub mod gpu;
 pub mod image_io;
 pub mod maps;
 pub mod param_value;
 pub mod reference;
+#[cfg(feature = "gpu")]
 pub mod render;
 pub mod scene;
+#[cfg(feature = "gpu")]
 pub mod shader;
+#[cfg(feature = "gpu")]
 pub mod shadow;
+#[cfg(feature = "gpu")]
 pub mod surface;
 
 pub use error::{Error, Result};
