@@ -2399,3 +2399,52 @@ document.getElementById("f").onload = function () {{
         colours.len()
     );
 }
+
+/// A scene file without a sun, scored by `eval shadow` without `--light`:
+/// a sun is picked from a ray-traced preview, said on stderr, and the view
+/// it gives is not vacuous.
+#[test]
+fn eval_shadow_picks_a_sun_for_a_sunless_scene() {
+    if !have_gpu("eval shadow's sun pick") {
+        return;
+    }
+    let d = TempDir::new("sun-pick");
+    let mut file = String::from(
+        "[camera]\neye = [9.0, 6.0, 9.0]\ntarget = [0.0, 0.0, 0.0]\n\n[[material]]\nname = \"m\"\n\n[[object]]\nmesh = \"plane\"\nsize = [20.0, 20.0]\nmaterial = \"m\"\n",
+    );
+    for (x, z) in [(-3.0, -2.0), (0.0, 2.0), (3.0, -1.0)] {
+        file.push_str(&format!(
+            "\n[[object]]\nmesh = \"cube\"\nsize = [1.5, 3.0, 1.5]\ntranslation = [{x}, 1.5, {z}]\nmaterial = \"m\"\n"
+        ));
+    }
+    std::fs::write(d.path("sunless.toml"), file).unwrap();
+    let o = texmap(
+        &d.0,
+        &[
+            "eval",
+            "shadow",
+            "--scene",
+            "sunless.toml",
+            "--techniques",
+            "basic",
+            "--size",
+            "160x90",
+            "--shadow-res",
+            "512",
+            "--repeats",
+            "0",
+            "--json",
+        ],
+    );
+    let err = text(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.contains("no sun given or in the scene; picked one"),
+        "{err}"
+    );
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
+    let row = &v["results"][0];
+    assert_eq!(row["vacuous"], false, "{v}");
+    let shadowed = row["reference_shadowed_pct"].as_f64().unwrap();
+    assert!((5.0..=70.0).contains(&shadowed), "{v}");
+}
