@@ -7,10 +7,9 @@
 //! The light's size comes from the light (`--light-size`, `--light-radius`):
 //! under a light of size 0 it is one bilinear compare. The kernel is
 //! measured in the texels of each split's or warp's own map at the
-//! receiver, so it composes
-//! with `pssm`, `lispsm` and `psm`. It reads the raw depth the moment pass
-//! stores (no prefilter, no mips) with its own compares and a receiver-plane
-//! depth bias (Isidoro 2006).
+//! receiver, so it composes with `pssm`, `lispsm` and `psm`. It reads the
+//! raw depth the moment pass stores (no prefilter, no mips) with its own
+//! compares and a receiver-plane depth bias (Isidoro 2006).
 //!
 //! Costs a moment pass and search + filter taps (16 + 32 by default) of one
 //! gather each. Breaks where blockers at several depths overlap (their mean

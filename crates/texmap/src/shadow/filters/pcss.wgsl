@@ -35,11 +35,23 @@ fn pixel_spin(p: vec3<f32>) -> f32 {
     return f32(h) * (6.28318531 / 4294967296.0);
 }
 
+// Whether depth is stored as two 16-bit halves, to be summed.
+fn split_depth() -> bool {
+    return shadow.filter_params.a.w != 0.0;
+}
+
+// The stored depth of one texel, clamped to the map.
+fn stored_depth(texel: vec2<f32>, layer: u32) -> f32 {
+    let last = vec2<i32>(i32(shadow.resolution) - 1);
+    let m = textureLoad(shadow_moments, clamp(vec2<i32>(texel), vec2(0), last), layer, 0);
+    return select(m.x, m.x + m.y, split_depth());
+}
+
 // The four stored depths around `uv` (gather order: (0, 1), (1, 1),
 // (1, 0), (0, 0) in texels), recombined from halves when split.
 fn depths(uv: vec2<f32>, layer: u32) -> vec4<f32> {
     let hi = textureGather(0, shadow_moments, moment_sampler, uv, layer);
-    if shadow.filter_params.a.w != 0.0 {
+    if split_depth() {
         return hi + textureGather(1, shadow_moments, moment_sampler, uv, layer);
     }
     return hi;
@@ -156,17 +168,12 @@ fn filter_pcss(c: ShadowCoord, layer: u32) -> f32 {
     // kernel.
     let nearest = receiver - caster_reach(c.world);
     let search = clamp(penumbra_width(receiver, nearest) / c.texel, 1.0, max_kernel);
-    let size = vec2<i32>(i32(shadow.resolution) - 1);
     var blocker_sum = 0.0;
     var blockers = 0u;
     for (var i = 0u; i < search_taps; i = i + 1u) {
         let offset = vogel_tap(i, search_taps, spin) * (0.5 * search * texel_uv);
         let texel = floor((c.uv + offset) * shadow.resolution);
-        let m = textureLoad(shadow_moments, clamp(vec2<i32>(texel), vec2(0), size), layer, 0);
-        var z = m.x;
-        if p.a.w != 0.0 {
-            z = m.x + m.y;
-        }
+        let z = stored_depth(texel, layer);
         // Compared with the receiver's plane at the texel's centre.
         let plane = depth + dot(slope, (texel + 0.5) / shadow.resolution - c.uv);
         if z < plane {
@@ -198,6 +205,7 @@ fn filter_pcss(c: ShadowCoord, layer: u32) -> f32 {
 
 // The moment pass: the raw depth, split into halves at 16 bits.
 fn moments_pcss(depth: f32, p: FilterParams) -> vec4<f32> {
+    // `p` is the same block `split_depth` reads in the lookup.
     if p.a.w != 0.0 {
         return split_moments(vec2(depth, 0.0));
     }
