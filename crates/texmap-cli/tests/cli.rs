@@ -2148,10 +2148,17 @@ fn gallery_writes_every_scene_and_technique() {
         .count();
     assert!(md_tables > 5, "{md_tables} tables in report.md");
     assert_eq!(
-        html.matches("<table class=\"data\">").count(),
+        html.matches("<table class=\"data sortable").count(),
         md_tables,
         "index.html lacks some of report.md's tables"
     );
+    // The findings come first, each pick linked to a row of the page.
+    let findings = report.find("## Findings").expect("findings in report.md");
+    assert!(
+        report[..findings].lines().all(|l| !l.starts_with("## ")),
+        "the findings open report.md"
+    );
+    assert!(html.contains("class=\"pick\""), "no finding picks a row");
     for stem in ["aliasing", "aliasing-fig22"] {
         let chart = std::fs::read_to_string(g.join(format!("{stem}.svg"))).expect("chart");
         assert!(
@@ -2321,9 +2328,13 @@ fn chromium() -> Option<&'static str> {
     })
 }
 
-/// Opens the gallery's `index.html` in headless Chromium: every image
-/// (the renders and the charts) decodes, and a screenshot of the page is
-/// more than a blank page. Skipped in one line without Chromium.
+/// Opens the gallery's `index.html` in headless Chromium, laid out in a
+/// 1280×800 window, and reads from the laid-out page that: every image (the
+/// renders and the charts) decodes; the findings start within the first
+/// screen and each of their links finds its row; every chart is drawn at
+/// least 600 px wide; and nothing but the image grids' own scrollers is
+/// wider than the window. A screenshot of the page is more than a blank
+/// page. Skipped in one line without Chromium.
 fn check_index_in_chromium(parent: &Path, gallery: &str) {
     let Some(browser) = chromium() else {
         println!("skipped the Chromium check of index.html: chromium is not installed");
@@ -2333,15 +2344,27 @@ fn check_index_in_chromium(parent: &Path, gallery: &str) {
     std::fs::write(
         &probe,
         format!(
-            r#"<!doctype html><html><body><iframe id="f" src="{gallery}/index.html" width="1280" height="2000"></iframe>
+            r#"<!doctype html><html><body style="margin:0"><iframe id="f" src="{gallery}/index.html" width="1280" height="800" style="border:0"></iframe>
 <script>
 document.getElementById("f").onload = function () {{
-  var imgs = Array.prototype.slice.call(this.contentDocument.images);
+  var doc = this.contentDocument, win = this.contentWindow;
+  var all = function (q) {{ return Array.prototype.slice.call(doc.querySelectorAll(q)); }};
+  var imgs = all("img");
   var broken = imgs.filter(function (i) {{ return !(i.complete && i.naturalWidth > 0); }})
     .map(function (i) {{ return i.getAttribute("src"); }});
-  var charts = imgs.filter(function (i) {{ return /aliasing|pareto|samples/.test(i.getAttribute("src")) && i.naturalWidth > 0; }}).length;
+  var charts = all("figure.chart img");
+  var narrow = charts.filter(function (i) {{ return i.getBoundingClientRect().width < 600; }})
+    .map(function (i) {{ return i.getAttribute("src") + ":" + Math.round(i.getBoundingClientRect().width); }});
+  var findings = doc.getElementById("findings");
+  var top = findings ? Math.round(findings.getBoundingClientRect().top + win.scrollY) : -1;
+  var picks = all("a.pick");
+  var unlinked = picks.filter(function (a) {{ return !doc.getElementById(a.getAttribute("href").slice(1)); }})
+    .map(function (a) {{ return a.getAttribute("href"); }});
+  var wide = doc.documentElement.scrollWidth - doc.documentElement.clientWidth;
   var out = document.createElement("pre");
-  out.textContent = "RESULT images=" + imgs.length + " charts=" + charts + " broken=" + JSON.stringify(broken);
+  out.textContent = "RESULT images=" + imgs.length + " charts=" + charts.length + " narrow=" + JSON.stringify(narrow)
+    + " findings_top=" + top + " picks=" + picks.length + " unlinked=" + JSON.stringify(unlinked)
+    + " overflow=" + wide + " broken=" + JSON.stringify(broken);
   document.body.appendChild(out);
 }};
 </script></body></html>"#
@@ -2374,8 +2397,32 @@ document.getElementById("f").onload = function () {{
             .and_then(|n| n.parse().ok())
             .unwrap_or(0)
     };
+    let field = |key: &str| -> &str {
+        result
+            .split(key)
+            .nth(1)
+            .and_then(|r| r.split(' ').next())
+            .unwrap_or("")
+    };
     assert!(number("images=") > 20, "{result}");
-    assert!(number("charts=") >= 2, "charts not shown: {result}");
+    assert!(number("charts=") >= 4, "charts not shown: {result}");
+    assert_eq!(field("narrow="), "[]", "charts under 600 px: {result}");
+    let top: i64 = field("findings_top=").parse().unwrap_or(-1);
+    assert!(
+        (0..800).contains(&top),
+        "findings not on the first screen: {result}"
+    );
+    assert!(number("picks=") >= 3, "{result}");
+    assert_eq!(
+        field("unlinked="),
+        "[]",
+        "findings linking no row: {result}"
+    );
+    assert_eq!(
+        field("overflow="),
+        "0",
+        "the page is wider than the window: {result}"
+    );
     assert!(result.ends_with("broken=[]"), "broken images: {result}");
     let shot = parent.join("index-screenshot.png");
     let o = Command::new(browser)

@@ -479,7 +479,7 @@ fn live_uv_error_separates_parallax_from_none() {
 /// directions, 8° from the nearer at 10°), on `shapes`, `wall` and Godot's
 /// rock map (1024 × 666, whose diagonal directions lie at 57° and 123°).
 /// That is the target; measured 95.1–99.7%, 96.3–98.9% and
-/// 95.4–97.4% (README). Without the parallax offset the same lookup agrees
+/// 95.4–97.4% (docs/figures.md). Without the parallax offset the same lookup agrees
 /// on fewer pixels of `wall` at 30° (the polygon's own UV misses the point
 /// seen: p95 4.6 texels). The shadow term scored at the point the technique
 /// shades holds 95% too.

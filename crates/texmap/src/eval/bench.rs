@@ -11,7 +11,8 @@
 //!
 //! [`compare`] runs two configurations alternately, frame by frame, so a
 //! shared, noisy machine slows both alike, and reports the per-round ratio
-//! with its spread: the only way the README's cost claims are measured.
+//! with its spread: the only way the cost figures in docs/figures.md are
+//! measured.
 
 use crate::gpu::GpuContext;
 use crate::render::{GpuScene, RenderSettings, Renderer};

@@ -136,6 +136,13 @@ impl BuiltinScene {
         }
     }
 
+    /// Whether the scene shows anything without shadows: `poles`, seen
+    /// straight down, is a white plane and white post tops until the posts
+    /// cast shadows.
+    pub fn needs_shadows_to_be_seen(&self) -> bool {
+        matches!(self, BuiltinScene::Poles)
+    }
+
     /// The scene's default height scale (world units of a white texel); 0 for
     /// scenes without height maps.
     pub fn default_height_scale(&self) -> f32 {

@@ -5,9 +5,13 @@ mod tangents;
 
 pub use maps::{aliasing_table, AliasingArgs, StabilityArgs};
 pub use shadow::{
-    default_shadow_scenes, mean_table, shadow_table, soft_table, warn_vacuous, ShadowEvalArgs,
+    default_shadow_scenes, mean_table, shadow_cells, shadow_head, shadow_table, soft_cells,
+    soft_table, warn_vacuous, ShadowEvalArgs, SOFT_HEAD,
 };
-pub use surface::{silhouette_rows, silhouette_table, surface_table, SurfaceArgs};
+pub use surface::{
+    silhouette_cells, silhouette_rows, silhouette_table, surface_cells, surface_table, SurfaceArgs,
+    SILHOUETTE_HEAD, SURFACE_HEAD,
+};
 pub use tangents::TangentArgs;
 
 use anyhow::Result;

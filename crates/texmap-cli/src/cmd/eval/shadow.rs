@@ -187,21 +187,40 @@ fn picked_sun(
     }
 }
 
-/// The rows as a Markdown table (with a sun azimuth column for a sweep). A
-/// vacuous row shows a dash for each score.
-pub fn shadow_table(rows: &[texmap::eval::shadow::ShadowRow]) -> String {
-    let sweep = rows.iter().any(|r| r.sun_azimuth_deg.is_some());
-    let (head, rule) = if sweep {
-        ("| sun azimuth ", "|---")
+/// The shadow table's columns; a sun sweep's rows lead with the azimuth.
+pub fn shadow_head(sweep: bool) -> Vec<&'static str> {
+    let mut head = if sweep { vec!["sun azimuth"] } else { vec![] };
+    head.extend([
+        "scene",
+        "technique",
+        "texels",
+        "reference shadowed %",
+        "misclassified %",
+        "false lit %",
+        "false shadow %",
+        "umbra bleeding %",
+        "warp fallbacks",
+        "GPU ms",
+    ]);
+    head
+}
+
+/// One row's cells, under [`shadow_head`]; a vacuous row shows a dash for
+/// each score.
+pub fn shadow_cells(r: &texmap::eval::shadow::ShadowRow, sweep: bool) -> Vec<String> {
+    let mut cells = if sweep {
+        vec![format!("{}°", r.sun_azimuth_deg.unwrap_or(f32::NAN))]
     } else {
-        ("", "")
+        vec![]
     };
-    let mut t = format!("{head}| scene | technique | texels | reference shadowed % | misclassified % | false lit % | false shadow % | umbra bleeding % | warp fallbacks | GPU ms |\n{rule}|---|---|---|---|---|---|---|---|---|---|\n");
-    for r in rows {
-        if sweep {
-            t.push_str(&format!("| {}° ", r.sun_azimuth_deg.unwrap_or(f32::NAN)));
-        }
-        let scores = [
+    cells.extend([
+        r.scene.clone(),
+        r.technique.clone(),
+        format!("{} ({}x {}²)", r.texels, r.layers, r.resolution),
+        format!("{:.1}", r.reference_shadowed_pct),
+    ]);
+    cells.extend(
+        [
             r.misclassified_pct,
             r.false_lit_pct,
             r.false_shadow_pct,
@@ -213,47 +232,53 @@ pub fn shadow_table(rows: &[texmap::eval::shadow::ShadowRow]) -> String {
             } else {
                 format!("{v:.2}")
             }
-        })
-        .join(" | ");
-        t.push_str(&format!(
-            "| {} | {} | {} ({}x {}²) | {:.1} | {scores} | {} | {} |\n",
-            r.scene,
-            r.technique,
-            r.texels,
-            r.layers,
-            r.resolution,
-            r.reference_shadowed_pct,
-            r.warp_fallbacks,
-            r.gpu_ms
-                .map(|v| format!("{v:.2}"))
-                .unwrap_or_else(|| "-".into()),
-        ));
-    }
-    t
+        }),
+    );
+    cells.push(r.warp_fallbacks.to_string());
+    cells.push(
+        r.gpu_ms
+            .map(|v| format!("{v:.2}"))
+            .unwrap_or_else(|| "-".into()),
+    );
+    cells
+}
+
+/// The rows as a Markdown table.
+pub fn shadow_table(rows: &[texmap::eval::shadow::ShadowRow]) -> String {
+    let sweep = rows.iter().any(|r| r.sun_azimuth_deg.is_some());
+    crate::cmd::markdown::table(
+        &shadow_head(sweep),
+        rows.iter().map(|r| shadow_cells(r, sweep)),
+    )
+}
+
+/// The soft-shadow table's columns.
+pub const SOFT_HEAD: [&str; 6] = [
+    "scene",
+    "technique",
+    "visibility MAE",
+    "penumbra MAE",
+    "penumbra width corr",
+    "GPU ms",
+];
+
+/// One `--soft` row's area-light scores, under [`SOFT_HEAD`].
+pub fn soft_cells(r: &texmap::eval::shadow::ShadowRow) -> Vec<String> {
+    let cell =
+        |v: Option<f64>, digits: usize| v.map_or_else(|| "-".into(), |v| format!("{v:.digits$}"));
+    vec![
+        r.scene.clone(),
+        r.technique.clone(),
+        cell(r.visibility_mae, 4),
+        cell(r.penumbra_mae, 4),
+        cell(r.penumbra_width_corr, 3),
+        cell(r.gpu_ms, 2),
+    ]
 }
 
 /// The area-light scores of `--soft` rows as a Markdown table.
 pub fn soft_table(rows: &[texmap::eval::shadow::ShadowRow]) -> String {
-    let cell = |v: Option<f64>| v.map_or_else(|| "-".into(), |v| format!("{v:.4}"));
-    let corr = |v: Option<f64>| v.map_or_else(|| "-".into(), |v| format!("{v:.3}"));
-    crate::cmd::markdown::table(
-        &[
-            "scene",
-            "technique",
-            "visibility MAE",
-            "penumbra MAE",
-            "penumbra width corr",
-        ],
-        rows.iter().map(|r| {
-            vec![
-                r.scene.clone(),
-                r.technique.clone(),
-                cell(r.visibility_mae),
-                cell(r.penumbra_mae),
-                corr(r.penumbra_width_corr),
-            ]
-        }),
-    )
+    crate::cmd::markdown::table(&SOFT_HEAD, rows.iter().map(soft_cells))
 }
 
 /// One stderr line per scene with vacuous views: how many, and what to try.

@@ -249,74 +249,75 @@ pub fn silhouette_rows(
 
 /// Silhouette rows as a Markdown table.
 pub fn silhouette_table(rows: &[texmap::eval::silhouette::SilhouetteRow]) -> String {
-    let head = [
-        "scene",
-        "technique",
-        "preset",
-        "camera elevation",
-        "silhouette IoU",
-        "extra px",
-        "missing px",
-    ];
-    crate::cmd::markdown::table(
-        &head,
-        rows.iter().map(|r| {
-            vec![
-                r.scene.clone(),
-                r.technique.clone(),
-                r.preset.clone().unwrap_or_else(|| "-".into()),
-                format!("{}°", r.elevation_deg),
-                format!("{:.4}", r.silhouette_iou),
-                r.extra_pixels.to_string(),
-                r.missing_pixels.to_string(),
-            ]
-        }),
-    )
+    crate::cmd::markdown::table(&SILHOUETTE_HEAD, rows.iter().map(silhouette_cells))
 }
 
-/// The rows as a Markdown table.
-pub fn surface_table(rows: &[texmap::eval::surface::SurfaceRow]) -> String {
-    let head = [
-        "height field",
-        "technique",
-        "preset",
-        "angle",
-        "light elevation",
-        "mean uv err (texels)",
-        "p95 uv err",
-        "coverage mismatch %",
-        "shadow agreement %",
-        "samples/px",
-        "max offset / scale",
-        "GPU ms",
-    ];
-    let shadow = |r: &texmap::eval::surface::SurfaceRow| match (
-        r.shadow_agreement_pct,
-        r.shadow_term_agreement_pct,
-    ) {
+/// The silhouette table's columns.
+pub const SILHOUETTE_HEAD: [&str; 7] = [
+    "scene",
+    "technique",
+    "preset",
+    "camera elevation",
+    "silhouette IoU",
+    "extra px",
+    "missing px",
+];
+
+/// One silhouette row's cells, under [`SILHOUETTE_HEAD`].
+pub fn silhouette_cells(r: &texmap::eval::silhouette::SilhouetteRow) -> Vec<String> {
+    vec![
+        r.scene.clone(),
+        r.technique.clone(),
+        r.preset.clone().unwrap_or_else(|| "-".into()),
+        format!("{}°", r.elevation_deg),
+        format!("{:.4}", r.silhouette_iou),
+        r.extra_pixels.to_string(),
+        r.missing_pixels.to_string(),
+    ]
+}
+
+/// The surface table's columns.
+pub const SURFACE_HEAD: [&str; 12] = [
+    "height field",
+    "technique",
+    "preset",
+    "angle",
+    "light elevation",
+    "mean uv err (texels)",
+    "p95 uv err",
+    "coverage mismatch %",
+    "shadow agreement %",
+    "samples/px",
+    "max offset / scale",
+    "GPU ms",
+];
+
+/// One row's cells, under [`SURFACE_HEAD`].
+pub fn surface_cells(r: &texmap::eval::surface::SurfaceRow) -> Vec<String> {
+    let shadow = match (r.shadow_agreement_pct, r.shadow_term_agreement_pct) {
         (Some(v), Some(term)) => format!("{v:.1} (term alone {term:.1})"),
         (Some(v), None) => format!("{v:.1}"),
         _ => "-".into(),
     };
-    crate::cmd::markdown::table(
-        &head,
-        rows.iter().map(|r| {
-            vec![
-                r.height_field.clone(),
-                r.technique.clone(),
-                r.preset.clone().unwrap_or_else(|| "-".into()),
-                r.angle_deg.to_string(),
-                format!("{:.1}°", r.light_elevation_deg),
-                format!("{:.2}", r.mean_uv_error_texels),
-                format!("{:.2}", r.p95_uv_error_texels),
-                format!("{:.2}", r.coverage_mismatch_pct),
-                shadow(r),
-                format!("{:.1}", r.samples_per_pixel),
-                format!("{:.2}", r.max_offset_over_scale),
-                r.gpu_ms
-                    .map(|v| format!("{v:.2}"))
-                    .unwrap_or_else(|| "-".into()),
-            ]
-        }),
-    )
+    vec![
+        r.height_field.clone(),
+        r.technique.clone(),
+        r.preset.clone().unwrap_or_else(|| "-".into()),
+        r.angle_deg.to_string(),
+        format!("{:.1}°", r.light_elevation_deg),
+        format!("{:.2}", r.mean_uv_error_texels),
+        format!("{:.2}", r.p95_uv_error_texels),
+        format!("{:.2}", r.coverage_mismatch_pct),
+        shadow,
+        format!("{:.1}", r.samples_per_pixel),
+        format!("{:.2}", r.max_offset_over_scale),
+        r.gpu_ms
+            .map(|v| format!("{v:.2}"))
+            .unwrap_or_else(|| "-".into()),
+    ]
+}
+
+/// The rows as a Markdown table.
+pub fn surface_table(rows: &[texmap::eval::surface::SurfaceRow]) -> String {
+    crate::cmd::markdown::table(&SURFACE_HEAD, rows.iter().map(surface_cells))
 }

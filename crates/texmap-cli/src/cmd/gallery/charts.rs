@@ -43,9 +43,8 @@ pub(super) fn surface_label(r: &texmap::eval::surface::SurfaceRow) -> String {
 }
 
 /// Perspective aliasing of the parameterisations on city: writes
-/// `aliasing.svg` and `.png`, shows it in `html` and returns the report's
-/// part.
-pub(super) fn aliasing_chart(city: &Scene, out: &Path, html: &mut String) -> Result<String> {
+/// `aliasing.svg` and `.png` and returns the report's part.
+pub(super) fn aliasing_chart(city: &Scene, out: &Path) -> Result<String> {
     let aliasing = texmap::eval::aliasing::evaluate(
         city,
         city.camera.unwrap(),
@@ -60,9 +59,8 @@ pub(super) fn aliasing_chart(city: &Scene, out: &Path, html: &mut String) -> Res
         &series,
     )?;
     write_chart(out, "aliasing", &svg)?;
-    html.push_str("<h2>Perspective aliasing</h2><a href=\"aliasing.svg\"><img src=\"aliasing.png\" width=\"720\"></a>");
     Ok(format!(
-        "\n### Perspective aliasing\n\n`texmap eval aliasing --scene city`: a shadow-map texel's width over a screen pixel's at each view depth (the worst over a 65×65 lattice across the image at that depth), the same texel budget for each; 1 is a texel per pixel.\n\n![aliasing](aliasing.png) ([SVG](aliasing.svg))\n\n{}",
+        "\n### Perspective aliasing\n\n`texmap eval aliasing --scene city`: a shadow-map texel's width over a screen pixel's at each view depth (the worst over a 65×65 lattice across the image at that depth), the same texel budget for each; 1 is a texel per pixel.\n\n![Lower and flatter is better: a curve under 1 has a texel or more per pixel at that depth, and a flat one spends its texels evenly from near to far.](aliasing.png) ([SVG](aliasing.svg))\n\n{}",
         crate::cmd::eval::aliasing_table(&aliasing)
     ))
 }
@@ -81,9 +79,9 @@ pub(super) fn curves(
 }
 
 /// The parameterisations under the survey's Fig. 22 setting against their
-/// analytic maxima: writes `aliasing-fig22.svg` and `.png`, shows it in
-/// `html` and returns the report's part.
-pub(super) fn fig22_chart(out: &Path, html: &mut String) -> Result<String> {
+/// analytic maxima: writes `aliasing-fig22.svg` and `.png` and returns the
+/// report's part.
+pub(super) fn fig22_chart(out: &Path) -> Result<String> {
     use texmap::eval::aliasing::{self, AliasingEval, Fig22Bounds, Measure, FIG22_FAR, FIG22_NEAR};
     let settings = AliasingEval {
         measure: Measure::Lloyd,
@@ -114,21 +112,16 @@ pub(super) fn fig22_chart(out: &Path, html: &mut String) -> Result<String> {
         &series,
     )?;
     write_chart(out, "aliasing-fig22", &svg)?;
-    html.push_str("<h2>Perspective aliasing in the survey's Fig. 22 setting</h2><a href=\"aliasing-fig22.svg\"><img src=\"aliasing-fig22.png\" width=\"720\"></a>");
     Ok(format!(
-        "\n### The survey's Fig. 22 setting\n\n`texmap eval aliasing --setting fig22` (after Lloyd et al. 2006): near : far = 1 : 100, the light overhead and perpendicular to the view, one map per technique and split, the error as (dz/ds) / z; the flat lines are the analytic maxima and the logarithmic ideal ({:.2}).\n\n![fig22](aliasing-fig22.png) ([SVG](aliasing-fig22.svg))\n\n{}",
+        "\n### The survey's Fig. 22 setting\n\n`texmap eval aliasing --setting fig22` (after Lloyd et al. 2006): near : far = 1 : 100, the light overhead and perpendicular to the view, one map per technique and split, the error as (dz/ds) / z; the flat lines are the analytic maxima and the logarithmic ideal ({:.2}).\n\n![Solid lines are measured, dashed ones the analytic maximum of the technique they name; lower is better, and no technique can beat the logarithmic ideal.](aliasing-fig22.png) ([SVG](aliasing-fig22.svg))\n\n{}",
         b.logarithmic,
         crate::cmd::eval::aliasing_table(&rows)
     ))
 }
 
 /// Misclassified pixels against GPU time for each shadow technique on city,
-/// with the Pareto front: the chart's HTML (into `html`) and report part.
-pub(super) fn shadow_pareto_chart(
-    rows: &[ShadowRow],
-    out: &Path,
-    html: &mut String,
-) -> Result<String> {
+/// with the Pareto front: writes the chart and returns the report's part.
+pub(super) fn shadow_pareto_chart(rows: &[ShadowRow], out: &Path) -> Result<String> {
     use crate::cmd::chart::{self, Point};
     let points: Vec<Point> = rows
         .iter()
@@ -155,19 +148,17 @@ pub(super) fn shadow_pareto_chart(
         0.01,
     )?;
     write_chart(out, "pareto-shadow", &svg)?;
-    html.push_str("<h2>Shadow techniques: quality against cost</h2><a href=\"pareto-shadow.svg\"><img src=\"pareto-shadow.png\" width=\"720\"></a>");
-    Ok(format!("\n### Quality against cost\n\nEach point is a shadow technique on city at the same texel budget: misclassified pixels against GPU time; the Pareto front is {}.\n\n![pareto-shadow](pareto-shadow.png) ([SVG](pareto-shadow.svg))\n", front.join(", ")))
+    Ok(format!("\n### Quality against cost\n\nEach point is a shadow technique on city at the same texel budget: misclassified pixels against GPU time; the Pareto front is {}.\n\n![Down is more accurate and left is cheaper: the ringed points joined by the dashed line are the techniques nothing else beats on both.](pareto-shadow.png) ([SVG](pareto-shadow.svg))\n", front.join(", ")))
 }
 
 /// Quality against cost per height field at 60° (p95 UV error against GPU
 /// ms, Pareto front marked) and height reads per pixel against the viewing
-/// angle: the charts, their HTML and the report's part.
+/// angle: writes the charts and returns the report's part.
 pub(super) fn surface_charts(
     rows: &[texmap::eval::surface::SurfaceRow],
     out: &Path,
-) -> Result<(String, String)> {
+) -> Result<String> {
     use crate::cmd::chart::{self, Point, Series};
-    let mut html = String::from("<h2>Surface techniques: quality against cost</h2>");
     let mut md = String::from("\n### Quality against cost\n\nEach point is a technique (and preset) at 60°: its p95 UV error against its GPU time; the ringed points, joined by the dashed line, are the Pareto front (nothing is both faster and more accurate).\n\n");
     let fields: std::collections::BTreeSet<String> =
         rows.iter().map(|r| r.height_field.clone()).collect();
@@ -201,13 +192,9 @@ pub(super) fn surface_charts(
             0.01,
         )?;
         write_chart(out, &name, &svg)?;
-        let _ = write!(
-            html,
-            "<a href=\"{name}.svg\"><img src=\"{name}.png\" width=\"720\"></a>"
-        );
         let _ = writeln!(
             md,
-            "**{field}:** Pareto front {}.\n\n![{name}]({name}.png) ([SVG]({name}.svg))\n",
+            "**{field}:** Pareto front {}.\n\n![{field} at 60°: down is more accurate and left is cheaper; the ringed points joined by the dashed line are the techniques nothing else beats on both.]({name}.png) ([SVG]({name}.svg))\n",
             front.join(", ")
         );
     }
@@ -240,8 +227,7 @@ pub(super) fn surface_charts(
             &series,
         )?;
         write_chart(out, "samples-per-pixel", &svg)?;
-        html.push_str("<h2>Samples per pixel against the viewing angle</h2><a href=\"samples-per-pixel.svg\"><img src=\"samples-per-pixel.png\" width=\"720\"></a>");
-        let _ = writeln!(md, "\n### Samples per pixel against the viewing angle\n\nHeight-map reads per pixel on {field}, counted in the shader, at each measured angle.\n\n![samples](samples-per-pixel.png) ([SVG](samples-per-pixel.svg))\n");
+        let _ = writeln!(md, "\n### Samples per pixel against the viewing angle\n\nHeight-map reads per pixel on {field}, counted in the shader, at each measured angle.\n\n![The lower a technique's line, the fewer height reads it makes a pixel; the steeper it rises toward grazing angles, the more its cost depends on the view.](samples-per-pixel.png) ([SVG](samples-per-pixel.svg))\n");
     }
-    Ok((html, md))
+    Ok(md)
 }

@@ -1,7 +1,10 @@
 //! `texmap gallery`: every technique on every built-in scene, with an HTML
-//! index to look at and a Markdown report of the measured figures.
+//! index to look at, findings first, and a Markdown report of the same
+//! measured figures.
 
 mod charts;
+mod findings;
+mod page;
 mod shadows;
 mod shots;
 mod soft;
@@ -11,7 +14,9 @@ use super::chart::escape;
 use super::GpuArgs;
 use anyhow::{Context, Result};
 use charts::surface_charts;
+use findings::Findings;
 use indicatif::{ProgressBar, ProgressStyle};
+use page::Section;
 use shadows::shadow_section;
 use shots::render_settings;
 use std::fmt::Write as _;
@@ -21,6 +26,7 @@ use surface::{surface_eval, surface_report};
 use texmap::image_io::write_atomic;
 use texmap::render::{GpuScene, Renderer};
 use texmap::scene::{BuiltinParams, BuiltinScene};
+use texmap::shadow::{ShadowSettings, ShadowTechnique};
 use texmap::surface::SurfaceTechnique;
 
 #[derive(clap::Args, Debug)]
@@ -73,6 +79,9 @@ pub fn run(a: GalleryArgs) -> Result<()> {
             bar.set_message(format!("{} / {}", scene_kind.name(), technique.name()));
             let mut s = render_settings(&scene, (w, h), technique, camera);
             s.timing = true;
+            if scene_kind.needs_shadows_to_be_seen() {
+                s.shadow = ShadowTechnique::parse("pcf")?.map(ShadowSettings::new);
+            }
             let out = renderer.render(&ctx, &gpu_scene, &s)?;
             let ms = out.gpu_ms;
             let file = format!("{}-{}.png", scene_kind.name(), technique.name());
@@ -119,31 +128,93 @@ pub fn run(a: GalleryArgs) -> Result<()> {
         rows
     };
     stage("silhouettes");
-    let (surface_html, surface_charts_md) = surface_charts(&surface_rows, &a.out)?;
-    let (shadow_html, shadow_md) = shadow_section(&ctx, &mut renderer, &a.out, (w, h))?;
+    let mut surface_md = surface_report(&surface_rows);
+    surface_md.push_str(&surface_charts(&surface_rows, &a.out)?);
+    surface_md.push_str("\n## Curved silhouettes against the displaced object\n\n`texmap eval surface` (with the built-in fields): covered pixels of `sphere` and `torus` against the object tessellated 8× finer and really displaced, seen from three elevations; `relief-curved` discards the rays that leave the relief.\n\n");
+    surface_md.push_str(&super::eval::silhouette_table(&silhouettes));
+    let shadows = shadow_section(&ctx, &mut renderer, &a.out, (w, h))?;
     stage("shadows");
-    let (soft_html, soft_md) = soft::soft_section(&ctx, &a.out, (w, h))?;
+    let (soft_html, soft_md, soft_rows) = soft::soft_section(&ctx, &a.out, (w, h))?;
     stage("soft shadows");
-    let mut report = report_md(&entries, &agreement, &ctx.summary.to_string(), (w, h));
-    report.push_str(&surface_report(&surface_rows));
-    report.push_str(&surface_charts_md);
-    report.push_str("\n## Curved silhouettes against the displaced object\n\n`texmap eval surface` (with the built-in fields): covered pixels of `sphere` and `torus` against the object tessellated 8× finer and really displaced, seen from three elevations; `relief-curved` discards the rays that leave the relief.\n\n");
-    report.push_str(&super::eval::silhouette_table(&silhouettes));
-    report.push_str(&shadow_md);
-    report.push_str(&soft_md);
-    write_atomic(&a.out.join("report.md"), report.as_bytes())?;
-    // The index carries the report too, tables in HTML, so nobody has to
-    // open report.md.
-    let mut html = index_html(&entries, &ctx.summary.to_string());
-    let figures = super::markdown::to_html(&report);
-    html = html.replace(
-        "</body></html>",
-        &format!(
-            "{}{surface_html}{shadow_html}{soft_html}\n{figures}</body></html>",
-            compare_html(&entries)
-        ),
+    let exists = |file: String| a.out.join(&file).is_file().then_some(file);
+    let findings = Findings {
+        surface: findings::surface(&surface_rows, |r| {
+            exists(format!("{}-{}.png", r.height_field, r.technique)).or_else(|| {
+                exists(format!(
+                    "pareto-surface-{}.png",
+                    charts::stem(&r.height_field)
+                ))
+            })
+        }),
+        shadow: findings::shadow(&shadows.rows, |r| {
+            let name = shadow_file_name(&r.technique);
+            match r
+                .scene
+                .strip_prefix("city, ")
+                .and_then(|l| l.strip_suffix(" light"))
+            {
+                Some(light) => exists(format!("shadow-city-{light}-{name}.png")),
+                None => exists(format!("shadow-{}-{name}.png", r.scene)),
+            }
+        }),
+        soft: findings::soft(&soft_rows, |r| exists(soft::error_map(r))),
+    };
+    let more_md = more_md(&entries, &agreement);
+    let mut report = format!(
+        "# texmap gallery report\n\nAdapter: {}. Images {w}x{h}, 4x MSAA.\n\n",
+        ctx.summary
     );
-    write_atomic(&a.out.join("index.html"), html.as_bytes())?;
+    for part in [&findings.md(), &surface_md, &shadows.md, &soft_md, &more_md] {
+        report.push_str(part);
+        report.push('\n');
+    }
+    write_atomic(&a.out.join("report.md"), report.as_bytes())?;
+    // The index carries the same figures, tables in HTML, findings first.
+    let mut cited = findings.cited();
+    cited.extend(surface::best_silhouettes(&silhouettes));
+    let html = |md: &str| super::markdown::to_html(md, &cited);
+    let sections = [
+        Section {
+            id: "findings",
+            nav: "Findings",
+            title: findings::TITLE,
+            html: findings.html(),
+        },
+        Section {
+            id: "surface",
+            nav: "Surface detail",
+            title: "Surface detail",
+            html: format!(
+                "{}{}{}",
+                grid_html(&entries),
+                compare_html(&entries),
+                html(&surface_md)
+            ),
+        },
+        Section {
+            id: "shadows",
+            nav: "Hard shadows",
+            title: "Hard shadows",
+            html: format!("{}{}", shadows.html, html(&shadows.md)),
+        },
+        Section {
+            id: "soft",
+            nav: "Soft shadows",
+            title: "Soft shadows",
+            html: format!("{soft_html}{}", html(&soft_md)),
+        },
+        Section {
+            id: "more",
+            nav: "Techniques and render times",
+            title: "Techniques and render times",
+            html: html(&more_md),
+        },
+    ];
+    let closing = format!(
+        "Images {w}x{h}, 4x MSAA. report.md beside this page holds the same figures as text."
+    );
+    let page = page::page(&ctx.summary.to_string(), &sections, &closing);
+    write_atomic(&a.out.join("index.html"), page.as_bytes())?;
     let stages: Vec<String> = stages
         .iter()
         .map(|(n, t)| format!("{n} {t:.1} s"))
@@ -158,21 +229,16 @@ pub fn run(a: GalleryArgs) -> Result<()> {
     Ok(())
 }
 
-fn index_html(entries: &[Entry], adapter: &str) -> String {
-    let mut h = String::new();
-    h.push_str(
-        "<!doctype html><html><head><meta charset=\"utf-8\"><title>texmap gallery</title><style>",
-    );
-    h.push_str("body{font-family:sans-serif;background:#1b1b1f;color:#ddd;margin:2em}table{border-collapse:collapse}");
-    h.push_str("table.data td,table.data th{border:1px solid #444;text-align:right;font-size:90%}table.data th{background:#2a2a30}code{color:#9cf}a{color:#9cf}");
-    h.push_str("td,th{padding:6px;text-align:center;vertical-align:top}img{width:256px;image-rendering:auto;border:1px solid #444}");
-    h.push_str("th{font-weight:600}small{color:#999}</style></head><body>");
-    let _ = write!(
-        h,
-        "<h1>texmap gallery</h1><p><small>adapter: {}</small></p>",
-        escape(adapter)
-    );
-    h.push_str("<p>Rows are scenes, columns are surface techniques. <a href=\"report.md\">report.md</a> has the measured figures.</p><table><tr><th></th>");
+/// A shadow row's technique as its image files name it (`pssm+pcf 5x5`:
+/// `pssm-pcf`).
+fn shadow_file_name(label: &str) -> String {
+    label.split(' ').next().unwrap_or(label).replace('+', "-")
+}
+
+/// Scenes by surface techniques, one render each, in a scroller of its own
+/// with the header row and the scene column kept in view.
+fn grid_html(entries: &[Entry]) -> String {
+    let mut h = String::from("<p>Rows are scenes, columns are surface techniques; click an image for full size.</p><div class=\"grid\"><table><thead><tr><th></th>");
     for t in SurfaceTechnique::ALL {
         let _ = write!(
             h,
@@ -181,40 +247,43 @@ fn index_html(entries: &[Entry], adapter: &str) -> String {
             escape(t.description())
         );
     }
-    h.push_str("</tr>");
+    h.push_str("</tr></thead><tbody>");
     for s in BuiltinScene::ALL.iter() {
+        let shadows = if s.needs_shadows_to_be_seen() {
+            " (shown with pcf shadows)"
+        } else {
+            ""
+        };
         let _ = write!(
             h,
-            "<tr><th>{}<br><small>{}</small></th>",
+            "<tr><th>{}<br><small>{}{shadows}</small></th>",
             s.name(),
             escape(s.description())
         );
         for t in SurfaceTechnique::ALL {
             match entries.iter().find(|e| e.scene == *s && e.technique == *t) {
                 Some(e) => {
-                    let _ = write!(h, "<td><a href=\"{0}\"><img src=\"{0}\" alt=\"{1} {2}\"></a><br><small>{1} · {2}</small></td>", e.file, s.name(), t.name());
+                    let _ = write!(
+                        h,
+                        "<td><a href=\"{0}\"><img src=\"{0}\" alt=\"{1} {2}\"></a></td>",
+                        e.file,
+                        s.name(),
+                        t.name()
+                    );
                 }
                 None => h.push_str("<td></td>"),
             }
         }
         h.push_str("</tr>");
     }
-    h.push_str("</table></body></html>\n");
+    h.push_str("</tbody></table></div>\n");
     h
 }
 
-fn report_md(
-    entries: &[Entry],
-    agreement: &[(BuiltinScene, f32, f32)],
-    adapter: &str,
-    size: (u32, u32),
-) -> String {
+/// The report's closing part: the techniques, bump against normal mapping,
+/// and each render's GPU time.
+fn more_md(entries: &[Entry], agreement: &[(BuiltinScene, f32, f32)]) -> String {
     let mut r = String::new();
-    let _ = writeln!(
-        r,
-        "# texmap gallery report\n\nAdapter: {adapter}. Images {}x{}, 4x MSAA.\n",
-        size.0, size.1
-    );
     r.push_str("## Techniques\n\n| technique | description | source |\n|---|---|---|\n");
     for t in SurfaceTechnique::ALL {
         let _ = writeln!(
@@ -280,7 +349,7 @@ fn compare_html(entries: &[Entry]) -> String {
         return String::new();
     };
     format!(
-        "<h2>Compare</h2><p>Two techniques of one scene, one over the other: drag the slider.</p>\
+        "<h3 id=\"compare\">Compare</h3><p>Two techniques of one scene, one over the other: drag the slider.</p>\
 <p>scene <select id=\"cmp-scene\">{scenes}</select> left <select id=\"cmp-a\">{options}</select> right <select id=\"cmp-b\">{options}</select> <input type=\"range\" id=\"cmp-pos\" min=\"0\" max=\"100\" value=\"50\"></p>\
 <div style=\"position:relative;display:inline-block\"><img id=\"cmp-b-img\" src=\"{f}\" style=\"width:512px;display:block\" alt=\"right\">\
 <div id=\"cmp-clip\" style=\"position:absolute;left:0;top:0;bottom:0;width:50%;overflow:hidden;border-right:2px solid #fff\"><img id=\"cmp-a-img\" src=\"{f}\" style=\"width:512px;max-width:none;display:block;border:0\" alt=\"left\"></div></div>\

@@ -13,14 +13,26 @@ use texmap::scene::{BuiltinParams, BuiltinScene, Light, Scene};
 use texmap::shadow::ShadowTechnique;
 use texmap::surface::SurfaceTechnique;
 
+/// What the shadow section shows and measured.
+pub(super) struct ShadowSection {
+    /// The image table.
+    pub(super) html: String,
+    /// The report's part: tables, charts and figures.
+    pub(super) md: String,
+    /// The scored rows of each scene and light (not the sweep's): the
+    /// findings' source.
+    pub(super) rows: Vec<ShadowRow>,
+}
+
 /// Renders `city` and `wall` with every shadow technique and runs
-/// `eval shadow` on city; returns the HTML table and the report section.
+/// `eval shadow` on city, the truck town (with TEXMAP_ASSETS) and city's
+/// point and spot lights.
 pub(super) fn shadow_section(
     ctx: &GpuContext,
     renderer: &mut Renderer,
     out: &Path,
     size: (u32, u32),
-) -> Result<(String, String)> {
+) -> Result<ShadowSection> {
     let params = BuiltinParams::default();
     let mut shots = Shots {
         ctx,
@@ -28,11 +40,11 @@ pub(super) fn shadow_section(
         out,
         size,
     };
-    let mut html = String::from("<h2>Shadows</h2><p>Shadow techniques on the first (sun) light; the last column colours pssm's splits.</p><table><tr><th></th>");
+    let mut html = String::from("<p>Every shadow technique under each scene's sun, then city under a point and a spot light; the last column colours pssm's splits. Click an image for full size.</p><div class=\"grid\"><table><thead><tr><th></th>");
     for n in shadow_names() {
         let _ = write!(html, "<th>{n}</th>");
     }
-    html.push_str("<th>pssm splits</th></tr>");
+    html.push_str("<th>pssm splits</th></tr></thead><tbody>");
     for (kind, surface) in [
         (BuiltinScene::City, SurfaceTechnique::FLAT),
         (BuiltinScene::Wall, SurfaceTechnique::RELIEF),
@@ -45,7 +57,7 @@ pub(super) fn shadow_section(
     for light in texmap::scene::builtin::city_punctual_lights() {
         shots.punctual_row(&city, &city_gpu, light, &mut html)?;
     }
-    html.push_str("</table>");
+    html.push_str("</tbody></table></div>");
     let settings = ShadowEval::default();
     let rows = shadow_eval::evaluate(
         ctx,
@@ -82,14 +94,20 @@ pub(super) fn shadow_section(
     crate::cmd::eval::warn_vacuous(&table_rows);
     md.push_str(&crate::cmd::eval::shadow_table(&table_rows));
     let sweep = sun_sweep_md(ctx, &city, &settings, &mut md)?;
-    md.push_str(&shadow_pareto_chart(&rows, out, &mut html)?);
-    md.push_str(&aliasing_chart(&city, out, &mut html)?);
-    md.push_str(&fig22_chart(out, &mut html)?);
-    md.push_str(&punctual_md(ctx, &city, &settings)?);
+    md.push_str(&shadow_pareto_chart(&rows, out)?);
+    md.push_str(&aliasing_chart(&city, out)?);
+    md.push_str(&fig22_chart(out)?);
+    let punctual = punctual_rows(ctx, &city, &settings)?;
+    md.push_str(&punctual_md(&punctual));
     md.push_str(&cost_md(ctx, &city)?);
     md.push_str(&bleeding_md(ctx, &rows)?);
     md.push_str(&splits_pay_md(&rows, &sweep));
-    Ok((html, md))
+    table_rows.extend(punctual);
+    Ok(ShadowSection {
+        html,
+        md,
+        rows: table_rows,
+    })
 }
 
 /// Appends the mean over eight sun azimuths to `md`; returns the sweep's rows.
@@ -127,9 +145,13 @@ pub(super) fn sun_sweep_md(
     Ok(sweep)
 }
 
-/// `eval shadow` on city under its point and spot lights.
-pub(super) fn punctual_md(ctx: &GpuContext, city: &Scene, settings: &ShadowEval) -> Result<String> {
-    let mut md = String::from("\nThe same under a point light (six cube faces sharing the budget) and a spot light above and behind the camera (`--point-light 10,12,5:120`, `--spot-light 10,12,5:0,0,-25:35:120`); pssm needs a directional light.\n\n");
+/// `eval shadow` on city under its point and spot lights, the rows' scenes
+/// named for the light.
+pub(super) fn punctual_rows(
+    ctx: &GpuContext,
+    city: &Scene,
+    settings: &ShadowEval,
+) -> Result<Vec<ShadowRow>> {
     let mut punctual = Vec::new();
     // One timed frame each: these tables do not feed the cost charts.
     let settings = ShadowEval {
@@ -144,8 +166,12 @@ pub(super) fn punctual_md(ctx: &GpuContext, city: &Scene, settings: &ShadowEval)
         }
         punctual.extend(r);
     }
-    md.push_str(&crate::cmd::eval::shadow_table(&punctual));
-    Ok(md)
+    Ok(punctual)
+}
+
+/// The report's part for [`punctual_rows`].
+pub(super) fn punctual_md(punctual: &[ShadowRow]) -> String {
+    format!("\nThe same under a point light (six cube faces sharing the budget) and a spot light above and behind the camera (`--point-light 10,12,5:120`, `--spot-light 10,12,5:0,0,-25:35:120`); pssm needs a directional light.\n\n{}", crate::cmd::eval::shadow_table(punctual))
 }
 
 /// Cost of pcf 7x7 and vsm at 1920x1080, side by side in one run; empty
@@ -245,7 +271,7 @@ pub(super) fn splits_pay_md(rows: &[ShadowRow], sweep: &[ShadowRow]) -> String {
     };
     let mean = |t: &str| shadow_eval::mean_misclassified(sweep, t).unwrap_or(f64::NAN);
     format!(
-        "\n**Splits pay:** pssm misclassifies {:.2}% against basic's {:.2}% with the same budget ({:.3}x), and {:.2}% against {:.2}% on average over eight sun azimuths ({:.3}x); the target is at most 1/3.\n",
+        "\n**pssm against basic:** pssm misclassifies {:.2}% against basic's {:.2}% with the same budget ({:.3}x), and {:.2}% against {:.2}% on average over eight sun azimuths ({:.3}x).\n",
         pssm.misclassified_pct,
         basic.misclassified_pct,
         pssm.misclassified_pct / basic.misclassified_pct.max(1e-9),

@@ -42,7 +42,10 @@ impl Shots<'_> {
     ) -> Result<()> {
         let img = self.renderer.render(self.ctx, gpu, s)?.color;
         crate::args::save_png(&self.out.join(file), &img)?;
-        let _ = write!(html, "<td><a href=\"{file}\"><img src=\"{file}\"></a></td>");
+        let _ = write!(
+            html,
+            "<td><a href=\"{file}\"><img src=\"{file}\" alt=\"{file}\"></a></td>"
+        );
         Ok(())
     }
 

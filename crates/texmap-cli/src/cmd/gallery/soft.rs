@@ -28,12 +28,12 @@ const SAMPLES: u32 = texmap::reference::area_light::DEFAULT_SAMPLES;
 /// Scores [`TECHNIQUES`] on `poles` (its own 1.5° sun) and `city` (its sun
 /// given [`texmap::reference::area_light::DEFAULT_SUN_DEG`]) against the area-light reference; writes the
 /// reference and an error map per technique under `out/soft/`, and returns
-/// the HTML table and the report section.
+/// the image table, the report section and the rows.
 pub(super) fn soft_section(
     ctx: &GpuContext,
     out: &Path,
     (width, height): (u32, u32),
-) -> Result<(String, String)> {
+) -> Result<(String, String, Vec<ShadowRow>)> {
     let dir = out.join("soft");
     std::fs::create_dir_all(&dir)?;
     let techniques = TECHNIQUES
@@ -44,19 +44,20 @@ pub(super) fn soft_section(
         width,
         height,
         techniques,
-        repeats: 0,
+        // One timed frame each, for the findings' cheapest pick.
+        repeats: 1,
         error_maps: Some(dir.clone()),
         soft_samples: Some(SAMPLES),
         ..ShadowEval::default()
     };
     let params = BuiltinParams::default();
     let mut html = String::from(
-        "<h2>Soft shadows</h2><p>The area-light reference (64 shadow rays a pixel over a 1.5° sun) and each technique's error map: red is the reference's visibility, green the technique's; yellow and black agree.</p><table><tr><th></th><th>reference</th>",
+        "<p>The area-light reference (64 shadow rays a pixel over a 1.5° sun) and each technique's error map: red is the reference's visibility, green the technique's; yellow and black agree.</p><div class=\"grid\"><table><thead><tr><th></th><th>reference</th>",
     );
     for n in TECHNIQUES {
         let _ = write!(html, "<th>{n}</th>");
     }
-    html.push_str("</tr>");
+    html.push_str("</tr></thead><tbody>");
     let mut rows: Vec<ShadowRow> = Vec::new();
     for kind in [BuiltinScene::Poles, BuiltinScene::City] {
         let scene = kind.build(&params);
@@ -73,26 +74,35 @@ pub(super) fn soft_section(
         let found = shadow_eval::evaluate(ctx, &scene, camera, sun, &settings, |_| {})?;
         let _ = write!(
             html,
-            "<tr><th>{}</th><td><img src=\"soft/{reference}\" width=\"{width}\"></td>",
+            "<tr><th>{}</th><td><a href=\"soft/{reference}\"><img src=\"soft/{reference}\" alt=\"reference\"></a></td>",
             scene.name
         );
         for r in &found {
-            let file = format!(
-                "{}-{}.png",
-                scene.name,
-                r.technique.replace([' ', '+'], "-")
+            let file = error_map(r);
+            let _ = write!(
+                html,
+                "<td><a href=\"{file}\"><img src=\"{file}\" alt=\"{}\"></a></td>",
+                r.technique
             );
-            let _ = write!(html, "<td><img src=\"soft/{file}\" width=\"{width}\"></td>");
         }
         html.push_str("</tr>");
         rows.extend(found);
     }
-    html.push_str("</table>");
+    html.push_str("</tbody></table></div>");
     let md = format!(
         "\n## Soft shadows against an area light\n\n`texmap eval shadow --soft` on `poles` and `city` ({width}x{height}): the reference sends {SAMPLES} shadow rays a pixel over a 1.5° sun. Visibility MAE over the scored pixels; penumbra MAE where the reference lies strictly between 0.05 and 0.95; on `poles`, the correlation of each post's penumbra width with its height (the reference reads 1).\n\n{}",
         super::super::eval::soft_table(&rows)
     );
-    Ok((html, md))
+    Ok((html, md, rows))
+}
+
+/// The gallery's path of a soft row's error map.
+pub(super) fn error_map(r: &ShadowRow) -> String {
+    format!(
+        "soft/{}-{}.png",
+        r.scene,
+        r.technique.replace([' ', '+'], "-")
+    )
 }
 
 /// The reference's visibility as a grey image (black: not scored).

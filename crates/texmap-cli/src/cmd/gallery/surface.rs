@@ -79,3 +79,23 @@ pub(super) fn surface_report(rows: &[texmap::eval::surface::SurfaceRow]) -> Stri
     }
     r
 }
+
+/// The ids of the silhouette rows with the highest IoU per scene and
+/// camera elevation: the rows the collapsed table shows.
+pub(super) fn best_silhouettes(rows: &[texmap::eval::silhouette::SilhouetteRow]) -> Vec<String> {
+    use crate::cmd::eval::{silhouette_cells, SILHOUETTE_HEAD};
+    let mut best: Vec<&texmap::eval::silhouette::SilhouetteRow> = Vec::new();
+    for r in rows {
+        match best
+            .iter_mut()
+            .find(|b| b.scene == r.scene && b.elevation_deg == r.elevation_deg)
+        {
+            Some(b) if r.silhouette_iou > b.silhouette_iou => *b = r,
+            Some(_) => {}
+            None => best.push(r),
+        }
+    }
+    best.into_iter()
+        .map(|r| crate::cmd::markdown::row_id(&SILHOUETTE_HEAD, &silhouette_cells(r)))
+        .collect()
+}
