@@ -24,6 +24,12 @@ pub enum BakeCommand {
     /// unit of depth; G and B = the depth (1 − height) in 16 bits, high byte
     /// then low byte.
     Cone(BakeConeArgs),
+    /// Maximum mipmap (Tevs, Ihrke & Seidel 2008) as the `qdm` technique
+    /// reads it: every level's highest point of each cell (the square
+    /// between four texel centres) as a depth (1 − height) in 16 bits, R the
+    /// high byte and G the low; level 0 at the origin, the coarser levels
+    /// in a column to its right, each below the one before.
+    MaxMip(BakeMaxMipArgs),
     /// Per-vertex quadrics of curved relief mapping (Oliveira & Policarpo
     /// 2005), as `relief-curved` fits them at load: for every mesh of the
     /// model, z = a·x² + b·y² in each vertex's tangent frame, as JSON.
@@ -77,6 +83,15 @@ pub struct BakeConeArgs {
     /// tiling map.
     #[arg(long)]
     pub clamp: bool,
+    /// Output PNG.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct BakeMaxMipArgs {
+    #[command(flatten)]
+    pub height: HeightInput,
     /// Output PNG.
     #[arg(long)]
     pub out: PathBuf,
@@ -200,6 +215,7 @@ pub fn run(c: BakeCommand) -> Result<()> {
         BakeCommand::Normal(a) => run_normal(a),
         BakeCommand::Horizon(a) => run_horizon(a),
         BakeCommand::Cone(a) => run_cone(a),
+        BakeCommand::MaxMip(a) => run_max_mip(a),
         BakeCommand::Quadric(a) => run_quadric(a),
     }
 }
@@ -253,6 +269,26 @@ fn run_cone(a: BakeConeArgs) -> Result<()> {
         a.out.display(),
         map.width,
         map.height
+    );
+    Ok(())
+}
+
+fn run_max_mip(a: BakeMaxMipArgs) -> Result<()> {
+    crate::args::check_output(&a.out)?;
+    let height = a.height.load()?;
+    let start = Instant::now();
+    let mip = texmap::bake::max_mip::bake(&height);
+    let image = mip.to_image();
+    crate::args::save_png(&a.out, &image)?;
+    eprintln!(
+        "wrote {} ({}x{} atlas of {} levels for {}x{}, {:.2} s)",
+        a.out.display(),
+        image.width(),
+        image.height(),
+        mip.levels.len(),
+        height.width,
+        height.height,
+        start.elapsed().as_secs_f64()
     );
     Ok(())
 }

@@ -2,6 +2,7 @@
 
 pub mod cone;
 pub mod horizon;
+pub mod max_mip;
 pub mod normal;
 
 /// Where a ray that reaches the edge of the map goes.
