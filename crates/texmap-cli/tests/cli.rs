@@ -874,6 +874,47 @@ fn bake_cone_writes_a_map_or_nothing() {
 }
 
 #[test]
+fn bake_max_mip_writes_the_hierarchy_or_nothing() {
+    use texmap::bake::max_mip::MaxMip;
+    let d = TempDir::new("bake-max-mip");
+    write_height_png(&d.path("h.png"));
+    let o = texmap(
+        &d.0,
+        &["bake", "max-mip", "--in", "h.png", "--out", "m.png"],
+    );
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let img = texmap::image_io::load_rgba(&d.path("m.png")).unwrap();
+    let h = texmap::image_io::load_height_map(&d.path("h.png"), Default::default()).unwrap();
+    assert_eq!(img.dimensions(), MaxMip::atlas_size(h.width, h.height));
+    // The top level's one cell is the map's highest texel, as a depth.
+    let highest = h.values.iter().copied().fold(0.0, f32::max);
+    let &(x, y) = MaxMip::placement(h.width, h.height).last().unwrap();
+    let top = MaxMip::decode(img.get_pixel(x, y).0);
+    assert!(
+        ((1.0 - highest) - top).abs() <= 1.0 / 65535.0,
+        "{top} against {highest}"
+    );
+    let setup = |dir: &Path| {
+        write_height_png(&dir.join("h.png"));
+    };
+    let cases: Vec<(&str, Vec<String>, i32, &[&str])> = vec![
+        (
+            "missing input",
+            args(&["bake", "max-mip", "--in", "no.png", "--out", "m.png"]),
+            1,
+            &["no.png"],
+        ),
+        (
+            "output dir missing",
+            args(&["bake", "max-mip", "--in", "h.png", "--out", "nowhere/m.png"]),
+            1,
+            &["nowhere", "does not exist"],
+        ),
+    ];
+    check_cases(cases, Some("m.png"), &setup);
+}
+
+#[test]
 fn bake_quadric_writes_the_fitted_quadrics() {
     let d = TempDir::new("bake-quadric");
     let o = texmap(

@@ -23,6 +23,10 @@ fn cone() -> Candidate {
     Candidate::new(SurfaceTechnique::CONE, None)
 }
 
+fn qdm() -> Candidate {
+    Candidate::new(SurfaceTechnique::QDM, None)
+}
+
 fn limited() -> Candidate {
     Candidate::new(SurfaceTechnique::PARALLAX_LIMITED, None)
 }
@@ -170,6 +174,32 @@ fn cone_reads_half_of_pom_within_half_a_texel_at_75_degrees() {
         c.samples_per_pixel,
         p.samples_per_pixel
     );
+}
+
+/// Quadtree displacement at 75° on shapes and wall: its trace of the
+/// bilinear height field is exact, so its p95 UV error stays within a
+/// quarter of a texel (cone's is 0.22 and 0.11), and its hard self-shadow
+/// agrees with the exact one on at least 95% of the pixels.
+#[test]
+fn qdm_is_within_a_quarter_texel_at_75_degrees() {
+    for source in builtin_sources() {
+        let Some(rows) = run(&source, &[75.0], vec![qdm()]) else {
+            return;
+        };
+        let q = row(&rows, &qdm());
+        assert!(
+            q.p95_uv_error_texels <= 0.25,
+            "{}: qdm p95 {:.3} texels > 0.25",
+            source.name,
+            q.p95_uv_error_texels
+        );
+        let a = q.shadow_agreement_pct.expect("qdm self-shadows");
+        assert!(
+            a >= 95.0,
+            "{}: qdm shadows agree on {a:.2}% < 95%",
+            source.name
+        );
+    }
 }
 
 /// Relief's hard shadow starts on the surface whatever the step counts:

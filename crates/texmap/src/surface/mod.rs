@@ -21,6 +21,7 @@
 //! | `pom` | ≤ max_steps (+ 10 for shadow) | rounded corners | Tatarchuk 2006 |
 //! | `relief-curved` | relief's | thin features missed; quadric without xy term | Oliveira & Policarpo 2005 |
 //! | `cone` | 1 a step, ≤ cone_steps, + binary_steps (+ shadow; baked cone map) | sub-texel features stepped over | Policarpo & Oliveira 2007 |
+//! | `qdm` | 1 a node or cell visited, ≤ qdm_steps (+ shadow; baked maximum mipmap) | none from sampling; aliases far away (full-resolution reads) | Tevs et al. 2008; Drobot 2009 |
 
 pub mod at_load;
 mod bump;
@@ -34,6 +35,7 @@ mod parallax_limited;
 pub mod param_block;
 pub mod params;
 mod pom;
+pub mod qdm;
 mod relief;
 mod relief_curved;
 mod steep;
@@ -64,6 +66,7 @@ impl SurfaceTechnique {
     pub const POM: SurfaceTechnique = SurfaceTechnique(&pom::POM);
     pub const CONE: SurfaceTechnique = SurfaceTechnique(&cone::CONE);
     pub const RELIEF_CURVED: SurfaceTechnique = SurfaceTechnique(&relief_curved::RELIEF_CURVED);
+    pub const QDM: SurfaceTechnique = SurfaceTechnique(&qdm::QDM);
 
     /// Every built-in technique, in presentation order.
     pub const ALL: &'static [SurfaceTechnique] = &[
@@ -78,6 +81,7 @@ impl SurfaceTechnique {
         Self::POM,
         Self::CONE,
         Self::RELIEF_CURVED,
+        Self::QDM,
     ];
 
     /// A technique described outside this crate.

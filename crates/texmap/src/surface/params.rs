@@ -23,6 +23,9 @@ pub struct SurfaceParams {
     pub shadow_steps: u32,
     /// Most cone steps of `cone` before its binary search. Default 32.
     pub cone_steps: u32,
+    /// Most nodes and cells `qdm`'s view ray, and its light ray, visit.
+    /// Default 96.
+    pub qdm_steps: u32,
     /// Depth (in units of the height scale) over which `pom`'s shadow goes
     /// from lit to dark; larger is softer. Default 0.004: the penumbra lies
     /// inside the exact shadow, and at this width the shadow thresholded
@@ -47,6 +50,7 @@ impl Default for SurfaceParams {
             self_shadow: true,
             shadow_steps: 16,
             cone_steps: 32,
+            qdm_steps: 96,
             shadow_softness: 0.004,
             write_depth: true,
             parallax_offset: true,
@@ -136,6 +140,14 @@ param!(
     "Most relaxed-cone steps before cone's binary search."
 );
 param!(
+    QDM_STEPS,
+    "qdm-steps",
+    qdm_steps,
+    STEPS,
+    U32,
+    "Most nodes and cells qdm's view ray, and its light ray, visit in the maximum mipmap."
+);
+param!(
     SOFTNESS,
     "softness",
     shadow_softness,
@@ -173,6 +185,7 @@ pub static ALL_PARAMS: &[&Param] = &[
     &SELF_SHADOW,
     &SHADOW_STEPS,
     &CONE_STEPS,
+    &QDM_STEPS,
     &SOFTNESS,
     &DEPTH_WRITE,
     &PARALLAX_OFFSET,
