@@ -149,7 +149,7 @@ mod tests {
     fn field(w: u32, h: u32) -> HeightMap {
         HeightMap::from_fn(w, h, |u, v| {
             0.5 + 0.3 * (u * 11.0).sin() * (v * 5.0).cos()
-                + if (u * 37.0) as u32 % 7 == 0 {
+                + if ((u * 37.0) as u32).is_multiple_of(7) {
                     0.15
                 } else {
                     0.0
