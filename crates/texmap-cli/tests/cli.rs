@@ -1003,6 +1003,25 @@ fn eval_surface_bad_angles_and_light_elevations() {
             &["size '9999'", "4..=2048"],
         ),
         (
+            "reference subdivision without a height map",
+            args(&["eval", "surface", "--reference-subdivision", "4"]),
+            1,
+            &["--reference-subdivision need --height"],
+        ),
+        (
+            "reference subdivision out of range",
+            args(&[
+                "eval",
+                "surface",
+                "--height",
+                "procedural:spikes",
+                "--reference-subdivision",
+                "9",
+            ]),
+            2,
+            &["--reference-subdivision", "1..=8"],
+        ),
+        (
             "procedural as a depth map",
             args(&[
                 "eval",

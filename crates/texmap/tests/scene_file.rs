@@ -655,7 +655,7 @@ fn bad_fields_are_named() {
         ("[[material]]\nname = \"m\"\nheight_map = \"nope.png\"\n[[object]]\nmesh = \"cube\"\n".into(),
             &["material 1 ('m'): height_map: ", "nope.png", "os error 2"]),
         ("[[material]]\nname = \"m\"\nprocedural = \"marble\"\n".into(),
-            &["material 1 ('m'): procedural 'marble' is not one of bricks, shapes, checker, tiles"]),
+            &["material 1 ('m'): procedural 'marble' is not one of bricks, shapes, spikes, checker, tiles"]),
         ("[[material]]\nname = \"m\"\nprocedural = \"bricks\"\ntexture_size = 100000\n".into(),
             &["material 1 ('m'): texture_size 100000 must be in 4..=2048"]),
         ("[[material]]\nname = \"m\"\ntexture_size = 64\n".into(),

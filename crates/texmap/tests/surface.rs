@@ -105,12 +105,8 @@ fn rock() -> Option<HeightSource> {
     let path = assets.join("godot-materials/texture_rock_depth.png");
     let height =
         texmap::image_io::load_height_map(&path, HeightConvention::Depth).expect("rock loads");
-    Some(HeightSource {
-        name: "rock".into(),
-        height: Arc::new(height),
-        // Godot's stones material: heightmap_scale 8 (percent of the UV extent).
-        scale: 0.08,
-    })
+    // Godot's stones material: heightmap_scale 8 (percent of the UV extent).
+    Some(HeightSource::new("rock", Arc::new(height), 0.08))
 }
 
 #[test]
@@ -202,6 +198,35 @@ fn qdm_is_within_a_quarter_texel_at_75_degrees() {
     }
 }
 
+/// On `spikes` (one-texel walls and needles, `procedural:spikes`) at 75°,
+/// against a reference with a vertex on every texel centre: qdm's exact
+/// trace stays within half a texel at p95, where the marches that sample
+/// between steps (pom, cone) step over the thin features.
+#[test]
+fn qdm_hits_one_texel_features_that_marches_step_over() {
+    let spikes = HeightSource {
+        reference_subdivision: 4,
+        ..HeightSource::new(
+            "spikes",
+            Arc::new(texmap::scene::procedural::spikes_height(256)),
+            0.05,
+        )
+    };
+    let Some(rows) = run(&spikes, &[75.0], vec![qdm(), pom(), cone()]) else {
+        return;
+    };
+    let q = row(&rows, &qdm()).p95_uv_error_texels;
+    assert!(q <= 0.5, "qdm p95 {q:.3} texels > 0.5");
+    for c in [pom(), cone()] {
+        let e = row(&rows, &c).p95_uv_error_texels;
+        assert!(
+            e > 4.0 * q.max(0.25),
+            "{} p95 {e:.3} texels: no miss to show",
+            c.label()
+        );
+    }
+}
+
 /// Relief's hard shadow starts on the surface whatever the step counts:
 /// without a binary search, and under the tatarchuk2006 preset (which sets
 /// only the linear search's counts).
@@ -255,11 +280,7 @@ fn real_maps() -> Vec<HeightSource> {
     .map(|(path, scale)| {
         let height = texmap::image_io::load_height_map(&assets.join(path), HeightConvention::Depth)
             .expect("height map loads");
-        HeightSource {
-            name: path.to_string(),
-            height: Arc::new(height),
-            scale,
-        }
+        HeightSource::new(path, Arc::new(height), scale)
     })
     .collect()
 }

@@ -29,6 +29,24 @@ pub struct HeightSource {
     pub height: Arc<HeightMap>,
     /// Height of white in UV units (the quad is 1 world unit per UV).
     pub scale: f32,
+    /// Vertices a texel of the reference geometry along each axis. With 1
+    /// the grid has one vertex a texel spread over the range under test;
+    /// above 1 its vertices fall on every texel centre and between them,
+    /// so features one texel wide, which one vertex a texel smooths away,
+    /// keep their height.
+    pub reference_subdivision: u32,
+}
+
+impl HeightSource {
+    /// A source scored against a reference of one vertex a texel.
+    pub fn new(name: impl Into<String>, height: Arc<HeightMap>, scale: f32) -> Self {
+        HeightSource {
+            name: name.into(),
+            height,
+            scale,
+            reference_subdivision: 1,
+        }
+    }
 }
 
 /// One technique configuration to evaluate.
@@ -361,34 +379,53 @@ fn test_scene(source: &HeightSource, margin: f32) -> Scene {
     single(mesh, material)
 }
 
-/// The height field as geometry, one vertex per texel over the same UV
-/// range, displaced by (h - 1) * scale so its top lies in the quad's plane.
+/// The reference grid along one axis of `texels` texels covering
+/// [lo, hi]: the UV of its first vertex, the UV its cells span, and their
+/// number (vertex i at first + span · i / cells). One vertex a texel
+/// spreads over the range; more fall on texel centres ((i + 0.5) / texels)
+/// and `subdivision` − 1 points between each two.
+fn reference_axis(lo: f32, hi: f32, texels: u32, subdivision: u32) -> (f32, f32, u32) {
+    let texels = texels as f32;
+    if subdivision <= 1 {
+        let n = ((hi - lo) * texels).ceil() as u32;
+        return (lo, hi - lo, n);
+    }
+    let n = subdivision as f32;
+    let first = ((lo * texels - 0.5) * n).floor();
+    let last = ((hi * texels - 0.5) * n).ceil();
+    let to_uv = |i: f32| (i / n + 0.5) / texels;
+    (
+        to_uv(first),
+        to_uv(last) - to_uv(first),
+        (last - first) as u32,
+    )
+}
+
+/// The height field as geometry over the UV range under test (vertices
+/// placed by [`reference_axis`]), displaced by (h - 1) * scale so its top
+/// lies in the quad's plane.
 fn reference_scene(source: &HeightSource, margin: f32) -> Scene {
     let h = &source.height;
     let (lo, hi) = (-margin, 1.0 + margin);
-    let nx = ((hi - lo) * h.width as f32).ceil() as u32;
-    let ny = ((hi - lo) * h.height as f32).ceil() as u32;
+    let (ux, sx, nx) = reference_axis(lo, hi, h.width, source.reference_subdivision);
+    let (uy, sy, ny) = reference_axis(lo, hi, h.height, source.reference_subdivision);
     let stride = nx as usize + 1;
     let scale = source.scale * WORLD_PER_UV;
+    let uv_at = |k: usize| {
+        Vec2::new(
+            ux + sx * (k % stride) as f32 / nx as f32,
+            uy + sy * (k / stride) as f32 / ny as f32,
+        )
+    };
     let positions: Vec<[f32; 3]> = (0..(ny as usize + 1) * stride)
         .into_par_iter()
         .map(|k| {
-            let uv = Vec2::new(
-                lo + (hi - lo) * (k % stride) as f32 / nx as f32,
-                lo + (hi - lo) * (k / stride) as f32 / ny as f32,
-            );
+            let uv = uv_at(k);
             let (x, y) = uv_to_xy(uv);
             [x, y, (h.sample_bilinear(uv.x, uv.y) - 1.0) * scale]
         })
         .collect();
-    let uvs: Vec<[f32; 2]> = (0..positions.len())
-        .map(|k| {
-            [
-                lo + (hi - lo) * (k % stride) as f32 / nx as f32,
-                lo + (hi - lo) * (k / stride) as f32 / ny as f32,
-            ]
-        })
-        .collect();
+    let uvs: Vec<[f32; 2]> = (0..positions.len()).map(|k| uv_at(k).to_array()).collect();
     let mut indices = Vec::with_capacity(nx as usize * ny as usize * 6);
     for j in 0..ny {
         for i in 0..nx {
@@ -603,15 +640,36 @@ fn compare(
 pub fn builtin_sources() -> Vec<HeightSource> {
     use crate::scene::procedural;
     vec![
-        HeightSource {
-            name: "shapes".into(),
-            height: Arc::new(procedural::shapes_height(512)),
-            scale: 0.125,
-        },
-        HeightSource {
-            name: "wall".into(),
-            height: Arc::new(procedural::brick_wall(512).0),
-            scale: 0.03,
-        },
+        HeightSource::new("shapes", Arc::new(procedural::shapes_height(512)), 0.125),
+        HeightSource::new("wall", Arc::new(procedural::brick_wall(512).0), 0.03),
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::reference_axis;
+
+    #[test]
+    fn a_subdivided_reference_has_a_vertex_on_every_texel_centre() {
+        let (texels, lo, hi) = (8u32, -0.3f32, 1.3f32);
+        // One vertex a texel: the range split evenly, as always.
+        assert_eq!(reference_axis(lo, hi, texels, 1), (lo, hi - lo, 13));
+        for n in [2u32, 4] {
+            let (first, span, cells) = reference_axis(lo, hi, texels, n);
+            let at = |i: u32| first + span * i as f32 / cells as f32;
+            assert!(first <= lo && at(cells) >= hi, "{n}: covers the range");
+            for t in 0..texels {
+                let centre = (t as f32 + 0.5) / texels as f32;
+                let nearest = (0..=cells)
+                    .map(|i| (at(i) - centre).abs())
+                    .fold(f32::MAX, f32::min);
+                assert!(
+                    nearest < 1e-5,
+                    "{n}: texel {t} centre {centre} off by {nearest}"
+                );
+            }
+            // `n` cells a texel.
+            assert!((span / cells as f32 * texels as f32 * n as f32 - 1.0).abs() < 1e-5);
+        }
+    }
 }

@@ -540,6 +540,31 @@ pub fn shapes_height(size: u32) -> HeightMap {
     HeightMap::from_fn(size, size, shapes_height_at)
 }
 
+/// A field of features one texel wide, which a march that samples the
+/// height field between steps can step over: on a base at 0.1, walls one
+/// texel thick every 32 texels (height 0.8 along v, 0.6 along u, each
+/// broken by a gap 8 texels long every 32), and a needle of height 1, a
+/// single texel, at the middle of every 16×16 block.
+pub fn spikes_height(size: u32) -> HeightMap {
+    let size = size.max(1);
+    let values = (0..size * size)
+        .map(|i| {
+            let (x, y) = (i % size, i / size);
+            let gap = |t: u32| (12..20).contains(&(t % 32));
+            if x % 16 == 8 && y % 16 == 8 {
+                1.0
+            } else if x.is_multiple_of(32) && !gap(y) {
+                0.8
+            } else if y.is_multiple_of(32) && !gap(x) {
+                0.6
+            } else {
+                0.1
+            }
+        })
+        .collect();
+    HeightMap::new(size, size, values)
+}
+
 /// A colourful UV-debug pattern: `cells × cells` checker whose hue runs with
 /// u and whose saturation runs with v (so orientation and distortion are
 /// visible), alternating light and dark cells, thin dark grid lines at cell
@@ -612,6 +637,7 @@ pub fn material_maps(name: &str, size: u32) -> Option<(Option<HeightMap>, RgbaIm
         // 16 checker cells for `shapes`, as the built-in scene; 8 for
         // `checker`; 4 tiles a side.
         "shapes" => (Some(shapes_height(size)), checker(size, 16)),
+        "spikes" => (Some(spikes_height(size)), checker(size, 8)),
         "checker" => (None, checker(size, 8)),
         "tiles" => (None, grey_tiles(size, 4)),
         _ => return None,
@@ -621,6 +647,24 @@ pub fn material_maps(name: &str, size: u32) -> Option<(Option<HeightMap>, RgbaIm
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn spikes_are_one_texel_wide() {
+        let h = spikes_height(64);
+        let at = |x: i64, y: i64| h.texel_wrapped(x, y);
+        // A needle: one texel at 1 with the base around it.
+        assert_eq!(at(8, 8), 1.0);
+        assert_eq!(
+            (at(7, 8), at(9, 8), at(8, 7), at(8, 9)),
+            (0.1, 0.1, 0.1, 0.1)
+        );
+        // Walls one texel thick, and their gaps.
+        assert_eq!((at(31, 4), at(32, 4), at(33, 4)), (0.1, 0.8, 0.1));
+        assert_eq!((at(4, 31), at(4, 32), at(4, 33)), (0.1, 0.6, 0.1));
+        assert_eq!(at(32, 44), 0.1);
+        let needles = h.values.iter().filter(|&&v| v == 1.0).count();
+        assert_eq!(needles, 16);
+    }
 
     /// Checks winding against normals and the tangent frame against the UV
     /// derivatives of every non-degenerate triangle.

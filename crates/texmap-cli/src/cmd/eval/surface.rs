@@ -53,7 +53,7 @@ pub(super) fn procedural_height(
 #[derive(clap::Args, Debug)]
 pub struct SurfaceArgs {
     /// Height map to evaluate on: a PNG, or `procedural:NAME[:SIZE]`, a
-    /// scene file's procedural material (bricks, shapes) at SIZE² texels
+    /// scene file's procedural material (bricks, shapes, spikes) at SIZE² texels
     /// (default 512) (default: the built-in shapes and wall fields).
     #[arg(long)]
     pub height: Option<PathBuf>,
@@ -63,6 +63,12 @@ pub struct SurfaceArgs {
     /// Height of white in UV units, map widths on a square map (with --height; default 0.08).
     #[arg(long, value_parser = crate::args::parse_scale)]
     pub scale: Option<f32>,
+    /// Vertices a texel of the displaced reference geometry along each
+    /// axis (with --height; 1 to 8). With 1 the grid has one vertex a texel,
+    /// which smooths features one texel wide; above 1 its vertices fall on
+    /// every texel centre and between them.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=8))]
+    pub reference_subdivision: u32,
     /// Viewing angles from the normal, degrees, comma-separated.
     #[arg(long, default_value = "0,30,60,75")]
     pub angles: String,
@@ -171,14 +177,15 @@ pub(super) fn run_surface(a: SurfaceArgs) -> Result<()> {
                 ),
             };
             vec![HeightSource {
-                name,
-                height: std::sync::Arc::new(height),
-                scale: a.scale.unwrap_or(0.08),
+                reference_subdivision: a.reference_subdivision,
+                ..HeightSource::new(name, std::sync::Arc::new(height), a.scale.unwrap_or(0.08))
             }]
         }
         None => {
-            if a.scale.is_some() || a.depth_map {
-                anyhow::bail!("invalid arguments: --scale and --depth-map need --height");
+            if a.scale.is_some() || a.depth_map || a.reference_subdivision != 1 {
+                anyhow::bail!(
+                    "invalid arguments: --scale, --depth-map and --reference-subdivision need --height"
+                );
             }
             builtin_sources()
         }

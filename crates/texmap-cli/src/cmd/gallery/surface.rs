@@ -17,11 +17,11 @@ pub(super) fn surface_eval(
         if path.exists() {
             let height =
                 texmap::image_io::load_height_map(&path, texmap::scene::HeightConvention::Depth)?;
-            sources.push(HeightSource {
-                name: "rock (Godot)".into(),
-                height: std::sync::Arc::new(height),
-                scale: 0.08,
-            });
+            sources.push(HeightSource::new(
+                "rock (Godot)",
+                std::sync::Arc::new(height),
+                0.08,
+            ));
         }
     }
     let settings = SurfaceEval {

@@ -5,7 +5,7 @@ pub const MAX_COORD: f32 = 1e6;
 /// Side limits of procedural textures.
 pub const PROCEDURAL_SIZES: std::ops::RangeInclusive<u32> = 4..=2048;
 /// The `procedural` texture names.
-pub const PROCEDURAL_NAMES: [&str; 4] = ["bricks", "shapes", "checker", "tiles"];
+pub const PROCEDURAL_NAMES: [&str; 5] = ["bricks", "shapes", "spikes", "checker", "tiles"];
 
 /// Default ambient grey, intensity of directional lights and range of point
 /// and spot lights.
