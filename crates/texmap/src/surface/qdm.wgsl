@@ -5,8 +5,8 @@
 // cell between four texel centres. Level 0 of the maximum mipmap holds
 // each cell's highest point (its highest corner), and each level above
 // holds the highest point of 2×2 nodes below it (bake/max_mip.rs). The view
-// ray starts at the polygon (depth 0) in a node about as wide as its whole
-// path through the relief:
+// ray starts at the polygon (depth 0) in a node a quarter to an eighth as
+// wide as its whole path through the relief:
 // - where the ray is above a node's highest point and reaches that depth
 //   inside the node, it moves down to it and the trace descends a level;
 // - where it leaves the node first, it moves to the node's border and the
@@ -187,7 +187,9 @@ fn first_root(a: f32, b: f32, c: f32, span: f32) -> f32 {
     return best;
 }
 
-// The first level of a trace whose path crosses `cells` cells.
+// The first level of a trace whose path crosses `cells` cells: two below
+// the one whose nodes span the path (starting at that one read 25.8 heights
+// a pixel on `shapes` at 75°, starting here 25.0).
 fn start_level(cells: f32) -> u32 {
     return min(u32(max(floor(log2(max(cells, 1.0))) - 2.0, 0.0)), qdm_top);
 }
