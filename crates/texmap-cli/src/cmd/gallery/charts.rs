@@ -16,21 +16,13 @@ pub(super) fn write_chart(out: &Path, stem: &str, svg: &str) -> Result<()> {
     Ok(())
 }
 
-/// The file stem of a height field's name.
-pub(super) fn stem(name: &str) -> String {
-    name.chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() {
-                c.to_ascii_lowercase()
-            } else {
-                '-'
-            }
-        })
-        .collect::<String>()
-        .split('-')
-        .filter(|w| !w.is_empty())
-        .collect::<Vec<_>>()
-        .join("-")
+/// The file of a height field's quality-against-cost chart (PNG).
+pub(super) fn pareto_surface_file(field: &str) -> String {
+    format!("{}.png", pareto_surface_stem(field))
+}
+
+fn pareto_surface_stem(field: &str) -> String {
+    format!("pareto-surface-{}", crate::cmd::markdown::slug(field))
 }
 
 /// A surface row's technique and preset, as `eval surface --techniques`
@@ -183,7 +175,7 @@ pub(super) fn surface_charts(
             .into_iter()
             .map(|i| format!("`{}`", points[i].label))
             .collect();
-        let name = format!("pareto-surface-{}", stem(field));
+        let name = pareto_surface_stem(field);
         let svg = chart::pareto(
             &format!("{field} at 60°: p95 UV error against GPU time"),
             "GPU ms per frame",

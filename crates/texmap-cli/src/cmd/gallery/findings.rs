@@ -7,8 +7,44 @@ use crate::cmd::eval::{
 };
 use crate::cmd::markdown::{attr, inline, row_id, table};
 use std::fmt::Write as _;
+use std::path::Path;
 use texmap::eval::shadow::ShadowRow;
 use texmap::eval::surface::SurfaceRow;
+
+/// Every finding of the gallery's rows, each pick's image looked up among
+/// the files written to `out`.
+pub(super) fn gather(
+    out: &Path,
+    surface_rows: &[SurfaceRow],
+    shadow_rows: &[ShadowRow],
+    soft_rows: &[ShadowRow],
+) -> Findings {
+    let exists = |file: String| out.join(&file).is_file().then_some(file);
+    Findings {
+        surface: surface(surface_rows, |r| {
+            exists(format!("{}-{}.png", r.height_field, r.technique))
+                .or_else(|| exists(super::charts::pareto_surface_file(&r.height_field)))
+        }),
+        shadow: shadow(shadow_rows, |r| {
+            let name = shadow_file_name(&r.technique);
+            match r
+                .scene
+                .strip_prefix("city, ")
+                .and_then(|l| l.strip_suffix(" light"))
+            {
+                Some(light) => exists(format!("shadow-city-{light}-{name}.png")),
+                None => exists(format!("shadow-{}-{name}.png", r.scene)),
+            }
+        }),
+        soft: soft(soft_rows, |r| exists(super::soft::error_map(r))),
+    }
+}
+
+/// A shadow row's technique as its image files name it (`pssm+pcf 5x5`:
+/// `pssm-pcf`).
+fn shadow_file_name(label: &str) -> String {
+    label.split(' ').next().unwrap_or(label).replace('+', "-")
+}
 
 /// The findings' heading.
 pub(super) const TITLE: &str = "Findings: which technique, at what cost?";

@@ -46,6 +46,35 @@ pub(super) fn surface_eval(
     Ok(rows)
 }
 
+/// `eval surface`'s silhouette rows on `sphere` and `torus`, every default
+/// candidate.
+pub(super) fn silhouettes(
+    ctx: &texmap::gpu::GpuContext,
+) -> Result<Vec<texmap::eval::silhouette::SilhouetteRow>> {
+    let bar = ProgressBar::new(0);
+    let rows = crate::cmd::eval::silhouette_rows(
+        ctx,
+        &texmap::eval::surface::Candidate::defaults(),
+        &bar,
+    )?;
+    bar.finish_and_clear();
+    Ok(rows)
+}
+
+/// The report's surface part: the `eval surface` table and picks, the
+/// charts (written to `out`) and the silhouettes.
+pub(super) fn surface_md(
+    rows: &[texmap::eval::surface::SurfaceRow],
+    silhouettes: &[texmap::eval::silhouette::SilhouetteRow],
+    out: &std::path::Path,
+) -> Result<String> {
+    let mut md = surface_report(rows);
+    md.push_str(&super::charts::surface_charts(rows, out)?);
+    md.push_str("\n## Curved silhouettes against the displaced object\n\n`texmap eval surface` (with the built-in fields): covered pixels of `sphere` and `torus` against the object tessellated 8× finer and really displaced, seen from three elevations; `relief-curved` discards the rays that leave the relief.\n\n");
+    md.push_str(&crate::cmd::eval::silhouette_table(silhouettes));
+    Ok(md)
+}
+
 pub(super) fn surface_report(rows: &[texmap::eval::surface::SurfaceRow]) -> String {
     let mut r = String::from("\n## Surface techniques against true displaced geometry\n\n`texmap eval surface --angles 60,85` (plus `--height …/texture_rock_depth.png --depth-map` with TEXMAP_ASSETS). UV errors are in texels of the height map between the technique's final UV and the UV of the real displaced grid seen at the same pixel; shadow agreement compares self-shadowing (thresholded at 0.5) with an exact CPU ray cast through the height field; samples are height reads per pixel counted in the shader; the last column is the largest UV offset in units of the height scale.\n\n");
     r.push_str(&crate::cmd::eval::surface_table(rows));
