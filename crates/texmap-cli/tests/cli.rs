@@ -2051,6 +2051,8 @@ fn bench_json_is_complete_for_every_technique() {
         assert!(r["pass_ms"]["main"].as_f64().unwrap() > 0.0, "{r}");
         let shadowed = r["shadow"] != "none";
         assert_eq!(r["pass_ms"].get("shadow").is_some(), shadowed, "{r}");
+        // Every shadowed scene here has casters in view of its maps.
+        assert_eq!(r["caster_triangles"].as_u64().unwrap() > 0, shadowed, "{r}");
     }
     let has = |key: &str, name: &str| rows.iter().any(|r| r[key] == name);
     for t in texmap::surface::SurfaceTechnique::ALL {

@@ -256,6 +256,7 @@ fn filter_copy(c: ShadowCoord, layer: u32) -> f32 {
     size_param: None,
     eval_sizes: &[],
     pack: |_, _| Default::default(),
+    reach: |_| 0.5,
 };
 
 /// Lit where the receiver's depth in the map falls in an even band of 32,
@@ -285,6 +286,8 @@ fn filter_even(c: ShadowCoord, layer: u32) -> f32 {
     size_param: None,
     eval_sizes: &[],
     pack: |_, _| [[32.0, 0.0, 0.0, 0.0], [0.0; 4]],
+    // It reads no texel.
+    reach: |_| 0.0,
 };
 
 fn city() -> Scene {

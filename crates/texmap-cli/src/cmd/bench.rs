@@ -91,7 +91,16 @@ impl Config {
             None => scene.lights.clone(),
         };
         s.ambient = scene.ambient;
-        s.shadow = self.shadow;
+        // Every technique gets the same texel budget, as in `eval shadow`:
+        // one map of the configured side, or layers that share its texels.
+        s.shadow = match (self.shadow, s.lights.first()) {
+            (Some(sh), Some(light)) => Some(ShadowSettings {
+                resolution: ShadowSettings::with_light_budget(sh.technique, sh.resolution, light)
+                    .resolution,
+                ..sh
+            }),
+            (sh, _) => sh,
+        };
         if let Some(p) = self.preset {
             s.surface = p.params();
         }
@@ -169,11 +178,7 @@ fn shadow_sweep() -> Result<Vec<Config>> {
                 continue;
             }
             v.push(Config {
-                shadow: Some(ShadowSettings::with_light_budget(
-                    sh.technique,
-                    2048,
-                    &light,
-                )),
+                shadow: Some(sh),
                 light: Some((light_name.to_string(), light)),
                 ..Config::new("city", SurfaceTechnique::FLAT)
             });
@@ -372,7 +377,7 @@ fn bake_rows(bar: &ProgressBar) -> Result<Vec<BakeRow>> {
 
 /// The rows as a Markdown table.
 fn table(rows: &[BenchRow]) -> String {
-    let mut t = String::from("| scene | surface | shadow | preset | shadow ms | moments ms | main ms | total ms | p10–p90 ms | CPU ms | wall ms | frames |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    let mut t = String::from("| scene | surface | shadow | preset | shadow ms | moments ms | main ms | total ms | p10–p90 ms | CPU ms | wall ms | caster tris | frames |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     let pass = |r: &BenchRow, p: &str| {
         r.pass_ms
             .get(p)
@@ -380,7 +385,7 @@ fn table(rows: &[BenchRow]) -> String {
     };
     for r in rows {
         t.push_str(&format!(
-            "| {} | {} | {} | {} | {} | {} | {} | {:.2} | {:.2}–{:.2} | {:.2} | {:.2} | {} |\n",
+            "| {} | {} | {} | {} | {} | {} | {} | {:.2} | {:.2}–{:.2} | {:.2} | {:.2} | {} | {} |\n",
             r.scene,
             r.surface,
             r.shadow,
@@ -393,6 +398,7 @@ fn table(rows: &[BenchRow]) -> String {
             r.p90_ms,
             r.cpu_ms,
             r.wall_ms,
+            r.caster_triangles,
             r.frames
         ));
     }

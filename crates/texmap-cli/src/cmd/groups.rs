@@ -170,8 +170,8 @@ pub fn scene_sun(scene: &Scene) -> Light {
 #[derive(clap::Args, Clone, Debug)]
 pub struct ShadowResArgs {
     /// Shadow-map side in texels: in render each map's (each split's, for
-    /// pssm); in eval shadow and eval aliasing the texel budget, the side of
-    /// one map whose texels splits share.
+    /// pssm); in bench, eval shadow and eval aliasing the texel budget, the
+    /// side of one map whose texels splits and cube faces share.
     #[arg(long, default_value_t = 2048)]
     pub shadow_res: u32,
 }

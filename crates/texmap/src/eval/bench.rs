@@ -44,6 +44,9 @@ pub struct BenchRow {
     /// Median wall time from recording to the GPU's finish.
     pub wall_ms: f64,
     pub timing: &'static str,
+    /// Triangles the shadow maps drew in the last frame, over all their
+    /// layers (each layer draws only the casters it can use).
+    pub caster_triangles: u64,
 }
 
 /// What [`measure`] and [`compare`] report of a configuration, before the
@@ -55,6 +58,8 @@ pub struct Samples {
     pub cpu: Vec<f64>,
     pub wall: Vec<f64>,
     pub gpu_timed: bool,
+    /// [`BenchRow::caster_triangles`].
+    pub caster_triangles: u64,
 }
 
 impl Samples {
@@ -82,6 +87,7 @@ impl Samples {
             } else {
                 TIMING_WALL
             },
+            caster_triangles: self.caster_triangles,
         }
     }
 }
@@ -160,6 +166,10 @@ impl<'a> Bench<'a> {
         let done = Instant::now();
         let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
         samples.cpu.push(ms(start, submitted));
+        samples.caster_triangles = frame
+            .shadow
+            .as_ref()
+            .map_or(0, |i| i.caster_triangles.iter().sum());
         samples.wall.push(ms(start, done));
         // One timestamp readback: the passes' sum where there are passes.
         let passes = self.renderer.pass_times(ctx, &frame)?;

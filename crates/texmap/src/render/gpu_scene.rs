@@ -25,6 +25,12 @@ pub(super) struct GpuMesh {
     pub(super) vertices: wgpu::Buffer,
     pub(super) indices: wgpu::Buffer,
     pub(super) index_count: u32,
+    /// The indices in cluster order, for the shadow passes
+    /// ([`crate::scene::clusters`]).
+    pub(super) caster_indices: wgpu::Buffer,
+    /// Each cluster's (first index, index count) and its box in the mesh's
+    /// space.
+    pub(super) clusters: Vec<((u32, u32), crate::scene::Aabb)>,
 }
 
 pub(super) struct GpuMaterial {
@@ -82,6 +88,8 @@ impl GpuMaterial {
 pub(super) struct GpuInstance {
     pub(super) mesh: usize,
     pub(super) material: usize,
+    /// World boxes of its mesh's clusters.
+    pub(super) cluster_bounds: Vec<crate::scene::Aabb>,
 }
 
 /// A scene's geometry and materials on the GPU.
@@ -103,6 +111,9 @@ pub struct GpuScene {
     pub bounds: crate::scene::Aabb,
     /// World bounds of each instance (splits focus on those they hold).
     pub instance_bounds: Vec<crate::scene::Aabb>,
+    /// The largest height scale of a material with a height map: how far
+    /// relief casters may be pushed from their geometry.
+    pub(crate) max_height_scale: f32,
 }
 
 impl GpuScene {
@@ -125,12 +136,35 @@ impl GpuScene {
         kinds
     }
 
-    /// Draws every instance's geometry (no material), for depth-only passes
-    /// whose bind group 1 is the object layout.
-    pub(crate) fn draw_geometry(&self, pass: &mut wgpu::RenderPass<'_>) {
-        for i in 0..self.instances.len() {
-            self.draw_instance(pass, i, None);
+    /// Draws the casters `cull` keeps (no material), for depth-only passes
+    /// whose bind group 1 is the object layout; returns the triangles
+    /// drawn.
+    pub(crate) fn draw_casters(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        cull: &crate::shadow::cull::CasterCull,
+    ) -> u64 {
+        let mut triangles = 0;
+        for (i, inst) in self.instances.iter().enumerate() {
+            let mesh = &self.meshes[inst.mesh];
+            let boxes = mesh.clusters.iter().zip(&inst.cluster_bounds);
+            let ranges = cull.ranges(boxes.map(|((range, _), b)| (*range, *b)));
+            if ranges.is_empty() {
+                continue;
+            }
+            pass.set_bind_group(
+                1,
+                &self.objects_bind_group,
+                &[(i as u64 * OBJECT_STRIDE) as u32],
+            );
+            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+            pass.set_index_buffer(mesh.caster_indices.slice(..), wgpu::IndexFormat::Uint32);
+            for r in ranges {
+                triangles += u64::from(r.len() as u32 / 3);
+                pass.draw_indexed(r, 0, 0..1);
+            }
         }
+        triangles
     }
 
     /// Draws instance `i` with its object uniform (group 1) and, when
@@ -222,9 +256,15 @@ impl GpuScene {
                     ),
                 ));
             }
+            let cluster_bounds = meshes[mi]
+                .clusters
+                .iter()
+                .map(|(_, b)| crate::scene::clusters::world_box(b, &inst.model_to_world))
+                .collect();
             instances.push(GpuInstance {
                 mesh: mi,
                 material: inst.material,
+                cluster_bounds,
             });
         }
         let mut object_bytes =
@@ -280,6 +320,12 @@ impl GpuScene {
             ambient: scene.ambient,
             bounds: scene.bounds(),
             instance_bounds: scene.instance_bounds(),
+            max_height_scale: scene
+                .materials
+                .iter()
+                .filter(|m| m.height_map.is_some())
+                .map(|m| m.height_scale)
+                .fold(0.0, f32::max),
         })
     }
 }
@@ -319,22 +365,30 @@ pub(super) fn upload_mesh(ctx: &GpuContext, mesh: &crate::scene::Mesh) -> Result
             contents: bytemuck::cast_slice(&vertices),
             usage: wgpu::BufferUsages::VERTEX,
         });
-    let indices = if mesh.indices.is_empty() {
-        &[0u32, 0, 0][..]
-    } else {
-        &mesh.indices[..]
+    let index_buffer = |indices: &[u32], label: &str| {
+        let indices = if indices.is_empty() {
+            &[0u32, 0, 0][..]
+        } else {
+            indices
+        };
+        ctx.device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: bytemuck::cast_slice(indices),
+                usage: wgpu::BufferUsages::INDEX,
+            })
     };
-    let ib = ctx
-        .device
-        .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("mesh indices"),
-            contents: bytemuck::cast_slice(indices),
-            usage: wgpu::BufferUsages::INDEX,
-        });
+    let clustered = crate::scene::clusters::cluster(mesh);
     Ok(GpuMesh {
         vertices: vb,
-        indices: ib,
+        indices: index_buffer(&mesh.indices, "mesh indices"),
         index_count: mesh.indices.len() as u32,
+        caster_indices: index_buffer(&clustered.indices, "mesh caster indices"),
+        clusters: clustered
+            .clusters
+            .iter()
+            .map(|c| ((c.first, c.count), c.bounds))
+            .collect(),
     })
 }
 

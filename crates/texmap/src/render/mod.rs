@@ -356,14 +356,23 @@ impl Renderer {
         let (Some(sh), Some(light)) = (settings.shadow, settings.lights.first()) else {
             return Ok((self.shadow.disabled(ctx), None));
         };
-        let draw = |pass: &mut wgpu::RenderPass<'_>| scene.draw_geometry(pass);
+        let draw = |pass: &mut wgpu::RenderPass<'_>, cull: &crate::shadow::cull::CasterCull| {
+            scene.draw_casters(pass, cull)
+        };
+        let casters = self.prepared.as_ref().expect("prepared").casters;
+        let caster_pad = match casters.relief {
+            true => casters.height_scale.unwrap_or(scene.max_height_scale).abs(),
+            false => 0.0,
+        };
         let view = crate::shadow::pass::ShadowView {
             camera: settings.shadow_camera.as_ref().unwrap_or(&settings.camera),
             aspect: settings.width as f32 / settings.height as f32,
             bounds: &scene.bounds,
             objects: &scene.instance_bounds,
             light,
-            casters: self.prepared.as_ref().expect("prepared").casters,
+            casters,
+            caster_pad,
+            receivers_in_view: settings.shadow_camera.is_none(),
         };
         let (bg, info) = if ctx.features.timestamp_query_inside_encoders {
             // A mark between moment rasterising and filtering.

@@ -17,6 +17,7 @@
 //!   parameters, as data.
 
 pub mod body;
+pub mod cull;
 pub mod descriptor;
 pub mod filters;
 pub mod focus;

@@ -302,7 +302,7 @@ impl MomentPipelines {
         view_stride: u64,
         block: FilterBlock,
         blur_radius: u32,
-        draw: &dyn Fn(&mut wgpu::RenderPass<'_>),
+        draw: &super::cull::DrawLayer<'_>,
         between: &mut dyn FnMut(&mut wgpu::CommandEncoder),
     ) {
         let p = MomentParams {
@@ -347,7 +347,7 @@ impl MomentPipelines {
             pass.set_pipeline(&self.raster);
             pass.set_bind_group(0, view_bind_group, &[(layer as u64 * view_stride) as u32]);
             pass.set_bind_group(2, &self.params_bg, &[]);
-            draw(&mut pass);
+            draw(&mut pass, layer);
         }
         between(enc);
         if targets.raw.is_none() {

@@ -100,6 +100,8 @@ pub struct ShadowFrameInfo {
     pub texels: u64,
     /// Maps whose warp degenerated and fell back to the unwarped fit.
     pub warp_fallbacks: u32,
+    /// Triangles each layer drew: its own casters only.
+    pub caster_triangles: Vec<u64>,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, Hash)]
@@ -417,7 +419,7 @@ impl ShadowPass {
         settings: &ShadowSettings,
         view: &ShadowView<'_>,
         timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
-        draw: &dyn Fn(&mut wgpu::RenderPass<'_>),
+        draw: &super::cull::DrawCasters<'_>,
         between_moments: &mut dyn FnMut(&mut wgpu::CommandEncoder),
     ) -> Result<(wgpu::BindGroup, ShadowFrameInfo)> {
         settings.validate(ctx.max_texture_dim())?;
@@ -434,16 +436,44 @@ impl ShadowPass {
         let filter = FilterSetup::new(ctx, settings)?;
         self.write_uniforms(ctx, settings, &plan, &filter, view);
         let map = self.map_texture(ctx, res, layers);
+        // Each layer draws the casters that can reach it.
+        let drawn: Vec<std::cell::Cell<u64>> = vec![Default::default(); layers as usize];
+        let culls = super::cull::layer_culls(
+            &plan,
+            &super::cull::CullInputs {
+                settings,
+                camera: view.camera,
+                aspect: view.aspect,
+                bounds: view.bounds,
+                objects: view.objects,
+                light: view.light,
+                caster_pad: view.caster_pad,
+                receivers_in_view: view.receivers_in_view,
+            },
+        );
+        let draw_layer = |pass: &mut wgpu::RenderPass<'_>, layer: u32| {
+            drawn[layer as usize].set(draw(pass, &culls[layer as usize]));
+        };
         // Moment techniques rasterise their own depth in the moment pass.
         if filter.moment_format.is_none() {
-            self.encode_depth_layers(ctx, enc, settings, &map, layers, timestamp_writes, draw);
+            self.encode_depth_layers(
+                ctx,
+                enc,
+                settings,
+                &map,
+                layers,
+                timestamp_writes,
+                &draw_layer,
+            );
         }
-        let info = ShadowFrameInfo {
+        let mut info = ShadowFrameInfo {
             split_far: plan.cuts[1..].to_vec(),
             texels: res as u64 * res as u64 * layers as u64,
             warp_fallbacks: plan.warp_fallbacks,
+            caster_triangles: Vec::new(),
         };
         let Some(format) = filter.moment_format else {
+            info.caster_triangles = drawn.iter().map(std::cell::Cell::get).collect();
             let dummy = self.dummy_moments.clone();
             self.last_maps = Some(ShadowMaps::Depth(map.clone()));
             return Ok((self.bind_group(ctx, &map, &dummy, 1), info));
@@ -455,9 +485,10 @@ impl ShadowPass {
             &filter,
             format,
             &map,
-            (layers, draw),
+            (layers, &draw_layer),
             between_moments,
         );
+        info.caster_triangles = drawn.iter().map(std::cell::Cell::get).collect();
         let display = match filter.split {
             true => super::filters::MomentDisplay::SplitDepth,
             false => filter
@@ -548,7 +579,7 @@ impl ShadowPass {
         map: &wgpu::Texture,
         layers: u32,
         writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
-        draw: &dyn Fn(&mut wgpu::RenderPass<'_>),
+        draw: &super::cull::DrawLayer<'_>,
     ) {
         let pipeline = self.pipeline(ctx, settings).clone();
         for layer in 0..layers {
@@ -586,7 +617,7 @@ impl ShadowPass {
                 &self.view_bind_group,
                 &[(layer as u64 * VIEW_STRIDE) as u32],
             );
-            draw(&mut pass);
+            draw(&mut pass, layer);
         }
     }
 
@@ -601,7 +632,7 @@ impl ShadowPass {
         filter: &FilterSetup,
         format: wgpu::TextureFormat,
         map: &wgpu::Texture,
-        (layers, draw): (u32, &dyn Fn(&mut wgpu::RenderPass<'_>)),
+        (layers, draw): (u32, &super::cull::DrawLayer<'_>),
         between: &mut dyn FnMut(&mut wgpu::CommandEncoder),
     ) -> wgpu::Texture {
         let res = settings.resolution;
@@ -679,6 +710,13 @@ pub struct ShadowView<'a> {
     pub objects: &'a [Aabb],
     pub light: &'a Light,
     pub casters: CasterOffset,
+    /// The farthest [`CasterOffset`] moves a caster from its geometry, world
+    /// units: the caster cull grows every box by it.
+    pub caster_pad: f32,
+    /// The pixels drawn are the ones `camera` sees, so casters that cannot
+    /// shadow its view slices are dropped ([`super::cull`]); `false` where
+    /// another camera reads maps fitted to this one.
+    pub receivers_in_view: bool,
 }
 
 /// How a technique's filter is set up on this device.

@@ -22,4 +22,6 @@ pub static BASIC: FilterDescriptor = FilterDescriptor {
     size_param: None,
     eval_sizes: &[],
     pack: |_, _| FilterBlock::default(),
+    // One bilinear compare: the 2×2 texels around the receiver.
+    reach: |_| 1.0,
 };

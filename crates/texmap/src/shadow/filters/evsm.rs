@@ -41,6 +41,8 @@ pub static EVSM: FilterDescriptor = FilterDescriptor {
     size_param: Some(&BLUR),
     eval_sizes: &[],
     pack,
+    // The prefilter and the mips carry texels across the map.
+    reach: |_| f32::INFINITY,
 };
 
 /// The exponents for the map's storage.

@@ -123,6 +123,11 @@ pub struct FilterDescriptor {
     pub eval_sizes: &'static [u32],
     /// Its uniform block from its values and the map's storage.
     pub pack: fn(&ShadowFilter, MapSetup) -> FilterBlock,
+    /// How far from the receiver's map position its taps read, in map
+    /// texels, for its values; infinite where a prefilter or mips carry
+    /// texels from anywhere in the map. The shadow pass drops casters that
+    /// cannot come within that reach of a receiver ([`super::cull`]).
+    pub reach: fn(&ShadowFilter) -> f32,
 }
 
 impl FilterDescriptor {

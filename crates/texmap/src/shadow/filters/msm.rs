@@ -51,6 +51,8 @@ pub static MSM: FilterDescriptor = FilterDescriptor {
     size_param: Some(&BLUR),
     eval_sizes: &[],
     pack,
+    // The prefilter and the mips carry texels across the map.
+    reach: |_| f32::INFINITY,
 };
 
 /// The stored moments of the far plane (depth 1, z = 1), quantised or not.

@@ -38,4 +38,6 @@ pub static PCF: FilterDescriptor = FilterDescriptor {
         let kernel = f.get(&KERNEL).map_or(5.0, ParamValue::as_f32);
         [[kernel, 0.0, 0.0, 0.0], [0.0; 4]]
     },
+    // k bilinear taps a texel apart: (k − 1) / 2 texels, and one more.
+    reach: |f| (f.get(&KERNEL).map_or(5.0, ParamValue::as_f32) - 1.0) / 2.0 + 1.0,
 };

@@ -80,6 +80,9 @@ pub static PCSS: FilterDescriptor = FilterDescriptor {
     size_param: None,
     eval_sizes: &[],
     pack,
+    // Its search and filter disks are at most the largest kernel across,
+    // counted here as a radius; and one more texel for bilinear taps.
+    reach: |f| f.get(&MAX_KERNEL).map_or(32.0, ParamValue::as_f32) + 1.0,
 };
 
 fn pack(f: &ShadowFilter, setup: MapSetup) -> FilterBlock {

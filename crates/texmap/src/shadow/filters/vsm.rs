@@ -78,6 +78,8 @@ pub static VSM: FilterDescriptor = FilterDescriptor {
     size_param: Some(&BLUR),
     eval_sizes: &[],
     pack,
+    // The prefilter and the mips carry texels across the map.
+    reach: |_| f32::INFINITY,
 };
 
 fn pack(f: &ShadowFilter, setup: MapSetup) -> FilterBlock {
