@@ -402,6 +402,21 @@ fn table(rows: &[BenchRow]) -> String {
             r.frames
         ));
     }
+    // Bimodal times: both clusters, which the medians above hide.
+    for r in rows {
+        for (pass, m) in &r.modes {
+            t.push_str(&format!(
+                "\nTwo modes in {} / {} / {}, {pass}: {:.2} ms ({:.0}% of frames) and {:.2} ms ({:.0}%).\n",
+                r.scene,
+                r.surface,
+                r.shadow,
+                m.low_ms,
+                100.0 * (1.0 - m.high_share),
+                m.high_ms,
+                100.0 * m.high_share
+            ));
+        }
+    }
     t
 }
 

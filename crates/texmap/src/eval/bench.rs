@@ -47,7 +47,52 @@ pub struct BenchRow {
     /// Triangles the shadow maps drew in the last frame, over all their
     /// layers (each layer draws only the casters it can use).
     pub caster_triangles: u64,
+    /// Passes (and `total`) whose times fall into two clusters, where a
+    /// median would average one away ([`Modes::of`]).
+    pub modes: BTreeMap<String, Modes>,
 }
+
+/// Two clusters of one pass's frame times.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Modes {
+    /// Median of the faster cluster, ms.
+    pub low_ms: f64,
+    /// Median of the slower cluster, ms.
+    pub high_ms: f64,
+    /// Share of frames in the slower cluster.
+    pub high_share: f64,
+}
+
+impl Modes {
+    /// The two clusters of `v`, where its widest gap between sorted
+    /// neighbours leaves at least [`MODE_MIN_SHARE`] of the samples on each
+    /// side and the slower cluster's median is at least [`MODE_RATIO`]
+    /// times the faster one's; `None` for one cluster.
+    pub fn of(v: &[f64]) -> Option<Modes> {
+        let mut s: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
+        s.sort_by(f64::total_cmp);
+        let n = s.len();
+        let least = ((n as f64 * MODE_MIN_SHARE).ceil() as usize).max(2);
+        if n < 2 * least {
+            return None;
+        }
+        // The widest gap with enough samples on each side.
+        let cut =
+            (least..=n - least).max_by(|&i, &j| (s[i] - s[i - 1]).total_cmp(&(s[j] - s[j - 1])))?;
+        let median = |x: &[f64]| x[x.len() / 2];
+        let (low, high) = (median(&s[..cut]), median(&s[cut..]));
+        (high >= MODE_RATIO * low && low > 0.0).then_some(Modes {
+            low_ms: low,
+            high_ms: high,
+            high_share: (n - cut) as f64 / n as f64,
+        })
+    }
+}
+
+/// Least share of frames a cluster of [`Modes`] holds.
+pub const MODE_MIN_SHARE: f64 = 0.2;
+/// Least ratio of the two clusters' medians that [`Modes`] reports.
+pub const MODE_RATIO: f64 = 1.3;
 
 /// What [`measure`] and [`compare`] report of a configuration, before the
 /// caller names it.
@@ -88,6 +133,13 @@ impl Samples {
                 TIMING_WALL
             },
             caster_triangles: self.caster_triangles,
+            modes: self
+                .passes
+                .iter()
+                .map(|(k, v)| (*k, v.as_slice()))
+                .chain([("total", self.total.as_slice())])
+                .filter_map(|(k, v)| Some((k.to_string(), Modes::of(v)?)))
+                .collect(),
         }
     }
 }
@@ -408,5 +460,27 @@ mod tests {
         );
         assert_eq!(r.pass_ms["main"], 4.0);
         assert_eq!(r.timing, TIMING_GPU);
+    }
+}
+
+#[cfg(test)]
+mod mode_tests {
+    use super::*;
+
+    #[test]
+    fn two_clusters_are_reported_and_one_is_not() {
+        let mut v: Vec<f64> = (0..12).map(|i| 35.0 + 0.1 * i as f64).collect();
+        v.extend((0..8).map(|i| 72.0 + 0.2 * i as f64));
+        let m = Modes::of(&v).expect("two modes");
+        assert!((m.low_ms - 35.6).abs() < 0.01, "{m:?}");
+        assert!((m.high_ms - 72.8).abs() < 0.01, "{m:?}");
+        assert!((m.high_share - 0.4).abs() < 1e-9, "{m:?}");
+        let one: Vec<f64> = (0..20).map(|i| 35.0 + 0.5 * i as f64).collect();
+        assert_eq!(Modes::of(&one), None);
+        // A lone slow frame is an outlier, not a mode.
+        let mut outlier = one.clone();
+        outlier[0] = 90.0;
+        assert_eq!(Modes::of(&outlier), None);
+        assert_eq!(Modes::of(&[1.0, 2.0]), None);
     }
 }
