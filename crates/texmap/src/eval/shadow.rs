@@ -49,6 +49,11 @@ pub struct ShadowRow {
     /// pixels whose surface faces the light (and is the surface the GPU
     /// drew there).
     pub misclassified_pct: f64,
+    /// Half-width of the 95% confidence interval of `misclassified_pct`,
+    /// in points: blocks of [`CI_BLOCK`]² pixels taken as the independent
+    /// samples (neighbouring pixels share shadow edges, so pixels are not),
+    /// the ratio estimator's standard error over blocks, times 1.96.
+    pub misclassified_ci95: f64,
     /// Pixels the reference has in shadow, of the same pixels.
     pub reference_shadowed_pct: f64,
     /// Whether the view measures nothing: no pixel scored, or under
@@ -486,7 +491,7 @@ fn score_aux(
     umbra: &[bool],
     aux: &crate::render::AuxImages,
 ) -> ShadowRow {
-    score(reference_lit, umbra, |i| {
+    score(reference_lit, umbra, aux.width, |i| {
         let (_, normal) = reference[i]?;
         let gpu_normal = Vec3::from_slice(&aux.normals[i][..3]);
         (aux.covered(i) && gpu_normal.dot(normal) >= SAME_SURFACE_COS).then(|| aux.surface[i][3])
@@ -574,11 +579,42 @@ fn deep_umbra(reference: &[Option<bool>], w: u32, h: u32) -> Vec<bool> {
         .collect()
 }
 
+/// Side, in pixels, of the blocks [`ShadowRow::misclassified_ci95`] samples.
+pub const CI_BLOCK: u32 = 16;
+
+/// The 95% half-width, in points, of the share Σm / Σn over blocks with
+/// (scored, misclassified) counts `blocks`.
+fn ratio_ci95(blocks: &[(u64, u64)]) -> f64 {
+    let blocks: Vec<(f64, f64)> = blocks
+        .iter()
+        .filter(|b| b.0 > 0)
+        .map(|&(n, m)| (n as f64, m as f64))
+        .collect();
+    let count = blocks.len() as f64;
+    let (n, m) = blocks
+        .iter()
+        .fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1));
+    if count < 2.0 {
+        return f64::NAN;
+    }
+    let p = m / n;
+    let spread: f64 = blocks.iter().map(|(nb, mb)| (mb - p * nb).powi(2)).sum();
+    100.0 * 1.96 * (count / (count - 1.0) * spread).sqrt() / n
+}
+
 fn score(
     reference: &[Option<bool>],
     umbra: &[bool],
+    width: u32,
     visibility: impl Fn(usize) -> Option<f32>,
 ) -> ShadowRow {
+    let width = width.max(1);
+    let blocks_across = width.div_ceil(CI_BLOCK) as usize;
+    let block = |i: usize| {
+        let (x, y) = (i as u32 % width, i as u32 / width);
+        (y / CI_BLOCK) as usize * blocks_across + (x / CI_BLOCK) as usize
+    };
+    let mut blocks = vec![(0u64, 0u64); block(reference.len().saturating_sub(1)) + 1];
     let (mut n, mut false_lit, mut false_shadow) = (0usize, 0usize, 0usize);
     let mut shadowed = 0usize;
     let (mut umbra_n, mut bleed) = (0usize, 0usize);
@@ -588,11 +624,14 @@ fn score(
         };
         n += 1;
         shadowed += !lit as usize;
+        let b = &mut blocks[block(i)];
+        b.0 += 1;
         match (lit, v >= 0.5) {
             (true, false) => false_shadow += 1,
             (false, true) => false_lit += 1,
             _ => {}
         }
+        b.1 += (lit != (v >= 0.5)) as u64;
         if umbra[i] {
             umbra_n += 1;
             if v > 0.1 {
@@ -608,6 +647,7 @@ fn score(
         resolution: 0,
         layers: 0,
         misclassified_pct: pct(false_lit + false_shadow, n),
+        misclassified_ci95: ratio_ci95(&blocks),
         reference_shadowed_pct: pct(shadowed, n),
         vacuous: is_vacuous(n, pct(shadowed, n)),
         false_lit_pct: pct(false_lit, n),
@@ -762,11 +802,33 @@ mod tests {
     }
 
     fn row(technique: &str, pct: f64) -> ShadowRow {
-        let mut r = score(&[], &[], |_| None);
+        let mut r = score(&[], &[], 1, |_| None);
         r.technique = technique.into();
         r.misclassified_pct = pct;
         r.vacuous = false;
         r
+    }
+
+    #[test]
+    fn the_interval_counts_blocks_not_pixels() {
+        // Two blocks of 100 pixels, 0 and 20 misclassified: p = 0.1, and
+        // the blocks disagree by 10 pixels each way.
+        let ci = ratio_ci95(&[(100, 0), (100, 20), (0, 0)]);
+        assert!((ci - 19.6).abs() < 1e-9, "{ci}");
+        assert_eq!(ratio_ci95(&[(100, 10), (100, 10)]), 0.0);
+        assert!(ratio_ci95(&[(100, 10)]).is_nan());
+        // Through score: a 32x16 frame is two blocks side by side.
+        let reference = vec![Some(true); 32 * 16];
+        let r = score(&reference, &[false; 512], 32, |i| {
+            Some(if i % 32 < 16 && i % 8 == 0 { 0.0 } else { 1.0 })
+        });
+        assert!((r.misclassified_pct - 6.25).abs() < 1e-9);
+        // Blocks of 32 and 0 against 16 expected each: SE = 2 · 16 / 512.
+        assert!(
+            (r.misclassified_ci95 - 1.96 * 6.25).abs() < 1e-9,
+            "{}",
+            r.misclassified_ci95
+        );
     }
 
     #[test]
@@ -788,7 +850,7 @@ mod tests {
         let lit = |n: usize| vec![Some(true); n];
         let mut reference = lit(1000);
         let umbra = vec![false; 1000];
-        let scored = |r: &[Option<bool>]| score(r, &umbra, |_| Some(1.0));
+        let scored = |r: &[Option<bool>]| score(r, &umbra, 8, |_| Some(1.0));
         assert!(scored(&reference).vacuous);
         // 0.9% shadowed: still vacuous; 1.5%: not.
         reference[..9].fill(Some(false));
@@ -798,7 +860,7 @@ mod tests {
         // All but 0.5% shadowed, or nothing scored at all.
         reference[..995].fill(Some(false));
         assert!(scored(&reference).vacuous);
-        assert!(score(&reference, &umbra, |_| None).vacuous);
+        assert!(score(&reference, &umbra, 8, |_| None).vacuous);
     }
 
     #[test]

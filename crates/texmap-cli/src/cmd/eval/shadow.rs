@@ -196,6 +196,7 @@ pub fn shadow_head(sweep: bool) -> Vec<&'static str> {
         "texels",
         "reference shadowed %",
         "misclassified %",
+        "± 95%",
         "false lit %",
         "false shadow %",
         "umbra bleeding %",
@@ -222,6 +223,7 @@ pub fn shadow_cells(r: &texmap::eval::shadow::ShadowRow, sweep: bool) -> Vec<Str
     cells.extend(
         [
             r.misclassified_pct,
+            r.misclassified_ci95,
             r.false_lit_pct,
             r.false_shadow_pct,
             r.umbra_bleeding_pct,
@@ -306,7 +308,7 @@ pub fn warn_vacuous(rows: &[texmap::eval::shadow::ShadowRow]) {
 pub fn mean_table(rows: &[texmap::eval::shadow::ShadowRow]) -> String {
     use texmap::eval::shadow::mean_misclassified;
     let mut t = String::from(
-        "| scene | technique | suns | mean misclassified % | to basic | suns with warp fallbacks |\n|---|---|---|---|---|---|\n",
+        "| scene | technique | suns | mean misclassified % | ± 95% | to basic | suns with warp fallbacks |\n|---|---|---|---|---|---|---|\n",
     );
     let mut seen = Vec::new();
     for r in rows {
@@ -325,7 +327,7 @@ pub fn mean_table(rows: &[texmap::eval::shadow::ShadowRow]) -> String {
             .count();
         let Some(mean) = mean_misclassified(&of_scene, &r.technique) else {
             t.push_str(&format!(
-                "| {} | {} | {suns} | — | — | — |\n",
+                "| {} | {} | {suns} | — | — | — | — |\n",
                 r.scene, r.technique
             ));
             continue;
@@ -333,12 +335,19 @@ pub fn mean_table(rows: &[texmap::eval::shadow::ShadowRow]) -> String {
         let ratio = mean_misclassified(&of_scene, "basic")
             .map(|b| format!("{:.3}", mean / b.max(1e-9)))
             .unwrap_or_else(|| "-".into());
+        // The suns' intervals, taken as independent views.
+        let cis: Vec<f64> = of_scene
+            .iter()
+            .filter(|x| x.technique == r.technique && !x.vacuous)
+            .map(|x| x.misclassified_ci95)
+            .collect();
+        let ci = cis.iter().map(|c| c * c).sum::<f64>().sqrt() / cis.len().max(1) as f64;
         let fell_back = of_scene
             .iter()
             .filter(|x| x.technique == r.technique && x.warp_fallbacks > 0)
             .count();
         t.push_str(&format!(
-            "| {} | {} | {suns} | {mean:.2} | {ratio} | {fell_back} |\n",
+            "| {} | {} | {suns} | {mean:.2} | {ci:.2} | {ratio} | {fell_back} |\n",
             r.scene, r.technique
         ));
     }
