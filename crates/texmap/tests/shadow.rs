@@ -623,7 +623,9 @@ fn untimed_evaluation_scores_like_a_timed_one() {
 
 /// 16-bit moments (the fallback where 32-bit floats cannot be filtered, as
 /// on GL) score like 32-bit ones against the ray-traced reference: vsm
-/// splits each moment into two halves, evsm lowers its exponents.
+/// splits each moment into two halves, evsm lowers its exponents, msm
+/// stores its quantised moments in 16-bit fixed point where the adapter
+/// draws and filters it.
 #[test]
 fn half_precision_moments_score_like_f32() {
     let Some((ctx, _guard)) = common::gpu() else {
@@ -638,7 +640,7 @@ fn half_precision_moments_score_like_f32() {
         let settings = ShadowEval {
             width: 640,
             height: 360,
-            techniques: vec![technique("vsm"), technique("evsm")],
+            techniques: vec![technique("vsm"), technique("evsm"), technique("msm")],
             repeats: 0,
             moment_precision: precision,
             ..Default::default()
@@ -670,6 +672,18 @@ fn half_precision_moments_score_like_f32() {
             h.misclassified_pct,
             f.misclassified_pct
         );
+    }
+    // Fixed point keeps msm's bleeding where f32 has it (half floats
+    // bled 37.5% against 7.8%).
+    if ctx.features.unorm16 {
+        assert!(
+            (half[2].umbra_bleeding_pct - full[2].umbra_bleeding_pct).abs() <= 1.0,
+            "msm f16 bleeds {:.2}%, f32 {:.2}%",
+            half[2].umbra_bleeding_pct,
+            full[2].umbra_bleeding_pct
+        );
+    } else {
+        println!("msm's fixed-point check skipped: RGBA16Unorm neither draws nor filters here");
     }
     // Split halves keep vsm's bleeding where f32 has it.
     assert!(

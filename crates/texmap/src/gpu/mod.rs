@@ -46,6 +46,9 @@ impl std::str::FromStr for BackendChoice {
 pub struct GpuFeatures {
     /// R32Float / RG32Float textures can be linearly filtered.
     pub float32_filterable: bool,
+    /// 16-bit normalised formats (RGBA16Unorm) render and filter
+    /// (TEXTURE_FORMAT_16BIT_NORM).
+    pub unorm16: bool,
     /// Timestamp queries inside and between passes.
     pub timestamp_query: bool,
     /// Timestamp writes inside encoders (not only at pass boundaries).
@@ -53,6 +56,20 @@ pub struct GpuFeatures {
     /// Anisotropic filtering and BC compression are not needed here; this is
     /// whether the adapter is a CPU rasteriser (lavapipe, llvmpipe).
     pub software: bool,
+}
+
+/// Whether RGBA16Unorm can be drawn into and filtered on `adapter` with
+/// the device features `enabled`: wgpu guarantees it neither, the adapter
+/// may allow both.
+fn unorm16_renders_and_filters(adapter: &wgpu::Adapter, enabled: wgpu::Features) -> bool {
+    let needed = wgpu::Features::TEXTURE_FORMAT_16BIT_NORM
+        | wgpu::Features::TEXTURE_ADAPTER_SPECIFIC_FORMAT_FEATURES;
+    let f = adapter.get_texture_format_features(wgpu::TextureFormat::Rgba16Unorm);
+    enabled.contains(needed)
+        && f.allowed_usages
+            .contains(wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING)
+        && f.flags
+            .contains(wgpu::TextureFormatFeatureFlags::FILTERABLE)
 }
 
 /// A short description of the adapter for reports.
@@ -147,6 +164,8 @@ impl GpuContext {
             .map_err(|e| format!("{backends:?}: {e}"))?;
         let available = adapter.features();
         let wanted = wgpu::Features::FLOAT32_FILTERABLE
+            | wgpu::Features::TEXTURE_FORMAT_16BIT_NORM
+            | wgpu::Features::TEXTURE_ADAPTER_SPECIFIC_FORMAT_FEATURES
             | wgpu::Features::TIMESTAMP_QUERY
             | wgpu::Features::TIMESTAMP_QUERY_INSIDE_ENCODERS;
         let required_features = available & wanted;
@@ -170,6 +189,7 @@ impl GpuContext {
         let enabled = device.features();
         let features = GpuFeatures {
             float32_filterable: enabled.contains(wgpu::Features::FLOAT32_FILTERABLE),
+            unorm16: unorm16_renders_and_filters(&adapter, enabled),
             timestamp_query: enabled.contains(wgpu::Features::TIMESTAMP_QUERY),
             timestamp_query_inside_encoders: enabled
                 .contains(wgpu::Features::TIMESTAMP_QUERY_INSIDE_ENCODERS),

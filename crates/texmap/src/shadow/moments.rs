@@ -44,14 +44,17 @@ pub fn moment_format(
         (false, 1) => wgpu::TextureFormat::R32Float,
         (false, 2) => wgpu::TextureFormat::Rg32Float,
         (false, _) => wgpu::TextureFormat::Rgba32Float,
+        (true, _) if map.unorm_at_16 && ctx.features.unorm16 => wgpu::TextureFormat::Rgba16Unorm,
         (true, _) => wgpu::TextureFormat::Rgba16Float,
     })
 }
 
 /// How moments in `format` are stored.
 pub fn map_setup(format: wgpu::TextureFormat) -> MapSetup {
+    use wgpu::TextureFormat::{Rgba16Float, Rgba16Unorm};
     MapSetup {
-        half: format == wgpu::TextureFormat::Rgba16Float,
+        half: matches!(format, Rgba16Float | Rgba16Unorm),
+        unorm: format == Rgba16Unorm,
     }
 }
 

@@ -744,9 +744,13 @@ impl FilterSetup {
             )?),
             None => None,
         };
-        let setup = moment_format.map_or(super::filters::MapSetup { half: false }, |f| {
-            super::moments::map_setup(f)
-        });
+        let setup = moment_format.map_or(
+            super::filters::MapSetup {
+                half: false,
+                unorm: false,
+            },
+            super::moments::map_setup,
+        );
         let blur = moments
             .and_then(|m| m.blur)
             .and_then(|p| filter.get(p))

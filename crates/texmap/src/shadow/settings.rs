@@ -93,7 +93,9 @@ pub enum MomentPrecision {
     /// RGBA16Float, half the memory of `F32` for evsm. vsm keeps each moment
     /// as a sum of two halves (a rounded value and its residual), which
     /// filters linearly and keeps about 22 bits; evsm uses all four channels
-    /// for its two warps, so its exponents drop from 40 to 5.
+    /// for its two warps, so its exponents drop from 40 to 5. msm stores its
+    /// quantised moments in RGBA16Unorm where the adapter draws into and
+    /// filters it.
     F16,
 }
 

@@ -31,6 +31,7 @@ pub static EVSM: FilterDescriptor = FilterDescriptor {
     entry: "filter_evsm",
     map: FilterMap::Moments(MomentMap {
         channels: 4,
+        unorm_at_16: false,
         split_at_half: false,
         entry: "moments_evsm",
         far: |p| evsm_moments(1.0, (p[0][2], p[0][3])),

@@ -47,9 +47,12 @@ pub type FilterBlock = [[f32; 4]; 2];
 /// How the map a filter reads is stored, once the adapter is known.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct MapSetup {
-    /// Moments are stored as 16-bit floats (no filterable 32-bit floats, or
+    /// Moments are stored at 16 bits (no filterable 32-bit floats, or
     /// `--moments f16`).
     pub half: bool,
+    /// ... as 16-bit fixed point (RGBA16Unorm; see
+    /// [`MomentMap::unorm_at_16`]).
+    pub unorm: bool,
 }
 
 /// The map a filter reads.
@@ -73,6 +76,10 @@ pub struct MomentMap {
     /// At 16 bits, two moments are kept as a rounded half and its residual
     /// each (`shadow/split.wgsl`), which the prefilter blurs as sums.
     pub split_at_half: bool,
+    /// At 16 bits, the moments (mapped into [0, 1] by the filter) are
+    /// stored as RGBA16Unorm where the adapter renders and filters it,
+    /// else as RGBA16Float.
+    pub unorm_at_16: bool,
     /// A function of the filter's WGSL, `fn(depth: f32, p: FilterParams)
     /// -> vec4<f32>`: the moments of one depth (the map's depth for
     /// directional lights, distance / far for perspective ones). That WGSL

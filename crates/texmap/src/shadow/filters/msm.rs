@@ -7,9 +7,11 @@
 //!
 //! 32-bit maps keep the moments as they are; 16-bit maps (no filterable
 //! 32-bit floats, or `--moments f16`) store them through the paper's
-//! optimised quantisation in RGBA16Float, with a larger moment bias. That
-//! fallback bleeds (umbra bleeding 37.5% on `city`, 7.8% at 32 bits): the
-//! paper's 16-bit fixed-point channels are finer near 1 than half floats.
+//! optimised quantisation in 16-bit fixed point (RGBA16Unorm, the paper's
+//! 64-bit form) where the adapter draws into and filters it: on `city` at
+//! 640×360 it bleeds 7.86% against 7.76% at 32 bits. Where it does not,
+//! the fallback is RGBA16Float with a larger moment bias, which bleeds
+//! (37.5%): half floats are coarser near 1 than fixed point.
 
 use super::vsm::{bleed_of, BLUR, MOMENT_PARAMS};
 use super::{
@@ -24,6 +26,10 @@ use crate::shadow::descriptor::ShadowDescriptor;
 /// specks and 5e-3 bleeds over half the umbra, 2e-3 about a third.
 pub const MOMENT_BIAS_F32: f32 = 3e-5;
 pub const MOMENT_BIAS_F16: f32 = 2e-3;
+/// In 16-bit fixed point, as measured on `city`: the same scores as 32-bit
+/// floats (umbra bleeding 8.51%); 1e-5 raises pssm+msm's to 2.29% from
+/// 2.10%, 2e-4 msm's to 9.18%.
+pub const MOMENT_BIAS_UNORM16: f32 = 3e-5;
 
 pub static MSM: FilterDescriptor = FilterDescriptor {
     part: ShadowDescriptor::filter(
@@ -41,6 +47,7 @@ pub static MSM: FilterDescriptor = FilterDescriptor {
     map: FilterMap::Moments(MomentMap {
         channels: 4,
         split_at_half: false,
+        unorm_at_16: true,
         entry: "moments_msm",
         far: |p| far_moments(p[0][2] != 0.0),
         blur: Some(&BLUR),
@@ -66,10 +73,10 @@ fn far_moments(quantised: bool) -> [f32; 4] {
 }
 
 fn pack(f: &ShadowFilter, setup: MapSetup) -> FilterBlock {
-    let (bias, quantised) = if setup.half {
-        (MOMENT_BIAS_F16, 1.0)
-    } else {
-        (MOMENT_BIAS_F32, 0.0)
+    let (bias, quantised) = match (setup.half, setup.unorm) {
+        (true, true) => (MOMENT_BIAS_UNORM16, 1.0),
+        (true, false) => (MOMENT_BIAS_F16, 1.0),
+        _ => (MOMENT_BIAS_F32, 0.0),
     };
     [[bleed_of(f), bias, quantised, 0.0], [0.0; 4]]
 }

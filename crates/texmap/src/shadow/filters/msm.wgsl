@@ -8,8 +8,9 @@
 // Storage: 32-bit floats hold the moments as they are, with a moment bias
 // of 3e-5; where the map is 16-bit, the moments are stored through Peters &
 // Klein's optimised affine quantisation (their "64-bit" form, which spreads
-// the four moments over [0, 1]) in half floats, with a bias of 2e-3 (the
-// paper's 16-bit fixed point is finer near 1 than half floats are).
+// the four moments over [0, 1]) in 16-bit fixed point with the same bias,
+// or, where the adapter cannot draw or filter that, in half floats with a
+// bias of 2e-3 (fixed point is finer near 1 than half floats are).
 //
 // FilterParams: a.x = bleed reduction, a.y = moment bias, a.z = 1 where the
 // moments are stored quantised.

@@ -69,6 +69,7 @@ pub static PCSS: FilterDescriptor = FilterDescriptor {
     entry: "filter_pcss",
     map: FilterMap::Moments(MomentMap {
         channels: 1,
+        unorm_at_16: false,
         split_at_half: true,
         entry: "moments_pcss",
         far: |_| [1.0, 0.0, 0.0, 0.0],
@@ -101,9 +102,15 @@ mod tests {
     #[test]
     fn packs_its_taps_kernel_and_storage() {
         let f = ShadowFilter::new(&PCSS).with(&FILTER_TAPS, 64u32);
-        let b = f.pack(MapSetup { half: true });
+        let b = f.pack(MapSetup {
+            half: true,
+            unorm: false,
+        });
         assert_eq!(b[0], [16.0, 64.0, 32.0, 1.0]);
-        assert_eq!(f.pack(MapSetup { half: false })[0][3], 0.0);
+        assert_eq!(f.pack(MapSetup {
+            half: false,
+            unorm: false,
+        })[0][3], 0.0);
         assert_eq!(b[1][0], DEPTH_BIAS);
     }
 }

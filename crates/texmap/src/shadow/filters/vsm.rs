@@ -68,6 +68,7 @@ pub static VSM: FilterDescriptor = FilterDescriptor {
     entry: "filter_vsm",
     map: FilterMap::Moments(MomentMap {
         channels: 2,
+        unorm_at_16: false,
         split_at_half: true,
         entry: "moments_vsm",
         far: |_| [1.0, 1.0, 0.0, 0.0],
