@@ -1767,7 +1767,8 @@ fn eval_shadow_flags_views_that_measure_nothing() {
         .lines()
         .find(|l| l.starts_with("| sphere | basic |"))
         .expect("basic row");
-    assert_eq!(basic.matches("| — ").count(), 4, "{table}");
+    // Misclassified, its interval, false lit, false shadow, bleeding.
+    assert_eq!(basic.matches("| — ").count(), 5, "{table}");
     // City's default view is not vacuous, and says nothing.
     let (rows, stderr) = shadow_rows(
         &d,
