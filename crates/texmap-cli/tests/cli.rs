@@ -1645,6 +1645,8 @@ fn shadow_evals_take_the_generated_parameter_flags() {
         &[&small[..], &["--techniques", "pssm", "--splits", "2"]].concat(),
     );
     assert_eq!(split_rows[0]["layers"], 2, "{split_rows:?}");
+    // Two splits share the 256² budget: 181² each, not three splits' 147².
+    assert_eq!(split_rows[0]["resolution"], 181, "{split_rows:?}");
     let refused = [
         (
             vec!["eval", "shadow", "--techniques", "pcf", "--bleed", "0.3"],

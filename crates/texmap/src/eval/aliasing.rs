@@ -249,6 +249,10 @@ pub fn evaluate(
             }
         };
         sh.set_taken(&settings.params, u32::MAX)?;
+        if settings.measure == Measure::TexelsPerPixel {
+            // The parameters may change the layer count.
+            sh.share_budget(settings.budget, &light);
+        }
         sh.validate(u32::MAX)?;
         let plan = plan_maps(&sh, &camera, aspect, &bounds, &objects, &light)?;
         let (near, far) = (plan.cuts[0], *plan.cuts.last().expect("two cuts"));

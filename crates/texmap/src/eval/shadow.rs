@@ -277,6 +277,8 @@ fn budgeted(t: &ShadowTechnique, settings: &ShadowEval, light: &Light) -> Result
     let mut s = ShadowSettings::with_light_budget(*t, settings.budget, light);
     s.moment_precision = settings.moment_precision;
     s.set_taken(&settings.params, u32::MAX)?;
+    // The parameters may change the layer count.
+    s.share_budget(settings.budget, light);
     Ok(s)
 }
 

@@ -179,6 +179,8 @@ pub fn variants(settings: &StabilityEval, light: &Light) -> Result<Vec<ShadowSet
             }
             let mut s = ShadowSettings::with_light_budget(*t, settings.budget, light);
             s.set_taken(&settings.params, u32::MAX)?;
+            // The parameters may change the layer count.
+            s.share_budget(settings.budget, light);
             s.stabilize = stabilize;
             v.push(s);
         }

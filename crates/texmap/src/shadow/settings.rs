@@ -152,6 +152,14 @@ impl ShadowSettings {
         s
     }
 
+    /// Sets the resolution so that the layers of the technique as it is now
+    /// (after `--splits`, say) share `budget`² texels under `light`, as
+    /// [`ShadowSettings::with_light_budget`] does.
+    pub fn share_budget(&mut self, budget: u32, light: &crate::scene::Light) {
+        self.resolution =
+            ShadowSettings::with_light_budget(self.technique, budget, light).resolution;
+    }
+
     pub fn texels(&self) -> u64 {
         self.resolution as u64 * self.resolution as u64 * self.technique.layers() as u64
     }
