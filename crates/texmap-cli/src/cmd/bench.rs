@@ -93,14 +93,10 @@ impl Config {
         s.ambient = scene.ambient;
         // Every technique gets the same texel budget, as in `eval shadow`:
         // one map of the configured side, or layers that share its texels.
-        s.shadow = match (self.shadow, s.lights.first()) {
-            (Some(sh), Some(light)) => Some(ShadowSettings {
-                resolution: ShadowSettings::with_light_budget(sh.technique, sh.resolution, light)
-                    .resolution,
-                ..sh
-            }),
-            (sh, _) => sh,
-        };
+        s.shadow = self.shadow;
+        if let (Some(sh), Some(light)) = (s.shadow.as_mut(), s.lights.first()) {
+            sh.share_budget(sh.resolution, light);
+        }
         if let Some(p) = self.preset {
             s.surface = p.params();
         }

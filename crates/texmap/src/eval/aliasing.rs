@@ -238,20 +238,12 @@ pub fn evaluate(
     let mut rows = Vec::new();
     let forward = (camera.target - camera.eye).normalize_or(Vec3::NEG_Z);
     for t in &settings.techniques {
-        let mut sh = match settings.measure {
-            Measure::TexelsPerPixel => {
-                ShadowSettings::with_light_budget(*t, settings.budget, &light)
-            }
-            Measure::Lloyd => {
-                let mut s = ShadowSettings::new(*t);
-                s.resolution = settings.budget;
-                s
-            }
-        };
+        let mut sh = ShadowSettings::new(*t);
         sh.set_taken(&settings.params, u32::MAX)?;
-        if settings.measure == Measure::TexelsPerPixel {
-            // The parameters may change the layer count.
-            sh.share_budget(settings.budget, &light);
+        // After the flags, which may change the layer count.
+        match settings.measure {
+            Measure::TexelsPerPixel => sh.share_budget(settings.budget, &light),
+            Measure::Lloyd => sh.resolution = settings.budget,
         }
         sh.validate(u32::MAX)?;
         let plan = plan_maps(&sh, &camera, aspect, &bounds, &objects, &light)?;

@@ -274,10 +274,10 @@ fn per_receiver<T: Send>(
 /// The settings of `t` within the texel budget: a point light's six cube
 /// faces share it as splits do.
 fn budgeted(t: &ShadowTechnique, settings: &ShadowEval, light: &Light) -> Result<ShadowSettings> {
-    let mut s = ShadowSettings::with_light_budget(*t, settings.budget, light);
+    let mut s = ShadowSettings::new(*t);
     s.moment_precision = settings.moment_precision;
     s.set_taken(&settings.params, u32::MAX)?;
-    // The parameters may change the layer count.
+    // After the flags, which may change the layer count.
     s.share_budget(settings.budget, light);
     Ok(s)
 }

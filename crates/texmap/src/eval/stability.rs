@@ -177,9 +177,9 @@ pub fn variants(settings: &StabilityEval, light: &Light) -> Result<Vec<ShadowSet
             if stabilize && t.warp != ShadowWarp::NONE {
                 continue;
             }
-            let mut s = ShadowSettings::with_light_budget(*t, settings.budget, light);
+            let mut s = ShadowSettings::new(*t);
             s.set_taken(&settings.params, u32::MAX)?;
-            // The parameters may change the layer count.
+            // After the flags, which may change the layer count.
             s.share_budget(settings.budget, light);
             s.stabilize = stabilize;
             v.push(s);

@@ -22,9 +22,9 @@
 //! products per hull edge for the sweep.
 
 use super::focus::view_body;
-use super::plan::MapPlan;
+use super::plan::{MapPlan, ShadowView};
 use super::settings::ShadowSettings;
-use crate::scene::{Aabb, Camera, Light};
+use crate::scene::{Aabb, Light};
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use std::ops::Range;
 
@@ -63,60 +63,53 @@ pub struct Sweep {
     reach: f32,
 }
 
-/// What [`layer_culls`] needs of the frame beside its [`MapPlan`].
-pub struct CullInputs<'a> {
-    pub settings: &'a ShadowSettings,
-    /// The camera the splits were cut for, and its image aspect.
-    pub camera: &'a Camera,
-    pub aspect: f32,
-    pub bounds: &'a Aabb,
-    /// Each object's world box: the receivers lie in them.
-    pub objects: &'a [Aabb],
-    pub light: &'a Light,
-    /// See [`CasterCull::pad`].
-    pub caster_pad: f32,
-    /// The receivers are the pixels `camera` sees (not another camera's
-    /// that reads maps fitted to it): the sweep applies.
-    pub receivers_in_view: bool,
-}
-
-/// The caster test of each layer of `plan`.
-pub fn layer_culls(plan: &MapPlan, inputs: &CullInputs<'_>) -> Vec<CasterCull> {
+/// The caster test of each layer of `plan`, made for `settings` and `view`.
+pub fn layer_culls(
+    plan: &MapPlan,
+    settings: &ShadowSettings,
+    view: &ShadowView<'_>,
+) -> Vec<CasterCull> {
     plan.frusta
         .iter()
         .enumerate()
         .map(|(i, f)| CasterCull {
             world_to_clip: f.world_to_clip,
-            pad: inputs.caster_pad,
-            sweep: sweep(plan, inputs, i, f.texel_world_size),
+            pad: view.caster_pad,
+            sweep: sweep(plan, settings, view, i, f.texel_world_size),
         })
         .collect()
 }
 
 /// Layer `i`'s sweep, where the light is directional, the receivers are the
 /// view's and the filter's reach is finite.
-fn sweep(plan: &MapPlan, inputs: &CullInputs<'_>, i: usize, texel: f32) -> Option<Sweep> {
-    let Light::Directional { direction, .. } = *inputs.light else {
+fn sweep(
+    plan: &MapPlan,
+    settings: &ShadowSettings,
+    view: &ShadowView<'_>,
+    i: usize,
+    texel: f32,
+) -> Option<Sweep> {
+    let Light::Directional { direction, .. } = *view.light else {
         return None;
     };
-    let filter = inputs.settings.technique.filter;
+    let filter = settings.technique.filter;
     let texels = (filter.descriptor().reach)(&filter)
-        + inputs.settings.bias.normal_offset.abs()
+        + settings.bias.normal_offset.abs()
         + SWEEP_SLACK_TEXELS;
-    let reach = texels * texel + inputs.caster_pad;
-    if !inputs.receivers_in_view || !reach.is_finite() || plan.cuts.len() < i + 2 {
+    let reach = texels * texel + view.caster_pad;
+    if !view.receivers_in_view || !reach.is_finite() || plan.cuts.len() < i + 2 {
         return None;
     }
     // With split blending, the end of slice i − 1 reads layer i too.
-    let blended = inputs.settings.split_blend > 0.0 && i > 0;
+    let blended = settings.split_blend > 0.0 && i > 0;
     let near = plan.cuts[if blended { i - 1 } else { i }];
     // The receivers: the parts of the objects' boxes inside the slice.
     let body = view_body(
-        inputs.camera,
-        inputs.aspect,
+        view.camera,
+        view.aspect,
         (near, plan.cuts[i + 1]),
-        inputs.bounds,
-        inputs.objects,
+        view.bounds,
+        view.objects,
     );
     let d = direction.normalize_or_zero();
     let (a, b) = d.any_orthonormal_pair();
@@ -334,17 +327,17 @@ mod scene_tests {
             .iter()
             .map(|i| i.mesh.indices.len() as u64 / 3)
             .sum();
-        let inputs = CullInputs {
-            settings: &settings,
+        let view = ShadowView {
             camera: &camera,
             aspect: 16.0 / 9.0,
             bounds: &scene.bounds(),
             objects: &scene.instance_bounds(),
             light: &scene.lights[0],
+            casters: Default::default(),
             caster_pad: 0.0,
             receivers_in_view: sweep,
         };
-        let kept = layer_culls(&plan, &inputs)
+        let kept = layer_culls(&plan, &settings, &view)
             .iter()
             .map(|cull| {
                 let mut n = 0;
@@ -392,17 +385,17 @@ mod scene_tests {
         let (aspect, bounds, objects) = (16.0 / 9.0, scene.bounds(), scene.instance_bounds());
         let light = scene.lights[0];
         let plan = plan_maps(&settings, &camera, aspect, &bounds, &objects, &light).unwrap();
-        let inputs = CullInputs {
-            settings: &settings,
+        let view = ShadowView {
             camera: &camera,
             aspect,
             bounds: &bounds,
             objects: &objects,
             light: &light,
+            casters: Default::default(),
             caster_pad: 0.0,
             receivers_in_view: true,
         };
-        let culls = layer_culls(&plan, &inputs);
+        let culls = layer_culls(&plan, &settings, &view);
         let Light::Directional { direction, .. } = light else {
             panic!("the city has a sun")
         };

@@ -10,11 +10,12 @@
 use super::filters::{FilterBlock, FilterDescriptor};
 use super::maps::{depth_array, moment_array, SHADOW_FORMAT};
 use super::plan::{plan_maps, MapPlan};
+pub use super::plan::{CasterOffset, ShadowView};
 use super::shaders::depth_shader;
 use super::shaders::ShadowShaders;
 use super::{modes, ShadowSettings};
 use crate::gpu::GpuContext;
-use crate::scene::{Aabb, Camera, Light};
+use crate::scene::Light;
 use crate::Result;
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
@@ -438,19 +439,7 @@ impl ShadowPass {
         let map = self.map_texture(ctx, res, layers);
         // Each layer draws the casters that can reach it.
         let drawn: Vec<std::cell::Cell<u64>> = vec![Default::default(); layers as usize];
-        let culls = super::cull::layer_culls(
-            &plan,
-            &super::cull::CullInputs {
-                settings,
-                camera: view.camera,
-                aspect: view.aspect,
-                bounds: view.bounds,
-                objects: view.objects,
-                light: view.light,
-                caster_pad: view.caster_pad,
-                receivers_in_view: view.receivers_in_view,
-            },
-        );
+        let culls = super::cull::layer_culls(&plan, settings, view);
         let draw_layer = |pass: &mut wgpu::RenderPass<'_>, layer: u32| {
             drawn[layer as usize].set(draw(pass, &culls[layer as usize]));
         };
@@ -674,49 +663,6 @@ impl ShadowPass {
         );
         targets.moments.clone()
     }
-}
-
-/// How the shadow passes place casters that have a height map.
-///
-/// Height-field techniques show points up to the height scale below the
-/// polygon; if the shadow pass drew the polygon itself, those points would
-/// be shadowed by their own surface. So for displacing techniques such
-/// casters are pushed along their normals to the bottom of their relief
-/// volume (self-occlusion inside the relief is the technique's own
-/// self-shadowing), and drawn as they are otherwise.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct CasterOffset {
-    /// The frame's technique displaces.
-    pub relief: bool,
-    /// The frame's height scale for every material; `None`: each
-    /// material's own.
-    pub height_scale: Option<f32>,
-}
-
-impl CasterOffset {
-    fn uniform(&self) -> [f32; 4] {
-        let relief = if self.relief { 1.0 } else { 0.0 };
-        [relief, self.height_scale.unwrap_or(-1.0), 0.0, 0.0]
-    }
-}
-
-/// What the camera and scene are for one frame's shadow maps.
-pub struct ShadowView<'a> {
-    pub camera: &'a Camera,
-    /// The image's width over its height.
-    pub aspect: f32,
-    pub bounds: &'a Aabb,
-    /// Each object's world box (splits focus on the objects inside them).
-    pub objects: &'a [Aabb],
-    pub light: &'a Light,
-    pub casters: CasterOffset,
-    /// The farthest [`CasterOffset`] moves a caster from its geometry, world
-    /// units: the caster cull grows every box by it.
-    pub caster_pad: f32,
-    /// The pixels drawn are the ones `camera` sees, so casters that cannot
-    /// shadow its view slices are dropped ([`super::cull`]); `false` where
-    /// another camera reads maps fitted to this one.
-    pub receivers_in_view: bool,
 }
 
 /// How a technique's filter is set up on this device.

@@ -165,3 +165,47 @@ fn view_range(camera: &Camera, bounds: &Aabb) -> (f32, f32) {
     let far = far_needed.clamp(camera.near * 2.0, camera.far);
     (camera.near, far)
 }
+
+/// How the shadow passes place casters that have a height map.
+///
+/// Height-field techniques show points up to the height scale below the
+/// polygon; if the shadow pass drew the polygon itself, those points would
+/// be shadowed by their own surface. So for displacing techniques such
+/// casters are pushed along their normals to the bottom of their relief
+/// volume (self-occlusion inside the relief is the technique's own
+/// self-shadowing), and drawn as they are otherwise.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CasterOffset {
+    /// The frame's technique displaces.
+    pub relief: bool,
+    /// The frame's height scale for every material; `None`: each
+    /// material's own.
+    pub height_scale: Option<f32>,
+}
+
+impl CasterOffset {
+    /// `LightView.caster` in the depth and moment passes.
+    pub(super) fn uniform(&self) -> [f32; 4] {
+        let relief = if self.relief { 1.0 } else { 0.0 };
+        [relief, self.height_scale.unwrap_or(-1.0), 0.0, 0.0]
+    }
+}
+
+/// What the camera and scene are for one frame's shadow maps.
+pub struct ShadowView<'a> {
+    pub camera: &'a Camera,
+    /// The image's width over its height.
+    pub aspect: f32,
+    pub bounds: &'a Aabb,
+    /// Each object's world box (splits focus on the objects inside them).
+    pub objects: &'a [Aabb],
+    pub light: &'a Light,
+    pub casters: CasterOffset,
+    /// The farthest [`CasterOffset`] moves a caster from its geometry, world
+    /// units: the caster cull grows every box by it.
+    pub caster_pad: f32,
+    /// The pixels drawn are the ones `camera` sees, so casters that cannot
+    /// shadow its view slices are dropped ([`super::cull`]); `false` where
+    /// another camera reads maps fitted to this one.
+    pub receivers_in_view: bool,
+}
