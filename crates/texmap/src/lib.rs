@@ -12,7 +12,8 @@
 //!
 //! CPU-only parts (math, bakers, references, shader validation) run without a GPU.
 //! Without the default `gpu` feature the crate is its CPU core alone —
-//! [`scene`], [`bake`], [`maps`], [`reference`], [`image_io`] — and depends
+//! [`scene`], [`surface`] (descriptors, parameters, WGSL sources and
+//! bakes at load), [`bake`], [`maps`], [`reference`], [`image_io`] — and depends
 //! on neither wgpu nor naga.
 
 pub mod about;
@@ -25,6 +26,7 @@ pub mod eval;
 pub mod gpu;
 pub mod image_io;
 pub mod maps;
+pub mod mips;
 pub mod param_value;
 pub mod reference;
 #[cfg(feature = "gpu")]
@@ -34,7 +36,6 @@ pub mod scene;
 pub mod shader;
 #[cfg(feature = "gpu")]
 pub mod shadow;
-#[cfg(feature = "gpu")]
 pub mod surface;
 
 pub use error::{Error, Result};

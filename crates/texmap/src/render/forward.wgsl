@@ -6,7 +6,7 @@
 
 #import texmap::shared::{VertexIn, world_position, world_normal}
 #import texmap::forward_bindings::{frame, object, material, base_tex, tex_sampler, GpuLight, MAX_LIGHTS, LIGHT_DIRECTIONAL, LIGHT_SPOT}
-#import texmap::surface_api::{SurfaceInput, SurfaceOutput, height_reads, height_scale, height_lod_from}
+#import texmap::surface_api::{SurfaceInput, SurfaceOutput, height_reads, height_lod_from, uv_gradients, seen_point}
 #import texmap::apply_surface::apply_surface
 #import texmap::shadow_bindings::shadow
 #import texmap::shadow_lookup::{shadow_visibility, split_tint, shadow_texel_at}
@@ -100,19 +100,9 @@ fn surface_input(in: VertexOut, front: bool) -> SurfaceInput {
     if frame.light_count > 0u {
         s.to_light = light_direction(frame.lights[0], in.world_pos);
     }
-    // dP/du and dP/dv from screen-space derivatives, then their duals.
-    s.grad_u = vec3(0.0);
-    s.grad_v = vec3(0.0);
-    let det = s.duvdx.x * s.duvdy.y - s.duvdx.y * s.duvdy.x;
-    if abs(det) > 1e-14 {
-        let p_u = (s.dpdx * s.duvdy.y - s.dpdy * s.duvdx.y) / det;
-        let p_v = (s.dpdy * s.duvdx.x - s.dpdx * s.duvdy.x) / det;
-        let denom = dot(s.normal, cross(p_u, p_v));
-        if abs(denom) > 1e-14 {
-            s.grad_u = cross(p_v, s.normal) / denom;
-            s.grad_v = cross(s.normal, p_u) / denom;
-        }
-    }
+    let g = uv_gradients(s.duvdx, s.duvdy, s.dpdx, s.dpdy, s.normal);
+    s.grad_u = g.u;
+    s.grad_v = g.v;
     s.height_lod = height_lod_from(s.duvdx, s.duvdy);
     s.curvature = in.curvature;
     return s;
@@ -128,8 +118,7 @@ fn shade(in: VertexOut, front: bool, debug: bool) -> Shaded {
         albedo = albedo * textureSampleGrad(base_tex, tex_sampler, surf.uv, s.duvdx, s.duvdy).rgb;
     }
     // The point seen, displaced below the polygon along the view ray.
-    let down = max(dot(s.to_eye, s.normal), 1e-4);
-    let seen = in.world_pos - s.to_eye * (surf.depth * height_scale() / down);
+    let seen = seen_point(s, surf.depth);
     if debug && shadow.debug_splits != 0u {
         albedo = albedo * split_tint(seen);
     }

@@ -1,10 +1,11 @@
 //! Texture upload with CPU-built mip chains.
 //!
-//! Colour maps are averaged in linear space; normal maps are averaged and
-//! renormalised; height maps are averaged as values (R16Float).
+//! The chains are built by [`crate::mips`]; height maps are uploaded as
+//! R16Float.
 
 use crate::gpu::GpuContext;
 use crate::image_io::fit_to_max;
+use crate::mips::{downsample_height, downsample_rgba, mip_count};
 use crate::scene::{HeightMap, RgbaImage};
 use crate::Result;
 use std::collections::HashMap;
@@ -16,80 +17,6 @@ pub(super) struct TextureCache {
     height: HashMap<usize, wgpu::TextureView>,
     fallback: HashMap<[u8; 4], wgpu::TextureView>,
     flat_height: Option<wgpu::TextureView>,
-}
-
-fn mip_count(w: u32, h: u32) -> u32 {
-    32 - w.max(h).max(1).leading_zeros()
-}
-
-fn srgb_to_linear(c: u8) -> f32 {
-    let c = c as f32 / 255.0;
-    if c <= 0.04045 {
-        c / 12.92
-    } else {
-        ((c + 0.055) / 1.055).powf(2.4)
-    }
-}
-
-fn linear_to_srgb(l: f32) -> u8 {
-    let c = if l <= 0.0031308 {
-        l * 12.92
-    } else {
-        1.055 * l.powf(1.0 / 2.4) - 0.055
-    };
-    (c.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
-}
-
-/// Halves an RGBA8 image with a 2×2 box filter (odd edges clamp).
-fn downsample_rgba(img: &RgbaImage, srgb: bool, normal: bool) -> RgbaImage {
-    let (w, h) = img.dimensions();
-    let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
-    RgbaImage::from_fn(nw, nh, |x, y| {
-        let mut acc = [0f32; 4];
-        for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
-            let p = img
-                .get_pixel((2 * x + dx).min(w - 1), (2 * y + dy).min(h - 1))
-                .0;
-            for c in 0..4 {
-                acc[c] += if srgb && c < 3 {
-                    srgb_to_linear(p[c])
-                } else {
-                    p[c] as f32 / 255.0
-                } / 4.0;
-            }
-        }
-        if normal {
-            let v = glam::Vec3::new(acc[0], acc[1], acc[2]) * 2.0 - 1.0;
-            let v = v.normalize_or(glam::Vec3::Z) * 0.5 + 0.5;
-            acc[0] = v.x;
-            acc[1] = v.y;
-            acc[2] = v.z;
-        }
-        let px: [u8; 4] = std::array::from_fn(|c| {
-            if srgb && c < 3 {
-                linear_to_srgb(acc[c])
-            } else {
-                (acc[c].clamp(0.0, 1.0) * 255.0 + 0.5) as u8
-            }
-        });
-        image::Rgba(px)
-    })
-}
-
-fn downsample_height(values: &[f32], w: u32, h: u32) -> (Vec<f32>, u32, u32) {
-    let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
-    let at = |x: u32, y: u32| values[(y.min(h - 1) * w + x.min(w - 1)) as usize];
-    let out = (0..nw * nh)
-        .map(|i| {
-            let (x, y) = (i % nw, i / nw);
-            (at(2 * x, 2 * y)
-                + at(2 * x + 1, 2 * y)
-                + at(2 * x, 2 * y + 1)
-                + at(2 * x + 1, 2 * y + 1))
-                / 4.0
-        })
-        .collect();
-    (out, nw, nh)
 }
 
 fn create(

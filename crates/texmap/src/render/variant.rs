@@ -70,8 +70,8 @@ pub fn compose_variant(variant: ShaderVariant) -> Result<crate::shader::Composed
 /// `src/`, in dependency order, with their built-in text.
 const FORWARD_MODULES: &[(&str, &str)] = &[
     ("render/bindings.wgsl", include_str!("bindings.wgsl")),
-    ("surface/api.wgsl", include_str!("../surface/api.wgsl")),
-    ("surface/march.wgsl", include_str!("../surface/march.wgsl")),
+    ("surface/api.wgsl", crate::surface::API_WGSL),
+    ("surface/march.wgsl", crate::surface::MARCH_WGSL),
 ];
 
 /// [`compose_variant`] with the WGSL read from `dir`, the crate's `src/`

@@ -56,6 +56,39 @@ struct SurfaceOutput {
 // Height-map reads of this invocation, reported by `eval`.
 var<private> height_reads: f32 = 0.0;
 
+// World-space gradients of u and v on the surface (SurfaceInput's grad_u
+// and grad_v), from screen-space derivatives of uv and of the position:
+// dP/du and dP/dv, then their duals in the plane of the unit normal n.
+// Zero where the parametrisation degenerates.
+struct UvGradients {
+    u: vec3<f32>,
+    v: vec3<f32>,
+}
+
+fn uv_gradients(duvdx: vec2<f32>, duvdy: vec2<f32>, dpdx: vec3<f32>, dpdy: vec3<f32>, n: vec3<f32>) -> UvGradients {
+    var g: UvGradients;
+    g.u = vec3(0.0);
+    g.v = vec3(0.0);
+    let det = duvdx.x * duvdy.y - duvdx.y * duvdy.x;
+    if abs(det) > 1e-14 {
+        let p_u = (dpdx * duvdy.y - dpdy * duvdx.y) / det;
+        let p_v = (dpdy * duvdx.x - dpdx * duvdy.x) / det;
+        let denom = dot(n, cross(p_u, p_v));
+        if abs(denom) > 1e-14 {
+            g.u = cross(p_v, n) / denom;
+            g.v = cross(n, p_u) / denom;
+        }
+    }
+    return g;
+}
+
+// The point seen: `depth` (SurfaceOutput.depth) below the polygon along
+// the view ray.
+fn seen_point(s: SurfaceInput, depth: f32) -> vec3<f32> {
+    let down = max(dot(s.to_eye, s.normal), 1e-4);
+    return s.world_pos - s.to_eye * (depth * height_scale() / down);
+}
+
 fn surface_unchanged(s: SurfaceInput) -> SurfaceOutput {
     var out: SurfaceOutput;
     out.uv = s.uv;

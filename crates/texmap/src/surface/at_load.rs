@@ -64,19 +64,8 @@ pub fn bake_missing(
                 Some(_) => true,
                 None => {
                     let names = family(technique, baker);
-                    let (maps, cached) = match cache
-                        .and_then(|d| read_cached(d, baker, key, &names))
-                    {
-                        Some(maps) => (maps, true),
-                        None => {
-                            let each = |done: u64, total: u64| progress(baker.name, done, total);
-                            let maps = (baker.bake)(&heights, scale, Some(&each as Progress))?;
-                            if let (Some(dir), true) = (cache, start.elapsed() > CACHE_AFTER) {
-                                write_cache(dir, baker, key, &maps);
-                            }
-                            (maps, false)
-                        }
-                    };
+                    let each = |done: u64, total: u64| progress(baker.name, done, total);
+                    let (maps, cached) = bake_cached(baker, &heights, scale, &names, cache, &each)?;
                     let shared = maps
                         .into_iter()
                         .map(|(n, img)| (n, Arc::new(img)))
@@ -100,6 +89,31 @@ pub fn bake_missing(
         }
     }
     Ok(reports)
+}
+
+/// The maps `names` of `baker`'s family for `heights` (white = high) at
+/// `scale` (the height of 1.0 in map widths): read from the cache in
+/// `cache` when every one is there, else baked, and written to it when the
+/// bake took longer than a moment. Returns the maps and whether they came
+/// from the cache. `progress(done, total)` follows a bake.
+pub fn bake_cached(
+    baker: &Baker,
+    heights: &HeightMap,
+    scale: f32,
+    names: &[&'static str],
+    cache: Option<&Path>,
+    progress: &(dyn Fn(u64, u64) + Sync),
+) -> Result<(Vec<(&'static str, RgbaImage)>, bool)> {
+    let start = Instant::now();
+    let key = cache_key(baker, &heights.values, heights.width, heights.height, scale);
+    if let Some(maps) = cache.and_then(|d| read_cached(d, baker, key, names)) {
+        return Ok((maps, true));
+    }
+    let maps = (baker.bake)(heights, scale, Some(progress as Progress))?;
+    if let (Some(dir), true) = (cache, start.elapsed() > CACHE_AFTER) {
+        write_cache(dir, baker, key, &maps);
+    }
+    Ok((maps, false))
 }
 
 /// Material `i`'s heights (white = high) and their scale in map widths:

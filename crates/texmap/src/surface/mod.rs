@@ -46,6 +46,15 @@ pub use descriptor::{
 };
 pub use params::{Preset, SurfaceParams};
 
+/// The WGSL module `texmap::surface_api`: `SurfaceInput`, `SurfaceOutput`
+/// and the height- and normal-map reads. It imports `texmap::forward_bindings`
+/// (`frame`, `material`, the maps and sampler), which the renderer and
+/// texmap-bevy each define for their own bindings.
+pub const API_WGSL: &str = include_str!("api.wgsl");
+
+/// The WGSL module `texmap::surface_march`: the ray-march helpers.
+pub const MARCH_WGSL: &str = include_str!("march.wgsl");
+
 use crate::{Error, Result};
 
 /// A surface-detail technique: a handle to its [`SurfaceDescriptor`].

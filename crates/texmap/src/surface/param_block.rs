@@ -61,6 +61,7 @@ pub fn wgsl_module() -> String {
 }
 
 /// The generated module, ready to add to a composition.
+#[cfg(feature = "gpu")]
 pub fn shader_module() -> crate::shader::Module {
     crate::shader::Module {
         file: "surface/param_block.rs (generated)".into(),
@@ -80,6 +81,7 @@ mod tests {
 
     /// naga's layout of the generated struct puts each parameter at the
     /// word `pack` writes it to.
+    #[cfg(feature = "gpu")]
     #[test]
     fn the_generated_struct_matches_the_packing() {
         let probe = "#import texmap::surface_params::SurfaceParams\n\
