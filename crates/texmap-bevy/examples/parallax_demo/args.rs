@@ -1,0 +1,104 @@
+//! The demo's command line.
+
+use crate::methods::Method;
+use std::path::PathBuf;
+
+pub const USAGE: &str = "\
+usage: parallax_demo [--method NAME] [--size WxH] [--still] [--debug-uv]
+                     [--frames N] [--screenshot PNG] [--textures DIR]
+                     [--compare NAME,NAME,... [--rounds R] [--frames-per N]]
+
+  --method NAME    the method drawn first (default bevy-relief); Space cycles
+                   through bevy-relief, bevy-occlusion, cone, pom, relief, horizon
+  --size WxH       window size (default 1280x720)
+  --still          no spin, the first camera view: what the scene file
+                   examples/scenes/bevy-parallax.toml shows
+  --debug-uv       texmap's methods write their UV offset as colour
+                   (0.5 + 10 x offset), as `texmap render --debug-view uv-offset`
+  --frames N       draw N frames once everything is ready, then exit
+  --screenshot PNG save the last frame there (with --frames)
+  --textures DIR   Bevy's cube_color.png, cube_normal.png and cube_depth.png
+                   from DIR instead of texmap's procedural bricks
+  --compare LIST   interleaved frame times: each method in turn, --rounds
+                   rounds (default 5) of --frames-per frames (default 20),
+                   printed on stdout; then exit";
+
+#[derive(Clone, Debug)]
+pub struct Args {
+    pub method: Method,
+    pub size: (u32, u32),
+    pub still: bool,
+    pub debug_uv: bool,
+    pub frames: Option<u32>,
+    pub screenshot: Option<PathBuf>,
+    pub textures: Option<PathBuf>,
+    pub compare: Vec<Method>,
+    pub rounds: u32,
+    pub frames_per: u32,
+}
+
+impl Args {
+    pub fn parse(args: impl IntoIterator<Item = String>) -> Result<Args, String> {
+        let mut a = Args {
+            method: Method::BevyRelief,
+            size: (1280, 720),
+            still: false,
+            debug_uv: false,
+            frames: None,
+            screenshot: None,
+            textures: None,
+            compare: Vec::new(),
+            rounds: 5,
+            frames_per: 20,
+        };
+        let mut it = args.into_iter();
+        while let Some(flag) = it.next() {
+            let mut value = || it.next().ok_or(format!("{flag} needs a value"));
+            match flag.as_str() {
+                "--method" => a.method = Method::parse(&value()?)?,
+                "--size" => a.size = size(&value()?)?,
+                "--still" => a.still = true,
+                "--debug-uv" => a.debug_uv = true,
+                "--frames" => a.frames = Some(count(&flag, &value()?)?),
+                "--screenshot" => a.screenshot = Some(value()?.into()),
+                "--textures" => a.textures = Some(value()?.into()),
+                "--compare" => {
+                    a.compare = value()?
+                        .split(',')
+                        .map(Method::parse)
+                        .collect::<Result<_, _>>()?
+                }
+                "--rounds" => a.rounds = count(&flag, &value()?)?,
+                "--frames-per" => a.frames_per = count(&flag, &value()?)?,
+                "-h" | "--help" => return Err(USAGE.to_string()),
+                other => return Err(format!("unknown argument '{other}' (see --help)")),
+            }
+        }
+        if a.screenshot.is_some() && a.frames.is_none() {
+            return Err("--screenshot needs --frames".into());
+        }
+        if a.debug_uv && a.method.technique().is_none() {
+            return Err(format!(
+                "--debug-uv shows texmap's methods, not {}",
+                a.method.name()
+            ));
+        }
+        Ok(a)
+    }
+}
+
+fn count(flag: &str, s: &str) -> Result<u32, String> {
+    match s.parse::<u32>() {
+        Ok(n) if n > 0 => Ok(n),
+        _ => Err(format!("{flag} takes a whole number above 0, not '{s}'")),
+    }
+}
+
+fn size(s: &str) -> Result<(u32, u32), String> {
+    let bad = || format!("--size takes WxH (such as 1280x720), not '{s}'");
+    let (w, h) = s.split_once('x').ok_or_else(bad)?;
+    match (w.parse::<u32>(), h.parse::<u32>()) {
+        (Ok(w), Ok(h)) if (16..=8192).contains(&w) && (16..=8192).contains(&h) => Ok((w, h)),
+        _ => Err(bad()),
+    }
+}

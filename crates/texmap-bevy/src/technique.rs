@@ -1,0 +1,77 @@
+//! Which of texmap's surface techniques a material uses.
+
+use bevy::reflect::Reflect;
+use texmap::surface::SurfaceTechnique;
+
+/// A texmap surface technique that texmap-bevy draws. Each is texmap's
+/// own WGSL and descriptor (`texmap::surface`); its doc comment there says
+/// what it costs and where it breaks.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Reflect)]
+pub enum Technique {
+    /// Relaxed cone stepping (Policarpo & Oliveira 2007), with hard
+    /// self-shadows; bakes a cone map at load.
+    #[default]
+    Cone,
+    /// Relief mapping (Policarpo et al. 2005): linear then binary search,
+    /// hard self-shadows.
+    Relief,
+    /// Parallax occlusion mapping (Tatarchuk 2006), soft self-shadows.
+    Pom,
+    /// Horizon mapping (Max 1988; Sloan & Cohen 2000) with offset-limited
+    /// parallax (Welsh 2004); bakes horizon maps at load.
+    Horizon,
+}
+
+impl Technique {
+    pub const ALL: &'static [Technique] = &[
+        Technique::Cone,
+        Technique::Relief,
+        Technique::Pom,
+        Technique::Horizon,
+    ];
+
+    /// texmap's name for it (`texmap render --surface NAME`).
+    pub fn name(self) -> &'static str {
+        self.texmap().name()
+    }
+
+    /// texmap's descriptor of it.
+    pub fn texmap(self) -> SurfaceTechnique {
+        match self {
+            Technique::Cone => SurfaceTechnique::CONE,
+            Technique::Relief => SurfaceTechnique::RELIEF,
+            Technique::Pom => SurfaceTechnique::POM,
+            Technique::Horizon => SurfaceTechnique::HORIZON,
+        }
+    }
+
+    /// The technique named `name`, if texmap-bevy draws it.
+    pub fn from_name(name: &str) -> Option<Technique> {
+        Technique::ALL.iter().copied().find(|t| t.name() == name)
+    }
+
+    /// The shader def that selects it in `texmap::apply_surface`.
+    pub fn shader_def(self) -> String {
+        format!("TEXMAP_TECHNIQUE_{}", self.ident().to_uppercase())
+    }
+
+    /// Its name as a WGSL identifier (dashes as underscores).
+    pub(crate) fn ident(self) -> String {
+        self.name().replace('-', "_")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_texmaps() {
+        for &t in Technique::ALL {
+            assert_eq!(Technique::from_name(t.name()), Some(t));
+            assert!(t.name().parse::<SurfaceTechnique>().is_ok());
+        }
+        assert_eq!(Technique::Cone.shader_def(), "TEXMAP_TECHNIQUE_CONE");
+        assert_eq!(Technique::from_name("flat"), None);
+    }
+}
