@@ -35,7 +35,10 @@ pub use bake::{heights_of, rgba_image, BakeKey, Bakes};
 pub use material::{
     HeightConvention, HeightUnits, TexmapKey, TexmapMaterial, TexmapSurface, BAKED_BINDINGS,
 };
-pub use shaders::{libraries, TexmapShaderLibraries, FRAGMENT_SHADER, FRAGMENT_WGSL};
+pub use shaders::{
+    libraries, TexmapShaderLibraries, FRAGMENT_SHADER, FRAGMENT_WGSL, INPUT_WGSL, PREPASS_SHADER,
+    PREPASS_WGSL,
+};
 pub use technique::Technique;
 pub use texmap::surface::{Preset, SurfaceParams};
 pub use uniforms::{FrameUniform, MaterialUniform, ParamWords};

@@ -1,20 +1,20 @@
 //! [`TexmapSurface`]: texmap's surface techniques as an extension of Bevy's
 //! `StandardMaterial`.
 
-use crate::shaders::FRAGMENT_SHADER;
+use crate::shaders::{FRAGMENT_SHADER, PREPASS_SHADER};
 use crate::technique::Technique;
 use crate::uniforms::{FrameUniform, MaterialUniform, ParamWords};
 use bevy::asset::{Asset, Handle};
 use bevy::image::Image;
 use bevy::math::{UVec2, Vec2};
-use bevy::mesh::MeshVertexBufferLayoutRef;
+use bevy::mesh::{Mesh, MeshVertexBufferLayoutRef};
 use bevy::pbr::{
     ExtendedMaterial, MaterialExtension, MaterialExtensionKey, MaterialExtensionPipeline,
-    StandardMaterial,
+    MeshPipelineKey, StandardMaterial,
 };
 use bevy::reflect::Reflect;
 use bevy::render::render_resource::{
-    AsBindGroup, RenderPipelineDescriptor, SpecializedMeshPipelineError,
+    AsBindGroup, FragmentState, RenderPipelineDescriptor, SpecializedMeshPipelineError,
 };
 use bevy::shader::ShaderRef;
 use texmap::surface::SurfaceParams;
@@ -237,21 +237,102 @@ impl MaterialExtension for TexmapSurface {
         ShaderRef::Handle(FRAGMENT_SHADER)
     }
 
+    fn prepass_fragment_shader() -> ShaderRef {
+        ShaderRef::Handle(PREPASS_SHADER)
+    }
+
     fn specialize(
         _pipeline: &MaterialExtensionPipeline,
         descriptor: &mut RenderPipelineDescriptor,
-        _layout: &MeshVertexBufferLayoutRef,
+        layout: &MeshVertexBufferLayoutRef,
         key: MaterialExtensionKey<Self>,
     ) -> Result<(), SpecializedMeshPipelineError> {
         let k = key.bind_group_data;
+        let prepass = descriptor
+            .vertex
+            .shader_defs
+            .contains(&"PREPASS_PIPELINE".into());
+        let deferred = key.mesh_key.contains(MeshPipelineKey::DEFERRED_PREPASS);
+        let mut write_depth = k.write_depth;
+        if prepass && write_depth && !deferred {
+            write_depth = displaced_prepass(descriptor, layout)?;
+        }
         if let Some(fragment) = descriptor.fragment.as_mut() {
             fragment.shader_defs.push(k.technique.shader_def().into());
-            if k.write_depth {
+            if write_depth {
                 fragment.shader_defs.push("TEXMAP_WRITE_DEPTH".into());
             }
         }
         Ok(())
     }
+}
+
+/// Gives a prepass pipeline (a depth prepass, a shadow map) the prepass
+/// fragment shader, which writes the displaced depth, and the vertex
+/// attributes it reads (normals and tangents, which Bevy's depth-only
+/// prepass leaves out). Returns false, leaving the pipeline as it is, for
+/// meshes without UVs, normals or tangents, and for skinned or morphed ones.
+fn displaced_prepass(
+    descriptor: &mut RenderPipelineDescriptor,
+    layout: &MeshVertexBufferLayoutRef,
+) -> Result<bool, SpecializedMeshPipelineError> {
+    let l = &layout.0;
+    let needed = [
+        Mesh::ATTRIBUTE_POSITION,
+        Mesh::ATTRIBUTE_UV_0,
+        Mesh::ATTRIBUTE_NORMAL,
+        Mesh::ATTRIBUTE_TANGENT,
+    ];
+    let defs = &descriptor.vertex.shader_defs;
+    if !needed.iter().all(|a| l.contains(a.id))
+        || l.contains(Mesh::ATTRIBUTE_JOINT_INDEX)
+        || defs.contains(&"MORPH_TARGETS".into())
+    {
+        return Ok(false);
+    }
+    // The locations of Bevy's prepass `Vertex` (prepass_io.wgsl).
+    let mut attributes = vec![
+        Mesh::ATTRIBUTE_POSITION.at_shader_location(0),
+        Mesh::ATTRIBUTE_UV_0.at_shader_location(1),
+    ];
+    if l.contains(Mesh::ATTRIBUTE_UV_1) {
+        attributes.push(Mesh::ATTRIBUTE_UV_1.at_shader_location(2));
+    }
+    attributes.push(Mesh::ATTRIBUTE_NORMAL.at_shader_location(3));
+    attributes.push(Mesh::ATTRIBUTE_TANGENT.at_shader_location(4));
+    if l.contains(Mesh::ATTRIBUTE_COLOR) {
+        attributes.push(Mesh::ATTRIBUTE_COLOR.at_shader_location(7));
+    }
+    descriptor.vertex.buffers = vec![l.get_layout(&attributes)?];
+    let extra = [
+        "NORMAL_PREPASS_OR_DEFERRED_PREPASS",
+        "VERTEX_NORMALS",
+        "VERTEX_TANGENTS",
+    ];
+    for def in extra {
+        if !descriptor.vertex.shader_defs.contains(&def.into()) {
+            descriptor.vertex.shader_defs.push(def.into());
+        }
+    }
+    let defs = descriptor.vertex.shader_defs.clone();
+    match descriptor.fragment.as_mut() {
+        Some(f) => {
+            for def in extra {
+                if !f.shader_defs.contains(&def.into()) {
+                    f.shader_defs.push(def.into());
+                }
+            }
+        }
+        None => {
+            descriptor.fragment = Some(FragmentState {
+                shader: PREPASS_SHADER,
+                shader_defs: defs,
+                entry_point: Some("fragment".into()),
+                targets: Vec::new(),
+            });
+        }
+    }
+    Ok(true)
 }
 
 #[cfg(test)]

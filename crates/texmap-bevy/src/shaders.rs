@@ -11,12 +11,23 @@ use crate::technique::Technique;
 use bevy::asset::{uuid_handle, Assets, Handle};
 use bevy::prelude::{App, Resource};
 use bevy::shader::Shader;
+use texmap::surface::fade::{apply_body, APPLY_IMPORTS};
 
 /// The material's fragment shader (`shaders/surface.wgsl`).
 pub const FRAGMENT_SHADER: Handle<Shader> = uuid_handle!("5d0f4b5e-3c1a-4e55-9a43-6f2d1c7e8b90");
 
+/// Its prepass fragment shader (`shaders/prepass.wgsl`).
+pub const PREPASS_SHADER: Handle<Shader> = uuid_handle!("a3c2e7f1-0b6d-4f8e-9c5a-2d7b1e4f6a08");
+
 /// The fragment shader's source.
 pub const FRAGMENT_WGSL: &str = include_str!("shaders/surface.wgsl");
+
+/// The prepass fragment shader's source.
+pub const PREPASS_WGSL: &str = include_str!("shaders/prepass.wgsl");
+
+/// `texmap_bevy::input`: Bevy's vertex output as texmap's `SurfaceInput`
+/// (it imports Bevy's own modules, so it is not in [`libraries`]).
+pub const INPUT_WGSL: &str = include_str!("shaders/input.wgsl");
 
 /// Strong handles to the libraries, so that they stay loaded.
 #[derive(Resource)]
@@ -80,22 +91,28 @@ fn baked_maps_module() -> String {
 /// selects, else the surface unchanged.
 fn apply_surface_module() -> String {
     let mut imports = String::new();
-    // One `return` whichever def is set: #ifdef A … #else #ifdef B … #endif #endif.
+    // One body whichever def is set: #ifdef A … #else #ifdef B … #endif
+    // #endif; each is texmap's own (with its distance fading).
     let mut calls = String::new();
     for &t in Technique::ALL {
         let def = t.shader_def();
-        let entry = t.texmap().descriptor().entry;
+        let d = t.texmap().descriptor();
         imports.push_str(&format!(
-            "#ifdef {def}\n#import texmap::technique_{}::{entry}\n#endif\n",
-            t.ident()
+            "#ifdef {def}\n#import texmap::technique_{}::{}\n#endif\n",
+            t.ident(),
+            d.entry
         ));
-        calls.push_str(&format!("#ifdef {def}\n    return {entry}(s);\n#else\n"));
+        calls.push_str(&format!(
+            "#ifdef {def}\n#ifdef PREPASS_PIPELINE\n    return {}(s);\n#else\n{}#endif\n#else\n",
+            d.entry,
+            apply_body(d)
+        ));
     }
     calls.push_str("    return surface_unchanged(s);\n");
     calls.push_str(&"#endif\n".repeat(Technique::ALL.len()));
     format!(
         "#define_import_path texmap::apply_surface\n\
-         #import texmap::surface_api::{{SurfaceInput, SurfaceOutput, surface_unchanged}}\n\
+         #import texmap::surface_api::{{{APPLY_IMPORTS}}}\n\
          {imports}\
          fn apply_surface(s: SurfaceInput) -> SurfaceOutput {{\n\
          {calls}}}\n"
@@ -105,13 +122,20 @@ fn apply_surface_module() -> String {
 /// Adds the libraries and the fragment shader to Bevy's shader assets.
 pub fn register(app: &mut App) {
     let mut shaders = app.world_mut().resource_mut::<Assets<Shader>>();
-    let handles = libraries()
+    let handles: Vec<Handle<Shader>> = libraries()
         .into_iter()
         .map(|(path, source)| shaders.add(Shader::from_wgsl(source, path)))
         .collect();
+    let mut handles: Vec<Handle<Shader>> = handles;
+    handles.push(shaders.add(Shader::from_wgsl(
+        INPUT_WGSL,
+        "texmap-bevy/shaders/input.wgsl",
+    )));
     let fragment = Shader::from_wgsl(FRAGMENT_WGSL, "texmap-bevy/shaders/surface.wgsl");
-    // A fixed id cannot be refused.
+    let prepass = Shader::from_wgsl(PREPASS_WGSL, "texmap-bevy/shaders/prepass.wgsl");
+    // Fixed ids cannot be refused.
     let _ = shaders.insert(&FRAGMENT_SHADER, fragment);
+    let _ = shaders.insert(&PREPASS_SHADER, prepass);
     app.insert_resource(TexmapShaderLibraries(handles));
 }
 
@@ -140,6 +164,7 @@ fn probe(@location(0) uv: vec2<f32>) -> @location(0) vec4<f32> {
     s.duvdy = dpdy(uv);
     s.normal = vec3(0.0, 0.0, 1.0);
     s.to_eye = normalize(vec3(0.3, 0.0, 1.0));
+    s.eye_distance = 2.0;
     s.to_light = normalize(vec3(0.0, 0.5, 1.0));
     s.grad_u = vec3(1.0, 0.0, 0.0);
     s.grad_v = vec3(0.0, 1.0, 0.0);
@@ -202,6 +227,6 @@ fn probe(@location(0) uv: vec2<f32>) -> @location(0) vec4<f32> {
         let src = apply_surface_module();
         assert_eq!(src.matches("#ifdef").count(), 2 * Technique::ALL.len());
         assert_eq!(src.matches("#endif").count(), 2 * Technique::ALL.len());
-        assert!(src.contains("return surface_cone(s);"));
+        assert!(src.contains("fade_surface(s, surface_cone(s), fade)"));
     }
 }

@@ -196,3 +196,40 @@ fn cone_in_bevy_moves_uvs_as_texmap_does() {
         dir.display()
     );
 }
+
+/// The number of prepass pipelines (here the point light's shadow maps)
+/// that run texmap's prepass shader and write the displaced depth, from
+/// the demo's report on stderr.
+fn displaced_prepasses(out: &Output) -> usize {
+    let err = String::from_utf8_lossy(&out.stderr);
+    let line = err
+        .lines()
+        .find(|l| l.contains("prepasses with displaced depth"))
+        .unwrap_or_else(|| panic!("no pipeline report in:\n{err}"));
+    let words: Vec<&str> = line.split_whitespace().collect();
+    let at = words.iter().position(|w| *w == "prepasses").unwrap();
+    words[at - 1].parse().unwrap()
+}
+
+/// With depth writes (the default) the shadow maps are drawn with texmap's
+/// prepass shader, which marches from the light's view and writes the
+/// displaced depth (the cubes' lit faces then shadow their own grooves
+/// through Bevy's shadow maps); without them Bevy's own depth-only
+/// pipeline draws the polygons.
+#[test]
+fn displaced_depth_reaches_bevys_shadow_maps() {
+    if !can_run() {
+        return;
+    }
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "--method", "cone", "--still", "--frames", "2", "--size", "160x90",
+        ];
+        args.extend_from_slice(extra);
+        displaced_prepasses(&run_demo(&args))
+    };
+    let with = run(&[]);
+    let without = run(&["--no-depth-write"]);
+    assert!(with >= 1, "no shadow pipeline writes the displaced depth");
+    assert_eq!(without, 0);
+}

@@ -4,7 +4,7 @@ use crate::methods::Method;
 use std::path::PathBuf;
 
 pub const USAGE: &str = "\
-usage: parallax_demo [--method NAME] [--size WxH] [--still] [--debug-uv]
+usage: parallax_demo [--method NAME] [--size WxH] [--still] [--debug-uv] [--no-depth-write]
                      [--frames N] [--screenshot PNG] [--textures DIR]
                      [--compare NAME,NAME,... [--rounds R] [--frames-per N]]
 
@@ -13,6 +13,8 @@ usage: parallax_demo [--method NAME] [--size WxH] [--still] [--debug-uv]
   --size WxH       window size (default 1280x720)
   --still          no spin, the first camera view: what the scene file
                    examples/scenes/bevy-parallax.toml shows
+  --no-depth-write texmap's methods leave the polygon's depth (in the main
+                   pass, the shadow maps and any prepass)
   --debug-uv       texmap's methods write their UV offset as colour
                    (0.5 + 10 x offset), as `texmap render --debug-view uv-offset`
   --frames N       draw N frames once everything is ready, then exit
@@ -29,6 +31,7 @@ pub struct Args {
     pub size: (u32, u32),
     pub still: bool,
     pub debug_uv: bool,
+    pub depth_write: bool,
     pub frames: Option<u32>,
     pub screenshot: Option<PathBuf>,
     pub textures: Option<PathBuf>,
@@ -44,6 +47,7 @@ impl Args {
             size: (1280, 720),
             still: false,
             debug_uv: false,
+            depth_write: true,
             frames: None,
             screenshot: None,
             textures: None,
@@ -59,6 +63,7 @@ impl Args {
                 "--size" => a.size = size(&value()?)?,
                 "--still" => a.still = true,
                 "--debug-uv" => a.debug_uv = true,
+                "--no-depth-write" => a.depth_write = false,
                 "--frames" => a.frames = Some(count(&flag, &value()?)?),
                 "--screenshot" => a.screenshot = Some(value()?.into()),
                 "--textures" => a.textures = Some(value()?.into()),

@@ -9,7 +9,7 @@ use crate::methods::Method;
 use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
 use bevy::prelude::*;
 use texmap::maps::{HeightMap, RgbaImage};
-use texmap_bevy::{rgba_image, TexmapMaterial, TexmapSurface};
+use texmap_bevy::{rgba_image, SurfaceParams, TexmapMaterial, TexmapSurface};
 
 /// Bevy's demo: the depth scale, and 2⁵ layers for its methods.
 pub const DEPTH_SCALE: f32 = 0.09;
@@ -103,9 +103,13 @@ pub fn setup(
             materials.bevy.push((m, standard.add(mat)));
         }
         if let Some(t) = m.technique() {
+            let params = SurfaceParams {
+                write_depth: args.depth_write,
+                ..SurfaceParams::default()
+            };
             let surface = TexmapSurface {
                 debug_uv: args.debug_uv,
-                ..TexmapSurface::from_depth_map(t, depth.clone(), DEPTH_SCALE)
+                ..TexmapSurface::from_depth_map(t, depth.clone(), DEPTH_SCALE).with_params(params)
             };
             let mat = TexmapMaterial {
                 base: base.clone(),

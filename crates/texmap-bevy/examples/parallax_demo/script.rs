@@ -4,13 +4,13 @@
 
 use crate::methods::Method;
 use bevy::prelude::*;
-use bevy::render::render_resource::{CachedPipelineState, PipelineCache};
+use bevy::render::render_resource::{CachedPipelineState, PipelineCache, PipelineDescriptor};
 use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
 use bevy::shader::ShaderCacheError;
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
-use texmap_bevy::Bakes;
+use texmap_bevy::{Bakes, PREPASS_SHADER};
 
 /// Pipelines of the render world, as the main world sees them.
 #[derive(Resource, Clone, Default)]
@@ -21,6 +21,9 @@ pub struct PipelineReport {
     pub total: usize,
     pub pending: usize,
     pub errors: Vec<String>,
+    /// Prepass pipelines (depth prepass, shadow maps) that run texmap's
+    /// prepass shader and write the displaced depth.
+    pub displaced_prepasses: usize,
 }
 
 /// Render-world system: counts pipelines still compiling and the errors.
@@ -28,6 +31,12 @@ pub fn report_pipelines(cache: Res<PipelineCache>, watch: Res<PipelineWatch>) {
     let mut r = PipelineReport::default();
     for p in cache.pipelines() {
         r.total += 1;
+        if let PipelineDescriptor::RenderPipelineDescriptor(d) = &p.descriptor {
+            let displaced = d.fragment.as_ref().is_some_and(|f| {
+                f.shader == PREPASS_SHADER && f.shader_defs.contains(&"TEXMAP_WRITE_DEPTH".into())
+            });
+            r.displaced_prepasses += usize::from(displaced);
+        }
         match &p.state {
             CachedPipelineState::Queued | CachedPipelineState::Creating(_) => r.pending += 1,
             // Retried by Bevy once its shaders have loaded.
@@ -160,6 +169,7 @@ pub fn run_script(
             c.step += 1;
             if c.step == c.steps {
                 print_times(c);
+                report(&watch);
                 exit.write(AppExit::Success);
             }
         }
@@ -170,6 +180,7 @@ pub fn run_script(
     if script.drawn < frames || script.shot_taken {
         return;
     }
+    report(&watch);
     match script.screenshot.clone() {
         None => {
             exit.write(AppExit::Success);
@@ -193,6 +204,15 @@ pub fn run_script(
             );
         }
     }
+}
+
+/// One line on stderr about the pipelines, for tests.
+fn report(watch: &PipelineWatch) {
+    let r = watch.0.lock().unwrap().clone();
+    eprintln!(
+        "parallax_demo: {} pipelines, {} prepasses with displaced depth",
+        r.total, r.displaced_prepasses
+    );
 }
 
 /// Writes the screenshot as RGB8, to a temporary file first.

@@ -13,97 +13,18 @@
     pbr_fragment::pbr_input_from_standard_material,
     pbr_functions::{alpha_discard, apply_pbr_lighting, main_pass_post_lighting_processing},
     forward_io::VertexOutput,
-    mesh_view_bindings::{view, lights, clustered_lights},
-    clustered_forward as clustering,
+    mesh_view_bindings::view,
 }
-#import texmap::surface_api::{SurfaceInput, SurfaceOutput, height_lod_from, uv_gradients, UvGradients, seen_point}
+#import texmap::surface_api::seen_point
 #import texmap::apply_surface::apply_surface
 #import texmap::forward_bindings::{frame, material, frame_uniform, material_uniform}
+#import texmap_bevy::input::surface_input
 
 struct TexmapOutput {
     @location(0) color: vec4<f32>,
 #ifdef TEXMAP_WRITE_DEPTH
     @builtin(frag_depth) depth: f32,
 #endif
-}
-
-fn is_orthographic() -> bool {
-    return view.clip_from_view[3].w == 1.0;
-}
-
-// Unit vector toward the light this pixel self-shadows toward (w = 1), or
-// zero (w = 0) where there is none: the first directional light, else the
-// first point or spot light of the pixel's cluster.
-fn first_light(p: vec3<f32>, frag_coord: vec2<f32>) -> vec4<f32> {
-    if lights.n_directional_lights > 0u {
-        return vec4(lights.directional_lights[0].direction_to_light, 1.0);
-    }
-    let view_z = dot(vec4<f32>(
-        view.view_from_world[0].z,
-        view.view_from_world[1].z,
-        view.view_from_world[2].z,
-        view.view_from_world[3].z
-    ), vec4(p, 1.0));
-    let cluster = clustering::view_fragment_cluster_index(frag_coord, view_z, is_orthographic());
-    let ranges = clustering::unpack_clusterable_object_index_ranges(cluster);
-    if ranges.first_point_light_index_offset < ranges.first_reflection_probe_index_offset {
-        let id = clustering::get_clusterable_object_id(ranges.first_point_light_index_offset);
-        return vec4(normalize(clustered_lights.data[id].position_radius.xyz - p), 1.0);
-    }
-    return vec4(0.0);
-}
-
-// World units per UV unit on the surface, from the UV gradients: the
-// square root of the area one UV square covers.
-fn world_per_uv(g: UvGradients) -> f32 {
-    let area = length(cross(g.u, g.v));
-    return select(1.0, inverseSqrt(area), area > 1e-20);
-}
-
-// The mesh's first UVs (zero for a mesh without them: nothing to displace).
-fn mesh_uv(in: VertexOutput) -> vec2<f32> {
-#ifdef VERTEX_UVS_A
-    return in.uv;
-#else
-    return vec2(0.0);
-#endif
-}
-
-fn surface_input(in: VertexOutput, is_front: bool) -> SurfaceInput {
-    var s: SurfaceInput;
-    s.uv = mesh_uv(in);
-    s.duvdx = dpdx(s.uv);
-    s.duvdy = dpdy(s.uv);
-    s.world_pos = in.world_position.xyz;
-    s.dpdx = dpdx(s.world_pos);
-    s.dpdy = dpdy(s.world_pos);
-    let facing = select(-1.0, 1.0, is_front);
-    s.normal = normalize(in.world_normal) * facing;
-    // The techniques march along the UV gradients below; the tangent frame
-    // serves texmap's own normal-map read, which Bevy's replaces here.
-    s.tangent = vec3(0.0);
-    s.bitangent = vec3(0.0);
-#ifdef VERTEX_TANGENTS
-    s.tangent = in.world_tangent.xyz * facing;
-    s.bitangent = cross(in.world_normal, in.world_tangent.xyz) * in.world_tangent.w * facing;
-#endif
-    if is_orthographic() {
-        s.to_eye = normalize(view.world_from_view[2].xyz);
-    } else {
-        s.to_eye = normalize(view.world_position - s.world_pos);
-    }
-    let light = first_light(s.world_pos, in.position.xy);
-    s.to_light = light.xyz;
-    frame.light_count = u32(light.w);
-    let g = uv_gradients(s.duvdx, s.duvdy, s.dpdx, s.dpdy, s.normal);
-    s.grad_u = g.u;
-    s.grad_v = g.v;
-    if material.height_in_uv != 0u {
-        material.height_scale = material.height_scale * world_per_uv(g);
-    }
-    s.height_lod = height_lod_from(s.duvdx, s.duvdy);
-    s.curvature = vec2(0.0);
-    return s;
 }
 
 @fragment
@@ -121,7 +42,12 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> TexmapOu
 #endif
     var pbr_input = pbr_input_from_standard_material(moved, is_front);
     let seen = seen_point(s, surf.depth);
+#ifdef TEXMAP_WRITE_DEPTH
+    // Lit, and shadowed, where it displaces to: the shadow maps hold the
+    // displaced surface too (prepass.wgsl). Without depth writes they hold
+    // the polygon, and so does the lookup.
     pbr_input.world_position = vec4(seen, 1.0);
+#endif
 #ifndef STANDARD_MATERIAL_NORMAL_MAP
     pbr_input.N = surf.normal;
 #endif

@@ -37,7 +37,7 @@ fn arg_for(p: &'static Param) -> Arg {
         (ParamKind::F32 { min, max }, d) => arg
             .value_parser(clap::value_parser!(f32))
             .value_name("X")
-            .help(format!("{doc} (above {min}, at most {max}; default {d}).")),
+            .help(format!("{doc} ({min} to {max}; default {d}).")),
     }
 }
 

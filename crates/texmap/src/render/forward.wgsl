@@ -96,6 +96,11 @@ fn surface_input(in: VertexOut, front: bool) -> SurfaceInput {
     s.bitangent = cross(in.normal, in.tangent.xyz) * in.tangent.w * facing;
     // w = 0: an orthographic camera, eye.xyz points toward the viewer.
     s.to_eye = normalize(frame.eye.xyz - in.world_pos * frame.eye.w);
+    s.eye_distance = select(
+        -(frame.world_to_view * vec4(in.world_pos, 1.0)).z,
+        length(frame.eye.xyz - in.world_pos),
+        frame.eye.w != 0.0
+    );
     s.to_light = vec3(0.0);
     if frame.light_count > 0u {
         s.to_light = light_direction(frame.lights[0], in.world_pos);

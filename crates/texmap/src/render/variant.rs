@@ -109,10 +109,12 @@ pub fn compose_variant_from(
         file: "apply_surface (generated)".into(),
         source: format!(
             "#define_import_path texmap::apply_surface\n\
-             #import texmap::surface_api::{{SurfaceInput, SurfaceOutput}}\n\
-             #import texmap::technique::{0}\n\
-             fn apply_surface(s: SurfaceInput) -> SurfaceOutput {{\n    return {0}(s);\n}}\n",
-            d.entry
+             #import texmap::surface_api::{{{}}}\n\
+             #import texmap::technique::{}\n\
+             fn apply_surface(s: SurfaceInput) -> SurfaceOutput {{\n{}}}\n",
+            crate::surface::fade::APPLY_IMPORTS,
+            d.entry,
+            crate::surface::fade::apply_body(d)
         ),
     });
     modules.extend(variant.lookup.modules(dir)?);

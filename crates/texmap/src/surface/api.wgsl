@@ -24,6 +24,9 @@ struct SurfaceInput {
     bitangent: vec3<f32>,
     // Unit vector from the surface to the eye.
     to_eye: vec3<f32>,
+    // World units from the eye (along the view axis for an orthographic
+    // camera), for distance fading.
+    eye_distance: f32,
     // Unit vector toward the first light (zero when there is none).
     to_light: vec3<f32>,
     // World-space gradients of u and v on the surface (zero where the
@@ -87,6 +90,48 @@ fn uv_gradients(duvdx: vec2<f32>, duvdy: vec2<f32>, dpdx: vec3<f32>, dpdy: vec3<
 fn seen_point(s: SurfaceInput, depth: f32) -> vec3<f32> {
     let down = max(dot(s.to_eye, s.normal), 1e-4);
     return s.world_pos - s.to_eye * (depth * height_scale() / down);
+}
+
+// Distance fading: 0 where the technique runs in full, 1 where it has
+// faded to normal mapping, linearly from frame.surface.fade_texels
+// height-map texels a pixel (the footprint's major axis) to twice that, or
+// from frame.surface.fade_distance world units from the eye to twice that,
+// whichever fades more. Both 0: never.
+fn fade_weight(s: SurfaceInput) -> f32 {
+    var w = 0.0;
+    let start_texels = frame.surface.fade_texels;
+    if start_texels > 0.0 {
+        let size = 1.0 / material.height_texel;
+        let texels = max(length(s.duvdx * size), length(s.duvdy * size));
+        w = max(w, texels / start_texels - 1.0);
+    }
+    let start_distance = frame.surface.fade_distance;
+    if start_distance > 0.0 {
+        w = max(w, s.eye_distance / start_distance - 1.0);
+    }
+    return clamp(w, 0.0, 1.0);
+}
+
+// Normal mapping at the polygon's own UV: what a technique fades to.
+fn faded_surface(s: SurfaceInput) -> SurfaceOutput {
+    var out = surface_unchanged(s);
+    out.normal = detail_normal(s, s.uv);
+    return out;
+}
+
+// A technique's output `out`, faded by w toward normal mapping.
+fn fade_surface(s: SurfaceInput, out: SurfaceOutput, w: f32) -> SurfaceOutput {
+    if w <= 0.0 {
+        return out;
+    }
+    let flat = faded_surface(s);
+    var f: SurfaceOutput;
+    f.uv = mix(out.uv, flat.uv, w);
+    f.normal = normalize(mix(out.normal, flat.normal, w));
+    f.depth = mix(out.depth, 0.0, w);
+    f.self_shadow = mix(out.self_shadow, 1.0, w);
+    f.covered = out.covered || w >= 0.5;
+    return f;
 }
 
 fn surface_unchanged(s: SurfaceInput) -> SurfaceOutput {

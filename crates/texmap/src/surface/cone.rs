@@ -3,7 +3,9 @@
 //! cone map is baked by [`crate::bake::cone`].
 
 use super::descriptor::{BakedMap, Baker, MapUse, Needs, SurfaceDescriptor};
-use super::params::{BINARY_STEPS, CONE_STEPS, DEPTH_WRITE, SELF_SHADOW, SHADOW_STEPS};
+use super::params::{
+    BINARY_STEPS, CONE_STEPS, DEPTH_WRITE, FADE_DISTANCE, FADE_TEXELS, SELF_SHADOW, SHADOW_STEPS,
+};
 use crate::about::About;
 use crate::bake::{cone, Edges};
 
@@ -49,5 +51,5 @@ pub static CONE: SurfaceDescriptor = SurfaceDescriptor {
     },
     displaces: true,
     self_shadows: true,
-    params: &[&CONE_STEPS, &BINARY_STEPS, &SELF_SHADOW, &SHADOW_STEPS, &DEPTH_WRITE],
+    params: &[&CONE_STEPS, &BINARY_STEPS, &SELF_SHADOW, &SHADOW_STEPS, &DEPTH_WRITE, &FADE_TEXELS, &FADE_DISTANCE],
 };

@@ -141,7 +141,7 @@ impl Needs {
 pub enum ParamKind {
     /// An integer in `min..=max`.
     U32 { min: u32, max: u32 },
-    /// A finite number above `min` (exclusive) and at most `max`.
+    /// A finite number in [`min`, `max`].
     F32 { min: f32, max: f32 },
     /// On or off; on the command line `--NAME` when the default is off and
     /// `--no-NAME` when it is on.
@@ -192,11 +192,13 @@ impl Param {
                 Err(format!("{x} must be in {min}..={max}"))
             }
             (ParamKind::F32 { min, max }, ParamValue::F32(x))
-                if x.is_finite() && x > min && x <= max =>
+                if x.is_finite() && x >= min && x <= max =>
             {
                 Ok(())
             }
-            (ParamKind::F32 { min, .. }, ParamValue::F32(x)) => Err(format!("{x} must be > {min}")),
+            (ParamKind::F32 { min, max }, ParamValue::F32(x)) => {
+                Err(format!("{x} must be in [{min}, {max}]"))
+            }
             (ParamKind::Bool, ParamValue::Bool(_)) => Ok(()),
             (kind, v) => Err(format!("{v} is not of type {kind:?}")),
         }

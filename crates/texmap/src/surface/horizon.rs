@@ -3,7 +3,7 @@
 //! [`crate::bake::horizon`].
 
 use super::descriptor::{BakedMap, Baker, MapUse, Needs, SurfaceDescriptor};
-use super::params::{PARALLAX_OFFSET, SELF_SHADOW};
+use super::params::{FADE_DISTANCE, FADE_TEXELS, PARALLAX_OFFSET, SELF_SHADOW};
 use crate::about::About;
 use crate::bake::horizon::{self, Edges, BASIS_SIZE};
 
@@ -109,5 +109,5 @@ pub static HORIZON: SurfaceDescriptor = SurfaceDescriptor {
     },
     displaces: false,
     self_shadows: true,
-    params: &[&SELF_SHADOW, &PARALLAX_OFFSET],
+    params: &[&SELF_SHADOW, &PARALLAX_OFFSET, &FADE_TEXELS, &FADE_DISTANCE],
 };

@@ -27,6 +27,7 @@ pub mod at_load;
 mod bump;
 pub mod cone;
 pub mod descriptor;
+pub mod fade;
 mod flat;
 pub mod horizon;
 mod normal;

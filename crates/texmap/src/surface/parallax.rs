@@ -1,7 +1,7 @@
 //! `parallax`: Kaneko et al. 2001. The shader is `parallax.wgsl`; its comment says how it works.
 
 use super::descriptor::{MapUse, Needs, SurfaceDescriptor};
-use super::params::DEPTH_WRITE;
+use super::params::{DEPTH_WRITE, FADE_DISTANCE, FADE_TEXELS};
 use crate::about::About;
 
 pub static PARALLAX: SurfaceDescriptor = SurfaceDescriptor {
@@ -17,5 +17,5 @@ pub static PARALLAX: SurfaceDescriptor = SurfaceDescriptor {
     needs: Needs::maps(MapUse::Optional, MapUse::Optional),
     displaces: true,
     self_shadows: false,
-    params: &[&DEPTH_WRITE],
+    params: &[&DEPTH_WRITE, &FADE_TEXELS, &FADE_DISTANCE],
 };

@@ -1,7 +1,7 @@
 //! `parallax-limited`: Welsh 2004. The shader is `parallax_limited.wgsl`; its comment says how it works.
 
 use super::descriptor::{MapUse, Needs, SurfaceDescriptor};
-use super::params::DEPTH_WRITE;
+use super::params::{DEPTH_WRITE, FADE_DISTANCE, FADE_TEXELS};
 use crate::about::About;
 
 pub static PARALLAX_LIMITED: SurfaceDescriptor = SurfaceDescriptor {
@@ -17,5 +17,5 @@ pub static PARALLAX_LIMITED: SurfaceDescriptor = SurfaceDescriptor {
     needs: Needs::maps(MapUse::Optional, MapUse::Optional),
     displaces: true,
     self_shadows: false,
-    params: &[&DEPTH_WRITE],
+    params: &[&DEPTH_WRITE, &FADE_TEXELS, &FADE_DISTANCE],
 };

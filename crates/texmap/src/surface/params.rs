@@ -38,6 +38,14 @@ pub struct SurfaceParams {
     /// `horizon`: shade and look up the horizon at the offset-limited
     /// parallax UV (Welsh 2004) rather than the polygon's own. Default on.
     pub parallax_offset: bool,
+    /// Distance fading by footprint: height-map texels per pixel at which a
+    /// technique starts fading to normal mapping; faded, and no longer run,
+    /// at twice that. 0 (the default) never fades.
+    pub fade_texels: f32,
+    /// Distance fading by distance: world units from the eye at which a
+    /// technique starts fading to normal mapping; faded at twice that.
+    /// 0 (the default) never fades.
+    pub fade_distance: f32,
 }
 
 impl Default for SurfaceParams {
@@ -54,6 +62,8 @@ impl Default for SurfaceParams {
             shadow_softness: 0.004,
             write_depth: true,
             parallax_offset: true,
+            fade_texels: 0.0,
+            fade_distance: 0.0,
         }
     }
 }
@@ -151,8 +161,9 @@ param!(
     SOFTNESS,
     "softness",
     shadow_softness,
+    // Above 0: the shader divides by it (and clamps it to this).
     ParamKind::F32 {
-        min: 0.0,
+        min: 1e-4,
         max: 10.0
     },
     F32,
@@ -176,6 +187,33 @@ param!(
     "Horizon's lookup and shading at the offset-limited parallax UV (Welsh 2004), one height read."
 );
 
+param!(
+    FADE_TEXELS,
+    "fade-texels",
+    fade_texels,
+    ParamKind::F32 {
+        min: 0.0,
+        max: 4096.0
+    },
+    F32,
+    "Height-map texels per pixel where the technique starts fading to normal mapping (faded at twice that; 0: never)."
+);
+param!(
+    FADE_DISTANCE,
+    "fade-distance",
+    fade_distance,
+    ParamKind::F32 {
+        min: 0.0,
+        max: 1e6
+    },
+    F32,
+    "World units from the eye where the technique starts fading to normal mapping (faded at twice that; 0: never)."
+);
+
+/// The distance-fading parameters, which every technique that marches or
+/// self-shadows reads (through `texmap::apply_surface`).
+pub const FADE_PARAMS: &[&Param] = &[&FADE_TEXELS, &FADE_DISTANCE];
+
 /// Every parameter, in the order the command line lists them.
 pub static ALL_PARAMS: &[&Param] = &[
     &MIN_STEPS,
@@ -189,6 +227,8 @@ pub static ALL_PARAMS: &[&Param] = &[
     &SOFTNESS,
     &DEPTH_WRITE,
     &PARALLAX_OFFSET,
+    &FADE_TEXELS,
+    &FADE_DISTANCE,
 ];
 
 impl SurfaceParams {

@@ -1,7 +1,9 @@
 //! `pom`: Tatarchuk 2006. The shader is `pom.wgsl`; its comment says how it works.
 
 use super::descriptor::{MapUse, Needs, SurfaceDescriptor};
-use super::params::{DEPTH_WRITE, MAX_STEPS, MIN_STEPS, SELF_SHADOW, SOFTNESS};
+use super::params::{
+    DEPTH_WRITE, FADE_DISTANCE, FADE_TEXELS, MAX_STEPS, MIN_STEPS, SELF_SHADOW, SOFTNESS,
+};
 use crate::about::About;
 
 pub static POM: SurfaceDescriptor = SurfaceDescriptor {
@@ -23,5 +25,7 @@ pub static POM: SurfaceDescriptor = SurfaceDescriptor {
         &SELF_SHADOW,
         &SOFTNESS,
         &DEPTH_WRITE,
+        &FADE_TEXELS,
+        &FADE_DISTANCE,
     ],
 };

@@ -4,7 +4,7 @@
 //! The maximum mipmap is baked by [`crate::bake::max_mip`].
 
 use super::descriptor::{BakedMap, Baker, MapUse, Needs, SurfaceDescriptor};
-use super::params::{DEPTH_WRITE, QDM_STEPS, SELF_SHADOW};
+use super::params::{DEPTH_WRITE, FADE_DISTANCE, FADE_TEXELS, QDM_STEPS, SELF_SHADOW};
 use crate::about::About;
 use crate::bake::max_mip;
 
@@ -51,5 +51,5 @@ pub static QDM: SurfaceDescriptor = SurfaceDescriptor {
     },
     displaces: true,
     self_shadows: true,
-    params: &[&QDM_STEPS, &SELF_SHADOW, &DEPTH_WRITE],
+    params: &[&QDM_STEPS, &SELF_SHADOW, &DEPTH_WRITE, &FADE_TEXELS, &FADE_DISTANCE],
 };

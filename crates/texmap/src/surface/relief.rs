@@ -2,7 +2,8 @@
 
 use super::descriptor::{MapUse, Needs, SurfaceDescriptor};
 use super::params::{
-    BINARY_STEPS, DEPTH_BIAS, DEPTH_WRITE, MAX_STEPS, MIN_STEPS, SELF_SHADOW, SHADOW_STEPS,
+    BINARY_STEPS, DEPTH_BIAS, DEPTH_WRITE, FADE_DISTANCE, FADE_TEXELS, MAX_STEPS, MIN_STEPS,
+    SELF_SHADOW, SHADOW_STEPS,
 };
 use crate::about::About;
 
@@ -29,5 +30,7 @@ pub static RELIEF: SurfaceDescriptor = SurfaceDescriptor {
         &SELF_SHADOW,
         &SHADOW_STEPS,
         &DEPTH_WRITE,
+        &FADE_TEXELS,
+        &FADE_DISTANCE,
     ],
 };

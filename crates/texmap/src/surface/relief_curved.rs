@@ -3,7 +3,10 @@
 //! fitted per vertex at load ([`crate::scene::curvature`]).
 
 use super::descriptor::{MapUse, Needs, SurfaceDescriptor, VertexAttribute};
-use super::params::{BINARY_STEPS, DEPTH_WRITE, MAX_STEPS, MIN_STEPS, SELF_SHADOW, SHADOW_STEPS};
+use super::params::{
+    BINARY_STEPS, DEPTH_WRITE, FADE_DISTANCE, FADE_TEXELS, MAX_STEPS, MIN_STEPS, SELF_SHADOW,
+    SHADOW_STEPS,
+};
 use crate::about::About;
 
 pub static RELIEF_CURVED: SurfaceDescriptor = SurfaceDescriptor {
@@ -31,5 +34,5 @@ pub static RELIEF_CURVED: SurfaceDescriptor = SurfaceDescriptor {
     },
     displaces: true,
     self_shadows: true,
-    params: &[&MIN_STEPS, &MAX_STEPS, &BINARY_STEPS, &SELF_SHADOW, &SHADOW_STEPS, &DEPTH_WRITE],
+    params: &[&MIN_STEPS, &MAX_STEPS, &BINARY_STEPS, &SELF_SHADOW, &SHADOW_STEPS, &DEPTH_WRITE, &FADE_TEXELS, &FADE_DISTANCE],
 };

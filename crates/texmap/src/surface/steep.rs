@@ -1,7 +1,7 @@
 //! `steep`: linear search baseline. The shader is `steep.wgsl`; its comment says how it works.
 
 use super::descriptor::{MapUse, Needs, SurfaceDescriptor};
-use super::params::{DEPTH_WRITE, MAX_STEPS};
+use super::params::{DEPTH_WRITE, FADE_DISTANCE, FADE_TEXELS, MAX_STEPS};
 use crate::about::About;
 
 pub static STEEP: SurfaceDescriptor = SurfaceDescriptor {
@@ -17,5 +17,5 @@ pub static STEEP: SurfaceDescriptor = SurfaceDescriptor {
     needs: Needs::maps(MapUse::Optional, MapUse::Optional),
     displaces: true,
     self_shadows: false,
-    params: &[&MAX_STEPS, &DEPTH_WRITE],
+    params: &[&MAX_STEPS, &DEPTH_WRITE, &FADE_TEXELS, &FADE_DISTANCE],
 };
