@@ -88,6 +88,15 @@ pub struct SurfaceArgs {
     /// Steps of relief's shadow ray for every candidate (default 16).
     #[arg(long)]
     pub shadow_steps: Option<u32>,
+    /// Distance fading for every candidate: height-map texels a pixel where
+    /// the fade to normal mapping starts (default 0, never). The rows then
+    /// score the faded surface: what fading costs in accuracy there.
+    #[arg(long)]
+    pub fade_texels: Option<f32>,
+    /// Distance fading for every candidate: world units from the eye where
+    /// the fade to normal mapping starts (default 0, never).
+    #[arg(long)]
+    pub fade_distance: Option<f32>,
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
@@ -156,6 +165,12 @@ pub(super) fn run_surface(a: SurfaceArgs) -> Result<()> {
         }
         if let Some(v) = a.shadow_steps {
             c.params.shadow_steps = v;
+        }
+        if let Some(v) = a.fade_texels {
+            c.params.fade_texels = v;
+        }
+        if let Some(v) = a.fade_distance {
+            c.params.fade_distance = v;
         }
         c.params.validate()?;
     }
