@@ -220,14 +220,19 @@ impl From<&TexmapSurface> for MaterialUniform {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct TexmapKey {
     pub technique: Technique,
+    /// The main pass writes the displaced depth.
     pub write_depth: bool,
+    /// So do the prepasses and shadow maps.
+    pub prepass_depth: bool,
 }
 
 impl From<&TexmapSurface> for TexmapKey {
     fn from(m: &TexmapSurface) -> Self {
+        let write_depth = m.params.write_depth && m.technique.texmap().displaces();
         TexmapKey {
             technique: m.technique,
-            write_depth: m.params.write_depth && m.technique.texmap().displaces(),
+            write_depth,
+            prepass_depth: write_depth && m.technique.displaces_prepass(),
         }
     }
 }
@@ -254,13 +259,16 @@ impl MaterialExtension for TexmapSurface {
             .contains(&"PREPASS_PIPELINE".into());
         let deferred = key.mesh_key.contains(MeshPipelineKey::DEFERRED_PREPASS);
         let mut write_depth = k.write_depth;
-        if prepass && write_depth && !deferred {
-            write_depth = displaced_prepass(descriptor, layout)?;
+        if prepass {
+            write_depth = k.prepass_depth && !deferred && displaced_prepass(descriptor, layout)?;
         }
         if let Some(fragment) = descriptor.fragment.as_mut() {
             fragment.shader_defs.push(k.technique.shader_def().into());
             if write_depth {
                 fragment.shader_defs.push("TEXMAP_WRITE_DEPTH".into());
+            }
+            if k.prepass_depth {
+                fragment.shader_defs.push("TEXMAP_PREPASS_DEPTH".into());
             }
         }
         Ok(())

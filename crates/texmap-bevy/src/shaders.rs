@@ -225,8 +225,9 @@ fn probe(@location(0) uv: vec2<f32>) -> @location(0) vec4<f32> {
     #[test]
     fn apply_surface_returns_once_whatever_is_defined() {
         let src = apply_surface_module();
-        assert_eq!(src.matches("#ifdef").count(), 2 * Technique::ALL.len());
-        assert_eq!(src.matches("#endif").count(), 2 * Technique::ALL.len());
+        // A technique's import, its body, and the prepass's unfaded call.
+        assert_eq!(src.matches("#ifdef").count(), 3 * Technique::ALL.len());
+        assert_eq!(src.matches("#endif").count(), 3 * Technique::ALL.len());
         assert!(src.contains("fade_surface(s, surface_cone(s), fade)"));
     }
 }

@@ -55,6 +55,14 @@ impl Technique {
         format!("TEXMAP_TECHNIQUE_{}", self.ident().to_uppercase())
     }
 
+    /// Whether its depth prepass and shadow maps take the displaced depth.
+    /// Not `pom`'s: drawing its prepass shader crashes Mesa 22.3's lavapipe
+    /// (in the rasteriser's threads, not at compile time), so its shadow
+    /// maps hold the polygon.
+    pub fn displaces_prepass(self) -> bool {
+        self.texmap().displaces() && self != Technique::Pom
+    }
+
     /// Its name as a WGSL identifier (dashes as underscores).
     pub(crate) fn ident(self) -> String {
         self.name().replace('-', "_")

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 pub const USAGE: &str = "\
 usage: parallax_demo [--method NAME] [--size WxH] [--still] [--debug-uv] [--no-depth-write]
+                     [--no-self-shadow]
                      [--frames N] [--screenshot PNG] [--textures DIR]
                      [--compare NAME,NAME,... [--rounds R] [--frames-per N]]
 
@@ -15,6 +16,8 @@ usage: parallax_demo [--method NAME] [--size WxH] [--still] [--debug-uv] [--no-d
                    examples/scenes/bevy-parallax.toml shows
   --no-depth-write texmap's methods leave the polygon's depth (in the main
                    pass, the shadow maps and any prepass)
+  --no-self-shadow texmap's methods without their self-shadows (Bevy's have
+                   none)
   --debug-uv       texmap's methods write their UV offset as colour
                    (0.5 + 10 x offset), as `texmap render --debug-view uv-offset`
   --frames N       draw N frames once everything is ready, then exit
@@ -32,6 +35,7 @@ pub struct Args {
     pub still: bool,
     pub debug_uv: bool,
     pub depth_write: bool,
+    pub self_shadow: bool,
     pub frames: Option<u32>,
     pub screenshot: Option<PathBuf>,
     pub textures: Option<PathBuf>,
@@ -48,6 +52,7 @@ impl Args {
             still: false,
             debug_uv: false,
             depth_write: true,
+            self_shadow: true,
             frames: None,
             screenshot: None,
             textures: None,
@@ -64,6 +69,7 @@ impl Args {
                 "--still" => a.still = true,
                 "--debug-uv" => a.debug_uv = true,
                 "--no-depth-write" => a.depth_write = false,
+                "--no-self-shadow" => a.self_shadow = false,
                 "--frames" => a.frames = Some(count(&flag, &value()?)?),
                 "--screenshot" => a.screenshot = Some(value()?.into()),
                 "--textures" => a.textures = Some(value()?.into()),

@@ -105,6 +105,7 @@ pub fn setup(
         if let Some(t) = m.technique() {
             let params = SurfaceParams {
                 write_depth: args.depth_write,
+                self_shadow: args.self_shadow,
                 ..SurfaceParams::default()
             };
             let surface = TexmapSurface {

@@ -42,10 +42,10 @@ fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> TexmapOu
 #endif
     var pbr_input = pbr_input_from_standard_material(moved, is_front);
     let seen = seen_point(s, surf.depth);
-#ifdef TEXMAP_WRITE_DEPTH
+#ifdef TEXMAP_PREPASS_DEPTH
     // Lit, and shadowed, where it displaces to: the shadow maps hold the
-    // displaced surface too (prepass.wgsl). Without depth writes they hold
-    // the polygon, and so does the lookup.
+    // displaced surface too (prepass.wgsl). Where they hold the polygon,
+    // so does the lookup.
     pbr_input.world_position = vec4(seen, 1.0);
 #endif
 #ifndef STANDARD_MATERIAL_NORMAL_MAP
