@@ -140,8 +140,11 @@ fn surface_param(ui: &mut egui::Ui, p: &'static Param, params: &mut SurfaceParam
         }
         (ParamKind::F32 { min, max }, ParamValue::F32(mut v)) => {
             ui.add(
-                egui::Slider::new(&mut v, min.max(1e-4)..=max)
+                // The range is the descriptor's; 0, where it is allowed,
+                // means off (distance fading), so the slider keeps it.
+                egui::Slider::new(&mut v, min..=max)
                     .logarithmic(true)
+                    .smallest_positive(1e-4)
                     .text(p.name),
             )
             .on_hover_text(p.doc);
