@@ -16,8 +16,9 @@
 }
 #endif
 #import bevy_pbr::mesh_view_bindings::view
-#import texmap::surface_api::{SurfaceInput, height_lod_from, uv_gradients, UvGradients}
-#import texmap::forward_bindings::{frame, material}
+#import texmap::surface_api::{SurfaceInput, SurfaceOutput, height_lod_from, uv_gradients, UvGradients}
+#import texmap::forward_bindings::{frame, material, frame_uniform, material_uniform}
+#import texmap::apply_surface::apply_surface
 
 fn is_orthographic() -> bool {
     return view.clip_from_view[3].w == 1.0;
@@ -102,4 +103,20 @@ fn surface_input(in: VertexOutput, is_front: bool) -> SurfaceInput {
     s.height_lod = height_lod_from(s.duvdx, s.duvdy);
     s.curvature = vec2(0.0);
     return s;
+}
+
+// A pixel's input and what the material's technique makes of it.
+struct Surfaced {
+    s: SurfaceInput,
+    surf: SurfaceOutput,
+}
+
+// Fills the per-pixel copies of the uniforms, then runs the technique.
+fn run_surface(in: VertexOutput, is_front: bool) -> Surfaced {
+    frame = frame_uniform;
+    material = material_uniform;
+    var r: Surfaced;
+    r.s = surface_input(in, is_front);
+    r.surf = apply_surface(r.s);
+    return r;
 }

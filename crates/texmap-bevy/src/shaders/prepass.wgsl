@@ -14,9 +14,7 @@
 #endif
 #ifdef TEXMAP_WRITE_DEPTH
 #import texmap::surface_api::seen_point
-#import texmap::apply_surface::apply_surface
-#import texmap::forward_bindings::{frame, material, frame_uniform, material_uniform}
-#import texmap_bevy::input::surface_input
+#import texmap_bevy::input::run_surface
 #endif
 
 struct PrepassOutput {
@@ -35,10 +33,9 @@ struct PrepassOutput {
 fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> PrepassOutput {
     var out: PrepassOutput;
 #ifdef TEXMAP_WRITE_DEPTH
-    frame = frame_uniform;
-    material = material_uniform;
-    let s = surface_input(in, is_front);
-    let surf = apply_surface(s);
+    let r = run_surface(in, is_front);
+    let s = r.s;
+    let surf = r.surf;
     if !surf.covered {
         discard;
     }

@@ -16,9 +16,8 @@
     mesh_view_bindings::view,
 }
 #import texmap::surface_api::seen_point
-#import texmap::apply_surface::apply_surface
-#import texmap::forward_bindings::{frame, material, frame_uniform, material_uniform}
-#import texmap_bevy::input::surface_input
+#import texmap::forward_bindings::frame
+#import texmap_bevy::input::run_surface
 
 struct TexmapOutput {
     @location(0) color: vec4<f32>,
@@ -29,10 +28,9 @@ struct TexmapOutput {
 
 @fragment
 fn fragment(in: VertexOutput, @builtin(front_facing) is_front: bool) -> TexmapOutput {
-    frame = frame_uniform;
-    material = material_uniform;
-    let s = surface_input(in, is_front);
-    let surf = apply_surface(s);
+    let r = run_surface(in, is_front);
+    let s = r.s;
+    let surf = r.surf;
     if !surf.covered {
         discard;
     }
