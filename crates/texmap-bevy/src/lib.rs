@@ -1,7 +1,8 @@
 //! texmap-bevy: texmap's surface techniques as a Bevy material.
 //!
-//! Relaxed cone stepping, relief mapping, parallax occlusion mapping and
-//! horizon mapping, each with its self-shadows, drawn by texmap's own WGSL
+//! Relaxed cone stepping, relief mapping, parallax occlusion mapping,
+//! horizon mapping, quadtree displacement mapping and curved relief
+//! mapping with silhouettes, each with its self-shadows, drawn by texmap's own WGSL
 //! inside Bevy's PBR pipeline and lit by Bevy's lights. A scene adds
 //! [`TexmapPlugin`] and swaps `StandardMaterial` for [`TexmapMaterial`]:
 //!
@@ -26,10 +27,12 @@
 //! Bevy's own shading.
 
 mod bake;
+pub mod curvature;
 mod material;
 mod shaders;
 mod technique;
 mod uniforms;
+mod vertex_layout;
 
 pub use bake::{heights_of, rgba_image, BakeKey, Bakes};
 pub use material::{
@@ -55,7 +58,8 @@ impl Plugin for TexmapPlugin {
         shaders::register(app);
         app.add_plugins(MaterialPlugin::<TexmapMaterial>::default())
             .init_resource::<Bakes>()
-            .add_systems(PreUpdate, bake::finish_bakes)
-            .add_systems(PostUpdate, bake::start_bakes);
+            .init_resource::<curvature::CurvatureFits>()
+            .add_systems(PreUpdate, (bake::finish_bakes, curvature::finish_fits))
+            .add_systems(PostUpdate, (bake::start_bakes, curvature::start_fits));
     }
 }

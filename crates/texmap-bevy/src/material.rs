@@ -4,17 +4,18 @@
 use crate::shaders::{FRAGMENT_SHADER, PREPASS_SHADER};
 use crate::technique::Technique;
 use crate::uniforms::{FrameUniform, MaterialUniform, ParamWords};
+use crate::vertex_layout::{curved_main_pass, displaced_prepass, has_curvature};
 use bevy::asset::{Asset, Handle};
 use bevy::image::Image;
 use bevy::math::{UVec2, Vec2};
-use bevy::mesh::{Mesh, MeshVertexBufferLayoutRef};
+use bevy::mesh::MeshVertexBufferLayoutRef;
 use bevy::pbr::{
     ExtendedMaterial, MaterialExtension, MaterialExtensionKey, MaterialExtensionPipeline,
     MeshPipelineKey, StandardMaterial,
 };
 use bevy::reflect::Reflect;
 use bevy::render::render_resource::{
-    AsBindGroup, FragmentState, RenderPipelineDescriptor, SpecializedMeshPipelineError,
+    AsBindGroup, RenderPipelineDescriptor, SpecializedMeshPipelineError,
 };
 use bevy::shader::ShaderRef;
 use texmap::surface::SurfaceParams;
@@ -102,6 +103,8 @@ pub struct TexmapSurface {
     pub horizon_dist_a_map: Option<Handle<Image>>,
     #[texture(111)]
     pub horizon_dist_b_map: Option<Handle<Image>>,
+    #[texture(112)]
+    pub max_mip_map: Option<Handle<Image>>,
 }
 
 /// The baked maps the material binds, by texmap's map name: the WGSL module
@@ -115,6 +118,7 @@ pub const BAKED_BINDINGS: &[(&str, u32)] = &[
     ("horizon_basis_b", 109),
     ("horizon_dist_a", 110),
     ("horizon_dist_b", 111),
+    ("max_mip", 112),
 ];
 
 impl Default for TexmapSurface {
@@ -137,6 +141,7 @@ impl Default for TexmapSurface {
             horizon_basis_b_map: None,
             horizon_dist_a_map: None,
             horizon_dist_b_map: None,
+            max_mip_map: None,
         }
     }
 }
@@ -183,6 +188,7 @@ impl TexmapSurface {
             "horizon_basis_b" => &mut self.horizon_basis_b_map,
             "horizon_dist_a" => &mut self.horizon_dist_a_map,
             "horizon_dist_b" => &mut self.horizon_dist_b_map,
+            "max_mip" => &mut self.max_mip_map,
             _ => return None,
         })
     }
@@ -258,9 +264,13 @@ impl MaterialExtension for TexmapSurface {
             .shader_defs
             .contains(&"PREPASS_PIPELINE".into());
         let deferred = key.mesh_key.contains(MeshPipelineKey::DEFERRED_PREPASS);
+        let curved = k.technique == Technique::ReliefCurved;
         let mut write_depth = k.write_depth;
         if prepass {
-            write_depth = k.prepass_depth && !deferred && displaced_prepass(descriptor, layout)?;
+            write_depth =
+                k.prepass_depth && !deferred && displaced_prepass(descriptor, layout, curved)?;
+        } else if curved && has_curvature(descriptor, layout) {
+            curved_main_pass(descriptor, layout)?;
         }
         if let Some(fragment) = descriptor.fragment.as_mut() {
             fragment.shader_defs.push(k.technique.shader_def().into());
@@ -273,74 +283,6 @@ impl MaterialExtension for TexmapSurface {
         }
         Ok(())
     }
-}
-
-/// Gives a prepass pipeline (a depth prepass, a shadow map) the prepass
-/// fragment shader, which writes the displaced depth, and the vertex
-/// attributes it reads (normals and tangents, which Bevy's depth-only
-/// prepass leaves out). Returns false, leaving the pipeline as it is, for
-/// meshes without UVs, normals or tangents, and for skinned or morphed ones.
-fn displaced_prepass(
-    descriptor: &mut RenderPipelineDescriptor,
-    layout: &MeshVertexBufferLayoutRef,
-) -> Result<bool, SpecializedMeshPipelineError> {
-    let l = &layout.0;
-    let needed = [
-        Mesh::ATTRIBUTE_POSITION,
-        Mesh::ATTRIBUTE_UV_0,
-        Mesh::ATTRIBUTE_NORMAL,
-        Mesh::ATTRIBUTE_TANGENT,
-    ];
-    let defs = &descriptor.vertex.shader_defs;
-    if !needed.iter().all(|a| l.contains(a.id))
-        || l.contains(Mesh::ATTRIBUTE_JOINT_INDEX)
-        || defs.contains(&"MORPH_TARGETS".into())
-    {
-        return Ok(false);
-    }
-    // The locations of Bevy's prepass `Vertex` (prepass_io.wgsl).
-    let mut attributes = vec![
-        Mesh::ATTRIBUTE_POSITION.at_shader_location(0),
-        Mesh::ATTRIBUTE_UV_0.at_shader_location(1),
-    ];
-    if l.contains(Mesh::ATTRIBUTE_UV_1) {
-        attributes.push(Mesh::ATTRIBUTE_UV_1.at_shader_location(2));
-    }
-    attributes.push(Mesh::ATTRIBUTE_NORMAL.at_shader_location(3));
-    attributes.push(Mesh::ATTRIBUTE_TANGENT.at_shader_location(4));
-    if l.contains(Mesh::ATTRIBUTE_COLOR) {
-        attributes.push(Mesh::ATTRIBUTE_COLOR.at_shader_location(7));
-    }
-    descriptor.vertex.buffers = vec![l.get_layout(&attributes)?];
-    let extra = [
-        "NORMAL_PREPASS_OR_DEFERRED_PREPASS",
-        "VERTEX_NORMALS",
-        "VERTEX_TANGENTS",
-    ];
-    for def in extra {
-        if !descriptor.vertex.shader_defs.contains(&def.into()) {
-            descriptor.vertex.shader_defs.push(def.into());
-        }
-    }
-    let defs = descriptor.vertex.shader_defs.clone();
-    match descriptor.fragment.as_mut() {
-        Some(f) => {
-            for def in extra {
-                if !f.shader_defs.contains(&def.into()) {
-                    f.shader_defs.push(def.into());
-                }
-            }
-        }
-        None => {
-            descriptor.fragment = Some(FragmentState {
-                shader: PREPASS_SHADER,
-                shader_defs: defs,
-                entry_point: Some("fragment".into()),
-                targets: Vec::new(),
-            });
-        }
-    }
-    Ok(true)
 }
 
 #[cfg(test)]

@@ -20,6 +20,15 @@ pub enum Technique {
     /// Horizon mapping (Max 1988; Sloan & Cohen 2000) with offset-limited
     /// parallax (Welsh 2004); bakes horizon maps at load.
     Horizon,
+    /// Quadtree displacement mapping (Tevs, Ihrke & Seidel 2008; Drobot
+    /// 2009): an exact trace over a maximum mipmap, hard self-shadows;
+    /// bakes the maximum mipmap at load.
+    Qdm,
+    /// Relief mapping over per-vertex quadrics (Oliveira & Policarpo
+    /// 2005): curved silhouettes, where rays that leave the relief are
+    /// discarded. The quadrics are fitted when the mesh loads
+    /// ([`crate::curvature`]); a mesh without them draws as `Relief`.
+    ReliefCurved,
 }
 
 impl Technique {
@@ -28,6 +37,8 @@ impl Technique {
         Technique::Relief,
         Technique::Pom,
         Technique::Horizon,
+        Technique::Qdm,
+        Technique::ReliefCurved,
     ];
 
     /// texmap's name for it (`texmap render --surface NAME`).
@@ -42,6 +53,8 @@ impl Technique {
             Technique::Relief => SurfaceTechnique::RELIEF,
             Technique::Pom => SurfaceTechnique::POM,
             Technique::Horizon => SurfaceTechnique::HORIZON,
+            Technique::Qdm => SurfaceTechnique::QDM,
+            Technique::ReliefCurved => SurfaceTechnique::RELIEF_CURVED,
         }
     }
 
@@ -56,11 +69,11 @@ impl Technique {
     }
 
     /// Whether its depth prepass and shadow maps take the displaced depth.
-    /// Not `pom`'s: drawing its prepass shader crashes Mesa 22.3's lavapipe
-    /// (in the rasteriser's threads, not at compile time), so its shadow
-    /// maps hold the polygon.
+    /// Not `pom`'s or `relief-curved`'s: drawing their prepass shaders
+    /// crashes Mesa 22.3's lavapipe (in its queue and rasteriser threads,
+    /// not at compile time), so their shadow maps hold the polygon.
     pub fn displaces_prepass(self) -> bool {
-        self.texmap().displaces() && self != Technique::Pom
+        self.texmap().displaces() && !matches!(self, Technique::Pom | Technique::ReliefCurved)
     }
 
     /// Its name as a WGSL identifier (dashes as underscores).

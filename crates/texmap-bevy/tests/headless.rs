@@ -88,7 +88,7 @@ fn every_method_draws_in_bevy() {
     if !can_run() {
         return;
     }
-    let all = "bevy-relief,bevy-occlusion,cone,pom,relief,horizon";
+    let all = "bevy-relief,bevy-occlusion,cone,pom,relief,horizon,qdm,relief-curved";
     let out = run_demo(&[
         "--compare",
         all,
@@ -232,4 +232,53 @@ fn displaced_depth_reaches_bevys_shadow_maps() {
     let without = run(&["--no-depth-write"]);
     assert!(with >= 1, "no shadow pipeline writes the displaced depth");
     assert_eq!(without, 0);
+}
+
+/// Whether a pixel of the debug view shows no displaced surface: the
+/// plane's and the bulb's flat grey (0.5, 188 in sRGB), or the clear colour.
+fn unsurfaced(p: &image::Rgba<u8>) -> bool {
+    let grey = p.0[..3].iter().all(|&v| (i32::from(v) - 188).abs() <= 3);
+    grey || p.0[..3].iter().all(|&v| v < 60)
+}
+
+/// `relief-curved` on the demo's sphere drops the pixels whose rays leave
+/// the relief, where `relief` on the same sphere draws them all: the
+/// quadrics reach the shader and bend the rays (Oliveira & Policarpo
+/// 2005). Measured at 320×180: 251 rim pixels gone around a sphere about
+/// 42 pixels across (a ring of about 2 pixels, the 0.07 relief seen edge
+/// on), none added.
+#[test]
+fn relief_curved_in_bevy_cuts_the_silhouette() {
+    if !can_run() {
+        return;
+    }
+    let dir = scratch("curved");
+    let shot = |method: &str| {
+        let png = dir.join(format!("{method}.png"));
+        run_demo(&[
+            "--method",
+            method,
+            "--sphere",
+            "--still",
+            "--debug-uv",
+            "--frames",
+            "3",
+            "--size",
+            "320x180",
+            "--screenshot",
+            png.to_str().unwrap(),
+        ]);
+        load(&png)
+    };
+    let (curved, plain) = (shot("relief-curved"), shot("relief"));
+    let pairs = || curved.pixels().zip(plain.pixels());
+    let gone = pairs()
+        .filter(|(c, p)| unsurfaced(c) && !unsurfaced(p))
+        .count();
+    let added = pairs()
+        .filter(|(c, p)| !unsurfaced(c) && unsurfaced(p))
+        .count();
+    eprintln!("relief-curved against relief: {gone} pixels gone, {added} added");
+    assert!(gone >= 120, "only {gone} silhouette pixels gone");
+    assert!(added <= 5, "{added} pixels drawn outside relief's sphere");
 }

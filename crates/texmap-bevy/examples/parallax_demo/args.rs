@@ -4,16 +4,19 @@ use crate::methods::Method;
 use std::path::PathBuf;
 
 pub const USAGE: &str = "\
-usage: parallax_demo [--method NAME] [--size WxH] [--still] [--debug-uv] [--no-depth-write]
-                     [--no-self-shadow]
+usage: parallax_demo [--method NAME] [--size WxH] [--still] [--sphere] [--debug-uv]
+                     [--no-depth-write] [--no-self-shadow]
                      [--frames N] [--screenshot PNG] [--textures DIR]
                      [--compare NAME,NAME,... [--rounds R] [--frames-per N]]
 
   --method NAME    the method drawn first (default bevy-relief); Space cycles
-                   through bevy-relief, bevy-occlusion, cone, pom, relief, horizon
+                   through bevy-relief, bevy-occlusion, cone, relief, pom,
+                   horizon, qdm, relief-curved
   --size WxH       window size (default 1280x720)
   --still          no spin, the first camera view: what the scene file
                    examples/scenes/bevy-parallax.toml shows
+  --sphere         a sphere in place of the spinning cube: relief-curved's
+                   silhouettes show only on curved meshes
   --no-depth-write texmap's methods leave the polygon's depth (in the main
                    pass, the shadow maps and any prepass)
   --no-self-shadow texmap's methods without their self-shadows (Bevy's have
@@ -33,6 +36,7 @@ pub struct Args {
     pub method: Method,
     pub size: (u32, u32),
     pub still: bool,
+    pub sphere: bool,
     pub debug_uv: bool,
     pub depth_write: bool,
     pub self_shadow: bool,
@@ -50,6 +54,7 @@ impl Args {
             method: Method::BevyRelief,
             size: (1280, 720),
             still: false,
+            sphere: false,
             debug_uv: false,
             depth_write: true,
             self_shadow: true,
@@ -67,6 +72,7 @@ impl Args {
                 "--method" => a.method = Method::parse(&value()?)?,
                 "--size" => a.size = size(&value()?)?,
                 "--still" => a.still = true,
+                "--sphere" => a.sphere = true,
                 "--debug-uv" => a.debug_uv = true,
                 "--no-depth-write" => a.depth_write = false,
                 "--no-self-shadow" => a.self_shadow = false,

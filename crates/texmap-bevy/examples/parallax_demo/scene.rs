@@ -7,6 +7,7 @@
 use crate::args::Args;
 use crate::methods::Method;
 use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
+use bevy::mesh::VertexAttributeValues;
 use bevy::prelude::*;
 use texmap::maps::{HeightMap, RgbaImage};
 use texmap_bevy::{rgba_image, SurfaceParams, TexmapMaterial, TexmapSurface};
@@ -174,11 +175,13 @@ pub fn setup(
             .entity(bulb)
             .insert(MeshMaterial3d(standard.add(Color::WHITE)));
     }
-    let cube = Mesh::from(Cuboid::default())
-        .with_generated_tangents()
-        .unwrap();
+    let shape = if args.sphere {
+        sphere()
+    } else {
+        Mesh::from(Cuboid::default())
+    };
     commands.spawn((
-        Mesh3d(meshes.add(cube)),
+        Mesh3d(meshes.add(shape.with_generated_tangents().unwrap())),
         Transform::default(),
         Relief,
         Spin(0.3),
@@ -262,4 +265,16 @@ pub fn spin(
         t.rotate_local_x(a);
         t.rotate_local_z(-a);
     }
+}
+
+/// A sphere as wide as the cube, its texture repeated 4 times around and 2
+/// times from pole to pole, so that its texels are about square.
+fn sphere() -> Mesh {
+    let mut mesh = Sphere::new(0.5).mesh().uv(64, 32);
+    if let Some(VertexAttributeValues::Float32x2(uvs)) = mesh.attribute_mut(Mesh::ATTRIBUTE_UV_0) {
+        for uv in uvs {
+            *uv = [uv[0] * 4.0, uv[1] * 2.0];
+        }
+    }
+    mesh
 }

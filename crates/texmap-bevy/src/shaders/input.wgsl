@@ -16,6 +16,9 @@
 }
 #endif
 #import bevy_pbr::mesh_view_bindings::view
+#ifdef TEXMAP_CURVATURE
+#import bevy_pbr::mesh_functions::get_local_from_world
+#endif
 #import texmap::surface_api::{SurfaceInput, SurfaceOutput, height_lod_from, uv_gradients, UvGradients}
 #import texmap::forward_bindings::{frame, material, frame_uniform, material_uniform}
 #import texmap::apply_surface::apply_surface
@@ -102,8 +105,25 @@ fn surface_input(in: VertexOutput, is_front: bool) -> SurfaceInput {
     }
     s.height_lod = height_lod_from(s.duvdx, s.duvdy);
     s.curvature = vec2(0.0);
+#ifdef TEXMAP_CURVATURE
+    s.curvature = world_curvature(in);
+#endif
     return s;
 }
+
+#ifdef TEXMAP_CURVATURE
+// relief-curved's quadric (a, b), which the mesh carries in uv_b in 1 /
+// model units, in 1 / world units: z = a x² scales as 1 / length, and a
+// unit world direction d spans |local_from_world · d| model units.
+fn world_curvature(in: VertexOutput) -> vec2<f32> {
+    let local_from_world = get_local_from_world(in.instance_index);
+    let t = normalize(in.world_tangent.xyz);
+    let b = normalize(cross(in.world_normal, t));
+    let t_model = (local_from_world * vec4(t, 0.0)).xyz;
+    let b_model = (local_from_world * vec4(b, 0.0)).xyz;
+    return in.uv_b * vec2(length(t_model), length(b_model));
+}
+#endif
 
 // A pixel's input and what the material's technique makes of it.
 struct Surfaced {
