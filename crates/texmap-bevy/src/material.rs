@@ -226,10 +226,9 @@ impl From<&TexmapSurface> for MaterialUniform {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct TexmapKey {
     pub technique: Technique,
-    /// The main pass writes the displaced depth.
+    /// The main pass, the prepasses and the shadow maps write the
+    /// displaced depth.
     pub write_depth: bool,
-    /// So do the prepasses and shadow maps.
-    pub prepass_depth: bool,
 }
 
 impl From<&TexmapSurface> for TexmapKey {
@@ -238,7 +237,6 @@ impl From<&TexmapSurface> for TexmapKey {
         TexmapKey {
             technique: m.technique,
             write_depth,
-            prepass_depth: write_depth && m.technique.displaces_prepass(),
         }
     }
 }
@@ -264,20 +262,23 @@ impl MaterialExtension for TexmapSurface {
             .shader_defs
             .contains(&"PREPASS_PIPELINE".into());
         let deferred = key.mesh_key.contains(MeshPipelineKey::DEFERRED_PREPASS);
-        let curved = k.technique == Technique::ReliefCurved;
+        let runs = if prepass {
+            k.technique.prepass_technique()
+        } else {
+            k.technique
+        };
         let mut write_depth = k.write_depth;
         if prepass {
-            write_depth =
-                k.prepass_depth && !deferred && displaced_prepass(descriptor, layout, curved)?;
-        } else if curved && has_curvature(descriptor, layout) {
+            write_depth = k.write_depth && !deferred && displaced_prepass(descriptor, layout)?;
+        } else if runs == Technique::ReliefCurved && has_curvature(descriptor, layout) {
             curved_main_pass(descriptor, layout)?;
         }
         if let Some(fragment) = descriptor.fragment.as_mut() {
-            fragment.shader_defs.push(k.technique.shader_def().into());
+            fragment.shader_defs.push(runs.shader_def().into());
             if write_depth {
                 fragment.shader_defs.push("TEXMAP_WRITE_DEPTH".into());
             }
-            if k.prepass_depth {
+            if k.write_depth {
                 fragment.shader_defs.push("TEXMAP_PREPASS_DEPTH".into());
             }
         }

@@ -68,12 +68,19 @@ impl Technique {
         format!("TEXMAP_TECHNIQUE_{}", self.ident().to_uppercase())
     }
 
-    /// Whether its depth prepass and shadow maps take the displaced depth.
-    /// Not `pom`'s or `relief-curved`'s: drawing their prepass shaders
-    /// crashes Mesa 22.3's lavapipe (in its queue and rasteriser threads,
-    /// not at compile time), so their shadow maps hold the polygon.
-    pub fn displaces_prepass(self) -> bool {
-        self.texmap().displaces() && !matches!(self, Technique::Pom | Technique::ReliefCurved)
+    /// The technique its prepasses (the depth prepass, the shadow maps)
+    /// run to write the displaced depth: its own, except `relief` for
+    /// `pom` and `relief-curved`, relief's intersection of the same height
+    /// field (without `relief-curved`'s silhouettes). Mesa 22.3's lavapipe
+    /// crashes, inside the driver at draw time, drawing a prepass that
+    /// writes the depth `pom`'s march reaches, even with the rest of `pom`
+    /// cut away; `relief`'s, from the same march refined by its binary
+    /// search, it draws.
+    pub fn prepass_technique(self) -> Technique {
+        match self {
+            Technique::Pom | Technique::ReliefCurved => Technique::Relief,
+            t => t,
+        }
     }
 
     /// Its name as a WGSL identifier (dashes as underscores).

@@ -1,7 +1,8 @@
 //! The vertex attributes the material's pipelines read beyond Bevy's own:
-//! normals and tangents in the prepasses that write displaced depth, and
-//! `relief-curved`'s quadrics ([`crate::curvature::ATTRIBUTE_CURVATURE`]),
-//! which take the place of the second UV set (`uv_b`). The locations are
+//! normals and tangents in the prepasses that write displaced depth, and,
+//! in the main pass, `relief-curved`'s quadrics
+//! ([`crate::curvature::ATTRIBUTE_CURVATURE`]), which take the place of the
+//! second UV set (`uv_b`). The locations are
 //! those of Bevy's `Vertex` structs (`forward_io.wgsl`, `prepass_io.wgsl`).
 
 use crate::curvature::ATTRIBUTE_CURVATURE;
@@ -82,26 +83,23 @@ pub(crate) fn curved_main_pass(
 /// Gives a prepass pipeline (a depth prepass, a shadow map) the prepass
 /// fragment shader, which writes the displaced depth, and the vertex
 /// attributes it reads (normals and tangents, which Bevy's depth-only
-/// prepass leaves out; the quadrics where `curved`). Returns false, leaving
-/// the pipeline as it is, for meshes without UVs, normals or tangents, and
-/// for skinned or morphed ones.
+/// prepass leaves out). Returns false, leaving the pipeline as it is, for
+/// meshes without UVs, normals or tangents, and for skinned or morphed
+/// ones. (No prepass runs `relief-curved`: see
+/// [`crate::Technique::prepass_technique`].)
 pub(crate) fn displaced_prepass(
     descriptor: &mut RenderPipelineDescriptor,
     layout: &MeshVertexBufferLayoutRef,
-    curved: bool,
 ) -> Result<bool, SpecializedMeshPipelineError> {
     if !rebuildable(descriptor, layout) {
         return Ok(false);
     }
     let l = &layout.0;
-    let curved = curved && l.contains(ATTRIBUTE_CURVATURE.id);
     let mut attributes: Vec<VertexAttributeDescriptor> = vec![
         Mesh::ATTRIBUTE_POSITION.at_shader_location(0),
         Mesh::ATTRIBUTE_UV_0.at_shader_location(1),
     ];
-    if curved {
-        attributes.push(ATTRIBUTE_CURVATURE.at_shader_location(2));
-    } else if l.contains(Mesh::ATTRIBUTE_UV_1) {
+    if l.contains(Mesh::ATTRIBUTE_UV_1) {
         attributes.push(Mesh::ATTRIBUTE_UV_1.at_shader_location(2));
     }
     attributes.push(Mesh::ATTRIBUTE_NORMAL.at_shader_location(3));
@@ -116,17 +114,9 @@ pub(crate) fn displaced_prepass(
         "VERTEX_TANGENTS",
     ];
     push_defs(&mut descriptor.vertex.shader_defs, &extra);
-    if curved {
-        push_defs(&mut descriptor.vertex.shader_defs, &CURVATURE_DEFS);
-    }
     let defs = descriptor.vertex.shader_defs.clone();
     match descriptor.fragment.as_mut() {
-        Some(f) => {
-            push_defs(&mut f.shader_defs, &extra);
-            if curved {
-                push_defs(&mut f.shader_defs, &CURVATURE_DEFS);
-            }
-        }
+        Some(f) => push_defs(&mut f.shader_defs, &extra),
         None => {
             descriptor.fragment = Some(FragmentState {
                 shader: PREPASS_SHADER,

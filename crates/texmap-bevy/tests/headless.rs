@@ -215,23 +215,28 @@ fn displaced_prepasses(out: &Output) -> usize {
 /// prepass shader, which marches from the light's view and writes the
 /// displaced depth (the cubes' lit faces then shadow their own grooves
 /// through Bevy's shadow maps); without them Bevy's own depth-only
-/// pipeline draws the polygons.
+/// pipeline draws the polygons. `pom`'s and `relief-curved`'s prepasses run
+/// `relief` (`Technique::prepass_technique`).
 #[test]
 fn displaced_depth_reaches_bevys_shadow_maps() {
     if !can_run() {
         return;
     }
-    let run = |extra: &[&str]| {
+    let run = |method: &str, extra: &[&str]| {
         let mut args = vec![
-            "--method", "cone", "--still", "--frames", "2", "--size", "160x90",
+            "--method", method, "--still", "--frames", "2", "--size", "160x90",
         ];
         args.extend_from_slice(extra);
         displaced_prepasses(&run_demo(&args))
     };
-    let with = run(&[]);
-    let without = run(&["--no-depth-write"]);
-    assert!(with >= 1, "no shadow pipeline writes the displaced depth");
-    assert_eq!(without, 0);
+    for method in ["cone", "pom", "relief-curved"] {
+        let with = run(method, &[]);
+        assert!(
+            with >= 1,
+            "{method}: no shadow pipeline writes the displaced depth"
+        );
+    }
+    assert_eq!(run("cone", &["--no-depth-write"]), 0);
 }
 
 /// Whether a pixel of the debug view shows no displaced surface: the
