@@ -2108,6 +2108,35 @@ fn bench_json_is_complete_for_every_technique() {
     assert_eq!(v["results"].as_array().unwrap().len(), 2);
     assert_eq!(v["ratio"]["rounds"], 3);
     assert!(v["ratio"]["median"].as_f64().unwrap() > 0.0);
+    // One side's own parameter settings, named in its row.
+    let o = texmap(
+        &d.0,
+        &[
+            "bench",
+            "--size",
+            "48x32",
+            "--frames",
+            "2",
+            "--warmup",
+            "0",
+            "--compare",
+            "cone",
+            "cone,fade-distance=4,self-shadow=off",
+            "--json",
+        ],
+    );
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
+    let presets: Vec<&str> = v["results"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["preset"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        presets,
+        ["default", "default, fade-distance=4, self-shadow=false"]
+    );
     for (what, args, code, needle) in [
         ("zero frames", vec!["bench", "--frames", "0"], 2, "--frames"),
         (
@@ -2133,6 +2162,24 @@ fn bench_json_is_complete_for_every_technique() {
             vec!["bench", "--compare", "pom", "relief", "--surface", "pom"],
             1,
             "--compare",
+        ),
+        (
+            "unknown setting",
+            vec!["bench", "--compare", "pom", "normal,softness=1"],
+            1,
+            "normal takes no parameter 'softness'",
+        ),
+        (
+            "setting out of range",
+            vec!["bench", "--compare", "pom", "pom,max-steps=999"],
+            1,
+            "999 must be in 1..=256",
+        ),
+        (
+            "setting without a value",
+            vec!["bench", "--compare", "pom", "pom,max-steps"],
+            1,
+            "NAME=VALUE",
         ),
     ] {
         assert_error(what, &texmap(&d.0, &args), code, &[needle]);

@@ -9,7 +9,7 @@ use texmap::eval::bench::{BakeRow, Bench, BenchRow, Ratio};
 use texmap::render::{GpuScene, RenderSettings, Renderer};
 use texmap::scene::Scene;
 use texmap::shadow::{ShadowSettings, ShadowTechnique};
-use texmap::surface::{Preset, SurfaceTechnique};
+use texmap::surface::{Param, ParamKind, ParamValue, Preset, SurfaceTechnique};
 
 #[derive(clap::Args, Debug)]
 pub struct BenchArgs {
@@ -38,9 +38,11 @@ pub struct BenchArgs {
     /// whose shadow technique takes it; `--shadow-res` only where given.
     #[command(flatten)]
     pub shadow_params: super::ShadowArgs,
-    /// Two configurations SURFACE[/SHADOW][@PRESET] drawn alternately,
-    /// frame by frame, with the per-round ratio of B to A (parameter flags
-    /// apply to both).
+    /// Two configurations SURFACE[/SHADOW][@PRESET][,NAME=VALUE…] drawn
+    /// alternately, frame by frame, with the per-round ratio of B to A.
+    /// Parameter flags apply to both; `,NAME=VALUE` sets one of the
+    /// technique's parameters on that side alone (`cone,fade-distance=4`;
+    /// switches take on or off).
     #[arg(long, num_args = 2, value_names = ["A", "B"])]
     pub compare: Option<Vec<String>>,
     /// Angular diameter of the scene's directional lights, degrees (soft
@@ -65,6 +67,9 @@ struct Config {
     preset: Option<Preset>,
     /// Parameters given by flags (replacing the preset's).
     params: Option<texmap::surface::SurfaceParams>,
+    /// This side's own parameter settings in `--compare` (`,NAME=VALUE`),
+    /// set over the flags.
+    settings: Vec<(&'static Param, ParamValue)>,
     /// Replaces the scene's lights (city's point and spot lights).
     light: Option<(String, texmap::scene::Light)>,
 }
@@ -77,6 +82,7 @@ impl Config {
             shadow: None,
             preset: None,
             params: None,
+            settings: Vec::new(),
             light: None,
         }
     }
@@ -121,8 +127,10 @@ fn shadow(name: &str) -> Result<Option<ShadowSettings>> {
     Ok(ShadowTechnique::parse(name)?.map(ShadowSettings::new))
 }
 
-/// `SURFACE[/SHADOW][@PRESET]`.
+/// `SURFACE[/SHADOW][@PRESET][,NAME=VALUE…]`.
 fn parse_config(spec: &str, scene: &str) -> Result<Config> {
+    let mut parts = spec.split(',');
+    let spec = parts.next().unwrap_or_default();
     let (rest, preset_name) = match spec.split_once('@') {
         Some((r, p)) => (r, Some(p)),
         None => (spec, None),
@@ -134,7 +142,57 @@ fn parse_config(spec: &str, scene: &str) -> Result<Config> {
     let mut c = Config::new(scene, surface.parse::<SurfaceTechnique>()?);
     c.shadow = shadow_name.map(shadow).transpose()?.flatten();
     c.preset = preset_name.map(str::parse::<Preset>).transpose()?;
+    for setting in parts {
+        c.settings.push(parse_setting(c.surface, setting)?);
+    }
     Ok(c)
+}
+
+/// `NAME=VALUE` for one of `surface`'s parameters (a switch takes `on` or
+/// `off`).
+fn parse_setting(surface: SurfaceTechnique, s: &str) -> Result<(&'static Param, ParamValue)> {
+    let bad = |why: String| anyhow::anyhow!("invalid arguments: --compare setting '{s}': {why}");
+    let (name, value) = s
+        .split_once('=')
+        .ok_or_else(|| bad("expected NAME=VALUE".into()))?;
+    let param = surface
+        .params()
+        .iter()
+        .copied()
+        .find(|p| p.name == name)
+        .ok_or_else(|| {
+            let names: Vec<&str> = surface.params().iter().map(|p| p.name).collect();
+            bad(format!(
+                "{} takes no parameter '{name}' (it takes {})",
+                surface.name(),
+                if names.is_empty() {
+                    "none".to_string()
+                } else {
+                    names.join(", ")
+                }
+            ))
+        })?;
+    let v = match param.kind {
+        ParamKind::U32 { .. } => value.parse().map(ParamValue::U32).ok(),
+        ParamKind::F32 { .. } => value.parse().map(ParamValue::F32).ok(),
+        ParamKind::Bool => match value {
+            "on" | "true" => Some(ParamValue::Bool(true)),
+            "off" | "false" => Some(ParamValue::Bool(false)),
+            _ => None,
+        },
+    }
+    .ok_or_else(|| bad(format!("'{value}' is not a {:?} value", param.kind)))?;
+    param.check(v).map_err(bad)?;
+    Ok((param, v))
+}
+
+/// The preset column: the preset's name, and the side's own settings.
+fn preset_label(c: &Config) -> String {
+    let mut label = c.preset.map_or("default", |p| p.name()).to_string();
+    for (p, v) in &c.settings {
+        label.push_str(&format!(", {}={v}", p.name));
+    }
+    label
 }
 
 /// Every technique at its defaults, and those with parameters at each
@@ -309,7 +367,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
 fn run_compare(a: &BenchArgs, ctx: &texmap::gpu::GpuContext, pair: &[String]) -> Result<()> {
     if a.surface.is_some() || a.shadow.is_some() || a.params.preset.is_some() {
         anyhow::bail!(
-            "invalid arguments: --compare takes SURFACE[/SHADOW][@PRESET] pairs in place of --surface, --shadow and --preset"
+            "invalid arguments: --compare takes SURFACE[/SHADOW][@PRESET][,NAME=VALUE…] pairs in place of --surface, --shadow and --preset"
         );
     }
     let name = a.scene.scene.as_deref().unwrap_or(SceneArgs::DEFAULT);
@@ -319,7 +377,11 @@ fn run_compare(a: &BenchArgs, ctx: &texmap::gpu::GpuContext, pair: &[String]) ->
     // Parameter flags apply to both sides, over each one's preset.
     for c in [&mut ca, &mut cb] {
         let base = c.preset.map_or_else(Default::default, |p| p.params());
-        c.params = Some(a.params.over(base)?);
+        let mut params = a.params.over(base)?;
+        for (p, v) in &c.settings {
+            (p.set)(&mut params, *v);
+        }
+        c.params = Some(params);
     }
     let mut scene = crate::args::load_scene(name, &a.scene.params())?;
     size_suns(&mut scene, a.light_size);
@@ -333,19 +395,18 @@ fn run_compare(a: &BenchArgs, ctx: &texmap::gpu::GpuContext, pair: &[String]) ->
     bar.set_message(format!("{} against {}", pair[1], pair[0]));
     let (ra, rb, ratios) = bench.compare((&sa, &sb), a.warmup, a.frames, || bar.inc(1))?;
     bar.finish_and_clear();
-    let preset = |c: &Config| c.preset.map_or("default", |p| p.name());
     let rows = vec![
         ra.row(
             &scene.name,
             ca.surface.name(),
             &ca.shadow_name(),
-            preset(&ca),
+            &preset_label(&ca),
         ),
         rb.row(
             &scene.name,
             cb.surface.name(),
             &cb.shadow_name(),
-            preset(&cb),
+            &preset_label(&cb),
         ),
     ];
     let ratio = Ratio::of(&ratios);
