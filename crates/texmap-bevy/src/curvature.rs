@@ -145,9 +145,9 @@ pub(crate) fn start_fits(
             let start = std::time::Instant::now();
             let c = fit_with_tangents(&mut copy)?;
             info!(
-                "texmap: quadrics of {} vertices fitted in {:.3} s",
+                "texmap: quadrics of {} vertices fitted in {:.2} ms",
                 c.len(),
-                start.elapsed().as_secs_f64()
+                1e3 * start.elapsed().as_secs_f64()
             );
             Ok(c)
         });
