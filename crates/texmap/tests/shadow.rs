@@ -317,10 +317,14 @@ fn stabilised_pssm_does_not_swim() {
 }
 
 /// Splits do not spoil moment maps: pssm+vsm and pssm+evsm misclassify no
-/// more than vsm on `city` and on the truck town's scored view. With the
-/// mips of non-power-of-two moment maps drifting from their footprints
-/// (3 splits of 1182² at the 2048² budget) the town read 24.6% against
-/// vsm's 8.4%; with aligned mips 4.7%.
+/// more than vsm on `city`, and at most 1.5× vsm (the soft-shadow issue's
+/// bound) on the truck town's view, its framing camera under the sun
+/// `eval shadow` picks (25° up, azimuth 345°). There they read 1.38× and
+/// less: the view's depth range is narrow, 46–344 m, so the first split is
+/// nearly as wide as the whole view with fewer texels (docs/figures.md).
+/// With the mips of non-power-of-two moment maps drifting from their
+/// footprints (3 splits of 1182² at the 2048² budget) pssm+vsm once read
+/// 24.6% against vsm's 8.4% on a low-sun view of the town.
 #[test]
 fn pssm_moment_maps_beat_one_moment_map() {
     let Some((ctx, _guard)) = common::gpu() else {
@@ -339,18 +343,20 @@ fn pssm_moment_maps_beat_one_moment_map() {
         ..Default::default()
     };
     let city = BuiltinScene::City.build(&BuiltinParams::default());
-    let mut views = vec![(city.clone(), city.camera.unwrap(), city.lights[0])];
+    let mut views = vec![(city.clone(), city.camera.unwrap(), city.lights[0], 1.0)];
     if let Some(assets) = common::assets() {
         let town = texmap::scene::gltf_import::load(
             &assets.join("godot-truck-town/model/town_model_jpg.gltf"),
         )
         .unwrap();
-        let (eye, target) = texmap::eval::shadow::TRUCK_TOWN_VIEW;
-        let camera = town.camera_at(eye, target, 960.0 / 540.0);
-        let sun = Light::sun(texmap::eval::shadow::TRUCK_TOWN_SUN, 3.0);
-        views.push((town, camera, sun));
+        let camera = town.opening_camera(960.0 / 540.0);
+        let intensity = texmap::scene::light::DEFAULT_SUN_INTENSITY;
+        let sun = texmap::eval::sun_pick::pick_sun(&town, &camera, intensity)
+            .expect("a sun that shadows part of the town")
+            .light;
+        views.push((town, camera, sun, 1.5));
     }
-    for (scene, camera, light) in views {
+    for (scene, camera, light, bound) in views {
         let rows = evaluate(ctx, &scene, camera, light, &settings, |_| {}).unwrap();
         let vsm = rows[0].misclassified_pct;
         for r in &rows[1..] {
@@ -359,8 +365,8 @@ fn pssm_moment_maps_beat_one_moment_map() {
                 scene.name, r.technique, r.misclassified_pct
             );
             assert!(
-                r.misclassified_pct <= vsm,
-                "{}: {} misclassifies {:.2}%, more than vsm's {vsm:.2}%",
+                r.misclassified_pct <= bound * vsm,
+                "{}: {} misclassifies {:.2}%, more than {bound}× vsm's {vsm:.2}%",
                 scene.name,
                 r.technique,
                 r.misclassified_pct

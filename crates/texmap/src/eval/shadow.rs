@@ -18,15 +18,6 @@ use crate::{Error, Result};
 use glam::{Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
-/// The truck town's (`godot-truck-town/model/town_model_jpg.gltf`) scored
-/// view, eye and target, and its sun's direction: 20° up, from +X and −Z,
-/// seen from 20 m up at the west edge across the houses and hills.
-pub const TRUCK_TOWN_VIEW: (glam::Vec3, glam::Vec3) = (
-    glam::Vec3::new(-70.0, 20.0, 30.0),
-    glam::Vec3::new(10.0, 4.0, 0.0),
-);
-pub const TRUCK_TOWN_SUN: glam::Vec3 = glam::Vec3::new(-0.8, -0.35, 0.5);
-
 /// A view whose reference has fewer than this share (percent) of its scored
 /// receiver pixels in shadow, or fewer lit, is vacuous: every technique
 /// scores near zero on it and the scores measure nothing.

@@ -5,8 +5,8 @@ mod tangents;
 
 pub use maps::{aliasing_table, AliasingArgs, StabilityArgs};
 pub use shadow::{
-    default_shadow_scenes, mean_table, shadow_cells, shadow_head, shadow_table, soft_cells,
-    soft_table, warn_vacuous, ShadowEvalArgs, SOFT_HEAD,
+    default_shadow_scenes, mean_table, own_or_picked_sun, shadow_cells, shadow_head, shadow_table,
+    soft_cells, soft_table, warn_vacuous, ShadowEvalArgs, SOFT_HEAD,
 };
 pub use surface::{
     silhouette_cells, silhouette_rows, silhouette_table, surface_cells, surface_table, SurfaceArgs,

@@ -4,16 +4,10 @@
 use crate::cmd::groups::{CameraArgs, LightArgs, SceneArgs, ShadowResArgs};
 use crate::cmd::GpuArgs;
 use anyhow::{Context, Result};
-use glam::Vec3;
-
-/// A scene with an optional camera (eye, target) and sun direction.
-pub(super) type ShadowCase = (texmap::scene::Scene, Option<(Vec3, Vec3)>, Option<Vec3>);
 
 /// The scene `eval shadow` and `eval aliasing` measure without `--scene`
 /// (the first of [`default_shadow_scenes`]).
 pub const DEFAULT_SHADOW_SCENE: &str = "city";
-
-pub use texmap::eval::shadow::{TRUCK_TOWN_SUN, TRUCK_TOWN_VIEW};
 
 /// What the shadow evaluations look at and measure: the scene, its lights,
 /// the view, the texel budget, the techniques and their parameters.
@@ -73,18 +67,18 @@ pub struct ShadowEvalArgs {
     pub gpu: GpuArgs,
 }
 
-/// The scenes `eval shadow` runs on by default, with their cameras and suns.
-pub fn default_shadow_scenes(params: &texmap::scene::BuiltinParams) -> Result<Vec<ShadowCase>> {
-    let mut v = vec![(texmap::scene::BuiltinScene::City.build(params), None, None)];
+/// The scenes `eval shadow` runs on by default: `city`, with its own
+/// camera and sun, and with TEXMAP_ASSETS the truck town, seen from its
+/// framing camera under the sun [`picked_sun`] picks for it, as any glTF
+/// file without a sun is.
+pub fn default_shadow_scenes(
+    params: &texmap::scene::BuiltinParams,
+) -> Result<Vec<texmap::scene::Scene>> {
+    let mut v = vec![texmap::scene::BuiltinScene::City.build(params)];
     if let Some(dir) = std::env::var_os("TEXMAP_ASSETS") {
         let path = std::path::Path::new(&dir).join("godot-truck-town/model/town_model_jpg.gltf");
         if path.exists() {
-            let scene = texmap::scene::gltf_import::load(&path)?;
-            // A low sun (20° up, from +X and −Z) and a view from
-            // 20 m up at the west edge across the houses and hills, where
-            // shadows are long and splits and warps matter. Upstream's sun
-            // (SOURCE.md), 55° up, leaves 2% of this view in shadow.
-            v.push((scene, Some(TRUCK_TOWN_VIEW), Some(TRUCK_TOWN_SUN)));
+            v.push(texmap::scene::gltf_import::load(&path)?);
         }
     }
     Ok(v)
@@ -94,7 +88,7 @@ pub(super) fn run_shadow(a: ShadowEvalArgs) -> Result<()> {
     use texmap::eval::shadow::{evaluate, ShadowEval};
     let budget = a.setup.res.resolution()?;
     let scenes = match &a.setup.scene.scene {
-        Some(_) => vec![(a.setup.scene.load()?, None, None)],
+        Some(_) => vec![a.setup.scene.load()?],
         None => default_shadow_scenes(&a.setup.scene.params())?,
     };
     let ctx = crate::args::open_gpu(a.gpu.backend)?;
@@ -112,11 +106,11 @@ pub(super) fn run_shadow(a: ShadowEvalArgs) -> Result<()> {
         settings.techniques = parse_techniques(list)?;
     }
     let mut rows = Vec::new();
-    for (scene, cam, sun) in scenes {
-        let camera = a.setup.view.camera_or(&scene, cam);
-        let mut light = match (a.setup.lights.given(), sun, has_sun(&scene)) {
-            (None, None, false) => picked_sun(&scene, &camera, &a.setup.lights),
-            _ => a.setup.lights.sun(&scene, sun),
+    for scene in scenes {
+        let camera = a.setup.view.camera(&scene);
+        let mut light = match (a.setup.lights.given(), has_sun(&scene)) {
+            (None, false) => picked_sun(&scene, &camera, &a.setup.lights),
+            _ => a.setup.lights.sun(&scene, None),
         };
         if a.soft {
             light = texmap::reference::area_light::sized_for_soft(light)?;
@@ -159,32 +153,52 @@ fn has_sun(scene: &texmap::scene::Scene) -> bool {
 
 /// A sun for a scene that brings none and was given none: the first whose
 /// ray-traced preview shadows part of the view
-/// ([`texmap::eval::sun_pick::pick_sun`]), said on stderr; the default sun
-/// where none does.
+/// ([`texmap::eval::sun_pick::pick_sun`]), sized by the flags; the default
+/// sun where none does.
 fn picked_sun(
     scene: &texmap::scene::Scene,
     camera: &texmap::scene::Camera,
     lights: &LightArgs,
 ) -> texmap::scene::Light {
+    match pick_sun_said(scene, camera) {
+        Some(light) => lights.sized(light),
+        None => lights.sun(scene, None),
+    }
+}
+
+/// The scene's own sun, else the one [`picked_sun`] picks, else the
+/// default sun: the light the default shadow scenes are scored under.
+pub fn own_or_picked_sun(
+    scene: &texmap::scene::Scene,
+    camera: &texmap::scene::Camera,
+) -> texmap::scene::Light {
+    if has_sun(scene) {
+        return crate::cmd::groups::scene_sun(scene);
+    }
+    pick_sun_said(scene, camera).unwrap_or_else(texmap::scene::Light::default_sun)
+}
+
+/// [`texmap::eval::sun_pick::pick_sun`], its choice (or its failure) said
+/// on stderr.
+fn pick_sun_said(
+    scene: &texmap::scene::Scene,
+    camera: &texmap::scene::Camera,
+) -> Option<texmap::scene::Light> {
     use texmap::eval::sun_pick::{pick_sun, PREVIEW, SHADOWED_PCT};
     let (w, h) = PREVIEW;
     let (lo, hi) = SHADOWED_PCT;
-    match pick_sun(scene, camera, crate::cmd::groups::SUN_INTENSITY) {
-        Some(p) => {
-            eprintln!(
-                "{}: no sun given or in the scene; picked one {}° up at azimuth {}°, which shadows {:.0}% of a {w}×{h} preview",
-                scene.name, p.elevation_deg, p.azimuth_deg, p.shadowed_pct
-            );
-            lights.sized(p.light)
-        }
-        None => {
-            eprintln!(
-                "{}: no sun tried shadows {lo}–{hi}% of a {w}×{h} preview; using the default sun",
-                scene.name
-            );
-            lights.sun(scene, None)
-        }
+    let picked = pick_sun(scene, camera, crate::cmd::groups::SUN_INTENSITY);
+    match &picked {
+        Some(p) => eprintln!(
+            "{}: no sun given or in the scene; picked one {}° up at azimuth {}°, which shadows {:.0}% of a {w}×{h} preview",
+            scene.name, p.elevation_deg, p.azimuth_deg, p.shadowed_pct
+        ),
+        None => eprintln!(
+            "{}: no sun tried shadows {lo}–{hi}% of a {w}×{h} preview; using the default sun",
+            scene.name
+        ),
     }
+    picked.map(|p| p.light)
 }
 
 /// The shadow table's columns; a sun sweep's rows lead with the azimuth.

@@ -67,7 +67,7 @@ pub(super) fn shadow_section(
         &settings,
         |_| {},
     )?;
-    let mut md = String::from("\n## Shadow techniques against ray-traced shadows\n\n`texmap eval shadow` (city: sun at 30°, camera near the ground; with TEXMAP_ASSETS also the truck town, sun at 20°, a view across its houses; 960x540). Every technique has the same texel budget; the reference casts a ray per pixel through a BVH of the scene's triangles. Misclassified: hard visibility (thresholded at 0.5) against the reference, over pixels facing the sun.\n\n");
+    let mut md = String::from("\n## Shadow techniques against ray-traced shadows\n\n`texmap eval shadow` (city: sun at 30°, camera near the ground; with TEXMAP_ASSETS also the truck town, from its framing view under the sun eval shadow picks for it; 960x540). Every technique has the same texel budget; the reference casts a ray per pixel through a BVH of the scene's triangles. Misclassified: hard visibility (thresholded at 0.5) against the reference, over pixels facing the sun.\n\n");
     let mut table_rows = rows.clone();
     // The other scenes (the truck town) feed the table alone, not the cost
     // chart: one timed frame each.
@@ -75,13 +75,13 @@ pub(super) fn shadow_section(
         repeats: 1,
         ..settings.clone()
     };
-    for (scene, view, sun) in crate::cmd::eval::default_shadow_scenes(&BuiltinParams::default())?
+    for scene in crate::cmd::eval::default_shadow_scenes(&BuiltinParams::default())?
         .into_iter()
         .skip(1)
     {
         let camera =
-            crate::args::pick_camera(&scene, view, settings.width as f32 / settings.height as f32);
-        let light = crate::cmd::groups::sun_or(&scene, sun);
+            crate::args::pick_camera(&scene, None, settings.width as f32 / settings.height as f32);
+        let light = crate::cmd::eval::own_or_picked_sun(&scene, &camera);
         table_rows.extend(shadow_eval::evaluate(
             ctx,
             &scene,
