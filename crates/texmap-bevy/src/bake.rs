@@ -1,9 +1,9 @@
 //! What a material needs made when its height map loads: the heights as
 //! texmap's shaders read them (white = high, R16Float, with texmap's mip
-//! chain) and the maps its technique reads (a cone map, horizon maps),
-//! baked by texmap's own bakers on Bevy's async compute pool, cached on
-//! disk as texmap caches its bakes (`TEXMAP_CACHE_DIR`, else
-//! `~/.cache/texmap`), with a progress line in the log.
+//! chain) and the maps its technique reads (a cone map, horizon maps, a
+//! maximum mipmap), baked by texmap's own bakers on Bevy's async compute
+//! pool, cached on disk as texmap caches its bakes (`TEXMAP_CACHE_DIR`,
+//! else `~/.cache/texmap`), with a progress line in the log.
 
 use crate::material::{HeightConvention, TexmapMaterial, TexmapSurface};
 use crate::technique::Technique;

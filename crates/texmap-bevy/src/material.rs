@@ -54,9 +54,11 @@ pub enum HeightUnits {
 /// `StandardMaterial` has no normal map of its own, texmap's normal from
 /// the heights), the point lit, and, with self-shadowing on, darkens the
 /// direct light where the relief hides the light. The maps a technique
-/// needs (a cone map, horizon maps) and the height map's mip chain are
-/// made when the height map loads, on Bevy's task pool, and cached on disk
-/// as texmap's bakes are; until then the surface draws flat.
+/// needs (a cone map, horizon maps, a maximum mipmap) and the height map's
+/// mip chain are made when the height map loads, on Bevy's task pool, and
+/// cached on disk as texmap's bakes are; until then the surface draws
+/// flat. `relief-curved`'s quadrics are fitted when the mesh loads
+/// ([`crate::curvature`]).
 #[derive(Asset, AsBindGroup, Reflect, Debug, Clone)]
 #[bind_group_data(TexmapKey)]
 #[uniform(100, FrameUniform)]
