@@ -98,7 +98,14 @@ fn texmap_mesh(mesh: &Mesh) -> Result<texmap::scene::Mesh, String> {
     Ok(m)
 }
 
-type Fit = Task<Result<Vec<[f32; 2]>, String>>;
+/// What a fit makes: the quadrics, and the tangents it generated first
+/// where the mesh had none.
+struct Fitted {
+    curvature: Vec<[f32; 2]>,
+    tangents: Option<VertexAttributeValues>,
+}
+
+type Fit = Task<Result<Fitted, String>>;
 
 /// Fits in flight, and meshes that could not be fitted.
 #[derive(Resource, Default)]
@@ -143,20 +150,29 @@ pub(crate) fn start_fits(
         let mut copy = m.clone();
         let task = AsyncComputeTaskPool::get().spawn(async move {
             let start = std::time::Instant::now();
-            let c = fit_with_tangents(&mut copy)?;
+            let had_tangents = copy.contains_attribute(Mesh::ATTRIBUTE_TANGENT);
+            let curvature = fit_with_tangents(&mut copy)?;
             info!(
                 "texmap: quadrics of {} vertices fitted in {:.2} ms",
-                c.len(),
+                curvature.len(),
                 1e3 * start.elapsed().as_secs_f64()
             );
-            Ok(c)
+            let tangents = if had_tangents {
+                None
+            } else {
+                copy.attribute(Mesh::ATTRIBUTE_TANGENT).cloned()
+            };
+            Ok(Fitted {
+                curvature,
+                tangents,
+            })
         });
         fits.running.push((id, task));
     }
 }
 
-/// Stores finished fits in their meshes (generating tangents where the
-/// fit did).
+/// Stores finished fits in their meshes, with the tangents a fit
+/// generated.
 pub(crate) fn finish_fits(mut meshes: ResMut<Assets<Mesh>>, mut fits: ResMut<CurvatureFits>) {
     let mut i = 0;
     while i < fits.running.len() {
@@ -168,15 +184,14 @@ pub(crate) fn finish_fits(mut meshes: ResMut<Assets<Mesh>>, mut fits: ResMut<Cur
         let Some(mut mesh) = meshes.get_mut(id) else {
             continue;
         };
-        let stored = result.and_then(|c| {
-            if !mesh.contains_attribute(Mesh::ATTRIBUTE_TANGENT) {
-                mesh.generate_tangents()
-                    .map_err(|e| format!("relief-curved needs tangents: {e}"))?;
-            }
-            if c.len() != mesh.count_vertices() {
+        let stored = result.and_then(|f| {
+            if f.curvature.len() != mesh.count_vertices() {
                 return Err("the mesh changed while its quadrics were fitted".into());
             }
-            mesh.insert_attribute(ATTRIBUTE_CURVATURE, c);
+            if let Some(t) = f.tangents {
+                mesh.insert_attribute(Mesh::ATTRIBUTE_TANGENT, t);
+            }
+            mesh.insert_attribute(ATTRIBUTE_CURVATURE, f.curvature);
             Ok(())
         });
         if let Err(e) = stored {

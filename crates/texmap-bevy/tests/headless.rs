@@ -109,6 +109,25 @@ fn every_method_draws_in_bevy() {
     }
 }
 
+/// The demo's `--debug-uv` view of `method` in its still pose at 320×180,
+/// with `extra` flags, saved at `png`.
+fn uv_screenshot(method: &str, extra: &[&str], png: &Path) {
+    let mut args = vec![
+        "--method",
+        method,
+        "--still",
+        "--debug-uv",
+        "--frames",
+        "3",
+        "--size",
+        "320x180",
+        "--screenshot",
+        png.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    run_demo(&args);
+}
+
 fn load(path: &Path) -> image::RgbaImage {
     image::open(path).unwrap().into_rgba8()
 }
@@ -141,18 +160,7 @@ fn cone_in_bevy_moves_uvs_as_texmap_does() {
     let dir = scratch("uv");
     let bevy_png = dir.join("bevy.png");
     let texmap_png = dir.join("texmap.png");
-    run_demo(&[
-        "--method",
-        "cone",
-        "--still",
-        "--debug-uv",
-        "--frames",
-        "3",
-        "--size",
-        "320x180",
-        "--screenshot",
-        bevy_png.to_str().unwrap(),
-    ]);
+    uv_screenshot("cone", &[], &bevy_png);
     let scene =
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/scenes/bevy-parallax.toml");
     let out = Command::new(texmap_bin())
@@ -260,19 +268,7 @@ fn relief_curved_in_bevy_cuts_the_silhouette() {
     let dir = scratch("curved");
     let shot = |method: &str| {
         let png = dir.join(format!("{method}.png"));
-        run_demo(&[
-            "--method",
-            method,
-            "--sphere",
-            "--still",
-            "--debug-uv",
-            "--frames",
-            "3",
-            "--size",
-            "320x180",
-            "--screenshot",
-            png.to_str().unwrap(),
-        ]);
+        uv_screenshot(method, &["--sphere"], &png);
         load(&png)
     };
     let (curved, plain) = (shot("relief-curved"), shot("relief"));

@@ -61,14 +61,10 @@ impl CameraArgs {
         self.size.0 as f32 / self.size.1 as f32
     }
 
-    /// The camera for `scene`: `--camera`, else `fallback`, else the
-    /// scene's, else one that frames it.
-    pub fn camera_or(&self, scene: &Scene, fallback: Option<(Vec3, Vec3)>) -> Camera {
-        pick_camera(scene, self.camera.or(fallback), self.aspect())
-    }
-
+    /// The camera for `scene`: `--camera`, else the scene's, else one that
+    /// frames it.
     pub fn camera(&self, scene: &Scene) -> Camera {
-        self.camera_or(scene, None)
+        pick_camera(scene, self.camera, self.aspect())
     }
 }
 
@@ -139,21 +135,11 @@ impl LightArgs {
         self.given().is_some() || scene.shadow_light
     }
 
-    /// The sun to measure shadows under: the flag's light, else `fallback`
-    /// (a direction), else the scene's first directional light, else the
-    /// default sun.
-    pub fn sun(&self, scene: &Scene, fallback: Option<Vec3>) -> Light {
-        self.given()
-            .unwrap_or_else(|| self.sized(sun_or(scene, fallback)))
+    /// The sun to measure shadows under: the flag's light, else the
+    /// scene's first directional light, else the default sun.
+    pub fn sun(&self, scene: &Scene) -> Light {
+        self.given().unwrap_or_else(|| self.sized(scene_sun(scene)))
     }
-}
-
-/// A sun travelling along `direction`, else the scene's first directional
-/// light, else the default sun.
-pub fn sun_or(scene: &Scene, direction: Option<Vec3>) -> Light {
-    direction
-        .map(|d| Light::sun(d, SUN_INTENSITY))
-        .unwrap_or_else(|| scene_sun(scene))
 }
 
 /// The scene's first directional light, or the default sun where it has none.

@@ -59,7 +59,7 @@ pub(super) fn run_stability(a: StabilityArgs) -> Result<()> {
     }
     let scene = a.setup.scene.load_or(DEFAULT_SHADOW_SCENE)?;
     let camera = a.setup.view.camera(&scene);
-    let light = a.setup.lights.sun(&scene, None);
+    let light = a.setup.lights.sun(&scene);
     let ctx = crate::args::open_gpu(a.gpu.backend)?;
     let rows = evaluate(&ctx, &scene, camera, light, &settings, |m| {
         eprintln!("{}: {m}", scene.name)
@@ -134,7 +134,7 @@ pub(super) fn run_aliasing(a: AliasingArgs) -> Result<()> {
     } else {
         let scene = a.setup.scene.load_or(DEFAULT_SHADOW_SCENE)?;
         let camera = a.setup.view.camera(&scene);
-        let light = a.setup.lights.sun(&scene, None);
+        let light = a.setup.lights.sun(&scene);
         (scene, camera, light)
     };
     eprintln!(

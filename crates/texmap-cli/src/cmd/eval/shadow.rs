@@ -110,7 +110,7 @@ pub(super) fn run_shadow(a: ShadowEvalArgs) -> Result<()> {
         let camera = a.setup.view.camera(&scene);
         let mut light = match (a.setup.lights.given(), has_sun(&scene)) {
             (None, false) => picked_sun(&scene, &camera, &a.setup.lights),
-            _ => a.setup.lights.sun(&scene, None),
+            _ => a.setup.lights.sun(&scene),
         };
         if a.soft {
             light = texmap::reference::area_light::sized_for_soft(light)?;
@@ -162,7 +162,7 @@ fn picked_sun(
 ) -> texmap::scene::Light {
     match pick_sun_said(scene, camera) {
         Some(light) => lights.sized(light),
-        None => lights.sun(scene, None),
+        None => lights.sun(scene),
     }
 }
 

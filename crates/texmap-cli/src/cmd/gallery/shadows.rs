@@ -79,8 +79,7 @@ pub(super) fn shadow_section(
         .into_iter()
         .skip(1)
     {
-        let camera =
-            crate::args::pick_camera(&scene, None, settings.width as f32 / settings.height as f32);
+        let camera = scene.opening_camera(settings.width as f32 / settings.height as f32);
         let light = crate::cmd::eval::own_or_picked_sun(&scene, &camera);
         table_rows.extend(shadow_eval::evaluate(
             ctx,
