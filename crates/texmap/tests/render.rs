@@ -402,8 +402,8 @@ fn copy_of_the_shader_sources(name: &str) -> std::path::PathBuf {
     dir
 }
 
-/// Shader hot reload reaches the shadow passes: a broken depth or blur
-/// shader is refused, naming its file, and the last good ones keep
+/// Shader hot reload reaches the shadow passes: a broken depth, blur or
+/// compute prefilter shader is refused, naming its file, and the last good ones keep
 /// drawing; a depth shader that puts every caster at the far plane takes
 /// the shadows away.
 #[test]
@@ -436,6 +436,7 @@ fn shadow_shaders_reload_from_a_directory_and_survive_errors() {
     for (file, broken) in [
         ("shadow/depth.wgsl", "fn vs_depth( {"),
         ("shadow/blur.wgsl", "fn fs_blur() -> f32 { return }"),
+        ("shadow/prefilter.wgsl", "fn cs_prefilter( {"),
     ] {
         let path = dir.join(file);
         let good = std::fs::read_to_string(&path).unwrap();

@@ -819,6 +819,62 @@ fn split_blending_changes_some_pixels_not_all() {
     );
 }
 
+/// The compute prefilter draws the shadows the fragment prefilter does:
+/// the same Gaussian, and mip 1 as its 2×2 means, on a single map, on
+/// pssm's three layers, on a map of odd side (whose mip 1 the fragment
+/// downsample makes) and with moments split into 16-bit halves. The two
+/// differ only in rounding: the fragment pass merges taps into bilinear
+/// fetches.
+#[test]
+fn compute_prefilter_shadows_like_the_fragment_prefilter() {
+    use texmap::shadow::MomentPrefilter;
+    let Some((ctx, _guard)) = common::gpu() else {
+        return;
+    };
+    if ctx.features.software {
+        let f = wgpu::TextureFormat::Rg32Float;
+        assert!(
+            texmap::shadow::prefilter::supported(ctx, f, false),
+            "lavapipe and llvmpipe run the compute prefilter"
+        );
+    }
+    let scene = BuiltinScene::City.build(&BuiltinParams::default());
+    let mut renderer = Renderer::new(ctx);
+    let gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();
+    let cases = [
+        ("vsm", 2048, MomentPrecision::Auto),
+        ("vsm", 1001, MomentPrecision::Auto),
+        ("pssm+vsm", 2048, MomentPrecision::Auto),
+        ("vsm", 2048, MomentPrecision::F16),
+    ];
+    for (name, budget, precision) in cases {
+        let mut draw = |prefilter| {
+            let mut s =
+                RenderSettings::new(480, 270, SurfaceTechnique::FLAT, scene.camera.unwrap());
+            s.lights = scene.lights.clone();
+            s.aux = true;
+            let mut sh = ShadowSettings::with_budget(technique(name), budget);
+            sh.moment_precision = precision;
+            sh.moment_prefilter = prefilter;
+            s.shadow = Some(sh);
+            renderer.render(ctx, &gpu, &s).unwrap().aux.unwrap()
+        };
+        let (auto, fragment) = (draw(MomentPrefilter::Auto), draw(MomentPrefilter::Fragment));
+        let (mut worst, mut sum, mut n) = (0f32, 0f64, 0);
+        for i in (0..auto.surface.len()).filter(|&i| auto.covered(i)) {
+            let d = (auto.surface[i][3] - fragment.surface[i][3]).abs();
+            worst = worst.max(d);
+            sum += d as f64;
+            n += 1;
+        }
+        let mean = sum / n.max(1) as f64;
+        println!("{name} at {budget}², {precision:?}: visibility differs by {worst:.2e} at most, {mean:.2e} on average");
+        assert!(n > 0);
+        assert!(worst <= 0.06, "{name} at {budget}²: {worst}");
+        assert!(mean <= 2e-4, "{name} at {budget}²: mean {mean}");
+    }
+}
+
 /// Anisotropic moment sampling renders (a valid sampler) and stays close to
 /// trilinear sampling.
 #[test]

@@ -60,6 +60,16 @@ pub static MOMENTS: ShadowParam = ShadowParam {
     default: "auto",
     access: Access::Settings,
 };
+pub static MOMENT_PREFILTER: ShadowParam = ShadowParam {
+    flag: "moment-prefilter",
+    doc: "How moment maps are prefiltered: auto (one compute pass where the adapter runs it and the map holds at most two moments, else fragment passes) or fragment.",
+    kind: ShadowParamKind::Words {
+        words: &["auto", "fragment"],
+        numbered: None,
+    },
+    default: "auto",
+    access: Access::Settings,
+};
 pub static SPLITS: ShadowParam = ShadowParam {
     flag: "splits",
     doc: "Number of splits.",

@@ -69,15 +69,8 @@ pub(crate) fn moment_array(
     layers: u32,
     mips: u32,
     format: wgpu::TextureFormat,
+    usage: wgpu::TextureUsages,
     label: &str,
 ) -> wgpu::Texture {
-    array_texture(
-        ctx,
-        size,
-        layers,
-        mips,
-        format,
-        wgpu::TextureUsages::empty(),
-        label,
-    )
+    array_texture(ctx, size, layers, mips, format, usage, label)
 }

@@ -28,6 +28,7 @@ pub mod moments;
 pub mod param;
 pub mod pass;
 pub mod plan;
+pub mod prefilter;
 pub mod psm;
 pub mod settings;
 pub mod shaders;
@@ -134,7 +135,7 @@ pub use focus::{
     frustum_corners_world, perspective_light, point_light_faces, uniform_directional,
     view_aligned_world_to_light, LightFrustum,
 };
-pub use settings::{MomentPrecision, ShadowBias, ShadowSettings};
+pub use settings::{MomentPrecision, MomentPrefilter, ShadowBias, ShadowSettings};
 pub use splits::{split_distances, SplitScheme};
 pub use technique::ShadowTechnique;
 pub use vsm::{
@@ -156,6 +157,9 @@ mod shader_tests {
         for radius in 0..=4 {
             for split in [false, true] {
                 v.push(super::shaders::blur_shader(radius, split).unwrap());
+            }
+            for (split, format) in super::shaders::PREFILTER_FORMATS {
+                v.push(super::shaders::prefilter_shader(radius, split, format).unwrap());
             }
         }
         v

@@ -1,16 +1,18 @@
 //! Variance and exponential variance shadow maps on the GPU: the moment
-//! pass, the Gaussian prefilter (one fragment pass) and the mip
-//! chain, so the forward shader can sample the moments with trilinear
-//! filtering and apply Chebyshev's bound.
+//! pass, the Gaussian prefilter and the mip chain, so the forward shader
+//! can sample the moments with trilinear filtering and apply Chebyshev's
+//! bound.
 //!
-//! The prefilter and the mips are fullscreen fragment passes that read
-//! through a bilinear sampler. Along each axis a (2r + 1)-tap Gaussian takes
-//! 2⌈r/2⌉ + 1 fetches, two neighbouring taps merged into one fetch between
-//! them, placed by their weights (the linear-sampling trick); the 2D kernel
-//! is the outer product, so the default 5×5 blur is 9 fetches in one pass.
-//! Any convex combination keeps E(x²) ≥ E(x)², so Chebyshev's bound stays
-//! valid. A mip texel is one fetch at the corner its four source texels
-//! share.
+//! The prefilter runs as one compute pass where the adapter allows it and
+//! the map holds at most two moments ([`super::prefilter`], which also
+//! makes mip 1); elsewhere, and for the mips above, fullscreen fragment
+//! passes read through a bilinear sampler. Along each axis a (2r + 1)-tap
+//! Gaussian takes 2⌈r/2⌉ + 1 fetches, two neighbouring taps merged into
+//! one fetch between them, placed by their weights (the linear-sampling
+//! trick); the 2D kernel is the outer product, so the default 5×5 blur is
+//! 9 fetches in one pass. Any convex combination keeps E(x²) ≥ E(x)², so
+//! Chebyshev's bound stays valid. A mip texel is the mean of its source
+//! texels' block.
 
 use super::filters::{FilterBlock, FilterDescriptor, MapSetup, MomentMap};
 use super::shaders::{blur_shader, moment_pass_shader};
@@ -82,6 +84,16 @@ struct PassParams {
 
 const PARAM_STRIDE: u64 = 256;
 
+/// How one kind of moment map is stored and prefiltered.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(crate) struct MomentStorage {
+    pub format: wgpu::TextureFormat,
+    /// Each moment stored as two halves ([`split_moments`]).
+    pub split: bool,
+    /// Prefiltered by the compute pass ([`compute_prefilter`]).
+    pub compute: bool,
+}
+
 /// Moment maps of one size, format and layer count, with the bind groups
 /// of every blur and downsample pass, made once.
 pub(crate) struct MomentTargets {
@@ -92,8 +104,10 @@ pub(crate) struct MomentTargets {
     /// The unfiltered moments the moment pass renders, where the filter
     /// reads them prefiltered (else it renders into `moments`).
     raw: Option<wgpu::Texture>,
-    /// Per layer: the blur bind group.
+    /// Per layer: the fragment blur's bind group.
     blur: Vec<wgpu::BindGroup>,
+    /// Every layer's compute prefilter bind group, where it runs.
+    prefilter: Option<super::prefilter::PrefilterTargets>,
     /// Per layer: downsample bind groups, mip 1 upwards.
     mips: Vec<Vec<wgpu::BindGroup>>,
     _params: wgpu::Buffer,
@@ -103,6 +117,11 @@ impl MomentTargets {
     /// Whether it holds a raw map besides the prefiltered one.
     pub fn prefiltered(&self) -> bool {
         self.raw.is_some()
+    }
+
+    /// Whether the compute prefilter fills it.
+    pub fn computed(&self) -> bool {
+        self.prefilter.is_some()
     }
 }
 
@@ -119,6 +138,9 @@ pub(crate) struct MomentPipelines {
     filter_layout: wgpu::PipelineLayout,
     filter_bind_layout: wgpu::BindGroupLayout,
     downsample: wgpu::RenderPipeline,
+    /// The compute prefilter, where the adapter runs it for `format`
+    /// (else the blur is a fragment pass).
+    prefilter: Option<super::prefilter::Prefilter>,
     sampler: wgpu::Sampler,
     /// Shaders from a reload, else the built-in ones.
     shaders: Option<std::sync::Arc<super::shaders::ShadowShaders>>,
@@ -128,12 +150,16 @@ impl MomentPipelines {
     pub fn new(
         ctx: &GpuContext,
         filter: &'static FilterDescriptor,
-        format: wgpu::TextureFormat,
-        split: bool,
+        storage: MomentStorage,
         view_layout: &wgpu::BindGroupLayout,
         object_layout: &wgpu::BindGroupLayout,
         shaders: Option<std::sync::Arc<super::shaders::ShadowShaders>>,
     ) -> Self {
+        let MomentStorage {
+            format,
+            split,
+            compute,
+        } = storage;
         let dev = &ctx.device;
         let params_layout = dev.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("moment params layout"),
@@ -182,6 +208,9 @@ impl MomentPipelines {
             None => shader::builtin(blur_shader(radius, split)).create(dev),
         };
         let downsample = filter_pipeline(ctx, &filter_layout, module(0), format, "fs_downsample");
+        let prefiltered = filter.moments().is_some_and(|m| m.blur.is_some());
+        let prefilter = (prefiltered && compute)
+            .then(|| super::prefilter::Prefilter::new(ctx, format, split, shaders.clone()));
         MomentPipelines {
             filter,
             format,
@@ -193,6 +222,7 @@ impl MomentPipelines {
             filter_layout,
             filter_bind_layout,
             downsample,
+            prefilter,
             sampler,
             shaders,
         }
@@ -210,6 +240,15 @@ impl MomentPipelines {
         })
     }
 
+    /// Whether its targets are filled by the compute prefilter: where it
+    /// runs, for maps of at least two mips whose raw moments fit one
+    /// storage buffer binding.
+    pub fn computes(&self, ctx: &GpuContext, size: u32, layers: u32) -> bool {
+        self.prefilter
+            .as_ref()
+            .is_some_and(|p| size >= 2 && p.fits(ctx, size, layers))
+    }
+
     /// Whether the filter reads prefiltered, mip-mapped moments (else the
     /// moment pass renders straight into the map it reads).
     pub fn prefiltered(&self) -> bool {
@@ -224,10 +263,25 @@ impl MomentPipelines {
         } else {
             1
         };
-        let array =
-            |mips, label| super::maps::moment_array(ctx, size, layers, mips, self.format, label);
-        let moments = array(mips, "moment map");
-        let raw = prefiltered.then(|| array(1, "raw moments"));
+        let array = |mips, usage, label| {
+            super::maps::moment_array(ctx, size, layers, mips, self.format, usage, label)
+        };
+        // The compute prefilter writes mips 0 and 1 of the moments and
+        // copies the raw moments.
+        let compute = self
+            .prefilter
+            .as_ref()
+            .filter(|_| self.computes(ctx, size, layers));
+        let (storage, copy) = match compute {
+            Some(_) => (
+                wgpu::TextureUsages::STORAGE_BINDING,
+                wgpu::TextureUsages::COPY_SRC,
+            ),
+            None => (wgpu::TextureUsages::empty(), wgpu::TextureUsages::empty()),
+        };
+        let moments = array(mips, storage, "moment map");
+        let raw = prefiltered.then(|| array(1, copy, "raw moments"));
+        let prefilter = compute.map(|p| p.targets(ctx, &moments, size, layers));
         let params = ctx.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("moment filter params"),
             size: (layers * mips) as u64 * PARAM_STRIDE,
@@ -272,8 +326,10 @@ impl MomentPipelines {
         let mut blur = Vec::new();
         let mut mip_groups = Vec::new();
         for layer in (0..layers).filter(|_| prefiltered) {
-            let raw_view = array_view(raw.as_ref().expect("prefiltered"), 0);
-            blur.push(bind(&raw_view, [texel, texel], layer));
+            if prefilter.is_none() {
+                let raw_view = array_view(raw.as_ref().expect("prefiltered"), 0);
+                blur.push(bind(&raw_view, [texel, texel], layer));
+            }
             let chain = (1..mips)
                 .map(|mip| bind(&array_view(&moments, mip - 1), [0.0, 0.0], layer))
                 .collect();
@@ -286,6 +342,7 @@ impl MomentPipelines {
             moments,
             raw,
             blur,
+            prefilter,
             mips: mip_groups,
             _params: params,
         }
@@ -356,7 +413,20 @@ impl MomentPipelines {
         if targets.raw.is_none() {
             return;
         }
-        let blur = self.blur_pipeline(ctx, blur_radius.min(4)).clone();
+        let raw = targets.raw.as_ref().expect("prefiltered");
+        if let Some((p, t)) = self.prefilter.as_mut().zip(targets.prefilter.as_ref()) {
+            let (size, layers) = (targets.size, targets.layers);
+            p.record(ctx, enc, t, raw, blur_radius.min(4), size, layers);
+        }
+        let blur = match targets.prefilter {
+            None => Some(self.blur_pipeline(ctx, blur_radius.min(4)).clone()),
+            Some(_) => None,
+        };
+        // Mips the compute prefilter made: 0, and 1 where the side is even.
+        let made = match targets.prefilter {
+            Some(_) if targets.size.is_multiple_of(2) => 1,
+            _ => 0,
+        };
         let run = |enc: &mut wgpu::CommandEncoder,
                    pipeline: &wgpu::RenderPipeline,
                    bind_group: &wgpu::BindGroup,
@@ -383,20 +453,34 @@ impl MomentPipelines {
             pass.draw(0..3, 0..1);
         };
         for layer in 0..targets.layers {
-            let target = layer_view(&targets.moments, layer, 0);
-            run(
-                enc,
-                &blur,
-                &targets.blur[layer as usize],
-                target,
-                "moment blur",
-            );
-            for (i, bg) in targets.mips[layer as usize].iter().enumerate() {
+            if let Some(blur) = &blur {
+                let target = layer_view(&targets.moments, layer, 0);
+                run(
+                    enc,
+                    blur,
+                    &targets.blur[layer as usize],
+                    target,
+                    "moment blur",
+                );
+            }
+            let chain = targets.mips[layer as usize].iter().enumerate();
+            for (i, bg) in chain.skip(made) {
                 let target = layer_view(&targets.moments, layer, i as u32 + 1);
                 run(enc, &self.downsample, bg, target, "moment mip");
             }
         }
     }
+}
+
+/// Whether moment maps of `format` are prefiltered in compute
+/// ([`super::prefilter`]) under `choice`.
+pub(crate) fn compute_prefilter(
+    ctx: &GpuContext,
+    format: wgpu::TextureFormat,
+    split: bool,
+    choice: super::MomentPrefilter,
+) -> bool {
+    choice == super::MomentPrefilter::Auto && super::prefilter::supported(ctx, format, split)
 }
 
 /// The moment pass: casters rasterised into `format` with their depth.

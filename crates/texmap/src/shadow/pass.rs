@@ -126,8 +126,10 @@ pub struct ShadowPass {
     view_layout: wgpu::BindGroupLayout,
     /// By (filter, format, split moments).
     moment_pipelines:
-        HashMap<(&'static str, wgpu::TextureFormat, bool), super::moments::MomentPipelines>,
-    moment_targets: Option<super::moments::MomentTargets>,
+        HashMap<(&'static str, super::moments::MomentStorage), super::moments::MomentPipelines>,
+    /// The moment maps of the last few kinds drawn, most recent last
+    /// ([`MOMENT_TARGETS_KEPT`]).
+    moment_targets: Vec<super::moments::MomentTargets>,
     /// Shaders from the last reload, else the built-in ones.
     shaders: Option<Arc<ShadowShaders>>,
     /// The last lookup bind group, by (depth map, moment map, anisotropy).
@@ -254,13 +256,14 @@ impl ShadowPass {
                 1,
                 1,
                 wgpu::TextureFormat::Rgba16Float,
+                wgpu::TextureUsages::empty(),
                 "no moment map",
             ),
             moment_samplers: HashMap::from([(1, moment_sampler(ctx, 1))]),
             object_layout: object_layout.clone(),
             view_layout,
             moment_pipelines: HashMap::new(),
-            moment_targets: None,
+            moment_targets: Vec::new(),
             shaders: None,
             last_maps: None,
             lookup: None,
@@ -279,7 +282,7 @@ impl ShadowPass {
         self.pipelines.clear();
         self.moment_pipelines.clear();
         // Their bind groups belong to the old pipelines' layouts.
-        self.moment_targets = None;
+        self.moment_targets.clear();
         self.shaders = Some(Arc::new(shaders));
     }
 
@@ -625,15 +628,24 @@ impl ShadowPass {
         between: &mut dyn FnMut(&mut wgpu::CommandEncoder),
     ) -> wgpu::Texture {
         let res = settings.resolution;
+        let storage = super::moments::MomentStorage {
+            format,
+            split: filter.split,
+            compute: super::moments::compute_prefilter(
+                ctx,
+                format,
+                filter.split,
+                settings.moment_prefilter,
+            ),
+        };
         let pipelines = self
             .moment_pipelines
-            .entry((filter.descriptor.name(), format, filter.split))
+            .entry((filter.descriptor.name(), storage))
             .or_insert_with(|| {
                 super::moments::MomentPipelines::new(
                     ctx,
                     filter.descriptor,
-                    format,
-                    filter.split,
+                    storage,
                     &self.view_layout,
                     &self.object_layout,
                     self.shaders.clone(),
@@ -644,11 +656,22 @@ impl ShadowPass {
                 && t.layers == layers
                 && t.format == format
                 && t.prefiltered() == pipelines.prefiltered()
+                && t.computed() == pipelines.computes(ctx, res, layers)
         };
-        if !self.moment_targets.as_ref().is_some_and(fits) {
-            self.moment_targets = Some(pipelines.targets(ctx, res, layers));
+        let kept = &mut self.moment_targets;
+        match kept.iter().position(fits) {
+            Some(i) => {
+                let t = kept.remove(i);
+                kept.push(t);
+            }
+            None => {
+                if kept.len() == MOMENT_TARGETS_KEPT {
+                    kept.remove(0);
+                }
+                kept.push(pipelines.targets(ctx, res, layers));
+            }
         }
-        let targets = self.moment_targets.as_ref().expect("just made");
+        let targets = kept.last().expect("just kept");
         pipelines.record(
             ctx,
             enc,
@@ -664,6 +687,12 @@ impl ShadowPass {
         targets.moments.clone()
     }
 }
+
+/// Moment map sets kept for reuse: a renderer that alternates techniques
+/// (an evaluation, a comparison) would otherwise allocate and clear up to
+/// 150 MB of maps at each switch. At most this many, least recently used
+/// dropped first.
+const MOMENT_TARGETS_KEPT: usize = 4;
 
 /// How a technique's filter is set up on this device.
 struct FilterSetup {

@@ -70,6 +70,8 @@ pub struct ShadowSettings {
     pub debug_splits: bool,
     /// Storage of vsm and evsm moments.
     pub moment_precision: MomentPrecision,
+    /// How prefiltered moment maps are blurred.
+    pub moment_prefilter: MomentPrefilter,
     /// pssm: the share of each split's depth range, at its far end, over
     /// which it fades into the next split, hiding the seam; 0 (the
     /// default) switches sharply. In [0, 0.5].
@@ -99,6 +101,35 @@ pub enum MomentPrecision {
     F16,
 }
 
+/// How a moment filter's Gaussian prefilter and first mip run
+/// ([`super::prefilter`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum MomentPrefilter {
+    /// One compute pass where the adapter runs compute shaders, writes the
+    /// format as a storage texture and the map holds at most two moments
+    /// (vsm, in 32-bit floats or 16-bit halves) and fits one storage
+    /// buffer binding; else fragment passes.
+    #[default]
+    Auto,
+    /// Always the fragment passes: one of the 2D kernel's bilinear taps,
+    /// then one per mip.
+    Fragment,
+}
+
+impl std::str::FromStr for MomentPrefilter {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "auto" => Ok(MomentPrefilter::Auto),
+            "fragment" => Ok(MomentPrefilter::Fragment),
+            _ => Err(Error::param(
+                "moment prefilter",
+                format!("'{s}' is not auto or fragment"),
+            )),
+        }
+    }
+}
+
 impl std::str::FromStr for MomentPrecision {
     type Err = Error;
     fn from_str(s: &str) -> Result<Self> {
@@ -123,6 +154,7 @@ impl ShadowSettings {
             stabilize: false,
             debug_splits: false,
             moment_precision: MomentPrecision::Auto,
+            moment_prefilter: MomentPrefilter::Auto,
             split_blend: 0.0,
             vsm_anisotropy: 1,
             psm: Default::default(),
@@ -327,6 +359,14 @@ impl ShadowSettings {
                 }
                 .to_string()
             }
+            "moment-prefilter" => {
+                t.filter.descriptor().moments()?.blur?;
+                match self.moment_prefilter {
+                    MomentPrefilter::Auto => "auto",
+                    MomentPrefilter::Fragment => "fragment",
+                }
+                .to_string()
+            }
             "splits" => t.splits?.0.to_string(),
             "split-scheme" => t.splits?.1.to_string(),
             "split-blend" => self.split_blend.to_string(),
@@ -353,6 +393,7 @@ impl ShadowSettings {
                     u16::try_from(uint()).map_err(|e| Error::param(p.flag, e.to_string()))?
             }
             "moments" => self.moment_precision = value.parse()?,
+            "moment-prefilter" => self.moment_prefilter = value.parse()?,
             "splits" | "split-scheme" => {
                 let Some((n, scheme)) = &mut self.technique.splits else {
                     return Ok(false);

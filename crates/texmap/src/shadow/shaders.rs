@@ -34,6 +34,8 @@ pub struct ShadowShaders {
     moments: HashMap<&'static str, crate::shader::Composed>,
     /// By (radius, split moments).
     blur: HashMap<(u32, bool), crate::shader::Composed>,
+    /// The compute prefilter by (radius, split moments, storage format).
+    prefilter: HashMap<(u32, bool, wgpu::TextureFormat), crate::shader::Composed>,
 }
 
 impl ShadowShaders {
@@ -48,6 +50,13 @@ impl ShadowShaders {
                 blur.insert((radius, split), valid(c)?);
             }
         }
+        let mut prefilter = HashMap::new();
+        for radius in BLUR_RADII {
+            for (split, format) in PREFILTER_FORMATS {
+                let c = prefilter_shader_from(radius, split, format, dir)?;
+                prefilter.insert((radius, split, format), valid(c)?);
+            }
+        }
         let mut moments = HashMap::new();
         for f in super::filters::ALL.iter().filter(|f| f.moments().is_some()) {
             let c = moment_pass_shader_from(f, dir)?;
@@ -57,12 +66,13 @@ impl ShadowShaders {
             depth: valid(depth_shader_from(dir)?)?,
             moments,
             blur,
+            prefilter,
         })
     }
 
     /// How many shaders the set holds.
     pub fn count(&self) -> usize {
-        1 + self.moments.len() + self.blur.len()
+        1 + self.moments.len() + self.blur.len() + self.prefilter.len()
     }
 
     /// The moment pass of `filter`, where the set has one (a filter that is
@@ -76,7 +86,29 @@ impl ShadowShaders {
         let r = radius.min(*BLUR_RADII.end());
         self.blur[&(r, split)].clone()
     }
+
+    /// The compute prefilter for `radius` (clamped as [`Self::blur`]),
+    /// where the set has one for `format`.
+    pub(crate) fn prefilter(
+        &self,
+        radius: u32,
+        split: bool,
+        format: wgpu::TextureFormat,
+    ) -> Option<crate::shader::Composed> {
+        let r = radius.min(*BLUR_RADII.end());
+        self.prefilter.get(&(r, split, format)).cloned()
+    }
 }
+
+/// The moment formats the compute prefilter writes, with whether their
+/// moments are split into halves: those that hold at most two moments. On
+/// lavapipe four moments in compute (evsm, msm) cost as much as the
+/// fragment prefilter or more, so they keep it (`docs/figures.md`).
+pub const PREFILTER_FORMATS: [(bool, wgpu::TextureFormat); 3] = [
+    (false, wgpu::TextureFormat::R32Float),
+    (false, wgpu::TextureFormat::Rg32Float),
+    (true, wgpu::TextureFormat::Rgba16Float),
+];
 
 /// Normalised Gaussian weights for offsets 0..=radius (σ = radius / 2, the
 /// usual choice for a kernel of 2·radius + 1 taps).
@@ -161,6 +193,48 @@ pub fn blur_shader_from(
     let file = "shadow/blur.wgsl";
     let source = shader::source(dir, file, include_str!("blur.wgsl"))? + &constants;
     shader::compose_from(file, &source, &[], dir)
+}
+
+/// The compute prefilter (`prefilter.wgsl`) for a radius, writing
+/// `format`; `split` as for [`blur_shader`].
+pub fn prefilter_shader(radius: u32, split: bool, format: wgpu::TextureFormat) -> Result<Composed> {
+    prefilter_shader_from(radius, split, format, None)
+}
+
+/// [`prefilter_shader`] with its sources read from `dir` when given.
+pub fn prefilter_shader_from(
+    radius: u32,
+    split: bool,
+    format: wgpu::TextureFormat,
+    dir: Option<&std::path::Path>,
+) -> Result<Composed> {
+    let r = radius.min(4);
+    let weights = gaussian_weights(r).map(|x| format!("{x:?}")).join(", ");
+    let (storage, raw) = prefilter_format(format)
+        .ok_or_else(|| Error::Gpu(format!("no compute prefilter writes {format:?}")))?;
+    let constants = format!(
+        "\nconst RADIUS: u32 = {r}u;\nconst SPLIT: bool = {split};\nconst WEIGHTS = array<f32, 5>({weights});\n\
+         @group(0) @binding(1) var dst: texture_storage_2d_array<{storage}, write>;\n\
+         @group(0) @binding(2) var mip1: texture_storage_2d_array<{storage}, write>;\n{raw}\n"
+    );
+    let file = "shadow/prefilter.wgsl";
+    let source = shader::source(dir, file, include_str!("prefilter.wgsl"))? + &constants;
+    shader::compose_from(file, &source, &[], dir)
+}
+
+/// A moment format's WGSL storage texel format, and the raw buffer of its
+/// texels (binding 0) with `texel(i)`, which decodes one.
+fn prefilter_format(format: wgpu::TextureFormat) -> Option<(&'static str, String)> {
+    use wgpu::TextureFormat::*;
+    const DECL: &str = "@group(0) @binding(0) var<storage, read> raw: array<";
+    Some(match format {
+        R32Float => ("r32float", "f32>;\nfn texel(i: u32) -> vec4<f32> { return vec4(raw[i], 0.0, 0.0, 0.0); }"),
+        Rg32Float => ("rg32float", "vec2<f32>>;\nfn texel(i: u32) -> vec4<f32> { return vec4(raw[i], 0.0, 0.0); }"),
+        // Decoded by hand: naga asks unpack2x16float for a capability.
+        Rgba16Float => ("rgba16float", "vec2<u32>>;\nfn texel(i: u32) -> vec4<f32> {\n    let v = raw[i];\n    return vec4(half(v.x), half(v.x >> 16u), half(v.y), half(v.y >> 16u));\n}"),
+        _ => return None,
+    })
+    .map(|(s, r)| (s, format!("{DECL}{r}")))
 }
 
 #[cfg(test)]

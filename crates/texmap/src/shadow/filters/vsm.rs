@@ -10,7 +10,9 @@ use super::{
 };
 use crate::about::About;
 use crate::param_value::ParamValue;
-use crate::shadow::descriptor::{ShadowDescriptor, MOMENTS, SHADOW_RES, STABILIZE, VSM_ANISOTROPY};
+use crate::shadow::descriptor::{
+    ShadowDescriptor, MOMENTS, MOMENT_PREFILTER, SHADOW_RES, STABILIZE, VSM_ANISOTROPY,
+};
 use crate::shadow::param::{Access, ShadowParam, ShadowParamKind};
 use crate::shadow::vsm::{DEFAULT_BLEED_REDUCTION, DEFAULT_MIN_VARIANCE};
 
@@ -37,7 +39,8 @@ pub static BLEED: ShadowParam = ShadowParam {
 };
 
 /// The parameters every moment filter takes: the map, its prefilter, the
-/// bleed reduction, anisotropic filtering and the storage.
+/// bleed reduction, anisotropic filtering, the storage and how the
+/// prefilter runs.
 pub static MOMENT_PARAMS: &[&ShadowParam] = &[
     &SHADOW_RES,
     &STABILIZE,
@@ -45,6 +48,7 @@ pub static MOMENT_PARAMS: &[&ShadowParam] = &[
     &BLEED,
     &VSM_ANISOTROPY,
     &MOMENTS,
+    &MOMENT_PREFILTER,
 ];
 
 /// The bleed reduction of a moment filter.
