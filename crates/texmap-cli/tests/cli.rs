@@ -2137,6 +2137,32 @@ fn bench_json_is_complete_for_every_technique() {
         presets,
         ["default", "default, fade-distance=4, self-shadow=false"]
     );
+    // A shadow parameter on one side.
+    let o = texmap(
+        &d.0,
+        &[
+            "bench",
+            "--size",
+            "48x32",
+            "--frames",
+            "2",
+            "--warmup",
+            "0",
+            "--compare",
+            "normal/vsm",
+            "normal/vsm,moment-prefilter=fragment",
+            "--json",
+        ],
+    );
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
+    let presets: Vec<&str> = v["results"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["preset"].as_str().unwrap())
+        .collect();
+    assert_eq!(presets, ["default", "default, moment-prefilter=fragment"]);
     for (what, args, code, needle) in [
         ("zero frames", vec!["bench", "--frames", "0"], 2, "--frames"),
         (
@@ -2180,6 +2206,17 @@ fn bench_json_is_complete_for_every_technique() {
             vec!["bench", "--compare", "pom", "pom,max-steps"],
             1,
             "NAME=VALUE",
+        ),
+        (
+            "shadow setting out of its words",
+            vec![
+                "bench",
+                "--compare",
+                "normal/vsm",
+                "normal/vsm,moment-prefilter=sometimes",
+            ],
+            1,
+            "sometimes",
         ),
     ] {
         assert_error(what, &texmap(&d.0, &args), code, &[needle]);

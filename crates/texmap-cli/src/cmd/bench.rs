@@ -40,8 +40,9 @@ pub struct BenchArgs {
     pub shadow_params: super::ShadowArgs,
     /// Two configurations SURFACE[/SHADOW][@PRESET][,NAME=VALUE…] drawn
     /// alternately, frame by frame, with the per-round ratio of B to A.
-    /// Parameter flags apply to both; `,NAME=VALUE` sets one of the
-    /// technique's parameters on that side alone (`cone,fade-distance=4`;
+    /// Parameter flags apply to both; `,NAME=VALUE` sets one of the surface
+    /// technique's parameters, or else the shadow technique's, on that side
+    /// alone (`cone,fade-distance=4`, `normal/vsm,moment-prefilter=fragment`;
     /// switches take on or off).
     #[arg(long, num_args = 2, value_names = ["A", "B"])]
     pub compare: Option<Vec<String>>,
@@ -68,8 +69,9 @@ struct Config {
     /// Parameters given by flags (replacing the preset's).
     params: Option<texmap::surface::SurfaceParams>,
     /// This side's own parameter settings in `--compare` (`,NAME=VALUE`),
-    /// set over the flags.
+    /// set over the flags: the surface technique's, then the shadow's.
     settings: Vec<(&'static Param, ParamValue)>,
+    shadow_settings: Vec<(&'static texmap::shadow::param::ShadowParam, String)>,
     /// Replaces the scene's lights (city's point and spot lights).
     light: Option<(String, texmap::scene::Light)>,
 }
@@ -83,6 +85,7 @@ impl Config {
             preset: None,
             params: None,
             settings: Vec::new(),
+            shadow_settings: Vec::new(),
             light: None,
         }
     }
@@ -143,9 +146,45 @@ fn parse_config(spec: &str, scene: &str) -> Result<Config> {
     c.shadow = shadow_name.map(shadow).transpose()?.flatten();
     c.preset = preset_name.map(str::parse::<Preset>).transpose()?;
     for setting in parts {
-        c.settings.push(parse_setting(c.surface, setting)?);
+        match shadow_setting(c.shadow.as_ref(), c.surface, setting) {
+            Some(p) => {
+                let value = setting.split_once('=').map_or("", |(_, v)| v);
+                c.shadow_settings.push((p, value.to_string()));
+            }
+            None => c.settings.push(parse_setting(c.surface, setting)?),
+        }
     }
     Ok(c)
+}
+
+/// The shadow parameter `NAME=VALUE` sets, where `shadow` takes one of
+/// that name and `surface` does not.
+fn shadow_setting(
+    shadow: Option<&ShadowSettings>,
+    surface: SurfaceTechnique,
+    setting: &str,
+) -> Option<&'static texmap::shadow::param::ShadowParam> {
+    let (name, _) = setting.split_once('=')?;
+    if surface.params().iter().any(|p| p.name == name) {
+        return None;
+    }
+    shadow?.params().into_iter().find(|p| p.flag == name)
+}
+
+/// Sets each side's own shadow parameters, over the flags.
+fn apply_shadow_settings(c: &mut Config) -> Result<()> {
+    let Some(s) = c.shadow.as_mut() else {
+        return Ok(());
+    };
+    for (p, value) in &c.shadow_settings {
+        s.set_param(p, value, u32::MAX).map_err(|e| {
+            anyhow::anyhow!(
+                "invalid arguments: --compare setting '{}={value}': {e}",
+                p.flag
+            )
+        })?;
+    }
+    Ok(())
 }
 
 /// `NAME=VALUE` for one of `surface`'s parameters (a switch takes `on` or
@@ -191,6 +230,9 @@ fn preset_label(c: &Config) -> String {
     let mut label = c.preset.map_or("default", |p| p.name()).to_string();
     for (p, v) in &c.settings {
         label.push_str(&format!(", {}={v}", p.name));
+    }
+    for (p, v) in &c.shadow_settings {
+        label.push_str(&format!(", {}={v}", p.flag));
     }
     label
 }
@@ -376,6 +418,7 @@ fn run_compare(a: &BenchArgs, ctx: &texmap::gpu::GpuContext, pair: &[String]) ->
         .apply_to(&mut [&mut ca.shadow, &mut cb.shadow])?;
     // Parameter flags apply to both sides, over each one's preset.
     for c in [&mut ca, &mut cb] {
+        apply_shadow_settings(c)?;
         let base = c.preset.map_or_else(Default::default, |p| p.params());
         let mut params = a.params.over(base)?;
         for (p, v) in &c.settings {
