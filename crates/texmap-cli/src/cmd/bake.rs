@@ -194,6 +194,24 @@ pub fn bake_for(
     let reports =
         texmap::surface::at_load::bake_missing(scene, technique, cache.as_deref(), &progress)?;
     bar.finish();
+    log_reports(&reports);
+    Ok(())
+}
+
+/// [`bake_for`] without a progress bar, for bakes beside other work that
+/// shows its own.
+pub fn bake_quietly(
+    scene: &mut texmap::scene::Scene,
+    technique: texmap::surface::SurfaceTechnique,
+) -> Result<()> {
+    let cache = texmap::surface::at_load::cache_dir();
+    let reports =
+        texmap::surface::at_load::bake_missing(scene, technique, cache.as_deref(), &|_, _, _| {})?;
+    log_reports(&reports);
+    Ok(())
+}
+
+fn log_reports(reports: &[texmap::surface::at_load::BakeReport]) {
     for r in reports {
         log::info!(
             "{}: {} maps {} in {:.2} s",
@@ -207,7 +225,6 @@ pub fn bake_for(
             r.seconds
         );
     }
-    Ok(())
 }
 
 pub fn run(c: BakeCommand) -> Result<()> {

@@ -97,7 +97,9 @@ pub struct ShadowEval {
     /// Where to write one error map per technique: red is the reference
     /// (255 lit, 0 shadowed, 80 not scored), green the technique's
     /// visibility. Yellow and black agree; pure red is false shadow, pure
-    /// green false light.
+    /// green false light. The reference itself goes there too, as
+    /// `{scene}-reference.png`: grey from 40 (shadowed) to 255 (lit), black
+    /// where not scored.
     pub error_maps: Option<std::path::PathBuf>,
     /// Parameters set on every technique that takes them
     /// ([`ShadowSettings::set_param`]), after the budget and the moment
@@ -308,14 +310,28 @@ pub fn evaluate(
     progress: impl FnMut(&str),
 ) -> Result<Vec<ShadowRow>> {
     let mut renderer = Renderer::new(ctx);
-    let gpu = GpuScene::upload(ctx, &renderer, scene)?;
+    evaluate_with(ctx, &mut renderer, scene, camera, light, settings, progress)
+}
+
+/// [`evaluate`] with a renderer that outlives it, so that many
+/// evaluations (a report's) build their pipelines once.
+pub fn evaluate_with(
+    ctx: &GpuContext,
+    renderer: &mut Renderer,
+    scene: &Scene,
+    camera: Camera,
+    light: Light,
+    settings: &ShadowEval,
+    progress: impl FnMut(&str),
+) -> Result<Vec<ShadowRow>> {
+    let gpu = GpuScene::upload(ctx, renderer, scene)?;
     let view = View {
         scene,
         gpu: &gpu,
         camera,
         light,
     };
-    evaluate_in(ctx, &mut renderer, &view, settings, progress)
+    evaluate_in(ctx, renderer, &view, settings, progress)
 }
 
 /// What [`evaluate_in`] scores: a scene (on the CPU and uploaded), a
@@ -367,6 +383,10 @@ fn evaluate_in(
                 .collect()
         }
     };
+    if let Some(dir) = &settings.error_maps {
+        let file = dir.join(format!("{}-reference.png", scene.name));
+        crate::image_io::save_png_atomic(&file, &reference_image(&fractions, size))?;
+    }
     if settings.soft_samples.is_some() && scene.name == crate::scene::poles::NAME {
         let widths = super::penumbra::tip_widths(&camera, size, |i| fractions[i].map(|(f, _)| f));
         if let Some(corr) = super::penumbra::width_correlation(&widths) {
@@ -444,6 +464,16 @@ fn evaluate_in(
         rows.push(row);
     }
     Ok(rows)
+}
+
+/// The reference's visibility as a grey image: 40 (shadowed) to 255
+/// (lit), black where not scored.
+fn reference_image(fractions: &[Option<(f32, Vec3)>], (w, h): (u32, u32)) -> image::RgbaImage {
+    image::RgbaImage::from_fn(w, h, |x, y| {
+        let f = fractions[(y * w + x) as usize];
+        let v = f.map_or(0, |(f, _)| (40.0 + 215.0 * f).round() as u8);
+        image::Rgba([v, v, v, 255])
+    })
 }
 
 /// The frame a technique is scored on. With `repeats` > 0 a first frame
@@ -673,6 +703,29 @@ pub fn sun_sweep(
     elevation_deg: f32,
     count: u32,
     settings: &ShadowEval,
+    progress: impl FnMut(&str),
+) -> Result<Vec<ShadowRow>> {
+    let sun = (elevation_deg, count);
+    sun_sweep_with(
+        ctx,
+        &mut Renderer::new(ctx),
+        scene,
+        camera,
+        sun,
+        settings,
+        progress,
+    )
+}
+
+/// [`sun_sweep`] with a renderer that outlives it (see [`evaluate_with`]);
+/// `(elevation_deg, count)`.
+pub fn sun_sweep_with(
+    ctx: &GpuContext,
+    renderer: &mut Renderer,
+    scene: &Scene,
+    camera: Camera,
+    (elevation_deg, count): (f32, u32),
+    settings: &ShadowEval,
     mut progress: impl FnMut(&str),
 ) -> Result<Vec<ShadowRow>> {
     if count == 0 || !(elevation_deg > 0.0 && elevation_deg <= 90.0) {
@@ -682,8 +735,7 @@ pub fn sun_sweep(
         ));
     }
     let mut rows = Vec::new();
-    let mut renderer = Renderer::new(ctx);
-    let gpu = GpuScene::upload(ctx, &renderer, scene)?;
+    let gpu = GpuScene::upload(ctx, renderer, scene)?;
     for k in 0..count {
         let azimuth = 360.0 * k as f32 / count as f32;
         let view = View {
@@ -692,7 +744,7 @@ pub fn sun_sweep(
             camera,
             light: Light::sun_from_angles(elevation_deg, azimuth, 3.0),
         };
-        let mut batch = evaluate_in(ctx, &mut renderer, &view, settings, |m| {
+        let mut batch = evaluate_in(ctx, renderer, &view, settings, |m| {
             progress(&format!("sun azimuth {azimuth}°: {m}"))
         })?;
         for r in &mut batch {

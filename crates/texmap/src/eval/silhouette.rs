@@ -27,6 +27,9 @@ pub struct SilhouetteEval {
     pub candidates: Vec<Candidate>,
     /// How many times finer the reference is tessellated than the scene.
     pub detail: u32,
+    /// Where the scenes' bakes are cached ([`crate::surface::at_load`]);
+    /// `None` bakes afresh.
+    pub bake_cache: Option<std::path::PathBuf>,
 }
 
 impl Default for SilhouetteEval {
@@ -40,6 +43,7 @@ impl Default for SilhouetteEval {
                 Candidate::new(SurfaceTechnique::RELIEF_CURVED, None),
             ],
             detail: DETAIL,
+            bake_cache: None,
         }
     }
 }
@@ -85,8 +89,9 @@ pub fn evaluate(
         };
         let reference_gpu = GpuScene::upload(ctx, &renderer, &reference)?;
         let mut scene = kind.build(&params);
+        let cache = settings.bake_cache.as_deref();
         for c in &settings.candidates {
-            crate::surface::at_load::bake_missing(&mut scene, c.technique, None, &|_, _, _| {})?;
+            crate::surface::at_load::bake_missing(&mut scene, c.technique, cache, &|_, _, _| {})?;
         }
         let scene_gpu = GpuScene::upload(ctx, &renderer, &scene)?;
         for &elevation in &settings.elevations_deg {

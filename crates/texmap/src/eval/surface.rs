@@ -175,6 +175,18 @@ pub fn evaluate(
     ctx: &GpuContext,
     source: &HeightSource,
     settings: &SurfaceEval,
+    progress: impl FnMut(&str),
+) -> Result<Vec<SurfaceRow>> {
+    evaluate_with(ctx, &mut Renderer::new(ctx), source, settings, progress)
+}
+
+/// [`evaluate`] with a renderer that outlives it, so that the evaluation
+/// of many height fields builds its pipelines once.
+pub fn evaluate_with(
+    ctx: &GpuContext,
+    renderer: &mut Renderer,
+    source: &HeightSource,
+    settings: &SurfaceEval,
     mut progress: impl FnMut(&str),
 ) -> Result<Vec<SurfaceRow>> {
     validate(source, settings)?;
@@ -183,23 +195,22 @@ pub fn evaluate(
     // the camera's angle; 15° of slack covers them.
     let steepest = (max_angle + 15.0).min(85.0).to_radians();
     let margin = (steepest.tan() * source.scale + 0.05).clamp(0.1, 0.6);
-    let mut renderer = Renderer::new(ctx);
     progress("building the reference geometry");
     let reference_scene = reference_scene(source, margin);
-    let reference_gpu = GpuScene::upload(ctx, &renderer, &reference_scene)?;
+    let reference_gpu = GpuScene::upload(ctx, renderer, &reference_scene)?;
     let mut test = test_scene(source, margin);
     for c in &settings.candidates {
         let cache = settings.bake_cache.as_deref();
         crate::surface::at_load::bake_missing(&mut test, c.technique, cache, &|_, _, _| {})?;
     }
-    let test_gpu = GpuScene::upload(ctx, &renderer, &test)?;
+    let test_gpu = GpuScene::upload(ctx, renderer, &test)?;
     let mut rows = Vec::new();
     for &angle in &settings.angles {
         let camera = camera_at(angle);
         progress(&format!("{}: reference at {angle}°", source.name));
         let reference = render_aux(
             ctx,
-            &mut renderer,
+            renderer,
             &reference_gpu,
             camera,
             Light::sun(settings.light_direction, 2.5),
@@ -214,7 +225,7 @@ pub fn evaluate(
                 progress(&format!("{}: {} at {angle}°", source.name, c.label()));
                 let aux = render_aux(
                     ctx,
-                    &mut renderer,
+                    renderer,
                     &test_gpu,
                     camera,
                     light,
@@ -243,7 +254,7 @@ pub fn evaluate(
                 .map(|c| frame_settings(camera, light, settings.size, Some(c)))
                 .collect();
             let costs =
-                super::timing::interleaved(ctx, &mut renderer, &test_gpu, &frames, TIMING_ROUNDS)?;
+                super::timing::interleaved(ctx, renderer, &test_gpu, &frames, TIMING_ROUNDS)?;
             for (row, cost) in rows[first..].iter_mut().zip(costs.into_iter().flatten()) {
                 row.gpu_ms = Some(cost.gpu_ms);
             }
@@ -517,9 +528,9 @@ pub(crate) fn texel_distance(a: Vec2, b: Vec2, size: Vec2) -> f32 {
     Vec2::new(wrap(a.x - b.x) * size.x, wrap(a.y - b.y) * size.y).length()
 }
 
-/// The polygon's own UV at a pixel: where the pixel's ray meets z = 0.
-fn polygon_uv(camera: Camera, size: u32, x: u32, y: u32) -> Option<Vec2> {
-    let clip_to_world = camera.world_to_clip(1.0).inverse();
+/// The polygon's own UV at a pixel: where the pixel's ray meets z = 0;
+/// `clip_to_world` is the square view's inverse projection.
+fn polygon_uv(clip_to_world: Mat4, size: u32, x: u32, y: u32) -> Option<Vec2> {
     let ndc = Vec2::new(
         (x as f32 + 0.5) / size as f32 * 2.0 - 1.0,
         1.0 - (y as f32 + 0.5) / size as f32 * 2.0,
@@ -565,11 +576,12 @@ fn compare(
     let (mut false_lit, mut false_shadow) = (0usize, 0usize);
     let (mut own_agree, mut own_n) = (0usize, 0usize);
     let mut max_offset = 0f64;
+    let clip_to_world = camera.world_to_clip(1.0).inverse();
     for i in 0..test.surface.len() {
         // Only pixels whose polygon point lies on the central tile count, so
         // that the figures do not depend on how far the grids extend.
         let (x, y) = (i as u32 % size, i as u32 / size);
-        let Some(polygon) = polygon_uv(camera, size, x, y)
+        let Some(polygon) = polygon_uv(clip_to_world, size, x, y)
             .filter(|p| p.cmpge(Vec2::ZERO).all() && p.cmple(Vec2::ONE).all())
         else {
             continue;

@@ -16,8 +16,10 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-/// Bakes that take longer than this are cached.
-pub const CACHE_AFTER: Duration = Duration::from_secs(1);
+/// Bakes that take longer than this are cached: a 512² brick's horizon
+/// or cone maps (0.3 s each on 2 cores) are, so that the gallery's stages
+/// bake them once.
+pub const CACHE_AFTER: Duration = Duration::from_millis(200);
 
 /// Where bakes are cached: `TEXMAP_CACHE_DIR`, else `$XDG_CACHE_HOME/texmap`,
 /// else `$HOME/.cache/texmap`; `None` when none is set.

@@ -254,6 +254,7 @@ pub fn silhouette_rows(
             .filter(|c| c.technique.displaces())
             .cloned()
             .collect(),
+        bake_cache: texmap::surface::at_load::cache_dir(),
         ..SilhouetteEval::default()
     };
     if settings.candidates.is_empty() {

@@ -48,21 +48,66 @@ pub(super) fn render_all(
         entries: Vec::new(),
         agreement: Vec::new(),
     };
-    for &kind in BuiltinScene::ALL.iter() {
-        let images = render_scene(ctx, renderer, kind, out_dir, size, &bar, &mut renders)?;
-        let find = |t: SurfaceTechnique| images.iter().find(|(x, _)| *x == t).map(|(_, i)| i);
-        if let (Some(b), Some(n), Some(f)) = (
-            find(SurfaceTechnique::BUMP),
-            find(SurfaceTechnique::NORMAL),
-            find(SurfaceTechnique::FLAT),
-        ) {
-            let bn = texmap::reference::flip(b, n)?.mean;
-            let bf = texmap::reference::flip(b, f)?.mean;
-            renders.agreement.push((kind, bn, bf));
+    // Scenes are built and baked (on the CPU) one ahead of their renders
+    // (mostly the GPU's), so that the two overlap.
+    std::thread::scope(|threads| -> Result<()> {
+        let (send, scenes) = std::sync::mpsc::sync_channel(1);
+        threads.spawn(move || {
+            for &kind in BuiltinScene::ALL.iter() {
+                if send.send(baked_scene(kind)).is_err() {
+                    return;
+                }
+            }
+        });
+        for &kind in BuiltinScene::ALL.iter() {
+            let scene = scenes.recv()??;
+            render_scene_images(
+                ctx,
+                renderer,
+                (kind, &scene),
+                out_dir,
+                size,
+                &bar,
+                &mut renders,
+            )?;
         }
-    }
+        Ok(())
+    })?;
     bar.finish_and_clear();
     Ok(renders)
+}
+
+/// `kind` built, with the maps of every surface technique baked.
+fn baked_scene(kind: BuiltinScene) -> Result<texmap::scene::Scene> {
+    let mut scene = kind.build(&BuiltinParams::default());
+    for &technique in SurfaceTechnique::ALL {
+        crate::cmd::bake::bake_quietly(&mut scene, technique)?;
+    }
+    Ok(scene)
+}
+
+/// [`render_scene`], then the scene's bump-against-normal agreement.
+fn render_scene_images(
+    ctx: &GpuContext,
+    renderer: &mut Renderer,
+    (kind, scene): (BuiltinScene, &texmap::scene::Scene),
+    out_dir: &Path,
+    size: (u32, u32),
+    bar: &ProgressBar,
+    renders: &mut Renders,
+) -> Result<()> {
+    let images = render_scene(ctx, renderer, (kind, scene), out_dir, size, bar, renders)?;
+    let find = |t: SurfaceTechnique| images.iter().find(|(x, _)| *x == t).map(|(_, i)| i);
+    if let (Some(b), Some(n), Some(f)) = (
+        find(SurfaceTechnique::BUMP),
+        find(SurfaceTechnique::NORMAL),
+        find(SurfaceTechnique::FLAT),
+    ) {
+        let bn = texmap::reference::flip(b, n)?.mean;
+        let bf = texmap::reference::flip(b, f)?.mean;
+        renders.agreement.push((kind, bn, bf));
+    }
+    Ok(())
 }
 
 /// One scene with every surface technique: saves each image, adds its
@@ -70,23 +115,18 @@ pub(super) fn render_all(
 fn render_scene(
     ctx: &GpuContext,
     renderer: &mut Renderer,
-    kind: BuiltinScene,
+    (kind, scene): (BuiltinScene, &texmap::scene::Scene),
     out_dir: &Path,
     (w, h): (u32, u32),
     bar: &ProgressBar,
     renders: &mut Renders,
 ) -> Result<Vec<(SurfaceTechnique, texmap::scene::RgbaImage)>> {
-    bar.set_message(format!("building {}", kind.name()));
-    let mut scene = kind.build(&BuiltinParams::default());
-    for &technique in SurfaceTechnique::ALL {
-        crate::cmd::bake::bake_for(&mut scene, technique)?;
-    }
-    let gpu_scene = GpuScene::upload(ctx, renderer, &scene)?;
+    let gpu_scene = GpuScene::upload(ctx, renderer, scene)?;
     let camera = scene.opening_camera(w as f32 / h as f32);
     let mut images = Vec::new();
     for &technique in SurfaceTechnique::ALL {
         bar.set_message(format!("{} / {}", kind.name(), technique.name()));
-        let mut s = render_settings(&scene, (w, h), technique, camera);
+        let mut s = render_settings(scene, (w, h), technique, camera);
         s.timing = true;
         if kind.needs_shadows_to_be_seen() {
             s.shadow = ShadowTechnique::parse("pcf")?.map(ShadowSettings::new);

@@ -42,14 +42,14 @@ pub fn run(a: GalleryArgs) -> Result<()> {
     let mut stages = Stages::new();
     let renders = grid::render_all(&ctx, &mut renderer, &a.out, (w, h))?;
     stages.lap("renders");
-    let surface_rows = surface_eval(&ctx)?;
+    let surface_rows = surface_eval(&ctx, &mut renderer)?;
     stages.lap("surface eval");
     let silhouettes = surface::silhouettes(&ctx)?;
     stages.lap("silhouettes");
     let surface_md = surface::surface_md(&surface_rows, &silhouettes, &a.out)?;
     let shadows = shadow_section(&ctx, &mut renderer, &a.out, (w, h))?;
     stages.lap("shadows");
-    let (soft_html, soft_md, soft_rows) = soft::soft_section(&ctx, &a.out, (w, h))?;
+    let (soft_html, soft_md, soft_rows) = soft::soft_section(&ctx, &mut renderer, &a.out, (w, h))?;
     stages.lap("soft shadows");
     let findings = findings::gather(&a.out, &surface_rows, &shadows.rows, &soft_rows);
     let more_md = grid::more_md(&renders.entries, &renders.agreement);

@@ -59,8 +59,11 @@ pub(super) fn shadow_section(
     }
     html.push_str("</tbody></table></div>");
     let settings = ShadowEval::default();
-    let rows = shadow_eval::evaluate(
+    // One renderer for every evaluation: pipelines are built once.
+    let renderer = &mut *shots.renderer;
+    let rows = shadow_eval::evaluate_with(
         ctx,
+        renderer,
         &city,
         city.camera.unwrap(),
         city.lights[0],
@@ -81,8 +84,9 @@ pub(super) fn shadow_section(
     {
         let camera = scene.opening_camera(settings.width as f32 / settings.height as f32);
         let light = crate::cmd::eval::own_or_picked_sun(&scene, &camera);
-        table_rows.extend(shadow_eval::evaluate(
+        table_rows.extend(shadow_eval::evaluate_with(
             ctx,
+            renderer,
             &scene,
             camera,
             light,
@@ -92,14 +96,14 @@ pub(super) fn shadow_section(
     }
     crate::cmd::eval::warn_vacuous(&table_rows);
     md.push_str(&crate::cmd::eval::shadow_table(&table_rows));
-    let sweep = sun_sweep_md(ctx, &city, &settings, &mut md)?;
+    let sweep = sun_sweep_md(ctx, renderer, &city, &settings, &mut md)?;
     md.push_str(&shadow_pareto_chart(&rows, out)?);
     md.push_str(&aliasing_chart(&city, out)?);
     md.push_str(&fig22_chart(out)?);
-    let punctual = punctual_rows(ctx, &city, &settings)?;
+    let punctual = punctual_rows(ctx, renderer, &city, &settings)?;
     md.push_str(&punctual_md(&punctual));
     md.push_str(&cost_md(ctx, &city)?);
-    md.push_str(&bleeding_md(ctx, &rows)?);
+    md.push_str(&bleeding_md(ctx, renderer, &rows)?);
     md.push_str(&splits_pay_md(&rows, &sweep));
     table_rows.extend(punctual);
     Ok(ShadowSection {
@@ -112,6 +116,7 @@ pub(super) fn shadow_section(
 /// Appends the mean over eight sun azimuths to `md`; returns the sweep's rows.
 pub(super) fn sun_sweep_md(
     ctx: &GpuContext,
+    renderer: &mut Renderer,
     city: &Scene,
     settings: &ShadowEval,
     md: &mut String,
@@ -127,12 +132,12 @@ pub(super) fn sun_sweep_md(
         repeats: 0,
         ..settings.clone()
     };
-    let sweep = shadow_eval::sun_sweep(
+    let sweep = shadow_eval::sun_sweep_with(
         ctx,
+        renderer,
         city,
         city.camera.unwrap(),
-        elevation,
-        8,
+        (elevation, 8),
         &sweep_settings,
         |_| {},
     )?;
@@ -148,6 +153,7 @@ pub(super) fn sun_sweep_md(
 /// named for the light.
 pub(super) fn punctual_rows(
     ctx: &GpuContext,
+    renderer: &mut Renderer,
     city: &Scene,
     settings: &ShadowEval,
 ) -> Result<Vec<ShadowRow>> {
@@ -158,8 +164,9 @@ pub(super) fn punctual_rows(
         ..settings.clone()
     };
     for (light_name, light) in texmap::scene::builtin::city_punctual_lights() {
+        let camera = city.camera.unwrap();
         let mut r =
-            shadow_eval::evaluate(ctx, city, city.camera.unwrap(), light, &settings, |_| {})?;
+            shadow_eval::evaluate_with(ctx, renderer, city, camera, light, &settings, |_| {})?;
         for row in &mut r {
             row.scene = format!("city, {light_name} light");
         }
@@ -221,7 +228,11 @@ pub(super) fn cost_md(ctx: &GpuContext, city: &Scene) -> Result<String> {
 }
 
 /// Light bleeding of vsm and evsm on the stacked plates, and on city (`rows`).
-pub(super) fn bleeding_md(ctx: &GpuContext, rows: &[ShadowRow]) -> Result<String> {
+pub(super) fn bleeding_md(
+    ctx: &GpuContext,
+    renderer: &mut Renderer,
+    rows: &[ShadowRow],
+) -> Result<String> {
     let plates = texmap::scene::builtin::stacked_plates();
     let bleed = ShadowEval {
         width: 640,
@@ -233,8 +244,9 @@ pub(super) fn bleeding_md(ctx: &GpuContext, rows: &[ShadowRow]) -> Result<String
         repeats: 0,
         ..Default::default()
     };
-    let bleeding = shadow_eval::evaluate(
+    let bleeding = shadow_eval::evaluate_with(
         ctx,
+        renderer,
         &plates,
         plates.camera.unwrap(),
         plates.lights[0],

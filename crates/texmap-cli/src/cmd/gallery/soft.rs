@@ -7,8 +7,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 use texmap::eval::shadow::{self as shadow_eval, ShadowEval, ShadowRow};
 use texmap::gpu::GpuContext;
-use texmap::reference::raytrace::Bvh;
-use texmap::scene::{BuiltinParams, BuiltinScene, Light};
+use texmap::scene::{BuiltinParams, BuiltinScene};
 
 /// The techniques shown: a hard map, one uniform filter of each kind, and
 /// pcf with splits.
@@ -31,6 +30,7 @@ const SAMPLES: u32 = texmap::reference::area_light::DEFAULT_SAMPLES;
 /// the image table, the report section and the rows.
 pub(super) fn soft_section(
     ctx: &GpuContext,
+    renderer: &mut texmap::render::Renderer,
     out: &Path,
     (width, height): (u32, u32),
 ) -> Result<(String, String, Vec<ShadowRow>)> {
@@ -63,15 +63,10 @@ pub(super) fn soft_section(
         let scene = kind.build(&params);
         let camera = scene.camera.expect("built-in scenes have cameras");
         let sun = texmap::reference::area_light::sized_for_soft(scene.lights[0])?;
+        // `evaluate` writes the reference beside the error maps.
         let reference = format!("{}-reference.png", scene.name);
-        write_reference(
-            &scene,
-            &camera,
-            &sun,
-            (width, height),
-            &dir.join(&reference),
-        )?;
-        let found = shadow_eval::evaluate(ctx, &scene, camera, sun, &settings, |_| {})?;
+        let found =
+            shadow_eval::evaluate_with(ctx, renderer, &scene, camera, sun, &settings, |_| {})?;
         let _ = write!(
             html,
             "<tr><th>{}</th><td><a href=\"soft/{reference}\"><img src=\"soft/{reference}\" alt=\"reference\"></a></td>",
@@ -103,26 +98,4 @@ pub(super) fn error_map(r: &ShadowRow) -> String {
         r.scene,
         r.technique.replace([' ', '+'], "-")
     )
-}
-
-/// The reference's visibility as a grey image (black: not scored).
-fn write_reference(
-    scene: &texmap::scene::Scene,
-    camera: &texmap::scene::Camera,
-    light: &Light,
-    (w, h): (u32, u32),
-    path: &Path,
-) -> Result<()> {
-    let fractions =
-        shadow_eval::reference_fraction_in(&Bvh::build(scene), camera, light, (w, h), SAMPLES);
-    let bytes: Vec<u8> = fractions
-        .iter()
-        .flat_map(|r| {
-            let v = r.map_or(0, |(f, _)| (40.0 + 215.0 * f).round() as u8);
-            [v, v, v, 255]
-        })
-        .collect();
-    let img = texmap::scene::RgbaImage::from_raw(w, h, bytes)
-        .ok_or_else(|| anyhow::anyhow!("reference image of {w}x{h}"))?;
-    crate::args::save_png(path, &img)
 }

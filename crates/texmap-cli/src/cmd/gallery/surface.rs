@@ -9,8 +9,9 @@ use std::fmt::Write as _;
 /// depth map when TEXMAP_ASSETS is set.
 pub(super) fn surface_eval(
     ctx: &texmap::gpu::GpuContext,
+    renderer: &mut texmap::render::Renderer,
 ) -> Result<Vec<texmap::eval::surface::SurfaceRow>> {
-    use texmap::eval::surface::{builtin_sources, evaluate, HeightSource, SurfaceEval};
+    use texmap::eval::surface::{builtin_sources, evaluate_with, HeightSource, SurfaceEval};
     let mut sources = builtin_sources();
     if let Some(dir) = std::env::var_os("TEXMAP_ASSETS") {
         let path = std::path::Path::new(&dir).join("godot-materials/texture_rock_depth.png");
@@ -37,7 +38,7 @@ pub(super) fn surface_eval(
     );
     let mut rows = Vec::new();
     for s in &sources {
-        rows.extend(evaluate(ctx, s, &settings, |m| {
+        rows.extend(evaluate_with(ctx, renderer, s, &settings, |m| {
             bar.set_message(m.to_string());
             bar.inc(1);
         })?);
