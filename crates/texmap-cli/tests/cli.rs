@@ -2108,61 +2108,16 @@ fn bench_json_is_complete_for_every_technique() {
     assert_eq!(v["results"].as_array().unwrap().len(), 2);
     assert_eq!(v["ratio"]["rounds"], 3);
     assert!(v["ratio"]["median"].as_f64().unwrap() > 0.0);
-    // One side's own parameter settings, named in its row.
-    let o = texmap(
-        &d.0,
-        &[
-            "bench",
-            "--size",
-            "48x32",
-            "--frames",
-            "2",
-            "--warmup",
-            "0",
-            "--compare",
-            "cone",
-            "cone,fade-distance=4,self-shadow=off",
-            "--json",
-        ],
-    );
-    assert!(o.status.success(), "{}", text(&o.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
-    let presets: Vec<&str> = v["results"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|r| r["preset"].as_str().unwrap())
-        .collect();
+    // One side's own parameter settings, named in its row: the surface
+    // technique's, and a shadow parameter.
     assert_eq!(
-        presets,
+        compared_presets(&d.0, "cone", "cone,fade-distance=4,self-shadow=off"),
         ["default", "default, fade-distance=4, self-shadow=false"]
     );
-    // A shadow parameter on one side.
-    let o = texmap(
-        &d.0,
-        &[
-            "bench",
-            "--size",
-            "48x32",
-            "--frames",
-            "2",
-            "--warmup",
-            "0",
-            "--compare",
-            "normal/vsm",
-            "normal/vsm,moment-prefilter=fragment",
-            "--json",
-        ],
+    assert_eq!(
+        compared_presets(&d.0, "normal/vsm", "normal/vsm,moment-prefilter=fragment"),
+        ["default", "default, moment-prefilter=fragment"]
     );
-    assert!(o.status.success(), "{}", text(&o.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
-    let presets: Vec<&str> = v["results"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|r| r["preset"].as_str().unwrap())
-        .collect();
-    assert_eq!(presets, ["default", "default, moment-prefilter=fragment"]);
     for (what, args, code, needle) in [
         ("zero frames", vec!["bench", "--frames", "0"], 2, "--frames"),
         (
@@ -2221,6 +2176,32 @@ fn bench_json_is_complete_for_every_technique() {
     ] {
         assert_error(what, &texmap(&d.0, &args), code, &[needle]);
     }
+}
+
+/// The preset column of `bench --compare a b --json`'s two rows.
+fn compared_presets(dir: &Path, a: &str, b: &str) -> Vec<String> {
+    let args = [
+        "bench",
+        "--size",
+        "48x32",
+        "--frames",
+        "2",
+        "--warmup",
+        "0",
+        "--compare",
+        a,
+        b,
+        "--json",
+    ];
+    let o = texmap(dir, &args);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
+    v["results"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["preset"].as_str().unwrap().to_string())
+        .collect()
 }
 
 /// The built-in scenes as the README lists them ("Built-in scenes
