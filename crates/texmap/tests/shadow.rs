@@ -822,9 +822,9 @@ fn split_blending_changes_some_pixels_not_all() {
 /// The compute prefilter draws the shadows the fragment prefilter does:
 /// the same Gaussian, and mip 1 as its 2×2 means, on a single map, on
 /// pssm's three layers, on a map of odd side (whose mip 1 the fragment
-/// downsample makes), with moments split into 16-bit halves and on a point
-/// light's six 2048² faces (one storage binding a face). The two differ
-/// only in rounding: the fragment pass merges taps into bilinear fetches.
+/// downsample makes) and with moments split into 16-bit halves. The two
+/// differ only in rounding: the fragment pass merges taps into bilinear
+/// fetches.
 #[test]
 fn compute_prefilter_shadows_like_the_fragment_prefilter() {
     use texmap::shadow::MomentPrefilter;
@@ -841,22 +841,19 @@ fn compute_prefilter_shadows_like_the_fragment_prefilter() {
     let scene = BuiltinScene::City.build(&BuiltinParams::default());
     let mut renderer = Renderer::new(ctx);
     let gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();
-    let sun = ("sun", scene.lights[0]);
-    let point = texmap::scene::builtin::city_punctual_lights()[0];
     let cases = [
-        ("vsm", 2048, MomentPrecision::Auto, sun),
-        ("vsm", 1001, MomentPrecision::Auto, sun),
-        ("pssm+vsm", 2048, MomentPrecision::Auto, sun),
-        ("vsm", 2048, MomentPrecision::F16, sun),
-        ("vsm", 2048, MomentPrecision::Auto, point),
+        ("vsm", 2048, MomentPrecision::Auto),
+        ("vsm", 1001, MomentPrecision::Auto),
+        ("pssm+vsm", 2048, MomentPrecision::Auto),
+        ("vsm", 2048, MomentPrecision::F16),
     ];
-    for (name, side, precision, (light_name, light)) in cases {
+    for (name, budget, precision) in cases {
         let mut draw = |prefilter| {
             let mut s =
                 RenderSettings::new(480, 270, SurfaceTechnique::FLAT, scene.camera.unwrap());
-            s.lights = vec![light];
+            s.lights = scene.lights.clone();
             s.aux = true;
-            let mut sh = ShadowSettings::with_budget(technique(name), side);
+            let mut sh = ShadowSettings::with_budget(technique(name), budget);
             sh.moment_precision = precision;
             sh.moment_prefilter = prefilter;
             s.shadow = Some(sh);
@@ -871,11 +868,10 @@ fn compute_prefilter_shadows_like_the_fragment_prefilter() {
             n += 1;
         }
         let mean = sum / n.max(1) as f64;
-        let case = format!("{name} ({side}², {precision:?}, {light_name} light)");
-        println!("{case}: visibility differs by {worst:.2e} at most, {mean:.2e} on average");
+        println!("{name} at {budget}², {precision:?}: visibility differs by {worst:.2e} at most, {mean:.2e} on average");
         assert!(n > 0);
-        assert!(worst <= 0.06, "{case}: {worst}");
-        assert!(mean <= 2e-4, "{case}: mean {mean}");
+        assert!(worst <= 0.06, "{name} at {budget}²: {worst}");
+        assert!(mean <= 2e-4, "{name} at {budget}²: mean {mean}");
     }
 }
 

@@ -106,7 +106,7 @@ pub(crate) struct MomentTargets {
     raw: Option<wgpu::Texture>,
     /// Per layer: the fragment blur's bind group.
     blur: Vec<wgpu::BindGroup>,
-    /// The compute prefilter's buffer and bind groups, where it runs.
+    /// Every layer's compute prefilter bind group, where it runs.
     prefilter: Option<super::prefilter::PrefilterTargets>,
     /// Per layer: downsample bind groups, mip 1 upwards.
     mips: Vec<Vec<wgpu::BindGroup>>,
@@ -241,8 +241,8 @@ impl MomentPipelines {
     }
 
     /// Whether its targets are filled by the compute prefilter: where it
-    /// runs, for maps of at least two mips whose layers fit one storage
-    /// buffer binding each.
+    /// runs, for maps of at least two mips whose raw moments fit one
+    /// storage buffer binding.
     pub fn computes(&self, ctx: &GpuContext, size: u32, layers: u32) -> bool {
         self.prefilter
             .as_ref()

@@ -3,7 +3,7 @@
 //! with it. The raw moments are copied into a storage buffer; each
 //! invocation walks down two columns, blurring each row it passes along x
 //! once and the columns along y from a sliding window of rows. One
-//! dispatch covers a layer.
+//! dispatch covers every layer.
 //!
 //! Cost: per texel about (2r + 2)/2 · (1 + 2r/16) buffer loads and
 //! 2·(2r + 1) multiply-adds, against (r + 1)² bilinear fetches for the
@@ -58,12 +58,11 @@ struct RawLayout {
 }
 
 /// What one set of moment maps needs to be prefiltered: the raw moments'
-/// buffer and, per layer, the bind group over its slice of it and the two
-/// mips written.
+/// buffer and the bind group over it and the two mips written.
 pub(crate) struct PrefilterTargets {
     buffer: wgpu::Buffer,
     bytes_per_row: u32,
-    layers: Vec<wgpu::BindGroup>,
+    bind_group: wgpu::BindGroup,
     _layout: wgpu::Buffer,
 }
 
@@ -128,14 +127,15 @@ impl Prefilter {
         }
     }
 
-    /// Whether a layer of `size`² moments fits one storage buffer binding
-    /// on `ctx`, and `layers` of them one buffer (else the fragment
-    /// prefilter runs).
+    /// Whether `layers` layers of `size`² moments fit one storage buffer
+    /// binding on `ctx` (else the fragment prefilter runs).
     pub fn fits(&self, ctx: &GpuContext, size: u32, layers: u32) -> bool {
         let limits = ctx.device.limits();
-        let layer = self.bytes_per_row(size) as u64 * size as u64;
-        layer <= limits.max_storage_buffer_binding_size
-            && layer * layers as u64 <= limits.max_buffer_size
+        let limit = limits
+            .max_storage_buffer_binding_size
+            .min(limits.max_buffer_size);
+        let bytes = self.bytes_per_row(size) as u64 * size as u64 * layers as u64;
+        bytes <= limit
     }
 
     /// A row of the raw buffer, padded for copies.
@@ -147,9 +147,9 @@ impl Prefilter {
         (size * texel).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
     }
 
-    /// The buffer and bind groups that prefilter `layers` layers of
-    /// `size`² raw moments into mips 0 and 1 of `moments` (which has at
-    /// least two mips and STORAGE_BINDING; see [`Self::fits`]).
+    /// The buffer and bind group that prefilter `layers` layers of `size`²
+    /// raw moments into mips 0 and 1 of `moments` (which has at least two
+    /// mips and STORAGE_BINDING; see [`Self::fits`]).
     pub fn targets(
         &self,
         ctx: &GpuContext,
@@ -180,51 +180,43 @@ impl Prefilter {
                 usage: wgpu::BufferUsages::UNIFORM,
             },
         );
-        let layer_bytes = bytes_per_row as u64 * size as u64;
-        let view = |mip, layer| {
+        let view = |mip| {
             moments.create_view(&wgpu::TextureViewDescriptor {
                 label: Some("moment prefilter view"),
                 dimension: Some(wgpu::TextureViewDimension::D2Array),
                 base_mip_level: mip,
                 mip_level_count: Some(1),
-                base_array_layer: layer,
-                array_layer_count: Some(1),
+                base_array_layer: 0,
+                array_layer_count: Some(layers),
                 ..Default::default()
             })
         };
-        let bind_layer = |layer: u32| {
-            let slice = wgpu::BufferBinding {
-                buffer: &buffer,
-                offset: layer as u64 * layer_bytes,
-                size: wgpu::BufferSize::new(layer_bytes),
-            };
-            ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("moment prefilter bind group"),
-                layout: &self.bind_layout,
-                entries: &[
-                    wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: wgpu::BindingResource::Buffer(slice),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 1,
-                        resource: wgpu::BindingResource::TextureView(&view(0, layer)),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 2,
-                        resource: wgpu::BindingResource::TextureView(&view(1, layer)),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 3,
-                        resource: layout_buffer.as_entire_binding(),
-                    },
-                ],
-            })
-        };
+        let bind_group = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("moment prefilter bind group"),
+            layout: &self.bind_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: buffer.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&view(0)),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::TextureView(&view(1)),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: layout_buffer.as_entire_binding(),
+                },
+            ],
+        });
         PrefilterTargets {
-            layers: (0..layers).map(bind_layer).collect(),
             buffer,
             bytes_per_row,
+            bind_group,
             _layout: layout_buffer,
         }
     }
@@ -269,12 +261,8 @@ impl Prefilter {
             timestamp_writes: None,
         });
         pass.set_pipeline(pipeline);
-        // A dispatch a layer: each binds its own slice of the buffer, so a
-        // point light's six faces fit the binding limit one at a time.
-        for bind_group in targets.layers.iter().take(layers as usize) {
-            pass.set_bind_group(0, bind_group, &[]);
-            pass.dispatch_workgroups(size.div_ceil(COLUMNS * GROUP), size.div_ceil(ROWS), 1);
-        }
+        pass.set_bind_group(0, &targets.bind_group, &[]);
+        pass.dispatch_workgroups(size.div_ceil(COLUMNS * GROUP), size.div_ceil(ROWS), layers);
     }
 
     fn pipeline(&mut self, ctx: &GpuContext, radius: u32) -> &wgpu::ComputePipeline {

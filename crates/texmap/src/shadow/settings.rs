@@ -107,8 +107,8 @@ pub enum MomentPrecision {
 pub enum MomentPrefilter {
     /// One compute pass where the adapter runs compute shaders, writes the
     /// format as a storage texture and the map holds at most two moments
-    /// (vsm, in 32-bit floats or 16-bit halves) and a layer of it fits
-    /// one storage buffer binding; else fragment passes.
+    /// (vsm, in 32-bit floats or 16-bit halves) and fits one storage
+    /// buffer binding; else fragment passes.
     #[default]
     Auto,
     /// Always the fragment passes: one of the 2D kernel's bilinear taps,
