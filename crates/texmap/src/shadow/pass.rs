@@ -127,9 +127,7 @@ pub struct ShadowPass {
     /// By (filter, format, split moments).
     moment_pipelines:
         HashMap<(&'static str, super::moments::MomentStorage), super::moments::MomentPipelines>,
-    /// The moment maps of the last few kinds drawn, most recent last
-    /// ([`MOMENT_TARGETS_KEPT`]).
-    moment_targets: Vec<super::moments::MomentTargets>,
+    moment_targets: Option<super::moments::MomentTargets>,
     /// Shaders from the last reload, else the built-in ones.
     shaders: Option<Arc<ShadowShaders>>,
     /// The last lookup bind group, by (depth map, moment map, anisotropy).
@@ -263,7 +261,7 @@ impl ShadowPass {
             object_layout: object_layout.clone(),
             view_layout,
             moment_pipelines: HashMap::new(),
-            moment_targets: Vec::new(),
+            moment_targets: None,
             shaders: None,
             last_maps: None,
             lookup: None,
@@ -282,7 +280,7 @@ impl ShadowPass {
         self.pipelines.clear();
         self.moment_pipelines.clear();
         // Their bind groups belong to the old pipelines' layouts.
-        self.moment_targets.clear();
+        self.moment_targets = None;
         self.shaders = Some(Arc::new(shaders));
     }
 
@@ -658,20 +656,10 @@ impl ShadowPass {
                 && t.prefiltered() == pipelines.prefiltered()
                 && t.computed() == pipelines.computes(ctx, res, layers)
         };
-        let kept = &mut self.moment_targets;
-        match kept.iter().position(fits) {
-            Some(i) => {
-                let t = kept.remove(i);
-                kept.push(t);
-            }
-            None => {
-                if kept.len() == MOMENT_TARGETS_KEPT {
-                    kept.remove(0);
-                }
-                kept.push(pipelines.targets(ctx, res, layers));
-            }
+        if !self.moment_targets.as_ref().is_some_and(fits) {
+            self.moment_targets = Some(pipelines.targets(ctx, res, layers));
         }
-        let targets = kept.last().expect("just kept");
+        let targets = self.moment_targets.as_ref().expect("just made");
         pipelines.record(
             ctx,
             enc,
@@ -687,12 +675,6 @@ impl ShadowPass {
         targets.moments.clone()
     }
 }
-
-/// Moment map sets kept for reuse: a renderer that alternates techniques
-/// (an evaluation, a comparison) would otherwise allocate and clear up to
-/// 150 MB of maps at each switch. At most this many, least recently used
-/// dropped first.
-const MOMENT_TARGETS_KEPT: usize = 4;
 
 /// How a technique's filter is set up on this device.
 struct FilterSetup {
