@@ -3,10 +3,12 @@
 //! against exact shadows (`reference::heightfield::self_shadowed`) at the
 //! same points, for suns 10°–60° up at the azimuth `eval surface` uses.
 //!
-//! `cargo run --release --example horizon_directions -- [FIELD] [M,...]`
-//! FIELD: `shapes` (default), `wall`, or a depth-map PNG (Godot's
+//! `cargo run --release --example horizon_directions -- [FIELD] [M,...] [FINE]`
+//! FIELD: `shapes` (default), `wall`, `spikes` (256², scale 0.05), or a depth-map PNG (Godot's
 //! convention, scale 0.08); M: direction counts, `exact` for one direction
-//! at the light's own azimuth (default `8,16,32,exact`).
+//! at the light's own azimuth (default `8,16,32,exact`); FINE: how many
+//! times finer than the height map the horizons are baked (default 1; the
+//! renderer bakes at 2, [`texmap::bake::horizon::upsampled`]).
 //!
 //! The lookup is the shader's interpolated one (`surface/horizon.wgsl`,
 //! without its horizons turned toward the light or its parallax offset):
@@ -22,6 +24,7 @@
 use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 use std::f32::consts::TAU;
+use texmap::bake::horizon::{fine_offset_uv, upsampled, Edges};
 use texmap::reference::heightfield::self_shadowed;
 use texmap::scene::{procedural, HeightConvention, HeightMap};
 
@@ -37,17 +40,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (height, scale) = match field {
         "shapes" => (procedural::shapes_height(512), 0.125),
         "wall" => (procedural::brick_wall(512).0, 0.03),
+        "spikes" => (procedural::spikes_height(256), 0.05),
         path => (
             texmap::image_io::load_height_map(path.as_ref(), HeightConvention::Depth)?,
             0.08,
         ),
     };
     let counts = args.get(1).map_or("8,16,32,exact", String::as_str);
+    let factor: u32 = args.get(2).map_or(Ok(1), |f| f.parse())?;
+    let fine = upsampled(&height, factor, Edges::Wrap);
     let to_light = -LIGHT;
     let azimuth = Vec2::new(to_light.x, -to_light.y);
     let azimuth = azimuth.y.atan2(azimuth.x).rem_euclid(TAU);
     println!(
-        "{field}, sun azimuth {:.2}° in UV, agreement % with exact shadows (false lit / false shadowed)\n",
+        "{field}, horizons baked {factor}x finer, sun azimuth {:.2}° in UV, agreement % with exact shadows (false lit / false shadowed)\n",
         azimuth.to_degrees()
     );
     print!("| directions |");
@@ -63,7 +69,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 (0..m).map(|k| k as f32 * TAU / m as f32).collect()
             }
         };
-        let lookup = Lookup::bake(&height, scale, &azimuths, azimuth);
+        let lookup = Lookup::bake(&fine, scale, &azimuths, azimuth, height.width);
         print!("| {m} |");
         for e in ELEVATIONS {
             let (agree, lit, shadowed) = lookup.score(&height, scale, e.to_radians(), azimuth);
@@ -78,10 +84,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 struct Lookup {
     tangents: Vec<Vec<f32>>,
     weights: Vec<f32>,
+    /// The baked map's size, and the UV shift it is read at.
+    size: (u32, u32),
+    offset: f32,
 }
 
 impl Lookup {
-    fn bake(h: &HeightMap, scale: f32, azimuths: &[f32], light: f32) -> Lookup {
+    /// Horizons of `h`, a map made `coarse` texels wide by [`upsampled`].
+    fn bake(h: &HeightMap, scale: f32, azimuths: &[f32], light: f32, coarse: u32) -> Lookup {
         let texels = Vec2::new(h.width as f32, h.height as f32);
         let tangents = (0..h.width * h.height)
             .into_par_iter()
@@ -94,7 +104,12 @@ impl Lookup {
             })
             .collect();
         let weights = texmap::bake::horizon::basis_weights(azimuths, light);
-        Lookup { tangents, weights }
+        Lookup {
+            tangents,
+            weights,
+            size: (h.width, h.height),
+            offset: fine_offset_uv(coarse, h.width),
+        }
     }
 
     /// (agreement, false lit, false shadowed), % of the grid's points.
@@ -109,7 +124,7 @@ impl Lookup {
                     ((s / GRID) as f32 + 0.61) / GRID as f32,
                 );
                 let exact = !self_shadowed(h, scale, uv, to_light);
-                let ours = elevation > self.horizon(h, uv);
+                let ours = elevation > self.horizon(uv - self.offset);
                 (
                     usize::from(ours == exact),
                     usize::from(ours && !exact),
@@ -122,13 +137,14 @@ impl Lookup {
     }
 
     /// The shader's horizon angle at `uv`.
-    fn horizon(&self, h: &HeightMap, uv: Vec2) -> f32 {
-        let p = uv * Vec2::new(h.width as f32, h.height as f32) - 0.5;
+    fn horizon(&self, uv: Vec2) -> f32 {
+        let (w, h) = self.size;
+        let p = uv * Vec2::new(w as f32, h as f32) - 0.5;
         let (base, f) = (p.floor(), p - p.floor());
         let texel = |dx: f32, dy: f32| {
-            let x = (base.x + dx).rem_euclid(h.width as f32) as u32;
-            let y = (base.y + dy).rem_euclid(h.height as f32) as u32;
-            &self.tangents[(y * h.width + x) as usize]
+            let x = (base.x + dx).rem_euclid(w as f32) as u32;
+            let y = (base.y + dy).rem_euclid(h as f32) as u32;
+            &self.tangents[(y * w + x) as usize]
         };
         let corners = [
             (texel(0.0, 0.0), (1.0 - f.x) * (1.0 - f.y)),

@@ -227,6 +227,39 @@ fn qdm_hits_one_texel_features_that_marches_step_over() {
     }
 }
 
+/// Horizon maps baked finer than the height map keep its one-texel
+/// features: on `spikes`, with the sun 45° and 60° up, the shadow term
+/// agrees with the exact shadows on 94.9% and 96.9% of the pixels. Sampled
+/// a quarter texel off the height map's texel centres, the fine bake cut a
+/// needle to 56% of its rise and read 91.6% and 93.3%.
+#[test]
+fn horizon_maps_keep_one_texel_features() {
+    let spikes = HeightSource {
+        reference_subdivision: 4,
+        ..HeightSource::new(
+            "spikes",
+            Arc::new(texmap::scene::procedural::spikes_height(256)),
+            0.05,
+        )
+    };
+    let Some((ctx, _guard)) = common::gpu() else {
+        return;
+    };
+    let settings = SurfaceEval {
+        angles: vec![0.0],
+        light_elevations: Some(vec![45.0, 60.0]),
+        candidates: vec![Candidate::new(SurfaceTechnique::HORIZON, None)],
+        ..SurfaceEval::default()
+    };
+    let rows = evaluate(ctx, &spikes, &settings, |_| {}).expect("evaluation runs");
+    for (r, least) in rows.iter().zip([94.0, 96.0]) {
+        let term = r.shadow_term_agreement_pct.expect("horizon leaves the UV");
+        let sun = r.light_elevation_deg;
+        println!("spikes horizon, sun {sun:.0}°: term {term:.1}%");
+        assert!(term >= least, "sun {sun:.0}°: term {term:.1}% < {least}%");
+    }
+}
+
 /// Relief's hard shadow starts on the surface whatever the step counts:
 /// without a binary search, and under the tatarchuk2006 preset (which sets
 /// only the linear search's counts).
@@ -529,8 +562,8 @@ fn live_uv_error_separates_parallax_from_none() {
 /// from 10° to 60° at the default light's azimuth (between two baked
 /// directions, 8° from the nearer at 10°), on `shapes`, `wall` and Godot's
 /// rock map (1024 × 666, whose diagonal directions lie at 57° and 123°).
-/// That is the target; measured 95.1–99.7%, 96.3–98.9% and
-/// 95.4–97.4% (docs/figures.md). Without the parallax offset the same lookup agrees
+/// That is the target; measured 95.1–99.7%, 96.3–99.1% and
+/// 95.5–97.3% (docs/figures.md). Without the parallax offset the same lookup agrees
 /// on fewer pixels of `wall` at 30° (the polygon's own UV misses the point
 /// seen: p95 4.6 texels). The shadow term scored at the point the technique
 /// shades holds 95% too.

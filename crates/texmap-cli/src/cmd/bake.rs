@@ -112,7 +112,9 @@ pub struct BakeHorizonArgs {
     #[arg(long)]
     pub clamp: bool,
     /// Bake this many times finer than the height map, from its bilinear
-    /// surface: 1, 2 or 4 (the renderer bakes at 2 up to 2048 texels).
+    /// surface: 1, 2 or 4 (the renderer bakes at 2 up to 2048 texels). The
+    /// fine maps' first texel sits on the height map's first texel centre:
+    /// read them at uv − (½ height texel − ½ fine texel).
     #[arg(long, default_value_t = 1)]
     pub upsample: u32,
     /// Output prefix: PREFIX-horizon0.png, … are written.

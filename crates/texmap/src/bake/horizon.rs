@@ -62,22 +62,49 @@ pub const DISTANCE_RANGE: f32 = 4.0;
 /// `height` resampled `factor` times finer from its bilinear surface, the
 /// surface the references and the marching techniques see, wrapping or
 /// clamped at the border as `edges` says; a factor of 1 returns a copy.
+///
+/// Fine texel (i, j) samples the surface at (i / factor, j / factor) in
+/// `height`'s texel coordinates (its texel centres at integers): fine
+/// texel 0 sits on coarse texel 0's centre, so every coarse centre is a
+/// fine one and every fine cell lies inside one coarse cell, where the
+/// bilinear surface is bilinear. The fine map's own bilinear surface is
+/// then `height`'s exactly, peaks and ridges included; sampled at the fine
+/// texels' usual centres instead (a quarter of a coarse texel off them at a
+/// factor of 2), a one-texel needle kept 56% of its rise over its base.
+/// A reader of the fine map shifts its UV by half a coarse texel less half
+/// a fine one ([`fine_offset_uv`]).
 pub fn upsampled(height: &HeightMap, factor: u32, edges: Edges) -> HeightMap {
     if factor <= 1 {
         return height.clone();
     }
-    let (w, h) = (height.width as f32, height.height as f32);
-    HeightMap::from_fn(height.width * factor, height.height * factor, |u, v| {
-        match edges {
-            Edges::Wrap => height.sample_bilinear(u, v),
-            // Texel centres lie half a texel in: clamping to them keeps
-            // the border's own heights.
-            Edges::Clamp => height.sample_bilinear(
-                u.clamp(0.5 / w, 1.0 - 0.5 / w),
-                v.clamp(0.5 / h, 1.0 - 0.5 / h),
-            ),
-        }
-    })
+    let (w, h) = (height.width, height.height);
+    let f = factor as f32;
+    let values = (0..w * factor * h * factor)
+        .into_par_iter()
+        .map(|t| {
+            let (i, j) = (t % (w * factor), t / (w * factor));
+            // The fine texel's place in UV.
+            let u = (i as f32 / f + 0.5) / w as f32;
+            let v = (j as f32 / f + 0.5) / h as f32;
+            match edges {
+                Edges::Wrap => height.sample_bilinear(u, v),
+                // Texel centres lie half a texel in: clamping to them keeps
+                // the border's own heights.
+                Edges::Clamp => {
+                    height.sample_bilinear(u.min(1.0 - 0.5 / w as f32), v.min(1.0 - 0.5 / h as f32))
+                }
+            }
+        })
+        .collect();
+    HeightMap::new(w * factor, h * factor, values)
+}
+
+/// How far in UV a fine map made by [`upsampled`] (`fine` texels a side
+/// where the height map has `coarse`) holds its texels from where a
+/// texture's texel centres lie: half a coarse texel less half a fine one,
+/// 0 at the same size. A shader reads the fine map at uv − this.
+pub fn fine_offset_uv(coarse: u32, fine: u32) -> f32 {
+    0.5 / coarse.max(1) as f32 - 0.5 / fine.max(1) as f32
 }
 
 /// The texel step of direction `k` of `m` (4 or 8): axis steps at even
@@ -661,23 +688,45 @@ mod tests {
     #[test]
     fn upsampling_keeps_the_bilinear_surface() {
         let h = bumpy(16);
-        let fine = upsampled(&h, 2, Edges::Wrap);
-        assert_eq!((fine.width, fine.height), (32, 32));
-        for (u, v) in [(0.25f32, 0.5f32), (0.51, 0.13), (0.9, 0.77)] {
-            let (a, b) = (h.sample_bilinear(u, v), fine.sample_bilinear(u, v));
-            assert!((a - b).abs() < 0.03, "({u}, {v}): {a} against {b}");
+        for factor in [2, 4] {
+            let fine = upsampled(&h, factor, Edges::Wrap);
+            assert_eq!((fine.width, fine.height), (16 * factor, 16 * factor));
+            let off = fine_offset_uv(16, 16 * factor);
+            for s in 0..400 {
+                let (u, v) = (
+                    (s % 20) as f32 / 20.0 + 0.013,
+                    (s / 20) as f32 / 20.0 + 0.031,
+                );
+                let (a, b) = (
+                    h.sample_bilinear(u, v),
+                    fine.sample_bilinear(u - off, v - off),
+                );
+                assert!(
+                    (a - b).abs() < 1e-5,
+                    "{factor}x at ({u}, {v}): {a} against {b}"
+                );
+            }
         }
         assert_eq!(upsampled(&h, 1, Edges::Wrap), h);
+        assert_eq!(fine_offset_uv(16, 16), 0.0);
+        // A one-texel needle keeps its whole height.
+        let mut needle = HeightMap::new(8, 8, vec![0.1; 64]);
+        needle.values[3 * 8 + 5] = 1.0;
+        let peak = upsampled(&needle, 2, Edges::Wrap)
+            .values
+            .iter()
+            .copied()
+            .fold(0.0, f32::max);
+        assert_eq!(peak, 1.0);
         // Clamped, the border texels take nothing from the opposite side.
         let mut ramp = HeightMap::new(4, 1, vec![0.0, 0.0, 0.0, 1.0]);
         let wrapped = upsampled(&ramp, 2, Edges::Wrap);
         let clamped = upsampled(&ramp, 2, Edges::Clamp);
-        assert!(wrapped.values[0] > 0.1 && clamped.values[0] == 0.0);
+        assert_eq!((wrapped.values[7], clamped.values[7]), (0.5, 1.0));
         ramp.values[3] = 0.0;
-        assert!(upsampled(&ramp, 2, Edges::Clamp)
-            .values
-            .iter()
-            .all(|&v| v == 0.0));
+        ramp.values[0] = 1.0;
+        let clamped = upsampled(&ramp, 2, Edges::Clamp);
+        assert_eq!(clamped.values[7], 0.0);
     }
 
     #[test]

@@ -31,8 +31,9 @@ static BAKER: Baker = Baker {
     // 2: sinusoidal basis weights. 3: texel steps measured in UV, and
     // basis maps for the map's own diagonals (non-square maps). 4: the
     // distance maps, twice the resolution. 5: axes in the a maps,
-    // diagonals in the b maps.
-    version: 5,
+    // diagonals in the b maps. 6: the fine maps' first texel on the height
+    // map's first texel centre.
+    version: 6,
     bake: bake_maps,
 };
 

@@ -76,9 +76,18 @@ fn surface_horizon(s: SurfaceInput) -> SurfaceOutput {
 // 7) in the b maps, channel k / 2: the two directions either side of the
 // light lie in different maps, so each is read from one.
 
+// Where map t holds uv: a map baked finer than the height map has its
+// first texel on the height map's first texel centre
+// (`bake::horizon::upsampled`), half a height texel less half its own
+// texel from where a texture's texels lie.
+fn horizon_map_uv(t: texture_2d<f32>, uv: vec2<f32>) -> vec2<f32> {
+    let size = vec2<f32>(textureDimensions(t));
+    return uv - (0.5 * material.height_texel - 0.5 / size);
+}
+
 // Horizon elevation of channel c of angle map t at uv, radians, filtered.
 fn horizon_angle(t: texture_2d<f32>, c: u32, uv: vec2<f32>, lod: f32) -> f32 {
-    return textureSampleLevel(t, tex_sampler, uv, lod)[c] * HALF_PI;
+    return textureSampleLevel(t, tex_sampler, horizon_map_uv(t, uv), lod)[c] * HALF_PI;
 }
 
 // UV distance to the sample that sets channel c's horizon in distance map
@@ -86,7 +95,7 @@ fn horizon_angle(t: texture_2d<f32>, c: u32, uv: vec2<f32>, lod: f32) -> f32 {
 // between occluders).
 fn horizon_distance(t: texture_2d<f32>, c: u32, uv: vec2<f32>) -> f32 {
     let size = textureDimensions(t);
-    let texel = min(vec2<u32>(fract(uv) * vec2<f32>(size)), size - 1u);
+    let texel = min(vec2<u32>(fract(horizon_map_uv(t, uv)) * vec2<f32>(size)), size - 1u);
     let code = textureLoad(t, texel, 0)[c];
     let n = f32(max(size.x, size.y));
     return (exp2(code * log2(1.0 + HORIZON_DISTANCE_RANGE * n)) - 1.0) / n;
