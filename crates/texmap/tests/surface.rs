@@ -201,7 +201,11 @@ fn qdm_is_within_a_quarter_texel_at_75_degrees() {
 /// On `spikes` (one-texel walls and needles, `procedural:spikes`) at 75°,
 /// against a reference with a vertex on every texel centre: qdm's exact
 /// trace stays within half a texel at p95, where the marches that sample
-/// between steps (pom, cone) step over the thin features.
+/// between steps (pom, cone) step over the thin features. Its shadows
+/// agree on 99.5% of the pixels: at this angle most of them lie on the
+/// features' steep sides, and those facing away from the light are in
+/// shadow at once (66.7% while its light ray skipped its first texels
+/// there too).
 #[test]
 fn qdm_hits_one_texel_features_that_marches_step_over() {
     let spikes = HeightSource {
@@ -217,6 +221,8 @@ fn qdm_hits_one_texel_features_that_marches_step_over() {
     };
     let q = row(&rows, &qdm()).p95_uv_error_texels;
     assert!(q <= 0.5, "qdm p95 {q:.3} texels > 0.5");
+    let agree = row(&rows, &qdm()).shadow_agreement_pct.unwrap();
+    assert!(agree >= 99.0, "qdm shadows agree on {agree:.2}% < 99%");
     for c in [pom(), cone()] {
         let e = row(&rows, &c).p95_uv_error_texels;
         assert!(

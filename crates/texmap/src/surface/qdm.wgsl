@@ -20,7 +20,8 @@
 // the node's parent too: a parent it stays in reaches above the ray, or the
 // trace would not have descended into it.
 // The light ray is traced the same way, upward from the hit: the pixel is
-// shadowed if any patch on the way rises above it.
+// shadowed if any patch on the way rises above it, or at once where the
+// hit patch itself falls toward the light faster than the ray rises.
 // Cost: one mipmap read a node above level 0 visited, one gather a cell
 // tested, for the view ray and for the light ray (at most qdm_steps each).
 // Every read is at full resolution: far away, where a pixel covers many
@@ -53,6 +54,9 @@ var<private> qdm_size: array<vec2<u32>, 16>;
 var<private> qdm_top: u32;
 var<private> qdm_cells: vec2<f32>;
 var<private> qdm_inv_cells: vec2<f32>;
+// The depth gradient, per cell, of the patch the view ray hits (0 where it
+// reaches the bottom without a hit): set by qdm_trace.
+var<private> qdm_hit_slope: vec2<f32>;
 
 fn qdm_setup() {
     let dims = textureDimensions(height_tex, 0);
@@ -142,6 +146,10 @@ struct Patch {
     a: f32,
     b: f32,
     c: f32,
+    // The patch's depth gradient, per cell, at a and its change per unit
+    // of depth along the ray.
+    slope: vec2<f32>,
+    slope_rate: vec2<f32>,
 }
 
 fn cell_patch(cell: vec2<u32>, a: vec2<f32>, dir: vec2<f32>) -> Patch {
@@ -157,6 +165,8 @@ fn cell_patch(cell: vec2<u32>, a: vec2<f32>, dir: vec2<f32>) -> Patch {
     p.a = d00 + e * a.x + f * a.y + k * a.x * a.y;
     p.b = e * dir.x + f * dir.y + k * (a.x * dir.y + dir.x * a.y);
     p.c = k * dir.x * dir.y;
+    p.slope = vec2(e + k * a.y, f + k * a.x);
+    p.slope_rate = k * dir.yx;
     return p;
 }
 
@@ -205,6 +215,7 @@ fn next_level(level: u32, p: Place) -> u32 {
 // dir cells a unit of depth meets the height field, or 1 if it runs out of
 // steps before.
 fn qdm_trace(c0: vec2<f32>, dir: vec2<f32>, steps: u32) -> f32 {
+    qdm_hit_slope = vec2(0.0);
     let ray = make_ray(c0, dir);
     var level = start_level(length(dir));
     var t = 0.0;
@@ -218,6 +229,7 @@ fn qdm_trace(c0: vec2<f32>, dir: vec2<f32>, steps: u32) -> f32 {
             let pt = cell_patch(p.node, p.q - vec2<f32>(p.node), dir);
             let tau = first_root(pt.a - t, pt.b - 1.0, pt.c, p.exit);
             if tau >= 0.0 {
+                qdm_hit_slope = pt.slope + pt.slope_rate * tau;
                 return t + tau;
             }
         } else {
@@ -241,6 +253,12 @@ fn qdm_trace(c0: vec2<f32>, dir: vec2<f32>, steps: u32) -> f32 {
 // light (rise cells per unit of rise), passes below any patch before it
 // leaves the relief, else 1.
 fn qdm_shadow(c: vec2<f32>, d: f32, rise: vec2<f32>, steps: u32) -> f32 {
+    // Where the patch at the hit falls toward the light faster than the
+    // light ray rises, the ray enters the relief at once: the point faces
+    // away from the light (an attached shadow), whatever lies beyond.
+    if dot(qdm_hit_slope, rise) < -1.0 {
+        return 0.0;
+    }
     let slack = max(QDM_SHADOW_SLACK_TEXELS / max(length(rise), 1e-6), 0.003);
     let ray = make_ray(c, rise);
     var s = slack;
