@@ -568,11 +568,12 @@ fn live_uv_error_separates_parallax_from_none() {
 /// from 10° to 60° at the default light's azimuth (between two baked
 /// directions, 8° from the nearer at 10°), on `shapes`, `wall` and Godot's
 /// rock map (1024 × 666, whose diagonal directions lie at 57° and 123°).
-/// That is the target; measured 95.1–99.7%, 96.3–99.1% and
-/// 95.5–97.3% (docs/figures.md). Without the parallax offset the same lookup agrees
+/// That is the target; measured 95.1–99.9%, 96.7–99.4% and
+/// 95.8–97.7% (docs/figures.md). Without the parallax offset the same lookup agrees
 /// on fewer pixels of `wall` at 30° (the polygon's own UV misses the point
 /// seen: p95 4.6 texels). The shadow term scored at the point the technique
-/// shades holds 95% too.
+/// shades holds 95% too. Iterating the parallax brings `wall`'s p95 UV
+/// error head-on from 0.94 texels to 0.29.
 #[test]
 fn horizon_shadows_meet_the_target_head_on() {
     let Some((ctx, _guard)) = common::gpu() else {
@@ -595,6 +596,14 @@ fn horizon_shadows_meet_the_target_head_on() {
             println!("{name} horizon, sun {sun:.0}°: {all:.1}% ({term:.1}% the term alone)");
             assert!(all >= 95.0, "{name}, sun {sun:.0}°: {all:.1}%");
             assert!(term >= 95.0, "{name}, sun {sun:.0}°: term {term:.1}%");
+            if name == "wall" {
+                // The parallax iterated: 0.29 texels (0.94 with one read).
+                let p95 = r.p95_uv_error_texels;
+                assert!(
+                    p95 <= 0.5,
+                    "wall, sun {sun:.0}°: p95 UV error {p95:.2} texels"
+                );
+            }
         }
     }
     let mut unshifted = plain;

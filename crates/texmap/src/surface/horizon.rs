@@ -95,8 +95,8 @@ pub static HORIZON: SurfaceDescriptor = SurfaceDescriptor {
     about: About {
         name: "horizon",
         description: "offset-limited parallax and normal mapping, self-shadows from baked horizon maps turned toward the light",
-        citation: "Max 1988; Sloan & Cohen 2000; Welsh 2004",
-        cost: "≤ 6 height reads + 1 normal fetch + 14 map fetches; a bake of 8 directions per texel",
+        citation: "Max 1988; Sloan & Cohen 2000; Welsh 2004; Premecz 2006",
+        cost: "≤ 9 height reads (4 for the parallax) + 1 normal fetch + 14 map fetches; a bake of 8 directions per texel",
         artifacts: "Welsh's parallax (too flat at grazing angles); several occluders interpolated between 8 directions; a ±1° soft band at the shadow edge",
     },
     wgsl: include_str!("horizon.wgsl"),
