@@ -109,6 +109,20 @@ fn rock() -> Option<HeightSource> {
     Some(HeightSource::new("rock", Arc::new(height), 0.08))
 }
 
+/// `procedural:spikes` at 256², scale 0.05, against a reference grid with a
+/// vertex on every texel centre and three between (one vertex a texel
+/// smooths its one-texel features away).
+fn spikes() -> HeightSource {
+    HeightSource {
+        reference_subdivision: 4,
+        ..HeightSource::new(
+            "spikes",
+            Arc::new(texmap::scene::procedural::spikes_height(256)),
+            0.05,
+        )
+    }
+}
+
 #[test]
 fn relief_and_pom_reach_one_texel_at_60_degrees_on_shapes() {
     check_accuracy_at_60(&shapes());
@@ -208,14 +222,7 @@ fn qdm_is_within_a_quarter_texel_at_75_degrees() {
 /// there too).
 #[test]
 fn qdm_hits_one_texel_features_that_marches_step_over() {
-    let spikes = HeightSource {
-        reference_subdivision: 4,
-        ..HeightSource::new(
-            "spikes",
-            Arc::new(texmap::scene::procedural::spikes_height(256)),
-            0.05,
-        )
-    };
+    let spikes = spikes();
     let Some(rows) = run(&spikes, &[75.0], vec![qdm(), pom(), cone()]) else {
         return;
     };
@@ -240,14 +247,7 @@ fn qdm_hits_one_texel_features_that_marches_step_over() {
 /// needle to 56% of its rise and read 91.6% and 93.3%.
 #[test]
 fn horizon_maps_keep_one_texel_features() {
-    let spikes = HeightSource {
-        reference_subdivision: 4,
-        ..HeightSource::new(
-            "spikes",
-            Arc::new(texmap::scene::procedural::spikes_height(256)),
-            0.05,
-        )
-    };
+    let spikes = spikes();
     let Some((ctx, _guard)) = common::gpu() else {
         return;
     };
