@@ -240,6 +240,34 @@ fn qdm_hits_one_texel_features_that_marches_step_over() {
     }
 }
 
+/// The marches' shadow rays sample from a step along, so on `spikes` they
+/// pass through the one-texel walls behind a point facing away from the
+/// light; each now tests the surface's slope at its hit first. At 60°
+/// their shadows agree with the exact ones on 87.1–92.7% of the pixels,
+/// against 77.1–90.6% without that test (what is left is mostly the view
+/// ray's misses).
+#[test]
+fn marches_shadow_points_facing_away_from_the_light() {
+    let pom_bevy = Candidate::new(SurfaceTechnique::POM, Some(Preset::Bevy));
+    let cases = [
+        (pom(), 88.0),
+        (pom_bevy, 85.0),
+        (relief(), 92.0),
+        (cone(), 88.0),
+    ];
+    let Some(rows) = run(&spikes(), &[60.0], cases.iter().map(|c| c.0).collect()) else {
+        return;
+    };
+    for (c, least) in &cases {
+        let agree = row(&rows, c).shadow_agreement_pct.unwrap();
+        assert!(
+            agree >= *least,
+            "{} shadows agree on {agree:.2}% < {least}%",
+            c.label()
+        );
+    }
+}
+
 /// Horizon maps baked finer than the height map keep its one-texel
 /// features: on `spikes`, with the sun 45° and 60° up, the shadow term
 /// agrees with the exact shadows on 94.9% and 96.9% of the pixels. Sampled

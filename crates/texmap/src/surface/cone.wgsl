@@ -10,16 +10,19 @@
 // and a binary search on the height map refines it to a quarter of a
 // texel. Self-shadowing is hard, as in relief, but the light ray is cone
 // stepped too: from where it enters the relief down toward the hit; the
-// pixel is shadowed if it meets the surface first (GPU Gems 3, ch. 18).
+// pixel is shadowed if it meets the surface first (GPU Gems 3, ch. 18), or
+// where the surface at the hit faces away from the light (cones, a texel
+// wide at least, step over that on one-texel walls: on `spikes` at 75° the
+// shadows agreed on 62.3% without this test, 86.0% with it).
 // Cost: one cone-map read per step, up to cone_steps, then at most
-// binary_steps height reads, then the light ray's steps.
+// binary_steps height reads, then one gather and the light ray's steps.
 // Artifacts: cones are bilinearly interpolated between texels and each step
 // moves at least a texel (or 1/32 of the depth), so a feature thinner than
 // that can be stepped over.
 
 #import texmap::forward_bindings::{frame, material, tex_sampler}
 #import texmap::surface_api::{SurfaceInput, SurfaceOutput, height_reads, surface_unchanged, depth_at}
-#import texmap::surface_march::{view_uv_per_depth, displaced, light_uv_per_rise, faces_light}
+#import texmap::surface_march::{view_uv_per_depth, displaced, light_uv_per_rise, faces_light, faces_away_from_light}
 #import texmap::baked_maps::{cone_tex}
 
 // Steps move the ray at least this many texels across the map, or this
@@ -128,6 +131,9 @@ fn cone_shadow(s: SurfaceInput, uv: vec2<f32>, d: f32) -> f32 {
         return 1.0;
     }
     let rise = light_uv_per_rise(s);
+    if faces_away_from_light(uv, rise) {
+        return 0.0;
+    }
     let dims = vec2<f32>(textureDimensions(cone_tex, 0));
     let slack = max(CONE_SHADOW_SLACK_TEXELS / max(length(rise * dims), 1e-6), 0.003);
     let until = d - slack;

@@ -4,8 +4,8 @@
 // polygon is the top of the relief (height 1), the deepest point is at 1.
 
 #define_import_path texmap::surface_march
-#import texmap::forward_bindings::{frame}
-#import texmap::surface_api::{SurfaceInput, SurfaceOutput, surface_unchanged, height_scale, depth_at, uv_per_depth, detail_normal}
+#import texmap::forward_bindings::{frame, material, height_tex, tex_sampler}
+#import texmap::surface_api::{SurfaceInput, SurfaceOutput, surface_unchanged, height_scale, depth_at, uv_per_depth, detail_normal, height_reads}
 
 // A linear search along the view ray: the last sample above the surface and
 // the first one below it.
@@ -85,13 +85,17 @@ fn faces_light(s: SurfaceInput) -> bool {
 }
 
 // Relief's hard shadow ray (Policarpo et al. 2005), shared by the techniques
-// that find an exact hit: 0 if any sample on the way from (uv, depth d) up
-// to the polygon toward the light lies below the height field, else 1.
+// that find an exact hit: 0 where the surface at (uv, depth d) faces away
+// from the light, or if any sample on the way up to the polygon toward the
+// light lies below the height field, else 1.
 fn relief_hard_shadow(s: SurfaceInput, uv: vec2<f32>, d: f32) -> f32 {
     if d <= 0.0 {
         return 1.0;
     }
     let rise = light_uv_per_rise(s);
+    if faces_away_from_light(uv, rise) {
+        return 0.0;
+    }
     let n = max(frame.surface.shadow_steps, 1u);
     for (var i = 1u; i < n; i = i + 1u) {
         let ray = d * (1.0 - f32(i) / f32(n));
@@ -101,4 +105,26 @@ fn relief_hard_shadow(s: SurfaceInput, uv: vec2<f32>, d: f32) -> f32 {
         }
     }
     return 1.0;
+}
+
+// Whether the full-resolution bilinear surface at `uv` falls toward the
+// light faster than the light ray rises (`rise`: UV per unit of rise): the
+// point faces away from the light and is in an attached shadow, whatever
+// lies beyond. A ray that samples from a step along misses that on one-texel
+// walls and needles, which it passes through. One gather.
+fn faces_away_from_light(uv: vec2<f32>, rise: vec2<f32>) -> bool {
+    height_reads = height_reads + 1.0;
+    let size = 1.0 / material.height_texel;
+    let c = uv * size - 0.5;
+    let cell = floor(c);
+    let a = c - cell;
+    let g = textureGather(0, height_tex, tex_sampler, (cell + 1.0) / size);
+    // x: (u0, v1), y: (u1, v1), z: (u1, v0), w: (u0, v0), as depths.
+    let depth = select(vec4(1.0) - g, g, material.height_is_depth != 0u);
+    let e = depth.z - depth.w;
+    let f = depth.x - depth.w;
+    let k = depth.w - depth.z - depth.x + depth.y;
+    // Depth change per texel, against the ray's rise in texels.
+    let slope = vec2(e + k * a.y, f + k * a.x);
+    return dot(slope, rise * size) < -1.0;
 }

@@ -11,13 +11,18 @@
 // since the blurred levels the view ray reads at a distance lower narrow
 // occluders (`wall` at 75° with the bevy preset: 95.7% agreement with the
 // exact shadows, from 92.3%; Godot's rock map at 60°: 95.4%, from 94.3%).
-// Cost: up to max_steps reads plus 10 for the shadow.
+// Where the surface there falls toward the light faster than the light ray
+// rises, the point faces away from the light and is dark at once: the
+// samples, an eighth of the ray apart, pass through one-texel walls
+// (`spikes` at 60°: 88.6% agreement with this test, 79.7% without; Godot's
+// bricks: 98.7%, from 95.8%).
+// Cost: up to max_steps reads plus 11 for the shadow (one a gather).
 // Artifacts: the linear fit rounds sharp corners; thin features can be
 // missed between samples.
 
 #import texmap::forward_bindings::{frame, material}
 #import texmap::surface_api::{SurfaceInput, SurfaceOutput, surface_unchanged, depth_at}
-#import texmap::surface_march::{linear_march, steps_for_angle, view_uv_per_depth, displaced, light_uv_per_rise, faces_light}
+#import texmap::surface_march::{linear_march, steps_for_angle, view_uv_per_depth, displaced, light_uv_per_rise, faces_light, faces_away_from_light}
 
 // Line fits that place the light ray's start (one height read each).
 const POM_SHADOW_FITS: u32 = 2u;
@@ -76,6 +81,9 @@ fn pom_soft_shadow(s: SurfaceInput, uv: vec2<f32>, d: f32) -> f32 {
         return 1.0;
     }
     let rise = light_uv_per_rise(s);
+    if faces_away_from_light(uv, rise) {
+        return 0.0;
+    }
     var occlusion = 0.0;
     let n = 8u;
     for (var i = 1u; i <= n; i = i + 1u) {

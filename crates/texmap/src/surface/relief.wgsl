@@ -3,7 +3,9 @@
 // 32 in the paper), then a binary search between the last two samples
 // (8 steps: 2^8 = 256 subdivisions of one linear step). Self-shadowing is
 // hard: a ray from the hit point toward the light is marched, and any sample
-// below the surface shadows the pixel (no exact hit is needed). Optional depth
+// below the surface shadows the pixel (no exact hit is needed); so does a
+// surface facing away from the light at the hit, which the march's first
+// sample, a step along, passes through on one-texel walls. Optional depth
 // bias (the paper's code) shortens the ray's xy at grazing angles, which
 // flattens the relief there but hides the linear search's misses.
 // Cost: up to max_steps + binary_steps reads, plus the shadow march.
