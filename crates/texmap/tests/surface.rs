@@ -188,15 +188,26 @@ fn cone_reads_half_of_pom_within_half_a_texel_at_75_degrees() {
 
 /// Quadtree displacement at 75° on shapes and wall: its trace of the
 /// bilinear height field is exact, so its p95 UV error stays within a
-/// quarter of a texel (cone's is 0.22 and 0.11), and its hard self-shadow
-/// agrees with the exact one on at least 95% of the pixels.
+/// quarter of a texel (cone's is 0.22 and 0.11), its hard self-shadow
+/// agrees with the exact one on at least 95% of the pixels, and it reads
+/// fewer heights a pixel than cone (20.1 and 9.5 against 20.7 and 13.3;
+/// reading each node on its own rather than a block of four siblings at
+/// once, it read 24.6 on shapes).
 #[test]
 fn qdm_is_within_a_quarter_texel_at_75_degrees() {
     for source in builtin_sources() {
-        let Some(rows) = run(&source, &[75.0], vec![qdm()]) else {
+        let Some(rows) = run(&source, &[75.0], vec![qdm(), cone()]) else {
             return;
         };
         let q = row(&rows, &qdm());
+        let c = row(&rows, &cone());
+        assert!(
+            q.samples_per_pixel < c.samples_per_pixel,
+            "{}: qdm reads {:.1} a pixel, cone {:.1}",
+            source.name,
+            q.samples_per_pixel,
+            c.samples_per_pixel
+        );
         assert!(
             q.p95_uv_error_texels <= 0.25,
             "{}: qdm p95 {:.3} texels > 0.25",

@@ -28,7 +28,7 @@ fn bake_map(
 
 pub static MAX_MIP_MAP: BakedMap = BakedMap {
     name: "max_mip",
-    doc: "maximum mipmap: every level's least depth (highest point) in 16 bits (R high byte, G low), level 0 at the origin, the others in a column to its right",
+    doc: "maximum mipmap: every level's least depth (highest point) in 16 bits (R high byte, G low; qdm reads R alone, a bound rounded toward the top), level 0 at the origin, the others in a column to its right",
     baker: Some(&BAKER),
 };
 
@@ -37,7 +37,7 @@ pub static QDM: SurfaceDescriptor = SurfaceDescriptor {
         name: "qdm",
         description: "quadtree displacement: exact trace over a maximum mipmap, hard self-shadows",
         citation: "Tevs, Ihrke & Seidel 2008; Drobot 2009",
-        cost: "1 mipmap read a node visited + 1 gather a cell tested (≤ qdm_steps), the same for the light ray (≤ qdm_steps); a maximum-mipmap bake (one pass over the map)",
+        cost: "1 gather of the maximum mipmap a block of four sibling nodes entered + 1 gather a cell tested (≤ qdm_steps nodes and cells), the same for the light ray; a maximum-mipmap bake (one pass over the map)",
         artifacts: "exact against the bilinear height field; reads full resolution, so it aliases where a pixel covers many texels",
     },
     wgsl: include_str!("qdm.wgsl"),

@@ -22,12 +22,17 @@
 // The light ray is traced the same way, upward from the hit: the pixel is
 // shadowed if any patch on the way rises above it, or at once where the
 // hit patch itself falls toward the light faster than the ray rises.
-// Cost: one mipmap read a node above level 0 visited, one gather a cell
-// tested, for the view ray and for the light ray (at most qdm_steps each).
+// Cost: one gather of the maximum mipmap a block of four sibling nodes
+// above level 0 entered (the ray's next node is often a sibling, already
+// read), one gather of the height map a cell tested, for the view ray and
+// for the light ray (at most qdm_steps nodes and cells each).
 // Every read is at full resolution: far away, where a pixel covers many
 // texels, it aliases as any level-0 trace does.
-// Artifacts: none from sampling; the stored depths are rounded to 16 bits
-// toward the top, and the height map itself is read as 16-bit floats.
+// Artifacts: none from sampling. The nodes' depths are read to 8 bits,
+// rounded toward the top (a looser bound, never a wrong one: one gather
+// then serves four nodes; 16 bits in two gathers read 19.0 a pixel on
+// `shapes` at 75° against 20.1), and the height map itself is read as
+// 16-bit floats.
 
 #import texmap::forward_bindings::{frame, material, height_tex, tex_sampler}
 #import texmap::surface_api::{SurfaceInput, SurfaceOutput, height_reads, surface_unchanged}
@@ -54,6 +59,7 @@ var<private> qdm_size: array<vec2<u32>, 16>;
 var<private> qdm_top: u32;
 var<private> qdm_cells: vec2<f32>;
 var<private> qdm_inv_cells: vec2<f32>;
+var<private> qdm_inv_atlas: vec2<f32>;
 // The depth gradient, per cell, of the patch the view ray hits (0 where it
 // reaches the bottom without a hit): set by qdm_trace.
 var<private> qdm_hit_slope: vec2<f32>;
@@ -62,6 +68,7 @@ fn qdm_setup() {
     let dims = textureDimensions(height_tex, 0);
     qdm_cells = vec2<f32>(dims);
     qdm_inv_cells = 1.0 / qdm_cells;
+    qdm_inv_atlas = 1.0 / vec2<f32>(textureDimensions(max_mip_tex, 0));
     var size = dims;
     var y = 0u;
     qdm_origin[0] = vec2(0u, 0u);
@@ -79,11 +86,31 @@ fn qdm_setup() {
     }
 }
 
-// The least depth (highest point) under a node.
+// The last block of four sibling nodes read: its level, its index (the
+// nodes' own halved) and its nodes' least depths.
+var<private> qdm_block_level: u32 = 0u;
+var<private> qdm_block: vec2<u32> = vec2(0xffffffffu);
+var<private> qdm_block_tops: vec4<f32>;
+
+// The least depth (highest point) under a node, less than 1/256 above it:
+// one gather reads the high bytes of the node and its three siblings,
+// which a ray moving on inside their parent visits next (on `shapes` at 75°
+// a read a node read 24.6 a pixel, a read a block 20.1).
 fn node_depth(level: u32, node: vec2<u32>) -> f32 {
-    height_reads = height_reads + 1.0;
-    let t = textureLoad(max_mip_tex, vec2<i32>(qdm_origin[level] + node), 0);
-    return (65280.0 * t.r + 255.0 * t.g) / 65535.0 - QDM_DEPTH_EPS;
+    let block = node >> vec2(1u);
+    if level != qdm_block_level || any(block != qdm_block) {
+        height_reads = height_reads + 1.0;
+        let corner = vec2<f32>(qdm_origin[level] + block * 2u + 1u);
+        let g = textureGather(0, max_mip_tex, tex_sampler, corner * qdm_inv_atlas);
+        qdm_block_tops = g * (65280.0 / 65535.0) - QDM_DEPTH_EPS;
+        qdm_block_level = level;
+        qdm_block = block;
+    }
+    // x: (left, bottom), y: (right, bottom), z: (right, top), w: (left, top).
+    let side = node & vec2(1u);
+    let top_row = select(qdm_block_tops.w, qdm_block_tops.z, side.x == 1u);
+    let bottom_row = select(qdm_block_tops.x, qdm_block_tops.y, side.x == 1u);
+    return select(top_row, bottom_row, side.y == 1u);
 }
 
 // A ray in cell coordinates (texel centres at integers): where it starts
