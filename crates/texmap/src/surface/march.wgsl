@@ -113,18 +113,24 @@ fn relief_hard_shadow(s: SurfaceInput, uv: vec2<f32>, d: f32) -> f32 {
 // lies beyond. A ray that samples from a step along misses that on one-texel
 // walls and needles, which it passes through. One gather.
 fn faces_away_from_light(uv: vec2<f32>, rise: vec2<f32>) -> bool {
-    height_reads = height_reads + 1.0;
     let size = 1.0 / material.height_texel;
     let c = uv * size - 0.5;
     let cell = floor(c);
     let a = c - cell;
-    let g = textureGather(0, height_tex, tex_sampler, (cell + 1.0) / size);
-    // x: (u0, v1), y: (u1, v1), z: (u1, v0), w: (u0, v0), as depths.
-    let depth = select(vec4(1.0) - g, g, material.height_is_depth != 0u);
+    let depth = corner_depths((cell + 1.0) / size);
     let e = depth.z - depth.w;
     let f = depth.x - depth.w;
     let k = depth.w - depth.z - depth.x + depth.y;
     // Depth change per texel, against the ray's rise in texels.
     let slope = vec2(e + k * a.y, f + k * a.x);
     return dot(slope, rise * size) < -1.0;
+}
+
+// The depths of the four texel centres around `corner` (in UV, the corner
+// between them), with one gather of the height map: x: (u0, v1), y: (u1,
+// v1), z: (u1, v0), w: (u0, v0).
+fn corner_depths(corner: vec2<f32>) -> vec4<f32> {
+    height_reads = height_reads + 1.0;
+    let g = textureGather(0, height_tex, tex_sampler, corner);
+    return select(vec4(1.0) - g, g, material.height_is_depth != 0u);
 }

@@ -36,7 +36,7 @@
 
 #import texmap::forward_bindings::{frame, material, height_tex, tex_sampler}
 #import texmap::surface_api::{SurfaceInput, SurfaceOutput, height_reads, surface_unchanged}
-#import texmap::surface_march::{view_uv_per_depth, displaced, light_uv_per_rise, faces_light}
+#import texmap::surface_march::{view_uv_per_depth, displaced, light_uv_per_rise, faces_light, corner_depths}
 #import texmap::baked_maps::{max_mip_tex}
 
 // A node is taken this much higher than its stored top, for the height
@@ -180,10 +180,8 @@ struct Patch {
 }
 
 fn cell_patch(cell: vec2<u32>, a: vec2<f32>, dir: vec2<f32>) -> Patch {
-    height_reads = height_reads + 1.0;
-    let g = textureGather(0, height_tex, tex_sampler, (vec2<f32>(cell) + 1.0) / qdm_cells);
     // x: (u0, v1), y: (u1, v1), z: (u1, v0), w: (u0, v0).
-    let depth = select(vec4(1.0) - g, g, material.height_is_depth != 0u);
+    let depth = corner_depths((vec2<f32>(cell) + 1.0) / qdm_cells);
     let d00 = depth.w;
     let e = depth.z - d00;
     let f = depth.x - d00;
