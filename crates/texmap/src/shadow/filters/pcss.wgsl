@@ -165,13 +165,15 @@ fn filter_pcss(c: ShadowCoord, layer: u32) -> f32 {
     // 1. Blocker search over the penumbra the farthest possible blocker
     // would cast: one where the receiver's ray to the light leaves the
     // scene's bounds (Fernando's map near plane, made tighter), at most the
-    // kernel.
+    // kernel; a texel wider all round, as far as the filter's bilinear taps
+    // read, so that no texel the filter would find occluding goes unseen
+    // (a receiver whose search found none would be lit outright).
     let nearest = receiver - caster_reach(c.world);
     let search = clamp(penumbra_width(receiver, nearest) / c.texel, 1.0, max_kernel);
     var blocker_sum = 0.0;
     var blockers = 0u;
     for (var i = 0u; i < search_taps; i = i + 1u) {
-        let offset = vogel_tap(i, search_taps, spin) * (0.5 * search * texel_uv);
+        let offset = vogel_tap(i, search_taps, spin) * ((0.5 * search + 1.0) * texel_uv);
         let texel = floor((c.uv + offset) * shadow.resolution);
         let z = stored_depth(texel, layer);
         // Compared with the receiver's plane at the texel's centre.
