@@ -149,9 +149,9 @@ struct Place {
 fn place(level: u32, r: Ray, t: f32) -> Place {
     var qn = r.base + r.dir * t + r.nudge;
     qn = qn - floor(qn * qdm_inv_cells) * qdm_cells;
-    let width = exp2(f32(level));
+    let width = f32(1u << level);
     var p: Place;
-    p.node = min(vec2<u32>(qn * exp2(-f32(level))), qdm_size[level] - 1u);
+    p.node = min(vec2<u32>(qn) >> vec2(level), qdm_size[level] - 1u);
     p.q = qn - r.nudge;
     let lo = vec2<f32>(p.node) * width;
     let hi = min(lo + width, qdm_cells);
