@@ -6,6 +6,7 @@ mod charts;
 mod findings;
 mod grid;
 mod page;
+mod progress;
 mod shadows;
 mod shots;
 mod soft;

@@ -2,8 +2,10 @@
 //! `eval shadow` against ray-traced shadows, and its report tables.
 
 use super::charts::{aliasing_chart, fig22_chart, shadow_pareto_chart};
+use super::progress::{spinner, steps};
 use super::shots::{shadow_names, Shots};
 use anyhow::Result;
+use indicatif::ProgressBar;
 use std::fmt::Write as _;
 use std::path::Path;
 use texmap::eval::shadow::{self as shadow_eval, ShadowEval, ShadowRow};
@@ -34,11 +36,13 @@ pub(super) fn shadow_section(
     size: (u32, u32),
 ) -> Result<ShadowSection> {
     let params = BuiltinParams::default();
+    let bar = spinner("shadows");
     let mut shots = Shots {
         ctx,
         renderer,
         out,
         size,
+        bar: &bar,
     };
     let mut html = String::from("<p>Every shadow technique under each scene's sun, then city under a point and a spot light; the last column colours pssm's splits. Click an image for full size.</p><div class=\"grid\"><table><thead><tr><th></th>");
     for n in shadow_names() {
@@ -68,7 +72,7 @@ pub(super) fn shadow_section(
         city.camera.unwrap(),
         city.lights[0],
         &settings,
-        |_| {},
+        steps(&bar, "city"),
     )?;
     let mut md = String::from("\n## Shadow techniques against ray-traced shadows\n\n`texmap eval shadow` (city: sun at 30°, camera near the ground; with TEXMAP_ASSETS also the truck town, from its framing view under the sun eval shadow picks for it; 960x540). Every technique has the same texel budget; the reference casts a ray per pixel through a BVH of the scene's triangles. Misclassified: hard visibility (thresholded at 0.5) against the reference, over pixels facing the sun.\n\n");
     let mut table_rows = rows.clone();
@@ -91,19 +95,21 @@ pub(super) fn shadow_section(
             camera,
             light,
             &once,
-            |_| {},
+            steps(&bar, &scene.name),
         )?);
     }
     crate::cmd::eval::warn_vacuous(&table_rows);
     md.push_str(&crate::cmd::eval::shadow_table(&table_rows));
-    let sweep = sun_sweep_md(ctx, renderer, &city, &settings, &mut md)?;
+    let sweep = sun_sweep_md(ctx, renderer, &city, &settings, &mut md, &bar)?;
     md.push_str(&shadow_pareto_chart(&rows, out)?);
     md.push_str(&aliasing_chart(&city, out)?);
     md.push_str(&fig22_chart(out)?);
-    let punctual = punctual_rows(ctx, renderer, &city, &settings)?;
+    let punctual = punctual_rows(ctx, renderer, &city, &settings, &bar)?;
     md.push_str(&punctual_md(&punctual));
+    bar.set_message("cost of pcf 7x7 and vsm at 1920x1080");
     md.push_str(&cost_md(ctx, &city)?);
-    md.push_str(&bleeding_md(ctx, renderer, &rows)?);
+    md.push_str(&bleeding_md(ctx, renderer, &rows, &bar)?);
+    bar.finish_and_clear();
     md.push_str(&splits_pay_md(&rows, &sweep));
     table_rows.extend(punctual);
     Ok(ShadowSection {
@@ -120,6 +126,7 @@ pub(super) fn sun_sweep_md(
     city: &Scene,
     settings: &ShadowEval,
     md: &mut String,
+    bar: &ProgressBar,
 ) -> Result<Vec<ShadowRow>> {
     let elevation = match city.lights[0] {
         Light::Directional { direction, .. } => {
@@ -139,7 +146,7 @@ pub(super) fn sun_sweep_md(
         city.camera.unwrap(),
         (elevation, 8),
         &sweep_settings,
-        |_| {},
+        steps(bar, "city"),
     )?;
     let _ = write!(
         md,
@@ -156,6 +163,7 @@ pub(super) fn punctual_rows(
     renderer: &mut Renderer,
     city: &Scene,
     settings: &ShadowEval,
+    bar: &ProgressBar,
 ) -> Result<Vec<ShadowRow>> {
     let mut punctual = Vec::new();
     // One timed frame each: these tables do not feed the cost charts.
@@ -165,8 +173,16 @@ pub(super) fn punctual_rows(
     };
     for (light_name, light) in texmap::scene::builtin::city_punctual_lights() {
         let camera = city.camera.unwrap();
-        let mut r =
-            shadow_eval::evaluate_with(ctx, renderer, city, camera, light, &settings, |_| {})?;
+        let part = format!("city, {light_name} light");
+        let mut r = shadow_eval::evaluate_with(
+            ctx,
+            renderer,
+            city,
+            camera,
+            light,
+            &settings,
+            steps(bar, &part),
+        )?;
         for row in &mut r {
             row.scene = format!("city, {light_name} light");
         }
@@ -232,6 +248,7 @@ pub(super) fn bleeding_md(
     ctx: &GpuContext,
     renderer: &mut Renderer,
     rows: &[ShadowRow],
+    bar: &ProgressBar,
 ) -> Result<String> {
     let plates = texmap::scene::builtin::stacked_plates();
     let bleed = ShadowEval {
@@ -251,7 +268,7 @@ pub(super) fn bleeding_md(
         plates.camera.unwrap(),
         plates.lights[0],
         &bleed,
-        |_| {},
+        steps(bar, "stacked plates"),
     )?;
     let [vsm, evsm] = bleeding.as_slice() else {
         return Ok(String::new());

@@ -29,6 +29,8 @@ pub(super) struct Shots<'a> {
     pub(super) renderer: &'a mut Renderer,
     pub(super) out: &'a Path,
     pub(super) size: (u32, u32),
+    /// The stage's spinner, told each image's name.
+    pub(super) bar: &'a indicatif::ProgressBar,
 }
 
 impl Shots<'_> {
@@ -40,6 +42,7 @@ impl Shots<'_> {
         file: &str,
         html: &mut String,
     ) -> Result<()> {
+        self.bar.set_message(format!("images: {file}"));
         let img = self.renderer.render(self.ctx, gpu, s)?.color;
         crate::args::save_png(&self.out.join(file), &img)?;
         let _ = write!(

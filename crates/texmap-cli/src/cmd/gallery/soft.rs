@@ -59,14 +59,16 @@ pub(super) fn soft_section(
     }
     html.push_str("</tr></thead><tbody>");
     let mut rows: Vec<ShadowRow> = Vec::new();
+    let bar = super::progress::spinner("soft shadows");
     for kind in [BuiltinScene::Poles, BuiltinScene::City] {
         let scene = kind.build(&params);
         let camera = scene.camera.expect("built-in scenes have cameras");
         let sun = texmap::reference::area_light::sized_for_soft(scene.lights[0])?;
         // `evaluate` writes the reference beside the error maps.
         let reference = format!("{}-reference.png", scene.name);
+        let steps = super::progress::steps(&bar, &scene.name);
         let found =
-            shadow_eval::evaluate_with(ctx, renderer, &scene, camera, sun, &settings, |_| {})?;
+            shadow_eval::evaluate_with(ctx, renderer, &scene, camera, sun, &settings, steps)?;
         let _ = write!(
             html,
             "<tr><th>{}</th><td><a href=\"soft/{reference}\"><img src=\"soft/{reference}\" alt=\"reference\"></a></td>",
@@ -84,6 +86,7 @@ pub(super) fn soft_section(
         rows.extend(found);
     }
     html.push_str("</tbody></table></div>");
+    bar.finish_and_clear();
     let md = format!(
         "\n## Soft shadows against an area light\n\n`texmap eval shadow --soft` on `poles` and `city` ({width}x{height}): the reference sends {SAMPLES} shadow rays a pixel over a 1.5° sun. Visibility MAE over the scored pixels; penumbra MAE where the reference lies strictly between 0.05 and 0.95; on `poles`, the correlation of each post's penumbra width with its height (the reference reads 1).\n\n{}",
         super::super::eval::soft_table(&rows)
