@@ -11,8 +11,9 @@
 //! raw depth the moment pass stores (no prefilter, no mips) with its own
 //! compares and a receiver-plane depth bias (Isidoro 2006).
 //!
-//! Costs a moment pass and search + filter taps (16 + 32 by default) of one
-//! gather each. Breaks where blockers at several depths overlap (their mean
+//! Costs a moment pass and search + filter taps (16 + at most 32 by
+//! default, fewer where the disk is under 2 texels across) of one gather
+//! each. Breaks where blockers at several depths overlap (their mean
 //! depth sizes one penumbra for both) and where the kernel reaches its
 //! largest width, beyond which penumbrae stop widening.
 
@@ -33,7 +34,7 @@ pub static SEARCH_TAPS: ShadowParam = ShadowParam {
 
 pub static FILTER_TAPS: ShadowParam = ShadowParam {
     flag: "pcss-filter-taps",
-    doc: "Bilinear compare taps of the penumbra filter.",
+    doc: "Most bilinear compare taps of the penumbra filter (disks under 2 texels across take fewer).",
     kind: ShadowParamKind::Choice(&[16, 32, 64]),
     default: "32",
     access: Access::Filter,
@@ -60,7 +61,7 @@ pub static PCSS: FilterDescriptor = FilterDescriptor {
             name: "pcss",
             description: "percentage-closer soft shadows: blocker search, penumbra from similar triangles, PCF of that width",
             citation: "Fernando 2005",
-            cost: "moment pass of raw depth, 16 search + 32 filter gather taps",
+            cost: "moment pass of raw depth, 16 search + 8 to 32 filter gather taps",
             artifacts: "overlapping blockers share one mean depth; penumbrae stop widening at the largest kernel",
         },
         &[&SHADOW_RES, &STABILIZE, &MOMENTS, &SEARCH_TAPS, &FILTER_TAPS, &MAX_KERNEL],

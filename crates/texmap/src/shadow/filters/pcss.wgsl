@@ -6,7 +6,7 @@
 // moment pass stores (depth compares through a comparison sampler cannot
 // also read depth values on every backend), with its own compares.
 //
-// FilterParams: a.x = blocker-search taps, a.y = filter taps, a.z = largest
+// FilterParams: a.x = blocker-search taps, a.y = most filter taps, a.z = largest
 // kernel in texels, a.w = 1 where depth is stored as two 16-bit halves;
 // b.x = constant depth bias, b.y = receiver-plane bias clamp.
 
@@ -14,6 +14,13 @@
 #import texmap::shadow_bindings::{shadow, shadow_moments, moment_sampler, ShadowCoord}
 #import texmap::split_moments::split_moments
 
+// The filter's taps: 8 a square texel of the disk's diameter, at least 8
+// and at most the descriptor's count. A disk a texel or two across, with
+// each tap a bilinear compare, is as smooth with fewer: on `city` 8 to 32
+// taps read the same penumbra error as 32 (0.155 against 0.154), for
+// 1.18× pcf 5×5's frame against 1.61×.
+const TAPS_PER_TEXEL2: f32 = 8.0;
+const MIN_TAPS: u32 = 8u;
 const GOLDEN_ANGLE: f32 = 2.39996323;
 
 // Tap `i` of `n` on a Vogel disk of radius 1 (Vogel 1979), turned by
@@ -196,13 +203,14 @@ fn filter_pcss(c: ShadowCoord, layer: u32) -> f32 {
     let blocker = stored_distance(layer, c.uv, blocker_sum / f32(blockers));
     let kernel = clamp(penumbra_width(receiver, blocker) / c.texel, 1.0, max_kernel);
 
-    // 3. PCF over a disk of that width.
+    // 3. PCF over a disk of that width, with taps for its size.
+    let taps = clamp(u32(ceil(TAPS_PER_TEXEL2 * kernel * kernel)), MIN_TAPS, filter_taps);
     var lit = 0.0;
-    for (var i = 0u; i < filter_taps; i = i + 1u) {
-        let offset = vogel_tap(i, filter_taps, spin) * (0.5 * kernel * texel_uv);
+    for (var i = 0u; i < taps; i = i + 1u) {
+        let offset = vogel_tap(i, taps, spin) * (0.5 * kernel * texel_uv);
         lit = lit + compare_tap(c.uv + offset, c.uv, depth, slope, layer);
     }
-    return lit / f32(filter_taps);
+    return lit / f32(taps);
 }
 
 // The moment pass: the raw depth, split into halves at 16 bits.
