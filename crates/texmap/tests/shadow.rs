@@ -946,4 +946,13 @@ fn pcss_penumbrae_widen_with_occluder_height_on_poles() {
         mae(pcss),
         mae(pcf)
     );
+    // The map's texels here are 2.5 times as long one way as the other;
+    // disks sized in the longer side's texels were 0.4 times too narrow
+    // along the shorter one and read 0.25 of pcf's error (now 0.17).
+    assert!(
+        mae(pcss) <= 0.2 * mae(pcf),
+        "pcss penumbra MAE {:.4} over a fifth of pcf's {:.4}: are its disks circles in the world?",
+        mae(pcss),
+        mae(pcf)
+    );
 }

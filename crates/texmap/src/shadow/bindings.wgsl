@@ -63,8 +63,8 @@ struct ShadowCoord {
     ddepth: vec2<f32>,
     // The receiver, moved by its normal offset, in world space.
     world: vec3<f32>,
-    // The world width of a map texel at `world`.
-    texel: f32,
+    // The world widths of a map texel at `world`, along the map's u and v.
+    texel: vec2<f32>,
 }
 
 // Chebyshev's one-sided bound (Donnelly & Lauritzen 2006):

@@ -20,31 +20,39 @@ fn shadow_layer(view_depth: f32) -> u32 {
     return layer;
 }
 
-// The world-space width of the larger side of the texel of map `m` at
-// `p`: from the rows of the projection's Jacobian, exact for orthographic
-// and warped (lispsm, psm) maps alike.
-fn projected_texel(m: mat4x4<f32>, p: vec3<f32>) -> f32 {
+// The world-space widths of the texel of map `m` at `p` along the map's u
+// and v (a fitted map's texels need not be square: on `poles` one side is
+// 2.5 times the other): from the rows of the projection's Jacobian, exact
+// for orthographic and warped (lispsm, psm) maps alike.
+fn projected_texels(m: mat4x4<f32>, p: vec3<f32>) -> vec2<f32> {
     let q = m * vec4(p, 1.0);
     let row_x = vec3(m[0].x, m[1].x, m[2].x);
     let row_y = vec3(m[0].y, m[1].y, m[2].y);
     let row_w = vec3(m[0].w, m[1].w, m[2].w);
     let gx = length(row_x - (q.x / q.w) * row_w) / abs(q.w);
     let gy = length(row_y - (q.y / q.w) * row_w) / abs(q.w);
-    return 2.0 / (shadow.resolution * max(min(gx, gy), 1e-20));
+    return 2.0 / (shadow.resolution * max(vec2(gx, gy), vec2(1e-20)));
+}
+
+// The larger of them.
+fn projected_texel(m: mat4x4<f32>, p: vec3<f32>) -> f32 {
+    let t = projected_texels(m, p);
+    return max(t.x, t.y);
 }
 
 fn shadow_coord(p: vec3<f32>, n: vec3<f32>, layer: u32, kind: u32) -> ShadowCoord {
-    var texel: f32;
+    var texels: vec2<f32>;
     var to_light = shadow.light.xyz;
     if kind != SHADOW_LIGHT_DIRECTIONAL {
         to_light = normalize(shadow.light.xyz - p);
     }
     if kind != SHADOW_LIGHT_DIRECTIONAL && shadow.projective == 0u {
         // Perspective maps store texel width at distance 1.
-        texel = shadow.texel_world[layer / 4u][layer % 4u] * distance(p, shadow.light.xyz);
+        texels = vec2(shadow.texel_world[layer / 4u][layer % 4u] * distance(p, shadow.light.xyz));
     } else {
-        texel = projected_texel(shadow.world_to_clip[layer], p);
+        texels = projected_texels(shadow.world_to_clip[layer], p);
     }
+    let texel = max(texels.x, texels.y);
     // Normal-offset bias (Holbert 2011), scaled by 1 - N.L: none on
     // surfaces facing the light, where there is no acne to fight, full at
     // grazing, where acne starts; less light leaks under occluders.
@@ -57,7 +65,7 @@ fn shadow_coord(p: vec3<f32>, n: vec3<f32>, layer: u32, kind: u32) -> ShadowCoor
     c.inside = all(c.uv >= vec2(0.0)) && all(c.uv <= vec2(1.0)) && ndc.z <= 1.0;
     c.depth = ndc.z;
     c.world = offset_p;
-    c.texel = texel;
+    c.texel = texels;
 #ifdef MOMENT_MAP
     if kind != SHADOW_LIGHT_DIRECTIONAL && shadow.projective == 0u {
         c.depth = distance(offset_p, shadow.light.xyz) / shadow.light_far;

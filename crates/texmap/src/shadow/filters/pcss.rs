@@ -42,9 +42,9 @@ pub static FILTER_TAPS: ShadowParam = ShadowParam {
 
 pub static MAX_KERNEL: ShadowParam = ShadowParam {
     flag: "pcss-max-kernel",
-    doc: "Widest penumbra filter and blocker search, in shadow-map texels.",
+    doc: "Widest penumbra filter and blocker search, in shadow-map texels (along their longer side where they are not square).",
     kind: ShadowParamKind::Whole { min: 2, max: 64 },
-    default: "32",
+    default: "64",
     access: Access::Filter,
 };
 
@@ -84,7 +84,7 @@ pub static PCSS: FilterDescriptor = FilterDescriptor {
     pack,
     // Its search and filter disks are at most the largest kernel across,
     // counted here as a radius; and one more texel for bilinear taps.
-    reach: |f| f.get(&MAX_KERNEL).map_or(32.0, ParamValue::as_f32) + 1.0,
+    reach: |f| f.get(&MAX_KERNEL).map_or(64.0, ParamValue::as_f32) + 1.0,
 };
 
 fn pack(f: &ShadowFilter, setup: MapSetup) -> FilterBlock {
@@ -107,7 +107,7 @@ mod tests {
             half: true,
             unorm: false,
         });
-        assert_eq!(b[0], [16.0, 64.0, 32.0, 1.0]);
+        assert_eq!(b[0], [16.0, 64.0, 64.0, 1.0]);
         assert_eq!(f.pack(MapSetup {
             half: false,
             unorm: false,

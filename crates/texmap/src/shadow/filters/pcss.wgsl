@@ -14,11 +14,12 @@
 #import texmap::shadow_bindings::{shadow, shadow_moments, moment_sampler, ShadowCoord}
 #import texmap::split_moments::split_moments
 
-// The filter's taps: 8 a square texel of the disk's diameter, at least 8
+// The filter's taps: 8 a square texel of the disk's diameters, at least 8
 // and at most the descriptor's count. A disk a texel or two across, with
-// each tap a bilinear compare, is as smooth with fewer: on `city` 8 to 32
-// taps read the same penumbra error as 32 (0.155 against 0.154), for
-// 1.18× pcf 5×5's frame against 1.61×.
+// each tap a bilinear compare, is as smooth with fewer: on `city` they read
+// the same penumbra error as 32 (0.153 against 0.154), for 1.23× pcf 5×5's
+// frame against 1.61×. Only the most taps are turned per pixel: fewer,
+// turned, are grain.
 const TAPS_PER_TEXEL2: f32 = 8.0;
 const MIN_TAPS: u32 = 8u;
 const GOLDEN_ANGLE: f32 = 2.39996323;
@@ -137,6 +138,21 @@ fn penumbra_width(receiver: f32, blocker: f32) -> f32 {
     return w / max(blocker, 1e-4);
 }
 
+// The largest world width the search and the filter cover: the largest
+// kernel in the map's texels, counted along their larger side (as the
+// caster culling's reach is).
+fn widest(c: ShadowCoord, max_kernel: f32) -> f32 {
+    return max_kernel * max(c.texel.x, c.texel.y);
+}
+
+// A world width across this layer's map at the receiver, at most
+// `widest`, in its texels along u and v (they need not be square), at
+// least one: the disks the search and the filter cover are ellipses in
+// texels, circles in the world.
+fn in_texels(width: f32, c: ShadowCoord, max_kernel: f32) -> vec2<f32> {
+    return max(min(width, widest(c, max_kernel)) / c.texel, vec2(1.0));
+}
+
 // Visibility of one tap at `uv`: the four texels around it, each compared
 // with the receiver's plane (depth `depth` at `centre`, slope `slope` per
 // uv) at that texel's centre, weighted bilinearly.
@@ -151,6 +167,20 @@ fn compare_tap(uv: vec2<f32>, centre: vec2<f32>, depth: f32, slope: vec2<f32>, l
     let planes = vec4(r00 + step_v, r00 + step_u + step_v, r00 + step_u, r00);
     let lit = step(planes, depths(uv, layer));
     return mix(mix(lit.w, lit.z, f.x), mix(lit.x, lit.y, f.x), f.y);
+}
+
+// Whether the four points of the filter's disk (`kernel` texels across)
+// furthest along the map's axes are all in shadow. Where the search found
+// every tap occluded, a disk mostly but not wholly occluded would still
+// read 0 at some pixels: 16 taps miss what lies between them, and those
+// pixels were dark specks in lit penumbrae.
+fn rim_in_shadow(c: ShadowCoord, kernel: vec2<f32>, depth: f32, slope: vec2<f32>, layer: u32) -> bool {
+    let r = 0.5 * kernel / shadow.resolution;
+    var lit = compare_tap(c.uv + vec2(r.x, 0.0), c.uv, depth, slope, layer);
+    lit = lit + compare_tap(c.uv - vec2(r.x, 0.0), c.uv, depth, slope, layer);
+    lit = lit + compare_tap(c.uv + vec2(0.0, r.y), c.uv, depth, slope, layer);
+    lit = lit + compare_tap(c.uv - vec2(0.0, r.y), c.uv, depth, slope, layer);
+    return lit == 0.0;
 }
 
 fn filter_pcss(c: ShadowCoord, layer: u32) -> f32 {
@@ -176,7 +206,8 @@ fn filter_pcss(c: ShadowCoord, layer: u32) -> f32 {
     // read, so that no texel the filter would find occluding goes unseen
     // (a receiver whose search found none would be lit outright).
     let nearest = receiver - caster_reach(c.world);
-    let search = clamp(penumbra_width(receiver, nearest) / c.texel, 1.0, max_kernel);
+    let farthest = penumbra_width(receiver, nearest);
+    let search = in_texels(farthest, c, max_kernel);
     var blocker_sum = 0.0;
     var blockers = 0u;
     for (var i = 0u; i < search_taps; i = i + 1u) {
@@ -193,21 +224,24 @@ fn filter_pcss(c: ShadowCoord, layer: u32) -> f32 {
     if blockers == 0u {
         return 1.0;
     }
-    if blockers == search_taps && search < max_kernel {
-        // Every tap occluded over the widest penumbra a blocker could cast.
-        return 0.0;
-    }
 
     // 2. Penumbra width from the mean blocker depth, in this layer's
     // texels at the receiver.
     let blocker = stored_distance(layer, c.uv, blocker_sum / f32(blockers));
-    let kernel = clamp(penumbra_width(receiver, blocker) / c.texel, 1.0, max_kernel);
+    let kernel = in_texels(penumbra_width(receiver, blocker), c, max_kernel);
+    if blockers == search_taps && farthest < widest(c, max_kernel)
+        && rim_in_shadow(c, kernel, depth, slope, layer) {
+        // Every tap occluded over the widest penumbra a blocker could
+        // cast, and the filter's disk dark at its rim.
+        return 0.0;
+    }
 
     // 3. PCF over a disk of that width, with taps for its size.
-    let taps = clamp(u32(ceil(TAPS_PER_TEXEL2 * kernel * kernel)), MIN_TAPS, filter_taps);
+    let taps = clamp(u32(ceil(TAPS_PER_TEXEL2 * kernel.x * kernel.y)), MIN_TAPS, filter_taps);
     var lit = 0.0;
     for (var i = 0u; i < taps; i = i + 1u) {
-        let offset = vogel_tap(i, taps, spin) * (0.5 * kernel * texel_uv);
+        let turn = select(0.0, spin, taps == filter_taps);
+        let offset = vogel_tap(i, taps, turn) * (0.5 * kernel * texel_uv);
         lit = lit + compare_tap(c.uv + offset, c.uv, depth, slope, layer);
     }
     return lit / f32(taps);
