@@ -54,24 +54,36 @@ pub fn versus_ratio(rounds: &[Round]) -> Option<(f64, f64, f64, usize)> {
     Some((q(0.5), q(0.1), q(0.9), r.len()))
 }
 
-/// The rounds' median phases, side by side: where the viewer's frame and
-/// the loop's render spend their time.
+/// The phases of the median rounds, side by side: where the viewer's frame
+/// and the loop's render spend their time. Each side is one round's, the
+/// one with the median total, so that its phases add up to its total
+/// (medians of each phase apart need not: with a few rounds and a slow one
+/// among them they read 34.7 ms of parts against a 49.4 ms frame).
 pub fn versus_phases(rounds: &[Round]) -> Option<String> {
     let rounds = rounds.get(VERSUS_WARMUP..).filter(|r| !r.is_empty())?;
-    let m = |f: fn(&Round) -> f64| median(&rounds.iter().map(f).collect::<Vec<_>>());
+    let v = median_round(rounds, |r| r.view_ms);
+    let r = median_round(rounds, |r| r.render_ms);
     Some(format!(
         "view {:.1} ms = lead {:.2} + GPU {:.1} + present {:.2} + other {:.2}; \
-         render {:.1} ms = encode {:.2} + GPU {:.1} + readback {:.2} (medians)",
-        m(|r| r.view_ms),
-        m(|r| r.view_lead_ms),
-        m(|r| r.view_gpu_ms),
-        m(|r| r.present_ms),
-        m(|r| r.view_ms - r.view_lead_ms - r.view_gpu_ms - r.present_ms),
-        m(|r| r.render_ms),
-        m(|r| r.render.encode_ms),
-        m(|r| r.render.wait_ms),
-        m(|r| r.render.readback_ms),
+         render {:.1} ms = encode {:.2} + GPU {:.1} + readback {:.2} (the median rounds)",
+        v.view_ms,
+        v.view_lead_ms,
+        v.view_gpu_ms,
+        v.present_ms,
+        v.view_ms - v.view_lead_ms - v.view_gpu_ms - v.present_ms,
+        r.render_ms,
+        r.render.encode_ms,
+        r.render.wait_ms,
+        r.render.readback_ms,
     ))
+}
+
+/// The round whose `total` is the median (of an even count, the upper of
+/// the two middle ones, as [`median`] takes).
+fn median_round(rounds: &[Round], total: fn(&Round) -> f64) -> Round {
+    let mut sorted = rounds.to_vec();
+    sorted.sort_by(|a, b| total(a).total_cmp(&total(b)));
+    sorted[sorted.len() / 2]
 }
 
 /// The per-round differences, viewer minus render loop, phase by phase
@@ -171,7 +183,7 @@ mod tests {
     }
 
     #[test]
-    fn versus_phases_are_medians_after_the_warm_up() {
+    fn versus_phases_are_the_median_rounds_after_the_warm_up() {
         let round = |k: f64| Round {
             view_ms: 10.0 * k,
             view_lead_ms: k,
@@ -191,11 +203,37 @@ mod tests {
         assert_eq!(
             line,
             "view 20.0 ms = lead 2.00 + GPU 14.0 + present 2.00 + other 2.00; \
-             render 18.0 ms = encode 1.00 + GPU 16.0 + readback 1.00 (medians)"
+             render 18.0 ms = encode 1.00 + GPU 16.0 + readback 1.00 (the median rounds)"
         );
         assert_eq!(
             versus_differences(&rounds).unwrap(),
             "viewer minus render per round: frame +2.00 ms = lead +1.00 + GPU -2.00 + present over readback +1.00 (medians)"
+        );
+    }
+
+    #[test]
+    fn versus_phases_add_up_to_their_frame() {
+        // One round waits on the GPU, one on the lead: each phase's median
+        // is the short one, the frames' median a long one.
+        let round = |lead: f64, gpu: f64| Round {
+            view_ms: lead + gpu,
+            view_lead_ms: lead,
+            view_gpu_ms: gpu,
+            render_ms: lead + gpu,
+            render: texmap::render::RenderPhases {
+                encode_ms: lead,
+                wait_ms: gpu,
+                readback_ms: 0.0,
+            },
+            ..Default::default()
+        };
+        let mut rounds = vec![round(0.0, 0.0); VERSUS_WARMUP];
+        rounds.extend([round(1.0, 10.0), round(9.0, 10.0), round(1.0, 30.0)]);
+        let line = versus_phases(&rounds).unwrap();
+        assert_eq!(
+            line,
+            "view 19.0 ms = lead 9.00 + GPU 10.0 + present 0.00 + other 0.00; \
+             render 19.0 ms = encode 9.00 + GPU 10.0 + readback 0.00 (the median rounds)"
         );
     }
 }
