@@ -34,12 +34,6 @@ fn projected_texels(m: mat4x4<f32>, p: vec3<f32>) -> vec2<f32> {
     return 2.0 / (shadow.resolution * max(vec2(gx, gy), vec2(1e-20)));
 }
 
-// The larger of them.
-fn projected_texel(m: mat4x4<f32>, p: vec3<f32>) -> f32 {
-    let t = projected_texels(m, p);
-    return max(t.x, t.y);
-}
-
 fn shadow_coord(p: vec3<f32>, n: vec3<f32>, layer: u32, kind: u32) -> ShadowCoord {
     var texels: vec2<f32>;
     var to_light = shadow.light.xyz;
@@ -144,12 +138,7 @@ fn shadow_texel_at(p: vec3<f32>) -> vec4<f32> {
     let kind = u32(shadow.light.w);
     let layer = layer_at(p);
     let c = shadow_coord(p, vec3(0.0), layer, kind);
-    var texel: f32;
-    if kind != SHADOW_LIGHT_DIRECTIONAL && shadow.projective == 0u {
-        texel = shadow.texel_world[layer / 4u][layer % 4u] * distance(p, shadow.light.xyz);
-    } else {
-        texel = projected_texel(shadow.world_to_clip[layer], p);
-    }
+    let texel = max(c.texel.x, c.texel.y);
     return vec4(c.uv * shadow.resolution, texel, select(0.0, 1.0, c.inside));
 #else
     return vec4(0.0);

@@ -184,7 +184,7 @@ pub(super) fn punctual_rows(
             steps(bar, &part),
         )?;
         for row in &mut r {
-            row.scene = format!("city, {light_name} light");
+            row.scene = part.clone();
         }
         punctual.extend(r);
     }

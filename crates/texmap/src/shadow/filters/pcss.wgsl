@@ -6,8 +6,9 @@
 // moment pass stores (depth compares through a comparison sampler cannot
 // also read depth values on every backend), with its own compares.
 //
-// FilterParams: a.x = blocker-search taps, a.y = most filter taps, a.z = largest
-// kernel in texels, a.w = 1 where depth is stored as two 16-bit halves;
+// FilterParams: a.x = blocker-search taps, a.y = most filter taps, a.z =
+// largest kernel in texels (along their longer side), a.w = 1 where depth
+// is stored as two 16-bit halves;
 // b.x = constant depth bias, b.y = receiver-plane bias clamp.
 
 #import texmap::shared::{FilterParams, SHADOW_LIGHT_DIRECTIONAL}
@@ -238,9 +239,9 @@ fn filter_pcss(c: ShadowCoord, layer: u32) -> f32 {
 
     // 3. PCF over a disk of that width, with taps for its size.
     let taps = clamp(u32(ceil(TAPS_PER_TEXEL2 * kernel.x * kernel.y)), MIN_TAPS, filter_taps);
+    let turn = select(0.0, spin, taps == filter_taps);
     var lit = 0.0;
     for (var i = 0u; i < taps; i = i + 1u) {
-        let turn = select(0.0, spin, taps == filter_taps);
         let offset = vogel_tap(i, taps, turn) * (0.5 * kernel * texel_uv);
         lit = lit + compare_tap(c.uv + offset, c.uv, depth, slope, layer);
     }
