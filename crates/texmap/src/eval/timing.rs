@@ -40,7 +40,7 @@ pub fn interleaved(
         .collect();
     // Warm-up: pipelines, shadow maps and moment targets.
     for s in &frames {
-        renderer.render(ctx, scene, s)?;
+        renderer.render_unread(ctx, scene, s)?;
     }
     let mut times = vec![Vec::new(); frames.len()];
     let mut shadow_times = vec![Vec::new(); frames.len()];
@@ -48,12 +48,11 @@ pub fn interleaved(
     for _ in 0..rounds.max(1) {
         let mut round = Vec::new();
         for (i, s) in frames.iter().enumerate() {
-            let out = renderer.render(ctx, scene, s)?;
-            let Some(ms) = out.gpu_ms else {
+            let (Some(ms), shadow_ms) = renderer.render_unread(ctx, scene, s)? else {
                 return Ok(None);
             };
             round.push(ms);
-            shadow_times[i].extend(out.shadow_ms);
+            shadow_times[i].extend(shadow_ms);
         }
         for (i, ms) in round.iter().enumerate() {
             times[i].push(*ms);

@@ -16,19 +16,87 @@ pub fn read_texture(
     texture: &wgpu::Texture,
     bytes_per_texel: u32,
 ) -> Result<Vec<u8>> {
+    let mut out = read_textures(ctx, &[(texture, bytes_per_texel)], |_, rows| rows.to_vec())?;
+    Ok(out.pop().expect("one texture read"))
+}
+
+/// Reads mip 0, layer 0 of each 2D texture (with its bytes per texel),
+/// one submission and one wait for them all, and hands `take` each one's
+/// index and tightly packed rows (the mapped memory itself where its rows
+/// need no padding), returning what it makes of them.
+pub fn read_textures<R>(
+    ctx: &GpuContext,
+    textures: &[(&wgpu::Texture, u32)],
+    mut take: impl FnMut(usize, &[u8]) -> R,
+) -> Result<Vec<R>> {
+    let mut enc = ctx
+        .device
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("readback"),
+        });
+    let buffers: Vec<(wgpu::Buffer, u32)> = textures
+        .iter()
+        .map(|&(texture, bytes_per_texel)| {
+            let padded = padded_bytes_per_row(texture.width(), bytes_per_texel);
+            (copy_to_buffer(ctx, &mut enc, texture, padded), padded)
+        })
+        .collect();
+    ctx.queue.submit([enc.finish()]);
+    let (tx, rx) = std::sync::mpsc::channel();
+    for (buffer, _) in &buffers {
+        let tx = tx.clone();
+        buffer.slice(..).map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+    }
+    drop(tx);
+    ctx.check()?;
+    for _ in &buffers {
+        rx.recv()
+            .map_err(|_| Error::Gpu("readback was never mapped".into()))?
+            .map_err(|e| Error::Gpu(format!("readback map failed: {e}")))?;
+    }
+    let mut out = Vec::with_capacity(textures.len());
+    for (i, (&(texture, bytes_per_texel), (buffer, padded))) in
+        textures.iter().zip(&buffers).enumerate()
+    {
+        let row = (texture.width() * bytes_per_texel) as usize;
+        let h = texture.height() as usize;
+        let data = buffer
+            .slice(..)
+            .get_mapped_range()
+            .map_err(|e| Error::Gpu(format!("readback map failed: {e}")))?;
+        let padded = *padded as usize;
+        out.push(if padded == row {
+            take(i, &data[..row * h])
+        } else {
+            let packed: Vec<u8> = (0..h)
+                .flat_map(|y| &data[y * padded..y * padded + row])
+                .copied()
+                .collect();
+            take(i, &packed)
+        });
+        drop(data);
+        buffer.unmap();
+    }
+    Ok(out)
+}
+
+/// Records a copy of `texture`'s mip 0, layer 0 into a new mappable buffer
+/// with rows `padded` bytes apart.
+fn copy_to_buffer(
+    ctx: &GpuContext,
+    enc: &mut wgpu::CommandEncoder,
+    texture: &wgpu::Texture,
+    padded: u32,
+) -> wgpu::Buffer {
     let (w, h) = (texture.width(), texture.height());
-    let padded = padded_bytes_per_row(w, bytes_per_texel);
     let buffer = ctx.device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("readback"),
         size: padded as u64 * h as u64,
         usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
         mapped_at_creation: false,
     });
-    let mut enc = ctx
-        .device
-        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("readback"),
-        });
     enc.copy_texture_to_buffer(
         wgpu::TexelCopyTextureInfo {
             texture,
@@ -50,26 +118,5 @@ pub fn read_texture(
             depth_or_array_layers: 1,
         },
     );
-    ctx.queue.submit([enc.finish()]);
-    let slice = buffer.slice(..);
-    let (tx, rx) = std::sync::mpsc::channel();
-    slice.map_async(wgpu::MapMode::Read, move |r| {
-        let _ = tx.send(r);
-    });
-    ctx.check()?;
-    rx.recv()
-        .map_err(|_| Error::Gpu("readback was never mapped".into()))?
-        .map_err(|e| Error::Gpu(format!("readback map failed: {e}")))?;
-    let data = slice
-        .get_mapped_range()
-        .map_err(|e| Error::Gpu(format!("readback map failed: {e}")))?;
-    let row = (w * bytes_per_texel) as usize;
-    let mut out = Vec::with_capacity(row * h as usize);
-    for y in 0..h as usize {
-        let start = y * padded as usize;
-        out.extend_from_slice(&data[start..start + row]);
-    }
-    drop(data);
-    buffer.unmap();
-    Ok(out)
+    buffer
 }

@@ -456,16 +456,7 @@ impl Renderer {
         settings: &RenderSettings,
     ) -> Result<RenderOutput> {
         let start = Instant::now();
-        self.prepare(ctx, scene, settings, COLOR_FORMAT)?;
-        let color = self.readback_target(ctx, settings.width, settings.height);
-        let view = color.create_view(&Default::default());
-        let mut enc = ctx
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("forward frame"),
-            });
-        let frame = self.encode(ctx, &mut enc, scene, settings, &view, COLOR_FORMAT)?;
-        ctx.queue.submit([enc.finish()]);
+        let (frame, color) = self.draw(ctx, scene, settings)?;
         let submitted = Instant::now();
         ctx.check()?;
         let idle = Instant::now();
@@ -480,6 +471,40 @@ impl Renderer {
         (out.gpu_ms, out.shadow_ms) = self.frame_times(ctx, &frame)?;
         out.shadow = frame.shadow;
         Ok(out)
+    }
+
+    /// [`Renderer::render`] without reading anything back, for frames that
+    /// are only timed: their [`Renderer::frame_times`].
+    pub fn render_unread(
+        &mut self,
+        ctx: &GpuContext,
+        scene: &GpuScene,
+        settings: &RenderSettings,
+    ) -> Result<(Option<f64>, Option<f64>)> {
+        let (frame, _) = self.draw(ctx, scene, settings)?;
+        ctx.check()?;
+        self.frame_times(ctx, &frame)
+    }
+
+    /// Prepares, encodes and submits a frame into the read-back colour
+    /// texture; returns the frame and that texture.
+    fn draw(
+        &mut self,
+        ctx: &GpuContext,
+        scene: &GpuScene,
+        settings: &RenderSettings,
+    ) -> Result<(EncodedFrame, wgpu::Texture)> {
+        self.prepare(ctx, scene, settings, COLOR_FORMAT)?;
+        let color = self.readback_target(ctx, settings.width, settings.height);
+        let view = color.create_view(&Default::default());
+        let mut enc = ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("forward frame"),
+            });
+        let frame = self.encode(ctx, &mut enc, scene, settings, &view, COLOR_FORMAT)?;
+        ctx.queue.submit([enc.finish()]);
+        Ok((frame, color))
     }
 
     /// The colour texture [`Renderer::render`] draws into and reads back,

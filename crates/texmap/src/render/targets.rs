@@ -150,27 +150,29 @@ impl Targets {
     /// Reads `color` (Rgba8) and the evaluation targets back.
     pub(super) fn read(&self, ctx: &GpuContext, color: &wgpu::Texture) -> Result<RenderOutput> {
         let (w, h) = (color.width(), color.height());
-        let bytes = readback::read_texture(ctx, color, 4)?;
+        let mut textures = vec![(color, 4)];
+        if let Some((surface, normals)) = &self.aux {
+            textures.extend([(surface, 16), (normals, 8)]);
+        }
+        let mut read = readback::read_textures(ctx, &textures, |i, rows| match i {
+            0 => Readback::Color(rows.to_vec()),
+            1 => Readback::Texels(bytemuck::pod_collect_to_vec(rows)),
+            _ => Readback::Texels(halves_to_f32(rows)),
+        })?
+        .into_iter();
+        let Some(Readback::Color(bytes)) = read.next() else {
+            unreachable!("the colour is read first")
+        };
         let color = image::RgbaImage::from_raw(w, h, bytes)
             .ok_or_else(|| Error::Gpu("colour readback has the wrong size".into()))?;
-        let aux = match &self.aux {
-            None => None,
-            Some((surface, normals)) => {
-                let s = readback::read_texture(ctx, surface, 16)?;
-                let n = readback::read_texture(ctx, normals, 8)?;
-                let surface: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&s);
-                let halves: Vec<u16> = bytemuck::pod_collect_to_vec(&n);
-                let normals = halves
-                    .chunks_exact(4)
-                    .map(|c| std::array::from_fn(|i| half::f16::from_bits(c[i]).to_f32()))
-                    .collect();
-                Some(AuxImages {
-                    width: w,
-                    height: h,
-                    surface,
-                    normals,
-                })
-            }
+        let aux = match (read.next(), read.next()) {
+            (Some(Readback::Texels(surface)), Some(Readback::Texels(normals))) => Some(AuxImages {
+                width: w,
+                height: h,
+                surface,
+                normals,
+            }),
+            _ => None,
         };
         Ok(RenderOutput {
             color,
@@ -181,4 +183,25 @@ impl Targets {
             phases: RenderPhases::default(),
         })
     }
+}
+
+/// One target read back: the colour's bytes, or an evaluation target's
+/// texels as floats.
+enum Readback {
+    Color(Vec<u8>),
+    Texels(Vec<[f32; 4]>),
+}
+
+/// Rgba16Float texels as f32s, converted in bulk (F16C where the CPU has it).
+fn halves_to_f32(rows: &[u8]) -> Vec<[f32; 4]> {
+    let halves: std::borrow::Cow<[half::f16]> = match bytemuck::try_cast_slice(rows) {
+        Ok(h) => h.into(),
+        Err(_) => bytemuck::pod_collect_to_vec(rows).into(),
+    };
+    let mut out = vec![[0.0f32; 4]; halves.len() / 4];
+    half::slice::HalfFloatSliceExt::convert_to_f32_slice(
+        &halves[..out.len() * 4],
+        bytemuck::cast_slice_mut(&mut out),
+    );
+    out
 }

@@ -265,14 +265,14 @@ fn scored_frame(
         s.timing = false;
         return renderer.render(ctx, gpu, s);
     }
-    renderer.render(ctx, gpu, s)?;
+    // Only the last frame is read back.
+    renderer.render_unread(ctx, gpu, s)?;
     let mut times = Vec::new();
+    for _ in 1..repeats {
+        times.extend(renderer.render_unread(ctx, gpu, s)?.0);
+    }
     let mut out = renderer.render(ctx, gpu, s)?;
     times.extend(out.gpu_ms);
-    for _ in 1..repeats {
-        out = renderer.render(ctx, gpu, s)?;
-        times.extend(out.gpu_ms);
-    }
     times.sort_by(f64::total_cmp);
     out.gpu_ms = times.get(times.len() / 2).copied();
     Ok(out)
