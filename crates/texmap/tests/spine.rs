@@ -522,3 +522,80 @@ fn two_renderers_encode_into_one_submission() {
     assert!(read(&ta) == alone_a, "the first renderer's image changed");
     assert!(read(&tb) == alone_b, "the second renderer's image changed");
 }
+
+/// A texture of `width × height` texels of `format` holding `bytes`.
+fn filled_texture(
+    ctx: &GpuContext,
+    (width, height): (u32, u32),
+    format: wgpu::TextureFormat,
+    bytes: &[u8],
+) -> wgpu::Texture {
+    let size = wgpu::Extent3d {
+        width,
+        height,
+        depth_or_array_layers: 1,
+    };
+    let texture = ctx.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("readback test texture"),
+        size,
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::COPY_DST | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    let bytes_per_texel = format.block_copy_size(None).unwrap();
+    ctx.queue.write_texture(
+        texture.as_image_copy(),
+        bytes,
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(width * bytes_per_texel),
+            rows_per_image: Some(height),
+        },
+        size,
+    );
+    texture
+}
+
+#[test]
+fn readback_packs_padded_and_unpadded_rows_in_one_read() {
+    let Some((ctx, _guard)) = common::gpu() else {
+        return;
+    };
+    // 37 texels of 4 bytes and 19 of 16 are rows wgpu pads to 256 and 512
+    // bytes; 64 of 4 bytes is a row it does not pad.
+    let cases = [
+        ((37, 5), wgpu::TextureFormat::Rgba8Unorm, 4),
+        ((19, 3), wgpu::TextureFormat::Rgba32Uint, 16),
+        ((64, 2), wgpu::TextureFormat::Rgba8Unorm, 4),
+    ];
+    let contents: Vec<Vec<u8>> = cases
+        .iter()
+        .enumerate()
+        .map(|(k, ((w, h), _, b))| {
+            (0..w * h * b)
+                .map(|i| (i as usize * 7 + k * 31) as u8)
+                .collect()
+        })
+        .collect();
+    let textures: Vec<wgpu::Texture> = cases
+        .iter()
+        .zip(&contents)
+        .map(|((size, format, _), bytes)| filled_texture(ctx, *size, *format, bytes))
+        .collect();
+    let reads: Vec<(&wgpu::Texture, u32)> = textures
+        .iter()
+        .zip(&cases)
+        .map(|(t, (_, _, b))| (t, *b))
+        .collect();
+    let back =
+        texmap::gpu::readback::read_textures(ctx, &reads, |i, rows| (i, rows.to_vec())).unwrap();
+    for (k, (i, rows)) in back.iter().enumerate() {
+        assert_eq!(*i, k, "each texture is handed over with its own index");
+        assert_eq!(rows, &contents[k], "texture {k} came back changed");
+    }
+    let one = texmap::gpu::readback::read_texture(ctx, &textures[0], 4).unwrap();
+    assert_eq!(one, contents[0]);
+}

@@ -70,10 +70,10 @@ pub fn read_textures<R>(
         out.push(if padded == row {
             take(i, &data[..row * h])
         } else {
-            let packed: Vec<u8> = (0..h)
-                .flat_map(|y| &data[y * padded..y * padded + row])
-                .copied()
-                .collect();
+            let mut packed = Vec::with_capacity(row * h);
+            for y in 0..h {
+                packed.extend_from_slice(&data[y * padded..y * padded + row]);
+            }
             take(i, &packed)
         });
         drop(data);
