@@ -13,7 +13,8 @@
 //!
 //! Costs a moment pass and search + filter taps (16 + at most 32 by
 //! default, fewer where the disk is under 2 texels across) of one gather
-//! each. Breaks where blockers at several depths overlap (their mean
+//! each, and 4 more where every search tap is occluded (the rim test
+//! before the umbra's early out). Breaks where blockers at several depths overlap (their mean
 //! depth sizes one penumbra for both) and where the kernel reaches its
 //! largest width, beyond which penumbrae stop widening.
 

@@ -19,8 +19,8 @@
 // and at most the descriptor's count. A disk a texel or two across, with
 // each tap a bilinear compare, is as smooth with fewer: on `city` they read
 // the same penumbra error as 32 (0.153 against 0.154), for 1.23× pcf 5×5's
-// frame against 1.61×. Only the most taps are turned per pixel: fewer,
-// turned, are grain.
+// frame against 1.61× (1.28× with the rim test below). Only the most taps
+// are turned per pixel: fewer, turned, are grain.
 const TAPS_PER_TEXEL2: f32 = 8.0;
 const MIN_TAPS: u32 = 8u;
 const GOLDEN_ANGLE: f32 = 2.39996323;
