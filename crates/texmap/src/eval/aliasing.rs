@@ -274,7 +274,9 @@ pub fn evaluate(
                     }
                     let frustum = match plan.perspective.2 {
                         // Point lights: the cube face the direction picks.
-                        2 => &plan.frusta[crate::shadow::focus::cube_face(p - plan.perspective.0)],
+                        2 => {
+                            &plan.frusta[crate::shadow::punctual::cube_face(p - plan.perspective.0)]
+                        }
                         _ => &plan.frusta[layer.min(plan.frusta.len() - 1)],
                     };
                     let e = match settings.measure {

@@ -4,6 +4,7 @@
 
 use crate::scene::Camera;
 use glam::{Mat4, Vec2, Vec3};
+use std::f32::consts::{FRAC_PI_2, PI};
 
 /// The nearest view depth a fit takes.
 pub(crate) const MIN_DEPTH: f32 = 1e-6;
@@ -129,5 +130,62 @@ pub(crate) fn least_parallel_axis(dir: Vec3) -> Vec3 {
         Vec3::Y
     } else {
         Vec3::Z
+    }
+}
+
+/// The narrowest and widest fields of view a perspective fit takes, and
+/// what a non-finite one becomes.
+pub(crate) const MIN_FOV_Y: f32 = 1e-3;
+pub(crate) const MAX_FOV_Y: f32 = PI - 1e-3;
+pub(crate) const FALLBACK_FOV_Y: f32 = FRAC_PI_2;
+/// The farthest view depth a fit takes.
+pub(crate) const MAX_DEPTH: f32 = 1e9;
+
+/// `frustum` if it is finite, otherwise a unit box around the light origin
+/// (only reached for absurd inputs such as coordinates near f32::MAX).
+pub(crate) fn finite_or_fallback(frustum: LightFrustum, resolution: u32) -> LightFrustum {
+    if frustum.is_finite() {
+        return frustum;
+    }
+    let world_to_light = if frustum.world_to_light.is_finite() {
+        frustum.world_to_light
+    } else {
+        Mat4::IDENTITY
+    };
+    let unit = Mat4::orthographic_rh(-1.0, 1.0, -1.0, 1.0, -1.0, 1.0);
+    LightFrustum::new(world_to_light, unit, 2.0 / resolution.max(1) as f32)
+}
+
+/// A field of view in [MIN_FOV_Y, MAX_FOV_Y].
+pub(crate) fn sane_fov(fov_y: f32) -> f32 {
+    if fov_y.is_finite() {
+        fov_y.clamp(MIN_FOV_Y, MAX_FOV_Y)
+    } else {
+        FALLBACK_FOV_Y
+    }
+}
+
+/// A slice depth range with 0 < near <= far <= MAX_DEPTH.
+pub(crate) fn sane_slice(near: f32, far: f32) -> (f32, f32) {
+    let near = if near.is_finite() && near > 0.0 {
+        near.clamp(MIN_DEPTH, MAX_DEPTH)
+    } else {
+        MIN_DEPTH
+    };
+    let far = if far.is_nan() {
+        near
+    } else {
+        far.clamp(near, MAX_DEPTH)
+    };
+    (near, far)
+}
+
+/// A perspective depth range with 0 < near < far.
+pub(crate) fn sane_perspective_range(near: f32, far: f32) -> (f32, f32) {
+    let (near, far) = sane_slice(near, far);
+    if far > near {
+        (near, far)
+    } else {
+        (near, near * 2.0)
     }
 }

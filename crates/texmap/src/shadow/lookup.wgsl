@@ -81,7 +81,7 @@ fn layer_visibility(c: ShadowCoord, layer: u32) -> f32 {
 // bias). Splits pick their layer by view depth (in the camera the splits
 // were cut for) and, with `split_blend`, fade into the next split over the
 // last part of their depth range; point lights pick the cube face of the
-// direction (`focus::cube_face`).
+// direction (`punctual::cube_face`).
 fn shadow_visibility(p: vec3<f32>, n: vec3<f32>) -> f32 {
 #ifdef SHADOWS
     let view_depth = dot(shadow.split_depth, vec4(p, 1.0));

@@ -30,6 +30,7 @@ pub mod pass;
 pub mod plan;
 pub mod prefilter;
 pub mod psm;
+pub mod punctual;
 pub mod settings;
 pub mod shaders;
 pub mod splits;
@@ -132,9 +133,9 @@ mod proptests;
 pub use filters::{FilterDescriptor, ShadowFilter};
 pub use focus::{
     directional_world_to_light, focus_directional, focus_split, focus_split_on, focus_split_warped,
-    frustum_corners_world, perspective_light, point_light_faces, uniform_directional,
-    view_aligned_world_to_light, LightFrustum,
+    frustum_corners_world, uniform_directional, view_aligned_world_to_light, LightFrustum,
 };
+pub use punctual::{perspective_light, point_light_faces};
 pub use settings::{MomentPrecision, MomentPrefilter, ShadowBias, ShadowSettings};
 pub use splits::{split_distances, SplitScheme};
 pub use technique::ShadowTechnique;

@@ -3,7 +3,7 @@
 //! draws what this plans, and `eval aliasing` studies it without a GPU.
 
 use super::warps::{PunctualWarp, WarpOutcome};
-use super::{focus, modes, split_distances, ShadowSettings};
+use super::{focus, modes, punctual, split_distances, ShadowSettings};
 use crate::scene::{Aabb, Camera, Light};
 use crate::Result;
 use glam::Vec3;
@@ -62,7 +62,7 @@ pub fn plan_maps(
     let mut perspective = (Vec3::ZERO, 0.0, modes::LIGHT_DIRECTIONAL);
     let mut warps = Vec::new();
     if let (Some(fit), Some(position)) = (t.warp.punctual_fit(), light.position()) {
-        let (_, far) = focus::perspective_range(position, light_range(light), bounds);
+        let (_, far) = punctual::perspective_range(position, light_range(light), bounds);
         let kind = match light {
             Light::Point { .. } => modes::LIGHT_POINT,
             _ => modes::LIGHT_SPOT,
@@ -115,20 +115,20 @@ pub fn plan_maps(
             outer_angle,
             ..
         } => {
-            let (near, far) = focus::perspective_range(position, range, bounds);
+            let (near, far) = punctual::perspective_range(position, range, bounds);
             perspective = (position, far, modes::LIGHT_SPOT);
             // A little wider than the cone, so filters at its rim stay inside.
             let fov = (2.0 * outer_angle * SPOT_FOV_MARGIN).min(SPOT_MAX_FOV);
-            vec![focus::perspective_light(
+            vec![punctual::perspective_light(
                 position, direction, fov, near, far, res,
             )]
         }
         Light::Point {
             position, range, ..
         } => {
-            let (near, far) = focus::perspective_range(position, range, bounds);
+            let (near, far) = punctual::perspective_range(position, range, bounds);
             perspective = (position, far, modes::LIGHT_POINT);
-            focus::point_light_faces(position, near, far, res).to_vec()
+            punctual::point_light_faces(position, near, far, res).to_vec()
         }
     };
     Ok(MapPlan {

@@ -7,9 +7,9 @@
 //! a receiver and the light.
 
 use super::focus::{
-    focus_directional, focus_split, focus_split_on, perspective_light, point_light_faces,
-    uniform_directional, LightFrustum,
+    focus_directional, focus_split, focus_split_on, uniform_directional, LightFrustum,
 };
+use super::punctual::{perspective_light, point_light_faces};
 use super::splits::{split_distances, SplitScheme};
 use super::warps::ShadowWarp;
 use crate::scene::{Aabb, Camera};
