@@ -383,7 +383,13 @@ fn render_bad_input() {
             "shadow resolution 0",
             vec!["--shadow-res", "0"],
             1,
-            &["invalid shadow resolution: 0 must be in 1..=16384"],
+            &["invalid shadow resolution: 0 must be in 16..=16384"],
+        ),
+        (
+            "shadow resolution under the least side",
+            vec!["--shadow-res", "15", "--shadow", "pcf"],
+            1,
+            &["invalid shadow resolution: 15 must be in 16..=16384"],
         ),
         (
             "shadow resolution too large with a shadow",

@@ -157,7 +157,8 @@ pub fn scene_sun(scene: &Scene) -> Light {
 pub struct ShadowResArgs {
     /// Shadow-map side in texels: in render each map's (each split's, for
     /// pssm); in bench, eval shadow and eval aliasing the texel budget, the
-    /// side of one map whose texels splits and cube faces share.
+    /// side of one map whose texels splits and cube faces share; 16 to
+    /// 16384.
     #[arg(long, default_value_t = 2048)]
     pub shadow_res: u32,
 }
@@ -167,11 +168,17 @@ impl ShadowResArgs {
     /// rendering).
     pub const MAX: u32 = 16384;
 
-    /// `--shadow-res`, checked to be in 1..=[`ShadowResArgs::MAX`].
+    /// `--shadow-res`, checked to be in the shadow-res descriptor's range:
+    /// from its least side to [`ShadowResArgs::MAX`] (the viewer's control
+    /// and `info --json` read the same least side).
     pub fn resolution(&self) -> Result<u32> {
-        if self.shadow_res == 0 || self.shadow_res > Self::MAX {
+        let least = match texmap::shadow::descriptor::SHADOW_RES.kind {
+            texmap::shadow::param::ShadowParamKind::Size { min } => min,
+            _ => 1,
+        };
+        if self.shadow_res < least || self.shadow_res > Self::MAX {
             anyhow::bail!(
-                "invalid shadow resolution: {} must be in 1..={}",
+                "invalid shadow resolution: {} must be in {least}..={}",
                 self.shadow_res,
                 Self::MAX
             );
