@@ -1,6 +1,7 @@
 //! One shadow map's matrices ([`LightFrustum`]), and the small light-space
-//! helpers that every fit (focus, warps) shares: the edge margin, the depth
-//! headroom and safe directions.
+//! helpers that every fit (focus, warps, punctual) shares: the edge margin,
+//! the depth headroom, safe directions and sanitised depth ranges and
+//! fields of view.
 
 use crate::scene::Camera;
 use glam::{Mat4, Vec2, Vec3};
