@@ -136,9 +136,9 @@ pub(crate) fn least_parallel_axis(dir: Vec3) -> Vec3 {
 
 /// The narrowest and widest fields of view a perspective fit takes, and
 /// what a non-finite one becomes.
-pub(crate) const MIN_FOV_Y: f32 = 1e-3;
-pub(crate) const MAX_FOV_Y: f32 = PI - 1e-3;
-pub(crate) const FALLBACK_FOV_Y: f32 = FRAC_PI_2;
+const MIN_FOV_Y: f32 = 1e-3;
+const MAX_FOV_Y: f32 = PI - 1e-3;
+const FALLBACK_FOV_Y: f32 = FRAC_PI_2;
 /// The farthest view depth a fit takes.
 pub(crate) const MAX_DEPTH: f32 = 1e9;
 

@@ -140,7 +140,14 @@ impl ShadowParam {
                 }
                 ParamValue::U32(v)
             }
-            ShadowParamKind::Size { .. } => ParamValue::U32(whole()?),
+            ShadowParamKind::Size { min } => {
+                // The device's limit is checked where the map is made.
+                let v = whole()?;
+                if v < min {
+                    return Err(self.bad(format!("{v} is not in {}", self.range())));
+                }
+                ParamValue::U32(v)
+            }
             ShadowParamKind::Number { min, max, open_max } => {
                 let v: f32 = t
                     .parse()
@@ -203,5 +210,16 @@ mod tests {
         assert!(AMOUNT.parse("NaN").is_err());
         assert_eq!(AMOUNT.range(), "[0, 1)");
         assert_eq!(AMOUNT.default_value(), Some(ParamValue::F32(0.2)));
+    }
+
+    #[test]
+    fn sizes_refuse_sides_under_their_least() {
+        use crate::shadow::descriptor::SHADOW_RES;
+        assert_eq!(SHADOW_RES.parse("16").unwrap(), Some(ParamValue::U32(16)));
+        let e = SHADOW_RES.parse("15").unwrap_err().to_string();
+        assert!(
+            e.contains("15 is not in 16 to the device's texture limit"),
+            "{e}"
+        );
     }
 }
