@@ -129,6 +129,60 @@ fn golden_torus() {
 /// Techniques must differ from each other where there is detail to show:
 /// a technique that silently fell back to `flat` would pass its golden test
 /// only if the golden had been made that way, so check it directly too.
+/// The depth prepass shades only what a single pass shows in the end: the
+/// same colour (with and without MSAA) and the same evaluation targets, on
+/// scenes with many hidden surfaces (`city`, with its shadows) and dense
+/// geometry (`shapes-geometry`, double-sided posts on `poles`), for
+/// techniques it applies to and one it leaves alone (`pom` displaces).
+#[test]
+fn a_depth_prepass_draws_the_same_image() {
+    let Some((ctx, _guard)) = common::gpu() else {
+        return;
+    };
+    let shadow = texmap::shadow::ShadowTechnique::parse("pcf").unwrap();
+    for kind in [
+        BuiltinScene::City,
+        BuiltinScene::ShapesGeometry,
+        BuiltinScene::Poles,
+    ] {
+        let mut scene = kind.build(&small_params());
+        texmap::surface::at_load::bake_missing(
+            &mut scene,
+            SurfaceTechnique::POM,
+            None,
+            &|_, _, _| {},
+        )
+        .unwrap();
+        let mut renderer = Renderer::new(ctx);
+        let gpu = GpuScene::upload(ctx, &renderer, &scene).expect("upload");
+        for t in [
+            SurfaceTechnique::NORMAL,
+            SurfaceTechnique::FLAT,
+            SurfaceTechnique::POM,
+        ] {
+            for (msaa, aux) in [(4, false), (1, true)] {
+                let mut draw = |prepass: bool| {
+                    let mut s = RenderSettings::new(160, 96, t, scene.camera.unwrap());
+                    s.lights = scene.lights.clone();
+                    s.ambient = scene.ambient;
+                    s.msaa = msaa;
+                    s.aux = aux;
+                    s.shadow = shadow.map(texmap::shadow::ShadowSettings::new);
+                    s.depth_prepass = prepass;
+                    renderer.render(ctx, &gpu, &s).expect("render")
+                };
+                let (one, two) = (draw(false), draw(true));
+                let what = format!("{} {} msaa {msaa} aux {aux}", kind.name(), t.name());
+                assert!(one.color == two.color, "{what}: the colours differ");
+                if let (Some(a), Some(b)) = (&one.aux, &two.aux) {
+                    assert!(a.surface == b.surface, "{what}: the surface targets differ");
+                    assert!(a.normals == b.normals, "{what}: the normals differ");
+                }
+            }
+        }
+    }
+}
+
 #[test]
 fn bump_and_normal_add_detail_and_agree_with_each_other() {
     let Some((ctx, _guard)) = common::gpu() else {

@@ -3,7 +3,7 @@
 
 use super::groups::SceneArgs;
 use super::GpuArgs;
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use texmap::eval::bench::{BakeRow, Bench, BenchRow, Ratio};
 use texmap::render::{GpuScene, RenderSettings, Renderer};
@@ -43,7 +43,8 @@ pub struct BenchArgs {
     /// Parameter flags apply to both; `,NAME=VALUE` sets one of the surface
     /// technique's parameters, or else the shadow technique's, on that side
     /// alone (`cone,fade-distance=4`, `normal/vsm,moment-prefilter=fragment`;
-    /// switches take on or off).
+    /// switches take on or off); `depth-prepass=on` draws that side with
+    /// the depth prepass (`--depth-prepass`), `off` without.
     #[arg(long, num_args = 2, value_names = ["A", "B"])]
     pub compare: Option<Vec<String>>,
     /// Angular diameter of the scene's directional lights, degrees (soft
@@ -53,6 +54,10 @@ pub struct BenchArgs {
     /// Skip the bakers (run without flags, bench times them too).
     #[arg(long)]
     pub no_bakers: bool,
+    /// Draw every configuration with the depth prepass (as `render
+    /// --depth-prepass`).
+    #[arg(long)]
+    pub depth_prepass: bool,
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
@@ -74,6 +79,8 @@ struct Config {
     shadow_settings: Vec<(&'static texmap::shadow::param::ShadowParam, String)>,
     /// Replaces the scene's lights (city's point and spot lights).
     light: Option<(String, texmap::scene::Light)>,
+    /// `depth-prepass=on|off` on this side of `--compare`.
+    depth_prepass: Option<bool>,
 }
 
 impl Config {
@@ -87,6 +94,7 @@ impl Config {
             settings: Vec::new(),
             shadow_settings: Vec::new(),
             light: None,
+            depth_prepass: None,
         }
     }
 
@@ -111,6 +119,9 @@ impl Config {
         }
         if let Some(p) = self.params {
             s.surface = p;
+        }
+        if let Some(on) = self.depth_prepass {
+            s.depth_prepass = on;
         }
         Ok(s)
     }
@@ -146,6 +157,14 @@ fn parse_config(spec: &str, scene: &str) -> Result<Config> {
     c.shadow = shadow_name.map(shadow).transpose()?.flatten();
     c.preset = preset_name.map(str::parse::<Preset>).transpose()?;
     for setting in parts {
+        if let Some(value) = setting.strip_prefix(DEPTH_PREPASS) {
+            c.depth_prepass = Some(match value {
+                "on" | "true" => true,
+                "off" | "false" => false,
+                _ => bail!("invalid arguments: --compare setting '{setting}': expected on or off"),
+            });
+            continue;
+        }
         match shadow_setting(c.shadow.as_ref(), c.surface, setting) {
             Some(p) => {
                 let value = setting.split_once('=').map_or("", |(_, v)| v);
@@ -156,6 +175,16 @@ fn parse_config(spec: &str, scene: &str) -> Result<Config> {
     }
     Ok(c)
 }
+
+/// `--depth-prepass`, where a side does not say otherwise.
+fn flag_prepass(c: &mut Config, a: &BenchArgs) {
+    if a.depth_prepass {
+        c.depth_prepass = c.depth_prepass.or(Some(true));
+    }
+}
+
+/// The renderer's own `--compare` setting, before its value.
+const DEPTH_PREPASS: &str = "depth-prepass=";
 
 /// The shadow parameter `NAME=VALUE` sets, where `shadow` takes one of
 /// that name and `surface` does not.
@@ -233,6 +262,12 @@ fn preset_label(c: &Config) -> String {
     }
     for (p, v) in &c.shadow_settings {
         label.push_str(&format!(", {}={v}", p.flag));
+    }
+    if let Some(on) = c.depth_prepass {
+        label.push_str(&format!(
+            ", {DEPTH_PREPASS}{}",
+            if on { "on" } else { "off" }
+        ));
     }
     label
 }
@@ -335,6 +370,9 @@ pub fn run(a: BenchArgs) -> Result<()> {
         return run_compare(&a, &ctx, pair);
     }
     let mut configs = configs(&a)?;
+    for c in &mut configs {
+        flag_prepass(c, &a);
+    }
     let mut shadows: Vec<&mut Option<ShadowSettings>> =
         configs.iter_mut().map(|c| &mut c.shadow).collect();
     a.shadow_params.apply_to(&mut shadows)?;
@@ -418,6 +456,7 @@ fn run_compare(a: &BenchArgs, ctx: &texmap::gpu::GpuContext, pair: &[String]) ->
         .apply_to(&mut [&mut ca.shadow, &mut cb.shadow])?;
     // Parameter flags apply to both sides, over each one's preset.
     for c in [&mut ca, &mut cb] {
+        flag_prepass(c, a);
         apply_shadow_settings(c)?;
         let base = c.preset.map_or_else(Default::default, |p| p.params());
         let mut params = a.params.over(base)?;

@@ -42,6 +42,11 @@ pub struct RenderArgs {
     /// uv-offset, height-reads, self-shadow, splits, texel-grid, aliasing.
     #[arg(long, default_value = "off")]
     pub debug_view: String,
+    /// Draw depth first, then shade only the nearest surface of each pixel
+    /// (techniques that do not displace): cheaper where surfaces hide many
+    /// others, dearer on dense meshes; the same image.
+    #[arg(long)]
+    pub depth_prepass: bool,
     /// Output PNG.
     #[arg(long)]
     pub out: PathBuf,
@@ -109,6 +114,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
     settings.shadow = shadow;
     settings.msaa = a.msaa;
     settings.debug_view = debug_view;
+    settings.depth_prepass = a.depth_prepass;
     let start = std::time::Instant::now();
     let out = renderer.render(&ctx, &gpu_scene, &settings)?;
     log::info!("rendered in {:.1} ms", start.elapsed().as_secs_f64() * 1e3);

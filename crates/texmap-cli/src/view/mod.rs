@@ -92,6 +92,9 @@ pub struct ViewArgs {
     /// Debug view to start in (see render --debug-view).
     #[arg(long, default_value = "off")]
     pub debug_view: String,
+    /// Start with the depth prepass on (see render --depth-prepass).
+    #[arg(long)]
+    pub depth_prepass: bool,
     /// The panel open at start.
     #[arg(long, value_enum, default_value = "surface")]
     pub panel: PanelChoice,
@@ -159,6 +162,7 @@ pub struct Start {
     pub height_scale: Option<f32>,
     pub msaa: u32,
     pub debug_view: DebugView,
+    pub depth_prepass: bool,
     pub panel: PanelChoice,
     pub overlay: bool,
     pub live_error: bool,
@@ -265,6 +269,7 @@ fn start(a: ViewArgs) -> Result<Start> {
         height_scale: a.scale,
         msaa: a.msaa,
         debug_view,
+        depth_prepass: a.depth_prepass,
         panel: a.panel,
         overlay: !a.no_overlay,
         live_error: a.live_error,

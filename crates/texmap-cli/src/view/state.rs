@@ -27,6 +27,8 @@ pub struct State {
     pub height_scale: Option<f32>,
     pub msaa: u32,
     pub debug_view: DebugView,
+    /// [`RenderSettings::depth_prepass`].
+    pub depth_prepass: bool,
     pub show_shadow_maps: bool,
     /// Score the left view's shadows against a ray-traced reference.
     pub live_error: bool,
@@ -69,6 +71,7 @@ impl State {
             height_scale: start.height_scale,
             msaa: start.msaa,
             debug_view: start.debug_view,
+            depth_prepass: start.depth_prepass,
             show_shadow_maps: false,
             live_error: start.live_error,
             live_uv: start.live_uv,
@@ -98,6 +101,7 @@ impl State {
         s.msaa = self.msaa;
         s.shadow = c.shadow.filter(|_| self.shadowed);
         s.debug_view = self.debug_view;
+        s.depth_prepass = self.depth_prepass;
         s.timing = timing;
         s
     }

@@ -117,6 +117,8 @@ fn side_panel(ui: &mut egui::Ui, state: &mut State, max_dim: u32) {
         .on_hover_text("the left view's shadows against a ray-traced reference at a quarter of the size, as eval shadow scores them");
     ui.checkbox(&mut state.live_uv, "live UV error (displaced geometry)")
         .on_hover_text("the left view's final UVs against the relief drawn as real geometry at a quarter of the size, in texels (built-in wall, shapes, sphere and torus)");
+    ui.checkbox(&mut state.depth_prepass, "depth prepass")
+        .on_hover_text("draw depth first, then shade only the nearest surface of each pixel (techniques that do not displace): cheaper where surfaces hide many others, dearer on dense meshes; the same image");
     ui.checkbox(&mut state.overlay, "timings overlay");
     ui.separator();
     ui.label("Drag turns, shift- or right-drag pans, the wheel zooms; F flies (WASD, Q/E), R resets the view; ctrl-drag moves the light; Tab hides the panel; drop a glTF, scene file or image on the window.");

@@ -100,11 +100,22 @@ fn bench_json_is_complete_for_every_technique() {
         compared_presets(&d.0, "normal/vsm", "normal/vsm,moment-prefilter=fragment"),
         ["default", "default, moment-prefilter=fragment"]
     );
+    // The renderer's own setting, on one side.
+    assert_eq!(
+        compared_presets(&d.0, "normal/pcf", "normal/pcf,depth-prepass=on"),
+        ["default", "default, depth-prepass=on"]
+    );
     assert_errors(
         &d.0,
         &[
             ("zero frames", &["bench", "--frames", "0"], 2, "--frames"),
             ("one side", &["bench", "--compare", "pom"], 2, "--compare"),
+            (
+                "a prepass neither on nor off",
+                &["bench", "--compare", "normal", "normal,depth-prepass=maybe"],
+                1,
+                "depth-prepass=maybe",
+            ),
             (
                 "unknown preset",
                 &["bench", "--surface", "pom", "--preset", "fast"],

@@ -492,6 +492,31 @@ fn render_writes_a_png_of_the_asked_size() {
     );
     assert!(o.status.success(), "{}", text(&o.stderr));
     assert_eq!(png_size(&d.path("x.png")), (64, 64));
+
+    // --depth-prepass draws the same image of a scene with hidden surfaces.
+    let city = |out: &str, extra: &[&str]| {
+        let mut a = vec![
+            "render",
+            "--scene",
+            "city",
+            "--surface",
+            "normal",
+            "--shadow",
+            "pcf",
+            "--size",
+            "96x64",
+            "--out",
+            out,
+        ];
+        a.extend_from_slice(extra);
+        let o = texmap(&d.0, &a);
+        assert!(o.status.success(), "{}", text(&o.stderr));
+        std::fs::read(d.path(out)).unwrap()
+    };
+    assert!(
+        city("one.png", &[]) == city("two.png", &["--depth-prepass"]),
+        "the depth prepass changed city's image"
+    );
 }
 
 /// The shipped example scene file: its path from this crate.

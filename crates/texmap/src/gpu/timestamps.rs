@@ -167,3 +167,25 @@ impl GpuTimer {
         Ok(ticks)
     }
 }
+
+/// One span's timestamp writes shared by two passes in turn: the first
+/// pass writes its beginning, the second its end.
+pub fn split_writes(
+    w: wgpu::RenderPassTimestampWrites<'_>,
+) -> (
+    wgpu::RenderPassTimestampWrites<'_>,
+    wgpu::RenderPassTimestampWrites<'_>,
+) {
+    (
+        wgpu::RenderPassTimestampWrites {
+            query_set: w.query_set,
+            beginning_of_pass_write_index: w.beginning_of_pass_write_index,
+            end_of_pass_write_index: None,
+        },
+        wgpu::RenderPassTimestampWrites {
+            query_set: w.query_set,
+            beginning_of_pass_write_index: None,
+            end_of_pass_write_index: w.end_of_pass_write_index,
+        },
+    )
+}

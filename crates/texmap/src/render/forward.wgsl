@@ -12,7 +12,9 @@
 #import texmap::shadow_lookup::{shadow_visibility, split_tint, shadow_texel_at}
 
 struct VertexOut {
-    @builtin(position) clip: vec4<f32>,
+    // Invariant: the depth prepass and the shading pass run this same
+    // vertex stage and must meet at the same depth.
+    @invariant @builtin(position) clip: vec4<f32>,
     @location(0) world_pos: vec3<f32>,
     @location(1) normal: vec3<f32>,
     @location(2) uv: vec2<f32>,

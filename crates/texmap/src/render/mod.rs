@@ -22,7 +22,8 @@ pub use settings::{
 
 use gpu_scene::SceneLayouts;
 use pipelines::{
-    create_pipeline, pipeline_key, uniform_entry, MaterialKind, MaterialLayouts, PipelineKey,
+    create_pipeline, depth_prepass, pipeline_key, uniform_entry, MaterialKind, MaterialLayouts,
+    PipelineKey,
 };
 use targets::{attachment_key, target, AttachmentKey, Targets};
 pub use targets::{COLOR_FORMAT, DEPTH_FORMAT};
@@ -230,7 +231,11 @@ impl Renderer {
         let technique = settings.technique;
         scene.check_needs(technique)?;
         for kind in scene.material_kinds() {
-            self.pipeline(ctx, pipeline_key(settings, format, kind))?;
+            let key = pipeline_key(settings, format, kind);
+            self.pipeline(ctx, key)?;
+            if depth_prepass(settings) {
+                self.pipeline(ctx, key.prepass())?;
+            }
         }
         let key = attachment_key(settings, format);
         if self.targets.as_ref().map(|t| t.0) != Some(key) {
@@ -316,14 +321,23 @@ impl Renderer {
                 .and_then(|t| t.pass_writes())
                 .map(|(_, w)| w);
             let targets = &self.targets.as_ref().expect("checked above").1;
-            let mut pass = targets.begin_pass(enc, target, settings.clear, writes);
-            pass.set_bind_group(0, &self.frame.1, &[]);
-            pass.set_bind_group(3, &shadow_bg, &[]);
             let prepared = self.prepared.as_ref().expect("checked above");
-            for (i, (key, bind_group)) in prepared.draws.iter().enumerate() {
-                pass.set_pipeline(&self.pipelines[key]);
-                scene.draw_instance(&mut pass, i, Some(bind_group));
+            let prepass = depth_prepass(settings);
+            // With a prepass, it starts the main pass's timed span and the
+            // shading pass ends it.
+            let (prepass_writes, writes) = match writes {
+                Some(w) if prepass => {
+                    let (first, last) = crate::gpu::timestamps::split_writes(w);
+                    (Some(first), Some(last))
+                }
+                w => (None, w),
+            };
+            if prepass {
+                let mut pass = targets.begin_depth_prepass(enc, prepass_writes);
+                self.draw_instances(&mut pass, scene, &shadow_bg, prepared, true);
             }
+            let mut pass = targets.begin_pass(enc, target, settings.clear, writes, prepass);
+            self.draw_instances(&mut pass, scene, &shadow_bg, prepared, false);
         }
         if let Some(t) = timer.as_mut() {
             if whole_frame && t.mark(enc) {
@@ -337,6 +351,25 @@ impl Renderer {
             intervals,
             shadow,
         })
+    }
+
+    /// Draws every instance of `prepared` into `pass`: with its depth-only
+    /// pipeline for the prepass, else with its shading one.
+    fn draw_instances(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        scene: &GpuScene,
+        shadow_bg: &wgpu::BindGroup,
+        prepared: &Prepared,
+        prepass: bool,
+    ) {
+        pass.set_bind_group(0, &self.frame.1, &[]);
+        pass.set_bind_group(3, shadow_bg, &[]);
+        for (i, (key, bind_group)) in prepared.draws.iter().enumerate() {
+            let key = if prepass { key.prepass() } else { *key };
+            pass.set_pipeline(&self.pipelines[&key]);
+            scene.draw_instance(pass, i, Some(bind_group));
+        }
     }
 
     /// The shadow maps' passes for the first light, and the lookup bind

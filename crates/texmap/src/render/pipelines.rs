@@ -19,6 +19,40 @@ pub(super) struct PipelineKey {
     pub(super) samples: u32,
     pub(super) double_sided: bool,
     pub(super) format: wgpu::TextureFormat,
+    pub(super) depth: DepthPass,
+}
+
+/// How a pipeline meets the depth buffer.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
+pub(super) enum DepthPass {
+    /// Tests and writes depth as it shades: the one pass of a technique
+    /// whose pixels may be discarded or moved in depth.
+    Shaded,
+    /// Depth alone, no fragment stage: the prepass before [`AfterPrepass`].
+    ///
+    /// [`AfterPrepass`]: DepthPass::AfterPrepass
+    Prepass,
+    /// Shades only the fragments the prepass left nearest (less-equal, no
+    /// write): each pixel once, however many surfaces lie behind it.
+    AfterPrepass,
+}
+
+impl PipelineKey {
+    /// The depth-only pipeline that runs before this one.
+    pub(super) fn prepass(self) -> PipelineKey {
+        PipelineKey {
+            depth: DepthPass::Prepass,
+            ..self
+        }
+    }
+}
+
+/// Whether a frame draws depth first and shades after it: where the
+/// settings ask ([`RenderSettings::depth_prepass`]) and the technique
+/// neither discards pixels nor moves their depth, that is where it does
+/// not displace (see [`crate::surface::SurfaceDescriptor`]).
+pub(super) fn depth_prepass(s: &RenderSettings) -> bool {
+    s.depth_prepass && !s.technique.displaces()
 }
 
 /// What a material changes in its pipeline.
@@ -58,6 +92,11 @@ pub(super) fn pipeline_key(
         samples: if s.aux { 1 } else { s.msaa },
         double_sided: kind.double_sided,
         format,
+        depth: if depth_prepass(s) {
+            DepthPass::AfterPrepass
+        } else {
+            DepthPass::Shaded
+        },
     }
 }
 
@@ -188,12 +227,23 @@ pub(super) fn create_pipeline(
         FragmentOutputs::Debug => ("fs_debug", &color_only),
         FragmentOutputs::Aux => ("fs_aux", &aux_targets),
     };
+    let (depth_write, depth_compare) = match key.depth {
+        DepthPass::Shaded | DepthPass::Prepass => (true, wgpu::CompareFunction::Less),
+        DepthPass::AfterPrepass => (false, wgpu::CompareFunction::LessEqual),
+    };
+    let fragment = (key.depth != DepthPass::Prepass).then(|| wgpu::FragmentState {
+        module,
+        entry_point: Some(entry),
+        compilation_options: Default::default(),
+        targets,
+    });
     ctx.device
         .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(&format!(
-                "forward pipeline ({:?}, {:?}, {entry}, x{}, {})",
+                "forward pipeline ({:?}, {:?}, {entry}, {:?}, x{}, {})",
                 key.variant,
                 key.format,
+                key.depth,
                 key.samples,
                 if key.double_sided {
                     "double-sided"
@@ -220,8 +270,8 @@ pub(super) fn create_pipeline(
             },
             depth_stencil: Some(wgpu::DepthStencilState {
                 format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
+                depth_write_enabled: Some(depth_write),
+                depth_compare: Some(depth_compare),
                 stencil: Default::default(),
                 bias: Default::default(),
             }),
@@ -229,12 +279,7 @@ pub(super) fn create_pipeline(
                 count: key.samples,
                 ..Default::default()
             },
-            fragment: Some(wgpu::FragmentState {
-                module,
-                entry_point: Some(entry),
-                compilation_options: Default::default(),
-                targets,
-            }),
+            fragment,
             multiview_mask: None,
             cache: None,
         })

@@ -41,6 +41,16 @@ pub struct RenderSettings {
     /// Draw one quantity in place of the shaded colour (not in `aux`'s
     /// colour target, which stays shaded).
     pub debug_view: DebugView,
+    /// Draw the frame's depth first and then shade only the nearest
+    /// surface of each pixel, where the technique neither discards pixels
+    /// nor moves their depth (it does not displace). Off (the default), one
+    /// pass shades every surface that passes the depth test in the order
+    /// drawn. The prepass pays where surfaces hide many others and costs
+    /// where the geometry is dense: at 1920×1080 on lavapipe a `city` frame
+    /// (`normal/pcf`) takes 0.82× the time with it, a `shapes-geometry`
+    /// frame 1.24–1.30× and `wall`'s one quad 1.03× (docs/figures.md,
+    /// "Depth prepass"). The images are the same.
+    pub depth_prepass: bool,
 }
 
 impl RenderSettings {
@@ -62,6 +72,7 @@ impl RenderSettings {
             shadow: None,
             shadow_camera: None,
             debug_view: DebugView::Off,
+            depth_prepass: false,
         }
     }
 

@@ -88,12 +88,36 @@ impl Targets {
         }
     }
 
+    /// The depth prepass: the depth target alone, cleared and kept for the
+    /// pass that shades after it.
+    pub(super) fn begin_depth_prepass<'e>(
+        &self,
+        enc: &'e mut wgpu::CommandEncoder,
+        timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) -> wgpu::RenderPass<'e> {
+        let depth_view = self.depth.create_view(&Default::default());
+        enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("depth prepass"),
+            color_attachments: &[],
+            depth_stencil_attachment: Some(crate::gpu::objects::cleared_depth(
+                &depth_view,
+                wgpu::StoreOp::Store,
+            )),
+            timestamp_writes,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        })
+    }
+
+    /// The forward pass: colour (and the evaluation targets) cleared, depth
+    /// cleared, or kept from the prepass `after_prepass`.
     pub(super) fn begin_pass<'e>(
         &self,
         enc: &'e mut wgpu::CommandEncoder,
         color_view: &wgpu::TextureView,
         clear: [f64; 4],
         timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
+        after_prepass: bool,
     ) -> wgpu::RenderPass<'e> {
         let view = |t: &wgpu::Texture| t.create_view(&Default::default());
         let msaa_view = self.msaa_color.as_ref().map(view);
@@ -134,13 +158,17 @@ impl Targets {
             }));
         }
         let depth_view = view(&self.depth);
+        let mut depth = crate::gpu::objects::cleared_depth(&depth_view, wgpu::StoreOp::Discard);
+        if after_prepass {
+            depth.depth_ops = Some(wgpu::Operations {
+                load: wgpu::LoadOp::Load,
+                store: wgpu::StoreOp::Discard,
+            });
+        }
         enc.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("forward pass"),
             color_attachments: &attachments,
-            depth_stencil_attachment: Some(crate::gpu::objects::cleared_depth(
-                &depth_view,
-                wgpu::StoreOp::Discard,
-            )),
+            depth_stencil_attachment: Some(depth),
             timestamp_writes,
             occlusion_query_set: None,
             multiview_mask: None,

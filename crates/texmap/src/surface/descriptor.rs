@@ -21,7 +21,10 @@ pub struct SurfaceDescriptor {
     pub entry: &'static str,
     pub needs: Needs,
     /// Whether it casts rays into the height field (and so moves the point
-    /// seen below the polygon, and may write its depth).
+    /// seen below the polygon, and may write its depth or leave a pixel
+    /// uncovered). One that does not must do neither: with
+    /// `RenderSettings::depth_prepass` the renderer draws its frames' depth
+    /// first and then shades only the nearest surface.
     pub displaces: bool,
     /// Whether it computes self-shadowing (scored by `eval surface`).
     pub self_shadows: bool,
