@@ -38,10 +38,14 @@ pub(super) enum DepthPass {
 }
 
 impl PipelineKey {
-    /// The depth-only pipeline that runs before this one.
+    /// The depth-only pipeline that runs before this one. It has no
+    /// fragment stage, so the outputs and the colour format do not key it:
+    /// colour, debug and evaluation frames share one.
     pub(super) fn prepass(self) -> PipelineKey {
         PipelineKey {
             depth: DepthPass::Prepass,
+            outputs: FragmentOutputs::Color,
+            format: DEPTH_FORMAT,
             ..self
         }
     }
@@ -227,6 +231,11 @@ pub(super) fn create_pipeline(
         FragmentOutputs::Debug => ("fs_debug", &color_only),
         FragmentOutputs::Aux => ("fs_aux", &aux_targets),
     };
+    let stage = if key.depth == DepthPass::Prepass {
+        "no fragment stage"
+    } else {
+        entry
+    };
     let (depth_write, depth_compare) = match key.depth {
         DepthPass::Shaded | DepthPass::Prepass => (true, wgpu::CompareFunction::Less),
         DepthPass::AfterPrepass => (false, wgpu::CompareFunction::LessEqual),
@@ -240,7 +249,7 @@ pub(super) fn create_pipeline(
     ctx.device
         .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(&format!(
-                "forward pipeline ({:?}, {:?}, {entry}, {:?}, x{}, {})",
+                "forward pipeline ({:?}, {:?}, {stage}, {:?}, x{}, {})",
                 key.variant,
                 key.format,
                 key.depth,
