@@ -281,9 +281,10 @@ fn marches_shadow_points_facing_away_from_the_light() {
 
 /// Horizon maps baked finer than the height map keep its one-texel
 /// features: on `spikes`, with the sun 45° and 60° up, the shadow term
-/// agrees with the exact shadows on 94.9% and 96.9% of the pixels. Sampled
-/// a quarter texel off the height map's texel centres, the fine bake cut a
-/// needle to 56% of its rise and read 91.6% and 93.3%.
+/// agrees with the exact shadows on 96.5% and 98.3% of the pixels (baked
+/// four times finer; 94.9% and 96.9% at twice). Sampled a quarter texel
+/// off the height map's texel centres, the twice finer bake cut a needle
+/// to 56% of its rise and read 91.6% and 93.3%.
 #[test]
 fn horizon_maps_keep_one_texel_features() {
     let spikes = spikes();
@@ -297,7 +298,7 @@ fn horizon_maps_keep_one_texel_features() {
         ..SurfaceEval::default()
     };
     let rows = evaluate(ctx, &spikes, &settings, |_| {}).expect("evaluation runs");
-    for (r, least) in rows.iter().zip([94.0, 96.0]) {
+    for (r, least) in rows.iter().zip([96.0, 97.5]) {
         let term = r.shadow_term_agreement_pct.expect("horizon leaves the UV");
         let sun = r.light_elevation_deg;
         println!("spikes horizon, sun {sun:.0}°: term {term:.1}%");
@@ -602,17 +603,97 @@ fn live_uv_error_separates_parallax_from_none() {
     }
 }
 
+/// `map`'s centre square resampled to `side`² texels, each the mean of 4×4
+/// bilinear samples of its footprint.
+fn cut_square(map: &texmap::maps::HeightMap, side: u32) -> texmap::maps::HeightMap {
+    let (w, h) = (map.width as f32, map.height as f32);
+    let span = w.min(h);
+    let (u0, v0) = ((w - span) / (2.0 * w), (h - span) / (2.0 * h));
+    let values = (0..side * side)
+        .map(|t| {
+            let (x, y) = ((t % side) as f32, (t / side) as f32);
+            let mut sum = 0.0;
+            for k in 0..16 {
+                let sx = x + ((k % 4) as f32 + 0.5) / 4.0;
+                let sy = y + ((k / 4) as f32 + 0.5) / 4.0;
+                sum += map.sample_bilinear(
+                    u0 + sx / side as f32 * span / w,
+                    v0 + sy / side as f32 * span / h,
+                );
+            }
+            sum / 16.0
+        })
+        .collect();
+    texmap::maps::HeightMap::new(side, side, values)
+}
+
+/// Horizon mapping on small maps with steep relief: the brick field at 256²
+/// and scale 0.1, whose mortar steps rise some 25 texels within a texel or
+/// two, and Godot's rock and bricks maps cut to their centre squares,
+/// resampled to 256² and taken at scale 0.1. Head-on, with suns from 10° to
+/// 60°, at least 95% of the pixels agree with the exact shadows, the term
+/// alone too. Measured 95.2–97.7% on the bricks, 98.1–99.2% on the rock cut
+/// and 96.5–97.3% on the bricks cut. With Welsh's depth iterated as a fixed
+/// point and the maps baked at twice the resolution, the bricks read
+/// 91.4–92.7%: the iteration diverges on the steps (p95 UV error 2.80
+/// texels, 0.81 with the bracketed secant steps), and the angles between
+/// texels are interpolated over a twice coarser lattice (docs/figures.md).
+#[test]
+fn horizon_holds_on_small_maps_with_steep_steps() {
+    let Some((ctx, _guard)) = common::gpu() else {
+        return;
+    };
+    let settings = SurfaceEval {
+        angles: vec![0.0],
+        light_elevations: Some(vec![10.0, 20.0, 30.0, 45.0, 60.0]),
+        candidates: vec![Candidate::new(SurfaceTechnique::HORIZON, None)],
+        ..SurfaceEval::default()
+    };
+    let bricks = texmap::scene::procedural::brick_wall(256).0;
+    let mut sources = vec![HeightSource::new("bricks-256", Arc::new(bricks), 0.1)];
+    if let Some(assets) = common::assets() {
+        for path in [
+            "godot-materials/texture_rock_depth.png",
+            "godot-materials/texture_bricks_depth.jpg",
+        ] {
+            let map =
+                texmap::image_io::load_height_map(&assets.join(path), HeightConvention::Depth)
+                    .expect("height map loads");
+            sources.push(HeightSource::new(
+                path,
+                Arc::new(cut_square(&map, 256)),
+                0.1,
+            ));
+        }
+    }
+    for source in &sources {
+        let rows = evaluate(ctx, source, &settings, |_| {}).expect("evaluation runs");
+        assert_eq!(rows.len(), 5);
+        for r in &rows {
+            let all = r.shadow_agreement_pct.expect("horizon self-shadows");
+            let term = r.shadow_term_agreement_pct.expect("horizon leaves the UV");
+            let (sun, name) = (r.light_elevation_deg, &source.name);
+            println!(
+                "{name} at 256², horizon, sun {sun:.0}°: {all:.1}% ({term:.1}% the term alone), p95 {:.2} texels",
+                r.p95_uv_error_texels
+            );
+            assert!(all >= 95.0, "{name}, sun {sun:.0}°: {all:.1}%");
+            assert!(term >= 95.0, "{name}, sun {sun:.0}°: term {term:.1}%");
+        }
+    }
+}
+
 /// Horizon mapping against exact shadows of the displaced surface, head-on,
 /// with the maps baked at load: at least 95% of the pixels agree for suns
 /// from 10° to 60° at the default light's azimuth (between two baked
 /// directions, 8° from the nearer at 10°), on `shapes`, `wall` and Godot's
 /// rock map (1024 × 666, whose diagonal directions lie at 57° and 123°).
-/// That is the target; measured 95.1–99.9%, 96.7–99.4% and
-/// 95.8–97.7% (docs/figures.md). Without the parallax offset the same lookup agrees
-/// on fewer pixels of `wall` at 30° (the polygon's own UV misses the point
-/// seen: p95 4.6 texels). The shadow term scored at the point the technique
-/// shades holds 95% too. Iterating the parallax brings `wall`'s p95 UV
-/// error head-on from 0.94 texels to 0.29.
+/// That is the target; measured 95.1–99.9%, 96.8–99.4% and
+/// 96.2–97.8% (docs/figures.md). Without the parallax offset the same
+/// lookup agrees on fewer pixels of `wall` at 30° (the polygon's own UV
+/// misses the point seen: p95 4.6 texels). The shadow term scored at the
+/// point the technique shades holds 95% too. The parallax's secant steps
+/// bring `wall`'s p95 UV error head-on from 0.94 texels to 0.27.
 #[test]
 fn horizon_shadows_meet_the_target_head_on() {
     let Some((ctx, _guard)) = common::gpu() else {
@@ -636,7 +717,7 @@ fn horizon_shadows_meet_the_target_head_on() {
             assert!(all >= 95.0, "{name}, sun {sun:.0}°: {all:.1}%");
             assert!(term >= 95.0, "{name}, sun {sun:.0}°: term {term:.1}%");
             if name == "wall" {
-                // The parallax iterated: 0.29 texels (0.94 with one read).
+                // The parallax refined: 0.27 texels (0.94 with one read).
                 let p95 = r.p95_uv_error_texels;
                 assert!(
                     p95 <= 0.5,

@@ -12,14 +12,23 @@ pub const DIRECTIONS: u32 = 8;
 /// The maps are baked at twice the height map's resolution while that keeps
 /// their longer side within this many texels.
 pub const FINE_SIDE: u32 = 2048;
+/// ... and at four times while that keeps it within this many: a 256² map
+/// bakes as many texels as a 512² one does at twice.
+pub const FOUR_FOLD_SIDE: u32 = 1024;
 
-/// How many times finer than `height` its horizon maps are baked: 2 up to
-/// [`FINE_SIDE`], else 1. The angles are interpolated between texels,
-/// where the true horizon is not linear; a finer lattice halves that error
-/// (on Godot's rock map with the sun 10° up, `shadow_agreement_pct` went
-/// from 94.7% to 95.4%, at four times the bake and the maps' memory).
+/// How many times finer than `height` its horizon maps are baked: 4 up to
+/// [`FOUR_FOLD_SIDE`], 2 up to [`FINE_SIDE`], else 1. The angles are
+/// interpolated between texels, where the true horizon is not linear; a
+/// finer lattice cuts that error (on Godot's rock map with the sun 10° up,
+/// `shadow_agreement_pct` went from 94.7% to 95.4% at twice; on the rock
+/// and bricks maps cut and resized to 256², at scale 0.1, head-on, from
+/// 97.6–98.9% to 98.0–99.2% and 95.3–96.4% to 96.3–97.0% at four times
+/// over twice), at the square of the factor in bake time and memory.
 pub fn upsampling(height: &crate::scene::HeightMap) -> u32 {
-    if 2 * height.width.max(height.height) <= FINE_SIDE {
+    let side = height.width.max(height.height);
+    if 4 * side <= FOUR_FOLD_SIDE {
+        4
+    } else if 2 * side <= FINE_SIDE {
         2
     } else {
         1
@@ -32,8 +41,8 @@ static BAKER: Baker = Baker {
     // basis maps for the map's own diagonals (non-square maps). 4: the
     // distance maps, twice the resolution. 5: axes in the a maps,
     // diagonals in the b maps. 6: the fine maps' first texel on the height
-    // map's first texel centre.
-    version: 6,
+    // map's first texel centre. 7: four times finer up to 1024 texels.
+    version: 7,
     bake: bake_maps,
 };
 

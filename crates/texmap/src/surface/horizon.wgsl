@@ -1,8 +1,8 @@
 // horizon: horizon mapping (Max 1988), with the horizon of 8 directions per
 // texel in two RGBA maps and basis textures that weight them for the light's
 // tangent-space direction (Sloan & Cohen 2000). Shading is normal mapping,
-// at the offset-limited parallax UV (Welsh 2004), iterated where it
-// converges (parallax_depth), unless `parallax-offset` is off; the light
+// at the offset-limited parallax UV (Welsh 2004), refined by secant steps
+// where they converge (parallax_depth), unless `parallax-offset` is off; the light
 // reaches a pixel when its elevation above the surface's tangent plane
 // clears the horizon at the light's azimuth.
 //
@@ -31,9 +31,9 @@
 // in all, at most 9 of them height reads).
 // Artifacts: Welsh's parallax (too flat at grazing angles); several
 // occluders at once are still interpolated between the directions, and the
-// angles between texels (the maps are baked at twice the height map's
-// resolution up to 2048 texels), so shadow edges move by up to about a
-// texel.
+// angles between texels (the maps are baked at four times the height
+// map's resolution up to 1024 texels, twice up to 2048), so shadow edges
+// move by up to about a texel.
 
 #import texmap::forward_bindings::{frame, material, tex_sampler}
 #import texmap::surface_api::{SurfaceInput, SurfaceOutput, surface_unchanged, height_scale, height_at, depth_at, detail_normal}
@@ -42,12 +42,16 @@
 
 const HORIZON_BAND: f32 = 0.0175; // 1° in radians
 // Height reads of the parallax: Welsh's and three iterates (parallax_depth).
-// On `wall` head-on the p95 UV error went from 0.94 texels with one read to
-// 0.29; more reads moved it by 0.03.
+// Head-on, the p95 UV error went from 0.94 texels with one read to 0.27 on
+// `wall`, and from 1.78 to 0.32 on Godot's rock; a fifth read moved it by
+// 0.05 on the rock and bricks maps cut to 256².
 const HORIZON_PARALLAX_READS: u32 = 4u;
 // An iterate is taken where its residual is at most this share of Welsh's
 // own: where the iteration at least halves it, it converges.
 const HORIZON_PARALLAX_CONVERGED: f32 = 0.5;
+// Below this change of f between iterates the secant is taken as flat and
+// the iteration steps as d ← depth(uv + shift(d)) instead.
+const HORIZON_SECANT_EPS: f32 = 1e-6;
 const HALF_PI: f32 = 1.5707964;
 // Angles are capped below 90° before their tangents are taken (89°).
 const HORIZON_STEEPEST: f32 = 1.5533;
@@ -80,23 +84,37 @@ fn surface_horizon(s: SurfaceInput) -> SurfaceOutput {
 }
 
 // The depth at which the offset-limited parallax shift is taken. Welsh's
-// one read takes d1 = depth(uv); iterating d ← depth(uv + shift(d)) moves
-// toward the view ray's hit where that converges (a fixed point of the
-// iteration, as in Premecz 2006, without his slope term), but where a
-// grazing ray passes an edge it jumps between the near and the far
-// surface, and the shading streaks along steep edges. So each iterate's
-// residual |depth(uv + shift(d)) − d|, which the next read gives, is kept,
-// and the iterate with the least is used where it is at most half Welsh's
-// own residual, else Welsh's depth.
+// one read takes d1 = depth(uv). The shift is linear in d, so the view
+// ray's hit is a root of f(d) = depth(uv + shift(d)) − d, where f(0) = d1
+// ≥ 0: each further read gives f at the last iterate. Until some f < 0 the
+// next iterate is the secant's root through the last two (exact on a
+// planar patch, where iterating d ← depth(uv + shift(d)) converges only
+// while the slope along the shift is under 1, and slowly near it; Premecz
+// 2006 takes that slope from the normal map, here it comes from the
+// reads). Once an f < 0 brackets a root, the secant runs through the last
+// iterate and the last one of the other sign (false position), so the
+// iterates stay about the crossing, a step's wall included. Where a grazing
+// ray passes an edge the iterates may still jump between the near and the
+// far surface, and the shading streaks along steep edges. So the iterate
+// with the least residual |f| is used where that is at most half Welsh's
+// own residual; else the last false-position root where a root was
+// bracketed (a wall, whose f jumps across it rather than through 0),
+// else Welsh's depth.
 fn parallax_depth(s: SurfaceInput) -> f32 {
     let first = depth_at(s.uv, s.height_lod);
     var d = first;
     var best = first;
     var least = 2.0;
     var welsh = 2.0;
+    // The previous iterate and its f: d = 0, where f(0) = d1.
+    var prev = vec2(0.0, first);
+    // The last (d, f) with f >= 0 (the ray above the surface), and with
+    // f < 0 (below it; none while below.x < 0).
+    var above = prev;
+    var below = vec2(-1.0);
     for (var i = 1u; i < HORIZON_PARALLAX_READS; i++) {
-        let next = depth_at(s.uv + limited_parallax_offset(s, d), s.height_lod);
-        let residual = abs(next - d);
+        let f = depth_at(s.uv + limited_parallax_offset(s, d), s.height_lod) - d;
+        let residual = abs(f);
         if i == 1u {
             welsh = residual;
         }
@@ -104,9 +122,26 @@ fn parallax_depth(s: SurfaceInput) -> f32 {
             least = residual;
             best = d;
         }
-        d = next;
+        if f >= 0.0 {
+            above = vec2(d, f);
+        } else {
+            below = vec2(d, f);
+        }
+        // The secant's other point: the previous iterate, or once a root is
+        // bracketed the last iterate of the other sign.
+        var other = prev;
+        if below.x >= 0.0 {
+            other = select(above, below, f >= 0.0);
+        }
+        let run = f - other.y;
+        let secant = select(d + f, d - f * (d - other.x) / run, abs(run) > HORIZON_SECANT_EPS);
+        prev = vec2(d, f);
+        d = clamp(secant, 0.0, 1.0);
     }
-    return select(first, best, least < HORIZON_PARALLAX_CONVERGED * welsh);
+    if least < HORIZON_PARALLAX_CONVERGED * welsh {
+        return best;
+    }
+    return select(first, d, below.x >= 0.0);
 }
 
 // The maps hold the axis directions (0, 2, 4, 6: 0°, 90°, 180°, 270°) in

@@ -184,7 +184,7 @@ param!(
     parallax_offset,
     ParamKind::Bool,
     Bool,
-    "Horizon's lookup and shading at the offset-limited parallax UV (Welsh 2004), one height read."
+    "Horizon's lookup and shading at the offset-limited parallax UV (Welsh 2004), refined by secant steps where they converge (four height reads)."
 );
 
 param!(
