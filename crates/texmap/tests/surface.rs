@@ -627,6 +627,29 @@ fn cut_square(map: &texmap::maps::HeightMap, side: u32) -> texmap::maps::HeightM
     texmap::maps::HeightMap::new(side, side, values)
 }
 
+/// The brick field at 256² and scale 0.1, and where the assets are at hand
+/// Godot's rock and bricks maps cut to 256² at the same scale.
+fn small_steep_maps() -> Vec<HeightSource> {
+    let bricks = texmap::scene::procedural::brick_wall(256).0;
+    let mut sources = vec![HeightSource::new("bricks-256", Arc::new(bricks), 0.1)];
+    if let Some(assets) = common::assets() {
+        for path in [
+            "godot-materials/texture_rock_depth.png",
+            "godot-materials/texture_bricks_depth.jpg",
+        ] {
+            let map =
+                texmap::image_io::load_height_map(&assets.join(path), HeightConvention::Depth)
+                    .expect("height map loads");
+            sources.push(HeightSource::new(
+                path,
+                Arc::new(cut_square(&map, 256)),
+                0.1,
+            ));
+        }
+    }
+    sources
+}
+
 /// Horizon mapping on small maps with steep relief: the brick field at 256²
 /// and scale 0.1, whose mortar steps rise some 25 texels within a texel or
 /// two, and Godot's rock and bricks maps cut to their centre squares,
@@ -649,23 +672,7 @@ fn horizon_holds_on_small_maps_with_steep_steps() {
         candidates: vec![Candidate::new(SurfaceTechnique::HORIZON, None)],
         ..SurfaceEval::default()
     };
-    let bricks = texmap::scene::procedural::brick_wall(256).0;
-    let mut sources = vec![HeightSource::new("bricks-256", Arc::new(bricks), 0.1)];
-    if let Some(assets) = common::assets() {
-        for path in [
-            "godot-materials/texture_rock_depth.png",
-            "godot-materials/texture_bricks_depth.jpg",
-        ] {
-            let map =
-                texmap::image_io::load_height_map(&assets.join(path), HeightConvention::Depth)
-                    .expect("height map loads");
-            sources.push(HeightSource::new(
-                path,
-                Arc::new(cut_square(&map, 256)),
-                0.1,
-            ));
-        }
-    }
+    let sources = small_steep_maps();
     for source in &sources {
         let rows = evaluate(ctx, source, &settings, |_| {}).expect("evaluation runs");
         assert_eq!(rows.len(), 5);
@@ -679,6 +686,40 @@ fn horizon_holds_on_small_maps_with_steep_steps() {
             );
             assert!(all >= 95.0, "{name}, sun {sun:.0}°: {all:.1}%");
             assert!(term >= 95.0, "{name}, sun {sun:.0}°: term {term:.1}%");
+        }
+    }
+}
+
+/// POM's soft self-shadow, with every preset, and relief's hard one, seen
+/// at 60° on the small steep maps above: at least 95% of the pixels agree
+/// with the exact shadows. Measured on the brick field: pom 96.0–98.1%,
+/// relief 97.7%; on the rock cut 99.0–99.4% and 99.4%, on the bricks cut
+/// 96.8–98.1% and 97.9%. Pom's light ray starts from two line fits inside the last
+/// linear step; as plain regula falsi they kept one end on steep steps
+/// and left the start inside the relief, and pom read 95.0–97.2% there
+/// (false shadows 2.6–4.7% of the pixels); Illinois' halving of the kept
+/// end's gap brought them to 1.6–3.7% at no extra read.
+#[test]
+fn pom_and_relief_shadows_hold_on_small_maps_with_steep_steps() {
+    let mut candidates = vec![relief(), Candidate::new(SurfaceTechnique::POM, None)];
+    candidates.extend(
+        Preset::ALL
+            .iter()
+            .map(|&p| Candidate::new(SurfaceTechnique::POM, Some(p))),
+    );
+    for source in small_steep_maps() {
+        let Some(rows) = run(&source, &[60.0], candidates.clone()) else {
+            return;
+        };
+        for r in rows {
+            let a = r.shadow_agreement_pct.unwrap();
+            assert!(
+                a >= 95.0,
+                "{} {}@{:?} at 60°: {a:.2}% < 95%",
+                source.name,
+                r.technique,
+                r.preset
+            );
         }
     }
 }

@@ -5,11 +5,14 @@
 // samples, with no binary search. Soft self-shadowing: 8 height samples along
 // the light ray, each weighted by its distance from the hit; the largest sets
 // the amount of shadow, spread over `shadow_softness`. The light ray starts
-// from two more line fits (regula falsi) inside the last linear step, not
-// from the displayed hit, which often lies inside the relief beside a steep
-// edge and would shadow itself; its samples read full-resolution heights,
-// since the blurred levels the view ray reads at a distance lower narrow
-// occluders (`wall` at 75° with the bevy preset: 95.7% agreement with the
+// from two more line fits (regula falsi, with the Illinois halving of the
+// end kept twice) inside the last linear step, not from the displayed hit,
+// which often lies inside the relief beside a steep edge and would shadow
+// itself (plain regula falsi keeps one end on a steep step and stays
+// inside too: the brick field at 256² and scale 0.1, seen at 60°, read
+// 95.0–97.2% agreement, 96.0–98.1% with the halving); its samples read
+// full-resolution heights, since the blurred levels the view ray reads at
+// a distance lower narrow occluders (`wall` at 75° with the bevy preset: 95.7% agreement with the
 // exact shadows, from 92.3%; Godot's rock map at 60°: 95.4%, from 94.3%).
 // Where the surface there falls toward the light faster than the light ray
 // rises, the point faces away from the light and is dark at once: the
@@ -47,14 +50,25 @@ fn surface_pom(s: SurfaceInput) -> SurfaceOutput {
             var surf_a = m.surf_prev;
             var b = m.ray;
             var surf_b = m.surf;
+            // Which end the last fit replaced: 1 = b, -1 = a, 0 = none yet.
+            var side = 0;
             for (var i = 0u; i < POM_SHADOW_FITS; i = i + 1u) {
                 let surf_d = depth_at(s.uv + uv_per_d * shadow_d, s.height_lod);
                 if shadow_d >= surf_d {
                     b = shadow_d;
                     surf_b = surf_d;
+                    if side == 1 {
+                        // Illinois: the kept end's gap halved.
+                        surf_a = a - 0.5 * (a - surf_a);
+                    }
+                    side = 1;
                 } else {
                     a = shadow_d;
                     surf_a = surf_d;
+                    if side == -1 {
+                        surf_b = b - 0.5 * (b - surf_b);
+                    }
+                    side = -1;
                 }
                 shadow_d = line_fit(a, surf_a, b, surf_b);
             }
