@@ -21,9 +21,10 @@ pub const FOUR_FOLD_SIDE: u32 = 1024;
 /// interpolated between texels, where the true horizon is not linear; a
 /// finer lattice cuts that error (on Godot's rock map with the sun 10° up,
 /// `shadow_agreement_pct` went from 94.7% to 95.4% at twice; on the rock
-/// and bricks maps cut and resized to 256², at scale 0.1, head-on, from
-/// 97.6–98.9% to 98.0–99.2% and 95.3–96.4% to 96.3–97.0% at four times
-/// over twice), at the square of the factor in bake time and memory.
+/// and bricks maps cut to their centre squares and resized to 256², at
+/// scale 0.1, head-on, from 97.6–98.9% to 98.0–99.2% and from 95.3–96.4%
+/// to 96.3–97.0% at four times over twice), at the square of the factor in
+/// bake time and memory.
 pub fn upsampling(height: &crate::scene::HeightMap) -> u32 {
     let side = height.width.max(height.height);
     if 4 * side <= FOUR_FOLD_SIDE {

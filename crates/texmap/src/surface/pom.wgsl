@@ -12,8 +12,9 @@
 // inside too: the brick field at 256² and scale 0.1, seen at 60°, read
 // 95.0–97.2% agreement, 96.0–98.1% with the halving); its samples read
 // full-resolution heights, since the blurred levels the view ray reads at
-// a distance lower narrow occluders (`wall` at 75° with the bevy preset: 95.7% agreement with the
-// exact shadows, from 92.3%; Godot's rock map at 60°: 95.4%, from 94.3%).
+// a distance lower narrow occluders (`wall` at 75° with the bevy preset:
+// 95.7% agreement with the exact shadows, from 92.3%; Godot's rock map at
+// 60°: 95.4%, from 94.3%).
 // Where the surface there falls toward the light faster than the light ray
 // rises, the point faces away from the light and is dark at once: the
 // samples, an eighth of the ray apart, pass through one-texel walls
