@@ -6,6 +6,7 @@ use super::*;
 /// GPU): `render`, each `eval` subcommand and `gallery`, at small sizes.
 /// `eval aliasing` takes no backend (it runs on the CPU); `eval tangents`
 /// needs the Khronos model from TEXMAP_ASSETS and is left out without it.
+/// None of them may log an error from the driver.
 #[test]
 fn every_command_runs_on_gl() {
     if !have_gpu("every_command_runs_on_gl") {
@@ -29,6 +30,14 @@ fn every_command_runs_on_gl() {
             args.join(" "),
             o.status,
             text(&o.stderr)
+        );
+        // The driver's own complaints (a label over GL_MAX_LABEL_LENGTH,
+        // say) reach stderr through wgpu's log as `[ERROR ...]` lines.
+        let stderr = text(&o.stderr);
+        assert!(
+            !stderr.contains("[ERROR"),
+            "texmap {}: GL errors\n{stderr}",
+            args.join(" ")
         );
         o
     };

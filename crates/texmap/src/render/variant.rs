@@ -171,4 +171,17 @@ mod tests {
             }
         }
     }
+
+    /// GL rejects object labels of 256 bytes or more (GL_MAX_LABEL_LENGTH),
+    /// with an error on stderr for each: a variant's shader label, and its
+    /// description in the pipeline's, stay well under that.
+    #[test]
+    fn shader_labels_fit_gl() {
+        for v in ShaderVariant::all() {
+            let shader = compose_variant(v).unwrap().label;
+            assert!(shader.len() < 192, "{} bytes: {shader}", shader.len());
+            let variant = format!("{v:?}");
+            assert!(variant.len() < 160, "{} bytes: {variant}", variant.len());
+        }
+    }
 }

@@ -45,7 +45,7 @@ pub mod warps;
 /// runtime switch made every frame pay for all four filters and the second
 /// split's lookup (about 15 ms of pom's 165 ms main pass on
 /// `examples/scenes/parallax-demo.toml` at 1280×720).
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Default)]
 pub struct ShadowLookup {
     pub filter: Option<&'static filters::FilterDescriptor>,
     pub split_blend: bool,
@@ -59,6 +59,17 @@ impl PartialEq for ShadowLookup {
 }
 
 impl Eq for ShadowLookup {}
+
+/// Names the filter rather than printing its whole descriptor: the text goes
+/// into pipeline labels, which GL caps at 256 bytes.
+impl std::fmt::Debug for ShadowLookup {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ShadowLookup")
+            .field("filter", &self.filter.map_or("none", |d| d.name()))
+            .field("split_blend", &self.split_blend)
+            .finish()
+    }
+}
 
 impl std::hash::Hash for ShadowLookup {
     fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
