@@ -98,3 +98,48 @@ fn every_command_runs_on_gl() {
     let report = std::fs::read_to_string(d.path("g/report.md")).unwrap();
     assert!(report.contains("(gl,"), "{report}");
 }
+
+/// Without a Vulkan driver (the loader pointed at none), the default
+/// backend falls back to GL and says so in one warning line: its images and
+/// timings are GL's, not lavapipe's.
+#[test]
+fn the_fallback_to_gl_is_said() {
+    if !have_gpu("the_fallback_to_gl_is_said") {
+        return;
+    }
+    let d = TempDir::new("gl-fallback");
+    let o = Command::new(BIN)
+        .args(["info", "--json"])
+        .current_dir(&d.0)
+        .env("XDG_RUNTIME_DIR", xdg_runtime_dir())
+        .env("VK_ICD_FILENAMES", d.path("no-such-icd.json"))
+        .env_remove("VK_DRIVER_FILES")
+        .env_remove("WGPU_BACKEND")
+        .env_remove("RUST_LOG")
+        .output()
+        .expect("run texmap");
+    let stderr = text(&o.stderr);
+    if o.status.code() == Some(2) {
+        let why = "no GL adapter either";
+        return texmap::gpu::require::no_adapter("the_fallback_to_gl_is_said", why);
+    }
+    assert!(o.status.success(), "{:?}\n{stderr}", o.status);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
+    assert!(
+        v["adapter"].as_str().is_some_and(|a| a.contains("gl")),
+        "{v}"
+    );
+    let warnings: Vec<&str> = stderr
+        .lines()
+        .filter(|l| l.contains("no Vulkan adapter; drawing on"))
+        .collect();
+    assert_eq!(warnings.len(), 1, "{stderr}");
+    // Where Vulkan is there, nothing is said.
+    let o = texmap(&d.0, &["info", "--json"]);
+    assert!(o.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
+    if v["adapter"].as_str().is_some_and(|a| a.contains("vulkan")) {
+        let stderr = text(&o.stderr);
+        assert!(!stderr.contains("no Vulkan adapter"), "{stderr}");
+    }
+}

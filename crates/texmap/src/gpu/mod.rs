@@ -100,6 +100,15 @@ pub struct GpuContext {
     lost: Arc<AtomicBool>,
 }
 
+/// "Vulkan" or "GL" for the one-backend sets the fallback order tries.
+fn backend_name(backends: wgpu::Backends) -> String {
+    match backends {
+        wgpu::Backends::VULKAN => "Vulkan".into(),
+        wgpu::Backends::GL => "GL".into(),
+        other => format!("{other:?}"),
+    }
+}
+
 const INSTALL_HINT: &str =
     "install a Vulkan or GL driver (on Debian: apt-get install mesa-vulkan-drivers)";
 
@@ -118,14 +127,28 @@ impl GpuContext {
                 None => vec![wgpu::Backends::VULKAN, wgpu::Backends::GL],
             },
         };
-        let mut last_err = String::from("no backend tried");
+        let mut failed: Vec<(wgpu::Backends, String)> = Vec::new();
         for backends in order {
             match Self::open(backends).await {
-                Ok(ctx) => return Ok(ctx),
-                Err(e) => last_err = e,
+                Ok(ctx) => {
+                    // A fallback draws, and times, unlike the backend tried
+                    // first: say so once (why, at debug level).
+                    if let Some((first, _)) = failed.first() {
+                        for (_, e) in &failed {
+                            log::debug!("{e}");
+                        }
+                        let first = backend_name(*first);
+                        log::warn!("no {first} adapter; drawing on {} instead", ctx.summary);
+                    }
+                    return Ok(ctx);
+                }
+                Err(e) => failed.push((backends, e)),
             }
         }
-        Err(Error::NoAdapter(format!("{last_err}; {INSTALL_HINT}")))
+        let why = failed
+            .pop()
+            .map_or_else(|| "no backend tried".into(), |(_, e)| e);
+        Err(Error::NoAdapter(format!("{why}; {INSTALL_HINT}")))
     }
 
     async fn open(backends: wgpu::Backends) -> std::result::Result<Self, String> {
