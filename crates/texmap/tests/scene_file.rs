@@ -2,41 +2,14 @@
 //! naming the file, the field and the reason.
 
 use glam::{Vec3, Vec4};
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::path::Path;
 use std::sync::Arc;
 use texmap::scene::scene_file::{load, DEFAULT_RANGE, DEFAULT_SUN};
 use texmap::scene::*;
 use texmap::Result;
 
-/// A temporary directory, removed on drop.
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(tag: &str) -> TempDir {
-        static N: AtomicUsize = AtomicUsize::new(0);
-        let d = std::env::temp_dir().join(format!(
-            "texmap-scene-file-{}-{tag}-{}",
-            std::process::id(),
-            N.fetch_add(1, Ordering::Relaxed)
-        ));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).unwrap();
-        TempDir(d)
-    }
-
-    fn write(&self, name: &str, text: &str) -> PathBuf {
-        let p = self.0.join(name);
-        std::fs::write(&p, text).unwrap();
-        p
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
+mod common;
+use common::TempDir;
 
 /// The shape of the module documentation, with procedural textures.
 const PROCEDURAL: &str = r#"
@@ -474,7 +447,7 @@ fn write_gltf(d: &TempDir, name: &str, node: serde_json::Value) {
         "nodes": [node],
         "scenes": [{"nodes": [0]}]
     });
-    d.write(name, &doc.to_string());
+    d.write(name, doc.to_string());
 }
 
 #[test]

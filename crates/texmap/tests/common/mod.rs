@@ -1,7 +1,11 @@
-//! Shared helpers for GPU tests: one context per test binary, used by one
-//! test at a time so that recorded GPU errors belong to the test that made
-//! them.
+//! Shared test helpers: a temporary directory ([`TempDir`]), and for GPU
+//! tests one context per test binary, used by one test at a time so that
+//! recorded GPU errors belong to the test that made them.
 #![allow(dead_code)]
+
+mod temp_dir;
+#[allow(unused_imports)] // Only the tests that write files use it.
+pub use temp_dir::TempDir;
 
 use std::sync::{Mutex, MutexGuard, OnceLock};
 use texmap::gpu::{BackendChoice, GpuContext};

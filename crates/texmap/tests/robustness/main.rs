@@ -11,48 +11,21 @@
 
 use proptest::prelude::*;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
 use texmap::scene::{HeightConvention, HeightMap, Mesh, RgbaImage, Scene};
 
+#[path = "../common/mod.rs"]
+mod common;
 mod gltf_docs;
 mod mutations;
 mod properties;
 mod regressions;
 
+use common::TempDir;
 use gltf_docs::*;
 use mutations::*;
 
 // ---------------------------------------------------------------------------
 // Helpers.
-
-/// A temporary directory, removed on drop.
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(tag: &str) -> TempDir {
-        static N: AtomicUsize = AtomicUsize::new(0);
-        let d = std::env::temp_dir().join(format!(
-            "texmap-robust-{}-{tag}-{}",
-            std::process::id(),
-            N.fetch_add(1, Ordering::Relaxed)
-        ));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).unwrap();
-        TempDir(d)
-    }
-
-    fn write(&self, name: &str, bytes: &[u8]) -> PathBuf {
-        let p = self.0.join(name);
-        std::fs::write(&p, bytes).unwrap();
-        p
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
 
 fn assert_one_line(what: &str, e: &texmap::Error) {
     let s = e.to_string();

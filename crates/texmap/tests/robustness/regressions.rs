@@ -43,7 +43,7 @@ fn fuzz_regressions_height() {
     let d = TempDir::new("regress-height");
     for f in files {
         let name = f.file_name().unwrap().to_string_lossy().into_owned();
-        let p = d.write("h.tga", &std::fs::read(&f).unwrap());
+        let p = d.write("h.tga", std::fs::read(&f).unwrap());
         check_image_file(&name, &p);
         if name.starts_with("ok-") {
             texmap::image_io::load_height_map(&p, HeightConvention::Height)
