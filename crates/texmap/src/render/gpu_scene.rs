@@ -31,6 +31,8 @@ pub(super) struct GpuMesh {
     /// Each cluster's (first index, index count) and its box in the mesh's
     /// space.
     pub(super) clusters: Vec<((u32, u32), crate::scene::Aabb)>,
+    /// A closed, outward-facing surface ([`crate::scene::closed`]).
+    pub(super) closed: bool,
 }
 
 pub(super) struct GpuMaterial {
@@ -90,6 +92,10 @@ pub(super) struct GpuInstance {
     pub(super) material: usize,
     /// World boxes of its mesh's clusters.
     pub(super) cluster_bounds: Vec<crate::scene::Aabb>,
+    /// Its mesh is closed ([`GpuMesh::closed`]) and its transform keeps the
+    /// winding (a mirror turns a closed mesh inside out): depth passes may
+    /// cull its back faces.
+    pub(super) closed: bool,
 }
 
 /// A scene's geometry and materials on the GPU.
@@ -136,17 +142,21 @@ impl GpuScene {
         kinds
     }
 
-    /// Draws the casters `cull` keeps (no material), for depth-only passes
-    /// whose bind group 1 is the object layout; returns the triangles
-    /// drawn.
+    /// Draws the casters `cull` keeps of meshes `sides` takes (no
+    /// material), for depth-only passes whose bind group 1 is the object
+    /// layout; returns the triangles drawn.
     pub(crate) fn draw_casters(
         &self,
         pass: &mut wgpu::RenderPass<'_>,
         cull: &crate::shadow::cull::CasterCull,
+        sides: crate::shadow::cull::CasterSides,
     ) -> u64 {
         let mut triangles = 0;
         for (i, inst) in self.instances.iter().enumerate() {
             let mesh = &self.meshes[inst.mesh];
+            if !sides.takes(inst.closed) {
+                continue;
+            }
             let boxes = mesh.clusters.iter().zip(&inst.cluster_bounds);
             let ranges = cull.ranges(boxes.map(|((range, _), b)| (*range, *b)));
             if ranges.is_empty() {
@@ -261,10 +271,12 @@ impl GpuScene {
                 .iter()
                 .map(|(_, b)| crate::scene::clusters::world_box(b, &inst.model_to_world))
                 .collect();
+            let keeps_winding = glam::Mat3::from_mat4(inst.model_to_world).determinant() > 0.0;
             instances.push(GpuInstance {
                 mesh: mi,
                 material: inst.material,
                 cluster_bounds,
+                closed: meshes[mi].closed && keeps_winding,
             });
         }
         let mut object_bytes =
@@ -389,6 +401,7 @@ pub(super) fn upload_mesh(ctx: &GpuContext, mesh: &crate::scene::Mesh) -> Result
             .iter()
             .map(|c| ((c.first, c.count), c.bounds))
             .collect(),
+        closed: crate::scene::closed::is_closed(mesh),
     })
 }
 

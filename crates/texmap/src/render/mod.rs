@@ -389,9 +389,9 @@ impl Renderer {
         let (Some(sh), Some(light)) = (settings.shadow, settings.lights.first()) else {
             return Ok((self.shadow.disabled(ctx), None));
         };
-        let draw = |pass: &mut wgpu::RenderPass<'_>, cull: &crate::shadow::cull::CasterCull| {
-            scene.draw_casters(pass, cull)
-        };
+        let draw = |pass: &mut wgpu::RenderPass<'_>,
+                    cull: &crate::shadow::cull::CasterCull,
+                    sides| scene.draw_casters(pass, cull, sides);
         let casters = self.prepared.as_ref().expect("prepared").casters;
         let caster_pad = match casters.relief {
             true => casters.height_scale.unwrap_or(scene.max_height_scale).abs(),

@@ -5,6 +5,7 @@
 
 pub mod builtin;
 pub mod camera;
+pub mod closed;
 pub mod clusters;
 pub mod curvature;
 pub mod framing;

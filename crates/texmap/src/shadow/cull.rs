@@ -28,12 +28,37 @@ use crate::scene::{Aabb, Light};
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use std::ops::Range;
 
-/// Draws layer `layer`'s casters into a depth or moment pass.
-pub type DrawLayer<'a> = dyn Fn(&mut wgpu::RenderPass<'_>, u32) + 'a;
+/// Draws layer `layer`'s casters of the given sides into a depth or moment
+/// pass.
+pub type DrawLayer<'a> = dyn Fn(&mut wgpu::RenderPass<'_>, u32, CasterSides) + 'a;
 
-/// Draws the casters a [`CasterCull`] keeps into a depth or
-/// moment pass; returns the triangles drawn.
-pub type DrawCasters<'a> = dyn Fn(&mut wgpu::RenderPass<'_>, &CasterCull) -> u64 + 'a;
+/// Draws the casters of the given sides that a [`CasterCull`] keeps into a
+/// depth or moment pass; returns the triangles drawn.
+pub type DrawCasters<'a> = dyn Fn(&mut wgpu::RenderPass<'_>, &CasterCull, CasterSides) -> u64 + 'a;
+
+/// Which meshes a caster draw takes. A depth pass may draw the closed ones
+/// ([`crate::scene::closed`]) apart, with their back faces culled, where
+/// that leaves the map as it was.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CasterSides {
+    /// Every mesh.
+    All,
+    /// The meshes that are not closed.
+    Open,
+    /// The closed meshes.
+    Closed,
+}
+
+impl CasterSides {
+    /// Whether a mesh that is `closed` or not is drawn.
+    pub fn takes(self, closed: bool) -> bool {
+        match self {
+            CasterSides::All => true,
+            CasterSides::Open => !closed,
+            CasterSides::Closed => closed,
+        }
+    }
+}
 
 /// Texels of slack on the sweep's reach: the receiver's own texel and the
 /// rasteriser's half texel around a caster's edge, rounded up.

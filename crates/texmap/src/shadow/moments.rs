@@ -407,7 +407,7 @@ impl MomentPipelines {
             pass.set_pipeline(&self.raster);
             pass.set_bind_group(0, view_bind_group, &[(layer as u64 * view_stride) as u32]);
             pass.set_bind_group(2, &self.params_bg, &[]);
-            draw(&mut pass, layer);
+            draw(&mut pass, layer, super::cull::CasterSides::All);
         }
         between(enc);
         if targets.raw.is_none() {

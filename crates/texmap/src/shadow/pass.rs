@@ -105,14 +105,16 @@ pub struct ShadowFrameInfo {
     pub caster_triangles: Vec<u64>,
 }
 
+/// A depth pipeline: its bias (constant, slope's bits) and whether it
+/// culls back faces.
 #[derive(Clone, Copy, PartialEq, Eq, Hash)]
-struct BiasKey(i32, u32);
+struct DepthKey(i32, u32, bool);
 
 pub struct ShadowPass {
     pub(crate) layout: wgpu::BindGroupLayout,
     pipeline_layout: wgpu::PipelineLayout,
     module: wgpu::ShaderModule,
-    pipelines: HashMap<BiasKey, wgpu::RenderPipeline>,
+    pipelines: HashMap<DepthKey, wgpu::RenderPipeline>,
     uniform: wgpu::Buffer,
     views: wgpu::Buffer,
     view_bind_group: wgpu::BindGroup,
@@ -284,13 +286,25 @@ impl ShadowPass {
         self.shaders = Some(Arc::new(shaders));
     }
 
-    fn pipeline(&mut self, ctx: &GpuContext, settings: &ShadowSettings) -> &wgpu::RenderPipeline {
-        let key = BiasKey(settings.bias.constant, settings.bias.slope.to_bits());
+    fn pipeline(
+        &mut self,
+        ctx: &GpuContext,
+        settings: &ShadowSettings,
+        cull_back: bool,
+    ) -> &wgpu::RenderPipeline {
+        let key = DepthKey(
+            settings.bias.constant,
+            settings.bias.slope.to_bits(),
+            cull_back,
+        );
         let (layout, module) = (&self.pipeline_layout, &self.module);
         self.pipelines.entry(key).or_insert_with(|| {
             ctx.device
                 .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                    label: Some("shadow depth pipeline"),
+                    label: Some(match cull_back {
+                        true => "shadow depth pipeline (back faces culled)",
+                        false => "shadow depth pipeline (two-sided)",
+                    }),
                     layout: Some(layout),
                     vertex: wgpu::VertexState {
                         module,
@@ -299,7 +313,7 @@ impl ShadowPass {
                         buffers: &[Some(crate::gpu::vertex::GpuVertex::LAYOUT)],
                     },
                     primitive: wgpu::PrimitiveState {
-                        cull_mode: None,
+                        cull_mode: cull_back.then_some(wgpu::Face::Back),
                         ..Default::default()
                     },
                     depth_stencil: Some(wgpu::DepthStencilState {
@@ -441,17 +455,18 @@ impl ShadowPass {
         // Each layer draws the casters that can reach it.
         let drawn: Vec<std::cell::Cell<u64>> = vec![Default::default(); layers as usize];
         let culls = super::cull::layer_culls(&plan, settings, view);
-        let draw_layer = |pass: &mut wgpu::RenderPass<'_>, layer: u32| {
-            drawn[layer as usize].set(draw(pass, &culls[layer as usize]));
+        let draw_layer = |pass: &mut wgpu::RenderPass<'_>, layer: u32, sides| {
+            let n = &drawn[layer as usize];
+            n.set(n.get() + draw(pass, &culls[layer as usize], sides));
         };
         // Moment techniques rasterise their own depth in the moment pass.
         if filter.moment_format.is_none() {
+            let cull_closed = culls_closed_casters(settings, view);
             self.encode_depth_layers(
                 ctx,
                 enc,
-                settings,
-                &map,
-                layers,
+                (settings, cull_closed),
+                (&map, layers),
                 timestamp_writes,
                 &draw_layer,
             );
@@ -560,18 +575,20 @@ impl ShadowPass {
     }
 
     /// One depth pass per layer of `map`; one timestamp pair spans them all.
-    #[allow(clippy::too_many_arguments)]
+    /// With `cull_closed`, closed meshes are drawn with their back faces
+    /// culled (see [`culls_closed_casters`]), the rest two-sided.
     fn encode_depth_layers(
         &mut self,
         ctx: &GpuContext,
         enc: &mut wgpu::CommandEncoder,
-        settings: &ShadowSettings,
-        map: &wgpu::Texture,
-        layers: u32,
+        (settings, cull_closed): (&ShadowSettings, bool),
+        (map, layers): (&wgpu::Texture, u32),
         writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
         draw: &super::cull::DrawLayer<'_>,
     ) {
-        let pipeline = self.pipeline(ctx, settings).clone();
+        use super::cull::CasterSides;
+        let two_sided = self.pipeline(ctx, settings, false).clone();
+        let one_sided = self.pipeline(ctx, settings, true).clone();
         for layer in 0..layers {
             let view = map.create_view(&wgpu::TextureViewDescriptor {
                 label: Some("shadow map layer"),
@@ -601,13 +618,19 @@ impl ShadowPass {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            pass.set_pipeline(&pipeline);
             pass.set_bind_group(
                 0,
                 &self.view_bind_group,
                 &[(layer as u64 * VIEW_STRIDE) as u32],
             );
-            draw(&mut pass, layer);
+            pass.set_pipeline(&two_sided);
+            if cull_closed {
+                draw(&mut pass, layer, CasterSides::Open);
+                pass.set_pipeline(&one_sided);
+                draw(&mut pass, layer, CasterSides::Closed);
+            } else {
+                draw(&mut pass, layer, CasterSides::All);
+            }
         }
     }
 
@@ -724,6 +747,19 @@ impl FilterSetup {
             split,
         })
     }
+}
+
+/// Whether a depth map may skip the back faces of closed meshes and stay
+/// the same map: under a directional light with no warp, whose orthographic
+/// maps start at the nearest caster, so that no closed mesh is clipped
+/// open, and with casters left where their geometry is (relief casters,
+/// pushed along split normals, come apart at their seams). The warps'
+/// perspective can turn faces over, and a point or spot light's near plane
+/// can cut a caster open, so they draw every face.
+fn culls_closed_casters(settings: &ShadowSettings, view: &ShadowView<'_>) -> bool {
+    matches!(view.light, crate::scene::Light::Directional { .. })
+        && settings.technique.warp == super::warps::ShadowWarp::NONE
+        && !view.casters.relief
 }
 
 #[cfg(test)]
