@@ -1,13 +1,15 @@
 //! Whether a mesh is a closed surface facing outward, so that a depth-only
-//! pass may skip its back faces and draw the same map.
+//! pass may skip its back faces and still draw its nearest surface.
 //!
 //! Seen from outside every part of it, the first face a ray from a
 //! directional light meets on a closed, outward-facing surface is one that
 //! faces the light: the ray enters before it can leave. A depth map of such
-//! a mesh is therefore the same with back faces culled (as engines do for
+//! a mesh holds the same surface with back faces culled (as engines do for
 //! one-sided casters), for half the fill, as long as nothing clips the mesh
 //! open (the sun's maps start at the nearest caster) and nothing moves its
-//! faces apart (relief casters pushed along split normals).
+//! faces apart (relief casters pushed along split normals). Only depth bias
+//! tells the two apart: drawn two-sided, a back face just behind a steep
+//! front face, with less slope-scaled bias, can win the depth test.
 //!
 //! A mesh counts as closed when, with vertices closer than a
 //! hundred-thousandth of its size welded, every edge is crossed as often in

@@ -749,8 +749,9 @@ impl FilterSetup {
     }
 }
 
-/// Whether a depth map may skip the back faces of closed meshes and stay
-/// the same map: under a directional light with no warp, whose orthographic
+/// Whether a depth map may skip the back faces of closed meshes and still
+/// hold their nearest surfaces (their own bias then, not a back face's):
+/// under a directional light with no warp, whose orthographic
 /// maps start at the nearest caster, so that no closed mesh is clipped
 /// open, and with casters left where their geometry is (relief casters,
 /// pushed along split normals, come apart at their seams). The warps'
