@@ -364,6 +364,21 @@ fn real_maps() -> Vec<HeightSource> {
     .collect()
 }
 
+/// Every row's self-shadow agrees with the exact one on at least 95% of
+/// the pixels of `source` seen at `angle`.
+fn assert_shadows_agree(source: &HeightSource, rows: &[SurfaceRow], angle: f32) {
+    for r in rows {
+        let a = r.shadow_agreement_pct.unwrap();
+        assert!(
+            a >= 95.0,
+            "{} {}@{:?} at {angle}°: {a:.2}% < 95%",
+            source.name,
+            r.technique,
+            r.preset
+        );
+    }
+}
+
 /// POM and relief, with every preset: self-shadows within 95% of the
 /// exact ones at 60° on every real height map, and at 75° on `wall`.
 #[test]
@@ -388,16 +403,7 @@ fn pom_and_relief_shadows_hold_on_real_maps_and_on_wall_at_75_degrees() {
         let Some(rows) = run(&source, &[angle], candidates()) else {
             return;
         };
-        for r in rows {
-            let a = r.shadow_agreement_pct.unwrap();
-            assert!(
-                a >= 95.0,
-                "{} {}@{:?} at {angle}°: {a:.2}% < 95%",
-                source.name,
-                r.technique,
-                r.preset
-            );
-        }
+        assert_shadows_agree(&source, &rows, angle);
     }
 }
 
@@ -711,16 +717,7 @@ fn pom_and_relief_shadows_hold_on_small_maps_with_steep_steps() {
         let Some(rows) = run(&source, &[60.0], candidates.clone()) else {
             return;
         };
-        for r in rows {
-            let a = r.shadow_agreement_pct.unwrap();
-            assert!(
-                a >= 95.0,
-                "{} {}@{:?} at 60°: {a:.2}% < 95%",
-                source.name,
-                r.technique,
-                r.preset
-            );
-        }
+        assert_shadows_agree(&source, &rows, 60.0);
     }
 }
 
