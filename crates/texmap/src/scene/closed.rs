@@ -153,10 +153,11 @@ mod tests {
         assert!(is_closed(&box_mesh(Vec3::new(1.0, 2.0, 3.0))));
         assert!(is_closed(&cylinder(0.5, 4.0, 16)));
         assert!(is_closed(&cylinder(30.0, 0.1, 8)));
-        // With a count of segments that is not a multiple of four, the
-        // caps' rings are turned against the side's (see
-        // `procedural::cylinder`): their edges do not meet.
-        assert!(!is_closed(&cylinder(0.5, 4.0, 7)));
+        // Counts that are not multiples of four too: the caps' rings lie
+        // on the side's vertices.
+        for segments in [3, 5, 7, 10] {
+            assert!(is_closed(&cylinder(0.5, 4.0, segments)), "{segments}");
+        }
         // Two boxes, apart and sharing a face's edges, as one mesh.
         let mut m = Mesh::default();
         let b = box_mesh(Vec3::ONE);

@@ -329,19 +329,22 @@ pub fn cylinder(radius: f32, height: f32, segments: u32) -> Mesh {
         }
     }
     push_lattice(&mut m, 0, segments, 1, false);
-    // Caps: a centre vertex and a ring each. Top: right = +X, up = −Z;
-    // bottom: right = +X, up = +Z (as the box's faces).
-    for (n, up) in [(Vec3::Y, Vec3::NEG_Z), (Vec3::NEG_Y, Vec3::Z)] {
+    // Caps: a centre vertex and a ring each, the ring on the side's own
+    // vertices so that their edges meet whatever the count of segments.
+    // Top: right = +X, up = −Z; bottom: right = +X, up = +Z (as the box's
+    // faces). The side's angle runs counter-clockwise in the top's (right,
+    // up) and clockwise in the bottom's.
+    for (n, up, ccw) in [(Vec3::Y, Vec3::NEG_Z, true), (Vec3::NEG_Y, Vec3::Z, false)] {
         let c = n * hh;
         let centre = push_vertex(&mut m, c, n, Vec2::splat(0.5), Vec3::X);
         let first = centre + 1;
         for i in 0..segments {
-            let (s, co) = (i as f32 / segments as f32 * TAU).sin_cos();
-            let (x, y) = (co, s); // position in (right, up) coordinates
-            let p = c + (Vec3::X * x + up * y) * radius;
+            let (sa, ca) = (i as f32 / segments as f32 * TAU).sin_cos();
+            let radial = Vec3::new(-sa, 0.0, -ca);
+            let (x, y) = (radial.dot(Vec3::X), radial.dot(up)); // (right, up)
             push_vertex(
                 &mut m,
-                p,
+                c + radial * radius,
                 n,
                 Vec2::new(0.5 + 0.5 * x, 0.5 - 0.5 * y),
                 Vec3::X,
@@ -350,8 +353,8 @@ pub fn cylinder(radius: f32, height: f32, segments: u32) -> Mesh {
         // Counter-clockwise in (right, up) seen from outside.
         for i in 0..segments {
             let next = (i + 1) % segments;
-            m.indices
-                .extend_from_slice(&[centre, first + i, first + next]);
+            let (a, b) = if ccw { (i, next) } else { (next, i) };
+            m.indices.extend_from_slice(&[centre, first + a, first + b]);
         }
     }
     m
@@ -715,6 +718,7 @@ mod tests {
         check_frames(&torus(1.0, 0.4, 16, 8), "torus");
         check_frames(&box_mesh(Vec3::new(1.0, 2.0, 3.0)), "box");
         check_frames(&cylinder(0.5, 2.0, 12), "cylinder");
+        check_frames(&cylinder(0.5, 2.0, 7), "cylinder of 7");
         let h = shapes_height(32);
         check_frames(&displaced_grid(&h, 2.0, 2.0, 0.25), "displaced grid");
     }
