@@ -588,7 +588,7 @@ impl ShadowPass {
     ) {
         use super::cull::CasterSides;
         let two_sided = self.pipeline(ctx, settings, false).clone();
-        let one_sided = self.pipeline(ctx, settings, true).clone();
+        let one_sided = cull_closed.then(|| self.pipeline(ctx, settings, true).clone());
         for layer in 0..layers {
             let view = map.create_view(&wgpu::TextureViewDescriptor {
                 label: Some("shadow map layer"),
@@ -624,9 +624,9 @@ impl ShadowPass {
                 &[(layer as u64 * VIEW_STRIDE) as u32],
             );
             pass.set_pipeline(&two_sided);
-            if cull_closed {
+            if let Some(one_sided) = &one_sided {
                 draw(&mut pass, layer, CasterSides::Open);
-                pass.set_pipeline(&one_sided);
+                pass.set_pipeline(one_sided);
                 draw(&mut pass, layer, CasterSides::Closed);
             } else {
                 draw(&mut pass, layer, CasterSides::All);
