@@ -36,12 +36,19 @@ fn run(
     angles: &[f32],
     candidates: Vec<Candidate>,
 ) -> Option<Vec<SurfaceRow>> {
+    run_with(
+        source,
+        SurfaceEval {
+            angles: angles.to_vec(),
+            candidates,
+            ..SurfaceEval::default()
+        },
+    )
+}
+
+/// [`run`] with every setting given.
+fn run_with(source: &HeightSource, settings: SurfaceEval) -> Option<Vec<SurfaceRow>> {
     let (ctx, _guard) = common::gpu()?;
-    let settings = SurfaceEval {
-        angles: angles.to_vec(),
-        candidates,
-        ..SurfaceEval::default()
-    };
     let mut calls = 0u64;
     let rows = evaluate(ctx, source, &settings, |_| calls += 1).expect("evaluation runs");
     // The command line sizes its progress bar by this count.
@@ -59,6 +66,9 @@ fn run(
             r.samples_per_pixel,
             r.max_offset_over_scale
         );
+        if let Some(term) = r.shadow_term_agreement_pct {
+            println!("  the shadow term at its own hit: {term:.1}%");
+        }
     }
     Some(rows)
 }
@@ -241,6 +251,8 @@ fn qdm_hits_one_texel_features_that_marches_step_over() {
     assert!(q <= 0.5, "qdm p95 {q:.3} texels > 0.5");
     let agree = row(&rows, &qdm()).shadow_agreement_pct.unwrap();
     assert!(agree >= 99.0, "qdm shadows agree on {agree:.2}% < 99%");
+    // Scored at the technique's own hit only when asked.
+    assert_eq!(row(&rows, &pom()).shadow_term_agreement_pct, None);
     for c in [pom(), cone()] {
         let e = row(&rows, &c).p95_uv_error_texels;
         assert!(
@@ -255,8 +267,10 @@ fn qdm_hits_one_texel_features_that_marches_step_over() {
 /// pass through the one-texel walls behind a point facing away from the
 /// light; each now tests the surface's slope at its hit first. At 60°
 /// their shadows agree with the exact ones on 87.1–92.7% of the pixels,
-/// against 77.1–90.6% without that test (what is left is mostly the view
-/// ray's misses).
+/// against 77.1–90.6% without that test. Scored at each technique's own
+/// hit, the shadow term alone agrees on 2.3–4.8 points more (pom 92.9%,
+/// its bevy preset 90.6%, relief 97.5%, cone 95.9%): the rest is the light
+/// rays', whose samples step over the one-texel features too.
 #[test]
 fn marches_shadow_points_facing_away_from_the_light() {
     let pom_bevy = Candidate::new(SurfaceTechnique::POM, Some(Preset::Bevy));
@@ -266,14 +280,28 @@ fn marches_shadow_points_facing_away_from_the_light() {
         (relief(), 92.0),
         (cone(), 88.0),
     ];
-    let Some(rows) = run(&spikes(), &[60.0], cases.iter().map(|c| c.0).collect()) else {
+    let settings = SurfaceEval {
+        angles: vec![60.0],
+        candidates: cases.iter().map(|c| c.0).collect(),
+        term_at_hit: true,
+        ..SurfaceEval::default()
+    };
+    let Some(rows) = run_with(&spikes(), settings) else {
         return;
     };
     for (c, least) in &cases {
-        let agree = row(&rows, c).shadow_agreement_pct.unwrap();
+        let r = row(&rows, c);
+        let agree = r.shadow_agreement_pct.unwrap();
         assert!(
             agree >= *least,
             "{} shadows agree on {agree:.2}% < {least}%",
+            c.label()
+        );
+        // The view ray's misses come on top of the term's.
+        let term = r.shadow_term_agreement_pct.expect("scored at the hit");
+        assert!(
+            term > agree,
+            "{}: the term at its hit {term:.2}% ≤ {agree:.2}% in all",
             c.label()
         );
     }

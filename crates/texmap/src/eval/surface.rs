@@ -106,6 +106,11 @@ pub struct SurfaceEval {
     /// Where bakes of the maps a candidate needs are cached (see
     /// [`crate::surface::at_load::bake_missing`]); `None` bakes them afresh.
     pub bake_cache: Option<std::path::PathBuf>,
+    /// Also score the shadow term of techniques that find their own hit
+    /// (`pom`, `relief`, `cone`, `qdm`, …) at that hit
+    /// ([`SurfaceRow::shadow_term_agreement_pct`]); `horizon`'s is always
+    /// scored. One more traced shadow a pixel and candidate.
+    pub term_at_hit: bool,
 }
 
 impl SurfaceEval {
@@ -127,6 +132,7 @@ impl Default for SurfaceEval {
             light_elevations: None,
             candidates: Candidate::defaults(),
             bake_cache: None,
+            term_at_hit: false,
         }
     }
 }
@@ -150,12 +156,12 @@ pub struct SurfaceRow {
     pub shadow_false_lit_pct: Option<f64>,
     /// Of the same pixels: shadowed by the technique, lit in the reference.
     pub shadow_false_shadow_pct: Option<f64>,
-    /// For self-shadowing techniques that leave the UV where it is
-    /// (`horizon`): the same agreement against the exact lit state of the
-    /// point the technique shades (the polygon's UV), not of the point the
-    /// true geometry shows there. It scores the shadow term alone, without
-    /// the parallax such a technique leaves out, which moves the reference's
-    /// point by up to the height scale times the view ray's slope.
+    /// The same agreement against the exact lit state of the point the
+    /// technique shades (the UV it reports), not of the point the true
+    /// geometry shows there: the shadow term alone, without the view ray's
+    /// error. Always for `horizon` (whose parallax offset is an
+    /// approximation of its own); for the techniques that trace their own
+    /// hit with [`SurfaceEval::term_at_hit`].
     pub shadow_term_agreement_pct: Option<f64>,
     /// Mean height-map reads per covered pixel, counted in the shader.
     pub samples_per_pixel: f64,
@@ -232,8 +238,9 @@ pub fn evaluate_with(
                     settings.size,
                     Some(c),
                 )?;
-                let own_shadow = (c.technique.self_shadows() && !c.technique.displaces())
-                    .then(|| reference_shadows(source, &aux, -direction.normalize()));
+                let own_shadow = (c.technique.self_shadows()
+                    && (settings.term_at_hit || !c.technique.displaces()))
+                .then(|| reference_shadows(source, &aux, -direction.normalize()));
                 let mut row = compare(
                     source,
                     &reference,

@@ -97,6 +97,12 @@ pub struct SurfaceArgs {
     /// the fade to normal mapping starts (default 0, never).
     #[arg(long)]
     pub fade_distance: Option<f32>,
+    /// Also score the shadow term of the techniques that trace their own
+    /// hit (pom, relief, cone, qdm, …) at that hit, as horizon's always is
+    /// ("term alone", `shadow_term_agreement_pct`): what the light ray
+    /// misses, apart from the view ray. One more traced shadow a pixel.
+    #[arg(long)]
+    pub term_at_hit: bool,
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
@@ -154,6 +160,7 @@ pub(super) fn run_surface(a: SurfaceArgs) -> Result<()> {
             .map(parse_elevations)
             .transpose()?,
         bake_cache: texmap::surface::at_load::cache_dir(),
+        term_at_hit: a.term_at_hit,
         ..Default::default()
     };
     if let Some(t) = &a.techniques {
