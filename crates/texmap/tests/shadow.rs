@@ -859,10 +859,13 @@ fn compute_prefilter_shadows_like_the_fragment_prefilter() {
             s.shadow = Some(sh);
             renderer.render(ctx, &gpu, &s).unwrap().aux.unwrap()
         };
-        let (auto, fragment) = (draw(MomentPrefilter::Auto), draw(MomentPrefilter::Fragment));
+        let (compute, fragment) = (
+            draw(MomentPrefilter::Compute),
+            draw(MomentPrefilter::Fragment),
+        );
         let (mut worst, mut sum, mut n) = (0f32, 0f64, 0);
-        for i in (0..auto.surface.len()).filter(|&i| auto.covered(i)) {
-            let d = (auto.surface[i][3] - fragment.surface[i][3]).abs();
+        for i in (0..compute.surface.len()).filter(|&i| compute.covered(i)) {
+            let d = (compute.surface[i][3] - fragment.surface[i][3]).abs();
             worst = worst.max(d);
             sum += d as f64;
             n += 1;

@@ -42,7 +42,7 @@ pub struct BenchArgs {
     /// alternately, frame by frame, with the per-round ratio of B to A.
     /// Parameter flags apply to both; `,NAME=VALUE` sets one of the surface
     /// technique's parameters, or else the shadow technique's, on that side
-    /// alone (`cone,fade-distance=4`, `normal/vsm,moment-prefilter=fragment`;
+    /// alone (`cone,fade-distance=4`, `normal/vsm,moment-prefilter=compute`;
     /// switches take on or off); `depth-prepass=on` draws that side with
     /// the depth prepass (`--depth-prepass`), `off` without.
     #[arg(long, num_args = 2, value_names = ["A", "B"])]

@@ -62,9 +62,9 @@ pub static MOMENTS: ShadowParam = ShadowParam {
 };
 pub static MOMENT_PREFILTER: ShadowParam = ShadowParam {
     flag: "moment-prefilter",
-    doc: "How moment maps are prefiltered: auto (one compute pass where the adapter runs it and the map holds at most two moments, else fragment passes) or fragment.",
+    doc: "How moment maps are prefiltered: auto (the renderer's choice, today the fragment passes), fragment, or compute (one compute pass where the adapter runs it and the map holds at most two moments, else the fragment passes; faster or slower than them by the CPU under lavapipe).",
     kind: ShadowParamKind::Words {
-        words: &["auto", "fragment"],
+        words: &["auto", "fragment", "compute"],
         numbered: None,
     },
     default: "auto",

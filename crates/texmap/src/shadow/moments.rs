@@ -3,10 +3,11 @@
 //! can sample the moments with trilinear filtering and apply Chebyshev's
 //! bound.
 //!
-//! The prefilter runs as one compute pass where the adapter allows it and
-//! the map holds at most two moments ([`super::prefilter`], which also
-//! makes mip 1); elsewhere, and for the mips above, fullscreen fragment
-//! passes read through a bilinear sampler. Along each axis a (2r + 1)-tap
+//! By default the prefilter and the mips are fullscreen fragment passes
+//! that read through a bilinear sampler; with
+//! [`super::MomentPrefilter::Compute`] the prefilter runs as one compute
+//! pass where the adapter allows it and the map holds at most two moments
+//! ([`super::prefilter`], which also makes mip 1). Along each axis a (2r + 1)-tap
 //! Gaussian takes 2⌈r/2⌉ + 1 fetches, two neighbouring taps merged into
 //! one fetch between them, placed by their weights (the linear-sampling
 //! trick); the 2D kernel is the outer product, so the default 5×5 blur is
@@ -480,7 +481,7 @@ pub(crate) fn compute_prefilter(
     split: bool,
     choice: super::MomentPrefilter,
 ) -> bool {
-    choice == super::MomentPrefilter::Auto && super::prefilter::supported(ctx, format, split)
+    choice == super::MomentPrefilter::Compute && super::prefilter::supported(ctx, format, split)
 }
 
 /// The moment pass: casters rasterised into `format` with their depth.

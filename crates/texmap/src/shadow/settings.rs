@@ -105,15 +105,21 @@ pub enum MomentPrecision {
 /// ([`super::prefilter`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum MomentPrefilter {
-    /// One compute pass where the adapter runs compute shaders, writes the
-    /// format as a storage texture and the map holds at most two moments
-    /// (vsm, in 32-bit floats or 16-bit halves) and fits one storage
-    /// buffer binding; else fragment passes.
+    /// The renderer's choice: the fragment passes. Under lavapipe the
+    /// compute pass's cost depends on the CPU: side by side at 1920×1080
+    /// on `city` it made a `vsm` frame 0.84× as long as the fragment
+    /// passes on one machine and 1.34–1.39× on another (docs/figures.md), so
+    /// only the fragment passes keep `vsm` within its targets on both.
     #[default]
     Auto,
     /// Always the fragment passes: one of the 2D kernel's bilinear taps,
     /// then one per mip.
     Fragment,
+    /// One compute pass where the adapter runs compute shaders, writes the
+    /// format as a storage texture and the map holds at most two moments
+    /// (vsm, in 32-bit floats or 16-bit halves) and fits one storage
+    /// buffer binding; else the fragment passes.
+    Compute,
 }
 
 impl std::str::FromStr for MomentPrefilter {
@@ -122,9 +128,10 @@ impl std::str::FromStr for MomentPrefilter {
         match s {
             "auto" => Ok(MomentPrefilter::Auto),
             "fragment" => Ok(MomentPrefilter::Fragment),
+            "compute" => Ok(MomentPrefilter::Compute),
             _ => Err(Error::param(
                 "moment prefilter",
-                format!("'{s}' is not auto or fragment"),
+                format!("'{s}' is not auto, fragment or compute"),
             )),
         }
     }
@@ -364,6 +371,7 @@ impl ShadowSettings {
                 match self.moment_prefilter {
                     MomentPrefilter::Auto => "auto",
                     MomentPrefilter::Fragment => "fragment",
+                    MomentPrefilter::Compute => "compute",
                 }
                 .to_string()
             }
