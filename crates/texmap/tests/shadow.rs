@@ -18,6 +18,26 @@ fn technique(name: &str) -> ShadowTechnique {
     ShadowTechnique::parse(name).unwrap().unwrap()
 }
 
+/// `kind` built (with 256² textures where `small`), a renderer and the
+/// scene on the GPU: what most tests here draw with.
+fn uploaded(
+    ctx: &texmap::gpu::GpuContext,
+    kind: BuiltinScene,
+    small: bool,
+) -> (texmap::scene::Scene, Renderer, GpuScene) {
+    let params = match small {
+        true => BuiltinParams {
+            texture_size: 256,
+            ..BuiltinParams::default()
+        },
+        false => BuiltinParams::default(),
+    };
+    let scene = kind.build(&params);
+    let renderer = Renderer::new(ctx);
+    let gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();
+    (scene, renderer, gpu)
+}
+
 /// Splits pay: with the same texel budget, 3 practical splits (λ = 0.5)
 /// misclassify at most a third as many pixels as one map, the issue's
 /// target, on city's ground-level view with the sun at 30°: in the scene's
@@ -381,12 +401,7 @@ fn default_bias_gives_no_acne_on_the_wall() {
     let Some((ctx, _guard)) = common::gpu() else {
         return;
     };
-    let scene = BuiltinScene::Wall.build(&BuiltinParams {
-        texture_size: 256,
-        ..BuiltinParams::default()
-    });
-    let mut renderer = Renderer::new(ctx);
-    let gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();
+    let (scene, mut renderer, gpu) = uploaded(ctx, BuiltinScene::Wall, true);
     for name in [
         "basic",
         "pcf",
@@ -437,12 +452,7 @@ fn golden(kind: BuiltinScene, surface: SurfaceTechnique) {
     let Some((ctx, _guard)) = common::gpu() else {
         return;
     };
-    let scene = kind.build(&BuiltinParams {
-        texture_size: 256,
-        ..BuiltinParams::default()
-    });
-    let mut renderer = Renderer::new(ctx);
-    let gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();
+    let (scene, mut renderer, gpu) = uploaded(ctx, kind, true);
     let mut failures = Vec::new();
     for name in [
         "basic",
@@ -497,9 +507,7 @@ fn shadows_darken_and_debug_view_colours_splits() {
     let Some((ctx, _guard)) = common::gpu() else {
         return;
     };
-    let scene = BuiltinScene::City.build(&BuiltinParams::default());
-    let mut renderer = Renderer::new(ctx);
-    let gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();
+    let (scene, mut renderer, gpu) = uploaded(ctx, BuiltinScene::City, false);
     let mean = |img: &image::RgbaImage| {
         img.pixels()
             .map(|p| p[0] as f64 + p[1] as f64 + p[2] as f64)
@@ -753,12 +761,7 @@ fn golden_point_and_spot_shadows_city() {
     let Some((ctx, _guard)) = common::gpu() else {
         return;
     };
-    let scene = BuiltinScene::City.build(&BuiltinParams {
-        texture_size: 256,
-        ..BuiltinParams::default()
-    });
-    let mut renderer = Renderer::new(ctx);
-    let gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();
+    let (scene, mut renderer, gpu) = uploaded(ctx, BuiltinScene::City, true);
     let mut failures = Vec::new();
     for (light_name, light) in punctual_lights() {
         for name in ["basic", "pcf", "vsm", "msm", "pcss"] {
@@ -788,9 +791,7 @@ fn split_blending_changes_some_pixels_not_all() {
     let Some((ctx, _guard)) = common::gpu() else {
         return;
     };
-    let scene = BuiltinScene::City.build(&BuiltinParams::default());
-    let mut renderer = Renderer::new(ctx);
-    let gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();
+    let (scene, mut renderer, gpu) = uploaded(ctx, BuiltinScene::City, false);
     let draw = |renderer: &mut Renderer, blend: f32| {
         let mut s = RenderSettings::new(320, 180, SurfaceTechnique::FLAT, scene.camera.unwrap());
         s.lights = scene.lights.clone();
@@ -838,9 +839,7 @@ fn compute_prefilter_shadows_like_the_fragment_prefilter() {
             "lavapipe and llvmpipe run the compute prefilter"
         );
     }
-    let scene = BuiltinScene::City.build(&BuiltinParams::default());
-    let mut renderer = Renderer::new(ctx);
-    let gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();
+    let (scene, mut renderer, gpu) = uploaded(ctx, BuiltinScene::City, false);
     let cases = [
         ("vsm", 2048, MomentPrecision::Auto),
         ("vsm", 1001, MomentPrecision::Auto),
@@ -885,12 +884,7 @@ fn anisotropic_vsm_sampling_renders_close_to_trilinear() {
     let Some((ctx, _guard)) = common::gpu() else {
         return;
     };
-    let scene = BuiltinScene::City.build(&BuiltinParams {
-        texture_size: 256,
-        ..BuiltinParams::default()
-    });
-    let mut renderer = Renderer::new(ctx);
-    let gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();
+    let (scene, mut renderer, gpu) = uploaded(ctx, BuiltinScene::City, true);
     let mut draw = |anisotropy: u16| {
         let mut s = RenderSettings::new(256, 256, SurfaceTechnique::FLAT, scene.camera.unwrap());
         s.lights = scene.lights.clone();
