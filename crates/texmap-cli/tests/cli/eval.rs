@@ -398,3 +398,55 @@ fn eval_stability_rows_carry_flicker_and_edge_shift() {
         ],
     );
 }
+
+/// `eval surface --term-at-hit`: the rows of techniques that trace their
+/// own hit carry `shadow_term_agreement_pct` too, which they leave out
+/// without it (horizon's is always there).
+#[test]
+fn eval_surface_term_at_hit_scores_the_marches_at_their_hits() {
+    if !have_gpu("eval surface --term-at-hit") {
+        return;
+    }
+    let d = TempDir::new("term-at-hit");
+    let run = |extra: &[&str]| {
+        let mut a = vec![
+            "eval",
+            "surface",
+            "--height",
+            "procedural:spikes:64",
+            "--scale",
+            "0.05",
+            "--size",
+            "64",
+            "--angles",
+            "60",
+            "--techniques",
+            "pom,horizon",
+            "--json",
+        ];
+        a.extend_from_slice(extra);
+        let o = texmap(&d.0, &a);
+        assert!(o.status.success(), "{}", text(&o.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
+        v["results"]
+            .as_array()
+            .expect("results")
+            .iter()
+            .map(|r| {
+                let term = r["shadow_term_agreement_pct"].as_f64();
+                (r["technique"].as_str().unwrap().to_string(), term)
+            })
+            .collect::<Vec<_>>()
+    };
+    for (technique, term) in run(&[]) {
+        assert_eq!(
+            term.is_some(),
+            technique == "horizon",
+            "{technique}: {term:?}"
+        );
+    }
+    for (technique, term) in run(&["--term-at-hit"]) {
+        let term = term.unwrap_or_else(|| panic!("{technique}: no term at its hit"));
+        assert!((0.0..=100.0).contains(&term), "{technique}: {term}");
+    }
+}
