@@ -25,13 +25,10 @@ fn uploaded(
     kind: BuiltinScene,
     small: bool,
 ) -> (texmap::scene::Scene, Renderer, GpuScene) {
-    let params = match small {
-        true => BuiltinParams {
-            texture_size: 256,
-            ..BuiltinParams::default()
-        },
-        false => BuiltinParams::default(),
-    };
+    let mut params = BuiltinParams::default();
+    if small {
+        params.texture_size = 256;
+    }
     let scene = kind.build(&params);
     let renderer = Renderer::new(ctx);
     let gpu = GpuScene::upload(ctx, &renderer, &scene).unwrap();

@@ -7,11 +7,11 @@
 //! that read through a bilinear sampler; with
 //! [`super::MomentPrefilter::Compute`] the prefilter runs as one compute
 //! pass where the adapter allows it and the map holds at most two moments
-//! ([`super::prefilter`], which also makes mip 1). Along each axis a (2r + 1)-tap
-//! Gaussian takes 2⌈r/2⌉ + 1 fetches, two neighbouring taps merged into
-//! one fetch between them, placed by their weights (the linear-sampling
-//! trick); the 2D kernel is the outer product, so the default 5×5 blur is
-//! 9 fetches in one pass. Any convex combination keeps E(x²) ≥ E(x)², so
+//! ([`super::prefilter`], which also makes mip 1). Along each axis a
+//! (2r + 1)-tap Gaussian takes 2⌈r/2⌉ + 1 fetches, two neighbouring taps
+//! merged into one fetch between them, placed by their weights (the
+//! linear-sampling trick); the 2D kernel is the outer product, so the
+//! default 5×5 blur is 9 fetches in one pass. Any convex combination keeps E(x²) ≥ E(x)², so
 //! Chebyshev's bound stays valid. A mip texel is the mean of its source
 //! texels' block.
 
