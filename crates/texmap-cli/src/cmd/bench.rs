@@ -1,9 +1,10 @@
 //! `texmap bench`: frame cost pass by pass, alone or two configurations
 //! interleaved, and the bakers' times ([`texmap::eval::bench`]).
 
-use super::groups::SceneArgs;
+use super::groups::{LightArgs, SceneArgs};
 use super::GpuArgs;
 use anyhow::{bail, Context, Result};
+use glam::Vec3;
 use indicatif::{ProgressBar, ProgressStyle};
 use texmap::eval::bench::{BakeRow, Bench, BenchRow, Ratio};
 use texmap::render::{GpuScene, RenderSettings, Renderer};
@@ -18,6 +19,19 @@ pub struct BenchArgs {
     /// Frame size.
     #[arg(long, default_value = "1920x1080", value_parser = crate::args::parse_size)]
     pub size: (u32, u32),
+    /// Camera as EX,EY,EZ:TX,TY,TZ (eye:target) [default: the scene's own,
+    /// else one that frames the scene]; with one scene (`--scene`, or
+    /// `wall` under --surface, --shadow or --compare).
+    #[arg(long, value_parser = crate::args::parse_camera)]
+    pub camera: Option<(Vec3, Vec3)>,
+    /// `--light`, `--point-light`, `--spot-light` (with one scene, as
+    /// --camera), `--light-size` and `--light-radius`, as in `render`.
+    #[command(flatten)]
+    pub lights: LightArgs,
+    /// Height scale in world units (overrides the materials'; the bakes
+    /// follow it); with one scene, as --camera.
+    #[arg(long, value_parser = crate::args::parse_scale)]
+    pub scale: Option<f32>,
     /// Timed frames per configuration (after the warm-up).
     #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=10000))]
     pub frames: u32,
@@ -47,10 +61,6 @@ pub struct BenchArgs {
     /// the depth prepass (`--depth-prepass`), `off` without.
     #[arg(long, num_args = 2, value_names = ["A", "B"])]
     pub compare: Option<Vec<String>>,
-    /// Angular diameter of the scene's directional lights, degrees (soft
-    /// shadow filters widen their kernels by it) [default: the scene's].
-    #[arg(long, value_name = "DEG", value_parser = crate::args::parse_light_size)]
-    pub light_size: Option<f32>,
     /// Skip the bakers (run without flags, bench times them too).
     #[arg(long)]
     pub no_bakers: bool,
@@ -77,7 +87,8 @@ struct Config {
     /// set over the flags: the surface technique's, then the shadow's.
     settings: Vec<(&'static Param, ParamValue)>,
     shadow_settings: Vec<(&'static texmap::shadow::param::ShadowParam, String)>,
-    /// Replaces the scene's lights (city's point and spot lights).
+    /// Replaces the scene's lights (city's point and spot lights, or the
+    /// flags' light), with the label the shadow column gives it.
     light: Option<(String, texmap::scene::Light)>,
     /// `depth-prepass=on|off` on this side of `--compare`.
     depth_prepass: Option<bool>,
@@ -98,16 +109,16 @@ impl Config {
         }
     }
 
-    fn settings(&self, scene: &Scene, (w, h): (u32, u32)) -> Result<RenderSettings> {
-        let camera = scene
-            .camera
-            .unwrap_or_else(|| scene.framing_camera(w as f32 / h as f32));
+    fn settings(&self, scene: &Scene, a: &BenchArgs) -> Result<RenderSettings> {
+        let (w, h) = a.size;
+        let camera = crate::args::pick_camera(scene, a.camera, w as f32 / h as f32);
         let mut s = RenderSettings::new(w, h, self.surface, camera);
         s.lights = match &self.light {
-            Some((_, l)) => vec![*l],
-            None => scene.lights.clone(),
+            Some((_, l)) => vec![a.lights.sized(*l)],
+            None => a.lights.lights(scene),
         };
         s.ambient = scene.ambient;
+        s.height_scale = a.scale;
         // Every technique gets the same texel budget, as in `eval shadow`:
         // one map of the configured side, or layers that share its texels.
         s.shadow = self.shadow;
@@ -131,7 +142,7 @@ impl Config {
             .shadow
             .map_or("none".to_string(), |s| s.technique.name());
         match &self.light {
-            Some((light, _)) => format!("{name} ({light} light)"),
+            Some((label, _)) => format!("{name} ({label})"),
             None => name,
         }
     }
@@ -310,7 +321,7 @@ fn shadow_sweep() -> Result<Vec<Config>> {
             }
             v.push(Config {
                 shadow: Some(sh),
-                light: Some((light_name.to_string(), light)),
+                light: Some((format!("{light_name} light"), light)),
                 ..Config::new("city", SurfaceTechnique::FLAT)
             });
         }
@@ -322,6 +333,54 @@ fn shadow_sweep() -> Result<Vec<Config>> {
         });
     }
     Ok(v)
+}
+
+/// The flags' light, if any, with its label in the shadow column.
+fn given_light(a: &BenchArgs) -> Option<(String, texmap::scene::Light)> {
+    use texmap::scene::Light;
+    let label = match a.lights.given()? {
+        Light::Directional { .. } => "sun from --light",
+        Light::Point { .. } => "point light",
+        Light::Spot { .. } => "spot light",
+    };
+    a.lights.given().map(|l| (label.to_string(), l))
+}
+
+/// Gives `c` the flags' light, and refuses a split or a warp under a point
+/// or spot light, as `render` does.
+fn light_config(c: &mut Config, a: &BenchArgs) -> Result<()> {
+    if let Some(l) = given_light(a) {
+        c.light = Some(l);
+    }
+    let punctual = c
+        .light
+        .as_ref()
+        .is_some_and(|(_, l)| !matches!(l, texmap::scene::Light::Directional { .. }));
+    if let Some(t) = c
+        .shadow
+        .map(|s| s.technique)
+        .filter(|t| punctual && t.needs_directional_light())
+    {
+        bail!("unsupported: {} with a point or spot light (splits and warps follow a directional light; use {})", t.name(), texmap::shadow::filters::names_prose());
+    }
+    Ok(())
+}
+
+/// The `--scene` scene (`default` without it), with `--scale` over its
+/// materials' height scales.
+fn load(a: &BenchArgs, name: &str) -> Result<Scene> {
+    let mut scene = crate::args::load_scene(name, &a.scene.params())?;
+    if a.scale.is_some() {
+        let scale = texmap::scene::TextureOverrides::load(
+            None,
+            None,
+            None,
+            texmap::scene::HeightConvention::Height,
+            a.scale,
+        )?;
+        scene.apply_overrides(&scale);
+    }
+    Ok(scene)
 }
 
 /// The configurations the flags ask for.
@@ -349,6 +408,9 @@ fn configs(a: &BenchArgs) -> Result<Vec<Config>> {
     if let Some(name) = scene {
         return Ok(surface_sweep(name));
     }
+    if a.camera.is_some() || a.lights.given().is_some() || a.scale.is_some() {
+        bail!("invalid arguments: --camera, --light, --point-light, --spot-light and --scale need --scene (bench without it times several scenes)");
+    }
     let mut v = surface_sweep("wall");
     v.extend(surface_sweep("shapes"));
     v.extend(shadow_sweep()?);
@@ -372,6 +434,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
     let mut configs = configs(&a)?;
     for c in &mut configs {
         flag_prepass(c, &a);
+        light_config(c, &a)?;
     }
     let mut shadows: Vec<&mut Option<ShadowSettings>> =
         configs.iter_mut().map(|c| &mut c.shadow).collect();
@@ -391,8 +454,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
         }
     }
     for (name, group) in by_scene {
-        let mut scene = crate::args::load_scene(&name, &a.scene.params())?;
-        size_suns(&mut scene, a.light_size);
+        let mut scene = load(&a, &name)?;
         for c in &group {
             super::bake::bake_for(&mut scene, c.surface)?;
         }
@@ -401,7 +463,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
         let gpu = GpuScene::upload(&ctx, &renderer, scene)?;
         let mut bench = Bench::new(&ctx, renderer, &gpu);
         for c in group {
-            let s = c.settings(scene, a.size)?;
+            let s = c.settings(scene, &a)?;
             let label = format!("{} {} / {}", scene.name, c.surface.name(), c.shadow_name());
             bar.set_message(label.clone());
             let samples = bench
@@ -457,6 +519,7 @@ fn run_compare(a: &BenchArgs, ctx: &texmap::gpu::GpuContext, pair: &[String]) ->
     // Parameter flags apply to both sides, over each one's preset.
     for c in [&mut ca, &mut cb] {
         flag_prepass(c, a);
+        light_config(c, a)?;
         apply_shadow_settings(c)?;
         let base = c.preset.map_or_else(Default::default, |p| p.params());
         let mut params = a.params.over(base)?;
@@ -465,14 +528,13 @@ fn run_compare(a: &BenchArgs, ctx: &texmap::gpu::GpuContext, pair: &[String]) ->
         }
         c.params = Some(params);
     }
-    let mut scene = crate::args::load_scene(name, &a.scene.params())?;
-    size_suns(&mut scene, a.light_size);
+    let mut scene = load(a, name)?;
     super::bake::bake_for(&mut scene, ca.surface)?;
     super::bake::bake_for(&mut scene, cb.surface)?;
     let renderer = Renderer::new(ctx);
     let gpu = GpuScene::upload(ctx, &renderer, &scene)?;
     let mut bench = Bench::new(ctx, renderer, &gpu);
-    let (sa, sb) = (ca.settings(&scene, a.size)?, cb.settings(&scene, a.size)?);
+    let (sa, sb) = (ca.settings(&scene, a)?, cb.settings(&scene, a)?);
     let bar = bar(u64::from(a.frames));
     bar.set_message(format!("{} against {}", pair[1], pair[0]));
     let (ra, rb, ratios) = bench.compare((&sa, &sb), a.warmup, a.frames, || bar.inc(1))?;
@@ -577,15 +639,4 @@ fn bake_table(rows: &[BakeRow]) -> String {
         ));
     }
     t
-}
-
-/// Gives the scene's directional lights the angular diameter `deg`, where
-/// given.
-fn size_suns(scene: &mut texmap::scene::Scene, deg: Option<f32>) {
-    let Some(deg) = deg else { return };
-    for l in &mut scene.lights {
-        if matches!(l, texmap::scene::Light::Directional { .. }) {
-            *l = l.with_size(deg.to_radians());
-        }
-    }
 }

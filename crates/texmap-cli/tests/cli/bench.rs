@@ -192,3 +192,86 @@ fn compared_presets(dir: &Path, a: &str, b: &str) -> Vec<String> {
         .map(|r| r["preset"].as_str().unwrap().to_string())
         .collect()
 }
+
+/// `bench` takes `render`'s camera, light and scale flags on one scene: the
+/// flags' light names itself in the shadow column, and the camera and the
+/// light change what the shadow maps draw.
+#[test]
+fn bench_takes_the_camera_light_and_scale_of_render() {
+    let d = TempDir::new("bench-view");
+    let row = |extra: &[&str]| {
+        let mut args = vec![
+            "bench", "--scene", "city", "--shadow", "pcf", "--size", "48x32", "--frames", "1",
+            "--warmup", "0", "--json",
+        ];
+        args.extend_from_slice(extra);
+        let o = texmap(&d.0, &args);
+        assert!(o.status.success(), "{extra:?}: {}", text(&o.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
+        let r = &v["results"][0];
+        (
+            r["shadow"].as_str().unwrap().to_string(),
+            r["caster_triangles"].as_u64().unwrap(),
+        )
+    };
+    let (name, own) = row(&[]);
+    assert_eq!(name, "pcf");
+    let (name, above) = row(&["--camera", "0,300,0.1:0,0,0"]);
+    assert_eq!(name, "pcf");
+    assert_ne!(above, own, "the camera's receivers set the casters drawn");
+    let (name, sun) = row(&["--light", "0,-1,0", "--light-size", "1"]);
+    assert_eq!(name, "pcf (sun from --light)");
+    assert_ne!(sun, own);
+    let (name, spot) = row(&["--spot-light", "10,12,5:0,0,-25:35:120"]);
+    assert_eq!(name, "pcf (spot light)");
+    assert!(spot > 0 && spot != own);
+    assert_eq!(
+        row(&["--point-light", "10,12,5:120"]).0,
+        "pcf (point light)"
+    );
+    assert_errors(
+        &d.0,
+        &[
+            (
+                "a split under a point light",
+                &[
+                    "bench",
+                    "--scene",
+                    "city",
+                    "--shadow",
+                    "pssm",
+                    "--point-light",
+                    "10,12,5",
+                ],
+                1,
+                "pssm with a point or spot light",
+            ),
+            (
+                "a camera over several scenes",
+                &["bench", "--camera", "0,1,2:0,0,0"],
+                1,
+                "need --scene",
+            ),
+            (
+                "a negative scale",
+                &["bench", "--scene", "shapes", "--scale", "-1"],
+                2,
+                "--scale",
+            ),
+            (
+                "two lights",
+                &[
+                    "bench",
+                    "--scene",
+                    "city",
+                    "--light",
+                    "0,-1,0",
+                    "--point-light",
+                    "1,2,3",
+                ],
+                2,
+                "--point-light",
+            ),
+        ],
+    );
+}
