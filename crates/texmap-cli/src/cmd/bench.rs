@@ -338,12 +338,13 @@ fn shadow_sweep() -> Result<Vec<Config>> {
 /// The flags' light, if any, with its label in the shadow column.
 fn given_light(a: &BenchArgs) -> Option<(String, texmap::scene::Light)> {
     use texmap::scene::Light;
-    let label = match a.lights.given()? {
+    let light = a.lights.given()?;
+    let label = match light {
         Light::Directional { .. } => "sun from --light",
         Light::Point { .. } => "point light",
         Light::Spot { .. } => "spot light",
     };
-    a.lights.given().map(|l| (label.to_string(), l))
+    Some((label.to_string(), light))
 }
 
 /// Gives `c` the flags' light, and refuses a split or a warp under a point
@@ -366,8 +367,7 @@ fn light_config(c: &mut Config, a: &BenchArgs) -> Result<()> {
     Ok(())
 }
 
-/// The `--scene` scene (`default` without it), with `--scale` over its
-/// materials' height scales.
+/// The scene `name`, with `--scale` over its materials' height scales.
 fn load(a: &BenchArgs, name: &str) -> Result<Scene> {
     let mut scene = crate::args::load_scene(name, &a.scene.params())?;
     if a.scale.is_some() {
