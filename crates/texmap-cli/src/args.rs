@@ -128,6 +128,15 @@ pub fn parse_spot_light(s: &str) -> Result<texmap::scene::Light, String> {
 }
 
 /// A non-negative finite number.
+/// `--msaa`: 1 or 4 samples a pixel.
+pub fn parse_msaa(s: &str) -> Result<u32, String> {
+    match s {
+        "1" => Ok(1),
+        "4" => Ok(4),
+        _ => Err(format!("'{s}' is not 1 or 4")),
+    }
+}
+
 pub fn parse_scale(s: &str) -> Result<f32, String> {
     match s.parse::<f32>() {
         Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),

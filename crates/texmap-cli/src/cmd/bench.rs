@@ -58,7 +58,8 @@ pub struct BenchArgs {
     /// technique's parameters, or else the shadow technique's, on that side
     /// alone (`cone,fade-distance=4`, `normal/vsm,moment-prefilter=compute`;
     /// switches take on or off); `depth-prepass=on` draws that side with
-    /// the depth prepass (`--depth-prepass`), `off` without.
+    /// the depth prepass (`--depth-prepass`), `off` without; `msaa=4` (or
+    /// `1`) with that multisampling (`--msaa`).
     #[arg(long, num_args = 2, value_names = ["A", "B"])]
     pub compare: Option<Vec<String>>,
     /// Skip the bakers (run without flags, bench times them too).
@@ -68,6 +69,10 @@ pub struct BenchArgs {
     /// --depth-prepass`).
     #[arg(long)]
     pub depth_prepass: bool,
+    /// Multisampling of every configuration, 1 or 4 (`render` draws with 4
+    /// by default); `--compare` takes it on one side as `msaa=4`.
+    #[arg(long, default_value_t = 1, value_parser = crate::args::parse_msaa)]
+    pub msaa: u32,
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
@@ -92,6 +97,8 @@ struct Config {
     light: Option<(String, texmap::scene::Light)>,
     /// `depth-prepass=on|off` on this side of `--compare`.
     depth_prepass: Option<bool>,
+    /// `msaa=N` on this side of `--compare`.
+    msaa: Option<u32>,
 }
 
 impl Config {
@@ -106,6 +113,7 @@ impl Config {
             shadow_settings: Vec::new(),
             light: None,
             depth_prepass: None,
+            msaa: None,
         }
     }
 
@@ -131,6 +139,7 @@ impl Config {
         if let Some(p) = self.params {
             s.surface = p;
         }
+        s.msaa = self.msaa.unwrap_or(a.msaa);
         if let Some(on) = self.depth_prepass {
             s.depth_prepass = on;
         }
@@ -168,6 +177,13 @@ fn parse_config(spec: &str, scene: &str) -> Result<Config> {
     c.shadow = shadow_name.map(shadow).transpose()?.flatten();
     c.preset = preset_name.map(str::parse::<Preset>).transpose()?;
     for setting in parts {
+        if let Some(value) = setting.strip_prefix(MSAA) {
+            let n = crate::args::parse_msaa(value).map_err(|e| {
+                anyhow::anyhow!("invalid arguments: --compare setting '{setting}': {e}")
+            })?;
+            c.msaa = Some(n);
+            continue;
+        }
         if let Some(value) = setting.strip_prefix(DEPTH_PREPASS) {
             c.depth_prepass = Some(match value {
                 "on" | "true" => true,
@@ -196,6 +212,9 @@ fn flag_prepass(c: &mut Config, a: &BenchArgs) {
 
 /// The renderer's own `--compare` setting, before its value.
 const DEPTH_PREPASS: &str = "depth-prepass=";
+
+/// The renderer's multisampling as a `--compare` setting, before its value.
+const MSAA: &str = "msaa=";
 
 /// The shadow parameter `NAME=VALUE` sets, where `shadow` takes one of
 /// that name and `surface` does not.
@@ -273,6 +292,9 @@ fn preset_label(c: &Config) -> String {
     }
     for (p, v) in &c.shadow_settings {
         label.push_str(&format!(", {}={v}", p.flag));
+    }
+    if let Some(n) = c.msaa {
+        label.push_str(&format!(", {MSAA}{n}"));
     }
     if let Some(on) = c.depth_prepass {
         label.push_str(&format!(

@@ -100,10 +100,14 @@ fn bench_json_is_complete_for_every_technique() {
         compared_presets(&d.0, "normal/vsm", "normal/vsm,moment-prefilter=fragment"),
         ["default", "default, moment-prefilter=fragment"]
     );
-    // The renderer's own setting, on one side.
+    // The renderer's own settings, on one side.
     assert_eq!(
         compared_presets(&d.0, "normal/pcf", "normal/pcf,depth-prepass=on"),
         ["default", "default, depth-prepass=on"]
+    );
+    assert_eq!(
+        compared_presets(&d.0, "normal/pcf", "normal/pcf,msaa=4"),
+        ["default", "default, msaa=4"]
     );
     assert_errors(
         &d.0,
@@ -115,6 +119,18 @@ fn bench_json_is_complete_for_every_technique() {
                 &["bench", "--compare", "normal", "normal,depth-prepass=maybe"],
                 1,
                 "depth-prepass=maybe",
+            ),
+            (
+                "three samples a pixel",
+                &["bench", "--compare", "normal", "normal,msaa=3"],
+                1,
+                "'3' is not 1 or 4",
+            ),
+            (
+                "two samples a pixel",
+                &["bench", "--msaa", "2"],
+                2,
+                "--msaa",
             ),
             (
                 "unknown preset",
