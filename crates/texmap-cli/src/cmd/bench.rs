@@ -576,10 +576,12 @@ fn run_compare(a: &BenchArgs, ctx: &texmap::gpu::GpuContext, pair: &[String]) ->
         ),
     ];
     let ratio = Ratio::of(&ratios);
+    let passes = texmap::eval::bench::pass_ratios(&ra, &rb);
     if a.json {
         let mut extra = serde_json::Map::new();
         extra.insert("size".into(), serde_json::json!([a.size.0, a.size.1]));
         extra.insert("ratio".into(), serde_json::to_value(&ratio)?);
+        extra.insert("pass_ratios".into(), serde_json::to_value(&passes)?);
         super::print_json_with(&ctx.summary, serde_json::to_value(&rows)?, extra);
     } else {
         print!("{}", table(&rows));
@@ -587,6 +589,12 @@ fn run_compare(a: &BenchArgs, ctx: &texmap::gpu::GpuContext, pair: &[String]) ->
             "\n{} / {}: {:.3} (p10 {:.3}, p90 {:.3}) over {} interleaved rounds",
             pair[1], pair[0], ratio.median, ratio.p10, ratio.p90, ratio.rounds
         );
+        for (pass, r) in &passes {
+            println!(
+                "  {pass} pass: {:.3} (p10 {:.3}, p90 {:.3})",
+                r.median, r.p10, r.p90
+            );
+        }
     }
     Ok(())
 }

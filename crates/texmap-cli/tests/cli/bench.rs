@@ -90,6 +90,12 @@ fn bench_json_is_complete_for_every_technique() {
     assert_eq!(v["results"].as_array().unwrap().len(), 2);
     assert_eq!(v["ratio"]["rounds"], 3);
     assert!(v["ratio"]["median"].as_f64().unwrap() > 0.0);
+    // Per-round ratios of the passes both sides draw: pom has no shadow
+    // pass.
+    let passes = v["pass_ratios"].as_object().expect("pass_ratios");
+    assert_eq!(passes.keys().collect::<Vec<_>>(), ["main"], "{v}");
+    assert_eq!(passes["main"]["rounds"], 3);
+    assert!(passes["main"]["median"].as_f64().unwrap() > 0.0);
     // One side's own parameter settings, named in its row: the surface
     // technique's, and a shadow parameter.
     assert_eq!(

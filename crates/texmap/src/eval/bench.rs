@@ -313,6 +313,27 @@ impl Ratio {
     }
 }
 
+/// Per-round ratios b / a of each pass both sides of a comparison timed in
+/// every round ([`Bench::compare`] pushes one sample a pass a frame, so
+/// sample i of each side is round i's); a pass one side lacks, or did not
+/// time every round, has none.
+pub fn pass_ratios(a: &Samples, b: &Samples) -> BTreeMap<&'static str, Ratio> {
+    let mut out = BTreeMap::new();
+    for (&pass, va) in &a.passes {
+        let Some(vb) = b.passes.get(pass) else {
+            continue;
+        };
+        if va.len() != a.total.len() || vb.len() != b.total.len() || va.len() != vb.len() {
+            continue;
+        }
+        let ratios: Vec<f64> = va.iter().zip(vb).map(|(x, y)| y / x.max(1e-9)).collect();
+        if !ratios.is_empty() {
+            out.insert(pass, Ratio::of(&ratios));
+        }
+    }
+    out
+}
+
 /// One baker's time.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct BakeRow {
@@ -432,6 +453,34 @@ pub fn bakers(mut progress: impl FnMut(&str)) -> Result<Vec<BakeRow>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn pass_ratios_pair_rounds_and_skip_what_one_side_lacks() {
+        let side = |passes: &[(&'static str, Vec<f64>)]| Samples {
+            total: vec![1.0; 3],
+            passes: passes.iter().cloned().collect(),
+            ..Default::default()
+        };
+        let a = side(&[
+            ("shadow", vec![2.0, 4.0, 8.0]),
+            ("main", vec![10.0, 10.0, 10.0]),
+            ("moments", vec![1.0, 1.0]),
+        ]);
+        let b = side(&[
+            ("shadow", vec![3.0, 4.0, 4.0]),
+            ("main", vec![10.0, 10.0, 10.0]),
+            ("moments", vec![1.0, 1.0]),
+        ]);
+        let r = pass_ratios(&a, &b);
+        assert_eq!(r.keys().copied().collect::<Vec<_>>(), ["main", "shadow"]);
+        // Round by round 1.5, 1 and 0.5: the median pairs rounds, not
+        // medians (those would give 4 / 4 = 1 here too, but p10 and p90 not).
+        assert_eq!(r["shadow"].median, 1.0);
+        assert_eq!((r["shadow"].p10, r["shadow"].p90), (0.5, 1.5));
+        assert_eq!(r["shadow"].rounds, 3);
+        assert_eq!(r["main"].median, 1.0);
+        assert!(pass_ratios(&a, &side(&[])).is_empty());
+    }
 
     #[test]
     fn percentiles_take_the_nearest_rank() {
