@@ -127,7 +127,6 @@ pub fn parse_spot_light(s: &str) -> Result<texmap::scene::Light, String> {
     ))
 }
 
-/// A non-negative finite number.
 /// `--msaa`: 1 or 4 samples a pixel.
 pub fn parse_msaa(s: &str) -> Result<u32, String> {
     match s {
@@ -137,6 +136,7 @@ pub fn parse_msaa(s: &str) -> Result<u32, String> {
     }
 }
 
+/// A non-negative finite number.
 pub fn parse_scale(s: &str) -> Result<f32, String> {
     match s.parse::<f32>() {
         Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),

@@ -378,7 +378,7 @@ fn light_config(c: &mut Config, a: &BenchArgs) -> Result<()> {
     let punctual = c
         .light
         .as_ref()
-        .is_some_and(|(_, l)| !matches!(l, texmap::scene::Light::Directional { .. }));
+        .is_some_and(|(_, l)| l.position().is_some());
     if let Some(t) = c
         .shadow
         .map(|s| s.technique)
@@ -392,16 +392,11 @@ fn light_config(c: &mut Config, a: &BenchArgs) -> Result<()> {
 /// The scene `name`, with `--scale` over its materials' height scales.
 fn load(a: &BenchArgs, name: &str) -> Result<Scene> {
     let mut scene = crate::args::load_scene(name, &a.scene.params())?;
-    if a.scale.is_some() {
-        let scale = texmap::scene::TextureOverrides::load(
-            None,
-            None,
-            None,
-            texmap::scene::HeightConvention::Height,
-            a.scale,
-        )?;
-        scene.apply_overrides(&scale);
-    }
+    // `--scale` is checked finite and non-negative as it is parsed.
+    scene.apply_overrides(&texmap::scene::TextureOverrides {
+        height_scale: a.scale,
+        ..Default::default()
+    });
     Ok(scene)
 }
 
