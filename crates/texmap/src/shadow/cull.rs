@@ -36,9 +36,9 @@ pub type DrawLayer<'a> = dyn Fn(&mut wgpu::RenderPass<'_>, u32, CasterSides) + '
 /// depth or moment pass; returns the triangles drawn.
 pub type DrawCasters<'a> = dyn Fn(&mut wgpu::RenderPass<'_>, &CasterCull, CasterSides) -> u64 + 'a;
 
-/// Which meshes a caster draw takes. A depth pass may draw the closed ones
-/// ([`crate::scene::closed`]) apart, with their back faces culled, where
-/// that leaves the map as it was.
+/// Which meshes a caster draw takes. A depth or moment pass may draw the
+/// closed ones ([`crate::scene::closed`]) apart, with their back faces
+/// culled, where that leaves the map as it was.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CasterSides {
     /// Every mesh.

@@ -131,7 +131,13 @@ pub(crate) struct MomentPipelines {
     pub format: wgpu::TextureFormat,
     /// Moments stored as two halves each ([`split_moments`]).
     pub split: bool,
+    /// The moment pass, every face drawn.
     raster: wgpu::RenderPipeline,
+    /// The moment pass with back faces culled, made when a map first
+    /// culls closed casters.
+    raster_one_sided: Option<wgpu::RenderPipeline>,
+    raster_module: wgpu::ShaderModule,
+    raster_layout: wgpu::PipelineLayout,
     params_bg: wgpu::BindGroup,
     params: wgpu::Buffer,
     /// Blur pipelines by radius.
@@ -176,12 +182,13 @@ impl MomentPipelines {
             Some(m) => m,
             None => shader::builtin(moment_pass_shader(filter)),
         };
-        let raster = raster_pipeline(
-            ctx,
-            raster_module.create(dev),
-            format,
-            &[Some(view_layout), Some(object_layout), Some(&params_layout)],
-        );
+        let raster_module = raster_module.create(dev);
+        let raster_layout = dev.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("moment pass layout"),
+            bind_group_layouts: &[Some(view_layout), Some(object_layout), Some(&params_layout)],
+            immediate_size: 0,
+        });
+        let raster = raster_pipeline(ctx, (&raster_layout, &raster_module), format, false);
         let pass_size = std::mem::size_of::<PassParams>() as u64;
         let filter_bind_layout = dev.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("moment filter layout"),
@@ -217,6 +224,9 @@ impl MomentPipelines {
             format,
             split,
             raster,
+            raster_one_sided: None,
+            raster_module,
+            raster_layout,
             params_bg,
             params,
             blur: Default::default(),
@@ -351,7 +361,10 @@ impl MomentPipelines {
 
     /// Renders moments of every layer, blurs them and builds their mips;
     /// `between` runs on `enc` after the moment passes, before the blur
-    /// (a timestamp there splits rasterising from filtering).
+    /// (a timestamp there splits rasterising from filtering). With
+    /// `cull_closed`, closed casters are drawn with their back faces culled,
+    /// as in the depth pass (`shadow::pass::culls_closed_casters`): with no
+    /// depth bias here, the map holds the same nearest surfaces.
     #[allow(clippy::too_many_arguments)]
     pub fn record(
         &mut self,
@@ -363,9 +376,15 @@ impl MomentPipelines {
         view_stride: u64,
         block: FilterBlock,
         blur_radius: u32,
-        draw: &super::cull::DrawLayer<'_>,
+        (draw, cull_closed): (&super::cull::DrawLayer<'_>, bool),
         between: &mut dyn FnMut(&mut wgpu::CommandEncoder),
     ) {
+        use super::cull::CasterSides;
+        if cull_closed && self.raster_one_sided.is_none() {
+            let module = (&self.raster_layout, &self.raster_module);
+            self.raster_one_sided = Some(raster_pipeline(ctx, module, self.format, true));
+        }
+        let one_sided = self.raster_one_sided.as_ref().filter(|_| cull_closed);
         let p = MomentParams {
             filter_params: block,
         };
@@ -405,10 +424,16 @@ impl MomentPipelines {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            pass.set_pipeline(&self.raster);
             pass.set_bind_group(0, view_bind_group, &[(layer as u64 * view_stride) as u32]);
             pass.set_bind_group(2, &self.params_bg, &[]);
-            draw(&mut pass, layer, super::cull::CasterSides::All);
+            pass.set_pipeline(&self.raster);
+            if let Some(one_sided) = one_sided {
+                draw(&mut pass, layer, CasterSides::Open);
+                pass.set_pipeline(one_sided);
+                draw(&mut pass, layer, CasterSides::Closed);
+            } else {
+                draw(&mut pass, layer, CasterSides::All);
+            }
         }
         between(enc);
         if targets.raw.is_none() {
@@ -485,45 +510,47 @@ pub(crate) fn compute_prefilter(
 }
 
 /// The moment pass: casters rasterised into `format` with their depth.
+/// The moment pass's pipeline; with `cull_back`, back faces are culled.
 fn raster_pipeline(
     ctx: &GpuContext,
-    raster_module: wgpu::ShaderModule,
+    (layout, module): (&wgpu::PipelineLayout, &wgpu::ShaderModule),
     format: wgpu::TextureFormat,
-    layouts: &[Option<&wgpu::BindGroupLayout>],
+    cull_back: bool,
 ) -> wgpu::RenderPipeline {
-    let dev = &ctx.device;
-    let raster_layout = dev.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: Some("moment pass layout"),
-        bind_group_layouts: layouts,
-        immediate_size: 0,
-    });
-    dev.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("moment pass pipeline"),
-        layout: Some(&raster_layout),
-        vertex: wgpu::VertexState {
-            module: &raster_module,
-            entry_point: Some("vs_moments"),
-            compilation_options: Default::default(),
-            buffers: &[Some(crate::gpu::vertex::GpuVertex::LAYOUT)],
-        },
-        primitive: Default::default(),
-        depth_stencil: Some(wgpu::DepthStencilState {
-            format: super::maps::SHADOW_FORMAT,
-            depth_write_enabled: Some(true),
-            depth_compare: Some(wgpu::CompareFunction::Less),
-            stencil: Default::default(),
-            bias: Default::default(),
-        }),
-        multisample: Default::default(),
-        fragment: Some(wgpu::FragmentState {
-            module: &raster_module,
-            entry_point: Some("fs_moments"),
-            compilation_options: Default::default(),
-            targets: &[Some(format.into())],
-        }),
-        multiview_mask: None,
-        cache: None,
-    })
+    ctx.device
+        .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(match cull_back {
+                true => "moment pass pipeline (back faces culled)",
+                false => "moment pass pipeline (two-sided)",
+            }),
+            layout: Some(layout),
+            vertex: wgpu::VertexState {
+                module,
+                entry_point: Some("vs_moments"),
+                compilation_options: Default::default(),
+                buffers: &[Some(crate::gpu::vertex::GpuVertex::LAYOUT)],
+            },
+            primitive: wgpu::PrimitiveState {
+                cull_mode: cull_back.then_some(wgpu::Face::Back),
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: super::maps::SHADOW_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module,
+                entry_point: Some("fs_moments"),
+                compilation_options: Default::default(),
+                targets: &[Some(format.into())],
+            }),
+            multiview_mask: None,
+            cache: None,
+        })
 }
 
 /// A fullscreen pass of blur.wgsl writing `format`.

@@ -459,9 +459,9 @@ impl ShadowPass {
             let n = &drawn[layer as usize];
             n.set(n.get() + draw(pass, &culls[layer as usize], sides));
         };
+        let cull_closed = culls_closed_casters(settings, view);
         // Moment techniques rasterise their own depth in the moment pass.
         if filter.moment_format.is_none() {
-            let cull_closed = culls_closed_casters(settings, view);
             self.encode_depth_layers(
                 ctx,
                 enc,
@@ -490,7 +490,7 @@ impl ShadowPass {
             &filter,
             format,
             &map,
-            (layers, &draw_layer),
+            (layers, &draw_layer, cull_closed),
             between_moments,
         );
         info.caster_triangles = drawn.iter().map(std::cell::Cell::get).collect();
@@ -645,7 +645,7 @@ impl ShadowPass {
         filter: &FilterSetup,
         format: wgpu::TextureFormat,
         map: &wgpu::Texture,
-        (layers, draw): (u32, &super::cull::DrawLayer<'_>),
+        (layers, draw, cull_closed): (u32, &super::cull::DrawLayer<'_>, bool),
         between: &mut dyn FnMut(&mut wgpu::CommandEncoder),
     ) -> wgpu::Texture {
         let res = settings.resolution;
@@ -692,7 +692,7 @@ impl ShadowPass {
             VIEW_STRIDE,
             filter.block,
             filter.blur / 2,
-            draw,
+            (draw, cull_closed),
             between,
         );
         targets.moments.clone()
@@ -749,8 +749,9 @@ impl FilterSetup {
     }
 }
 
-/// Whether a depth map may skip the back faces of closed meshes and still
-/// hold their nearest surfaces (their own bias then, not a back face's):
+/// Whether a depth or moment map may skip the back faces of closed meshes
+/// and still hold their nearest surfaces (their own bias then, not a back
+/// face's):
 /// under a directional light with no warp, whose orthographic
 /// maps start at the nearest caster, so that no closed mesh is clipped
 /// open, and with casters left where their geometry is (relief casters,
