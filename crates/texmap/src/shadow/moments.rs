@@ -73,6 +73,18 @@ struct MomentParams {
     filter_params: FilterBlock,
 }
 
+/// How a moment pass draws its casters.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(crate) struct MomentRaster {
+    /// Closed casters drawn with their back faces culled, as in the depth
+    /// pass (`shadow::pass::culls_closed_casters`): with no depth bias
+    /// here, the map holds the same nearest surfaces.
+    pub cull_closed: bool,
+    /// Each fragment's distance to the light stored (a perspective light's
+    /// unwarped maps), else the map's own depth.
+    pub distance: bool,
+}
+
 /// Parameters of one blur or downsample pass, one 256-byte slot each.
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
@@ -131,11 +143,8 @@ pub(crate) struct MomentPipelines {
     pub format: wgpu::TextureFormat,
     /// Moments stored as two halves each ([`split_moments`]).
     pub split: bool,
-    /// The moment pass, every face drawn.
-    raster: wgpu::RenderPipeline,
-    /// The moment pass with back faces culled, made when a map first
-    /// culls closed casters.
-    raster_one_sided: Option<wgpu::RenderPipeline>,
+    /// The moment pass's pipelines, made as maps first need them.
+    raster: std::collections::HashMap<MomentRaster, wgpu::RenderPipeline>,
     raster_module: wgpu::ShaderModule,
     raster_layout: wgpu::PipelineLayout,
     params_bg: wgpu::BindGroup,
@@ -188,7 +197,6 @@ impl MomentPipelines {
             bind_group_layouts: &[Some(view_layout), Some(object_layout), Some(&params_layout)],
             immediate_size: 0,
         });
-        let raster = raster_pipeline(ctx, (&raster_layout, &raster_module), format, false);
         let pass_size = std::mem::size_of::<PassParams>() as u64;
         let filter_bind_layout = dev.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("moment filter layout"),
@@ -223,8 +231,7 @@ impl MomentPipelines {
             filter,
             format,
             split,
-            raster,
-            raster_one_sided: None,
+            raster: Default::default(),
             raster_module,
             raster_layout,
             params_bg,
@@ -237,6 +244,14 @@ impl MomentPipelines {
             sampler,
             shaders,
         }
+    }
+
+    /// The moment pass's pipeline for `raster`, where `cull_closed` culls
+    /// back faces.
+    fn raster_pipeline(&mut self, ctx: &GpuContext, raster: MomentRaster) -> wgpu::RenderPipeline {
+        let (layout, module, format) = (&self.raster_layout, &self.raster_module, self.format);
+        let make = || raster_pipeline(ctx, (layout, module), format, raster);
+        self.raster.entry(raster).or_insert_with(make).clone()
     }
 
     fn blur_pipeline(&mut self, ctx: &GpuContext, radius: u32) -> &wgpu::RenderPipeline {
@@ -361,10 +376,8 @@ impl MomentPipelines {
 
     /// Renders moments of every layer, blurs them and builds their mips;
     /// `between` runs on `enc` after the moment passes, before the blur
-    /// (a timestamp there splits rasterising from filtering). With
-    /// `cull_closed`, closed casters are drawn with their back faces culled,
-    /// as in the depth pass (`shadow::pass::culls_closed_casters`): with no
-    /// depth bias here, the map holds the same nearest surfaces.
+    /// (a timestamp there splits rasterising from filtering). `raster` says
+    /// how the casters are drawn.
     #[allow(clippy::too_many_arguments)]
     pub fn record(
         &mut self,
@@ -376,15 +389,20 @@ impl MomentPipelines {
         view_stride: u64,
         block: FilterBlock,
         blur_radius: u32,
-        (draw, cull_closed): (&super::cull::DrawLayer<'_>, bool),
+        (draw, raster): (&super::cull::DrawLayer<'_>, MomentRaster),
         between: &mut dyn FnMut(&mut wgpu::CommandEncoder),
     ) {
         use super::cull::CasterSides;
-        if cull_closed && self.raster_one_sided.is_none() {
-            let module = (&self.raster_layout, &self.raster_module);
-            self.raster_one_sided = Some(raster_pipeline(ctx, module, self.format, true));
-        }
-        let one_sided = self.raster_one_sided.as_ref().filter(|_| cull_closed);
+        let two_sided = self.raster_pipeline(
+            ctx,
+            MomentRaster {
+                cull_closed: false,
+                ..raster
+            },
+        );
+        let one_sided = raster
+            .cull_closed
+            .then(|| self.raster_pipeline(ctx, raster));
         let p = MomentParams {
             filter_params: block,
         };
@@ -426,8 +444,8 @@ impl MomentPipelines {
             });
             pass.set_bind_group(0, view_bind_group, &[(layer as u64 * view_stride) as u32]);
             pass.set_bind_group(2, &self.params_bg, &[]);
-            pass.set_pipeline(&self.raster);
-            if let Some(one_sided) = one_sided {
+            pass.set_pipeline(&two_sided);
+            if let Some(one_sided) = &one_sided {
                 draw(&mut pass, layer, CasterSides::Open);
                 pass.set_pipeline(one_sided);
                 draw(&mut pass, layer, CasterSides::Closed);
@@ -509,29 +527,48 @@ pub(crate) fn compute_prefilter(
     choice == super::MomentPrefilter::Compute && super::prefilter::supported(ctx, format, split)
 }
 
-/// The moment pass: casters rasterised into `format` with their depth.
-/// The moment pass's pipeline; with `cull_back`, back faces are culled.
+/// The moment pass: casters rasterised into `format` with their depth, or
+/// their distance to the light, as `raster` says.
 fn raster_pipeline(
     ctx: &GpuContext,
     (layout, module): (&wgpu::PipelineLayout, &wgpu::ShaderModule),
     format: wgpu::TextureFormat,
-    cull_back: bool,
+    raster: MomentRaster,
 ) -> wgpu::RenderPipeline {
+    let (label, vs, fs) = match (raster.distance, raster.cull_closed) {
+        (false, false) => (
+            "moment pass pipeline (depth, two-sided)",
+            "vs_moments_depth",
+            "fs_moments_depth",
+        ),
+        (false, true) => (
+            "moment pass pipeline (depth, back faces culled)",
+            "vs_moments_depth",
+            "fs_moments_depth",
+        ),
+        (true, false) => (
+            "moment pass pipeline (distance, two-sided)",
+            "vs_moments_distance",
+            "fs_moments_distance",
+        ),
+        (true, true) => (
+            "moment pass pipeline (distance, back faces culled)",
+            "vs_moments_distance",
+            "fs_moments_distance",
+        ),
+    };
     ctx.device
         .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some(match cull_back {
-                true => "moment pass pipeline (back faces culled)",
-                false => "moment pass pipeline (two-sided)",
-            }),
+            label: Some(label),
             layout: Some(layout),
             vertex: wgpu::VertexState {
                 module,
-                entry_point: Some("vs_moments"),
+                entry_point: Some(vs),
                 compilation_options: Default::default(),
                 buffers: &[Some(crate::gpu::vertex::GpuVertex::LAYOUT)],
             },
             primitive: wgpu::PrimitiveState {
-                cull_mode: cull_back.then_some(wgpu::Face::Back),
+                cull_mode: raster.cull_closed.then_some(wgpu::Face::Back),
                 ..Default::default()
             },
             depth_stencil: Some(wgpu::DepthStencilState {
@@ -544,7 +581,7 @@ fn raster_pipeline(
             multisample: Default::default(),
             fragment: Some(wgpu::FragmentState {
                 module,
-                entry_point: Some("fs_moments"),
+                entry_point: Some(fs),
                 compilation_options: Default::default(),
                 targets: &[Some(format.into())],
             }),

@@ -20,8 +20,10 @@ struct MomentVertex {
     @location(0) world: vec3<f32>,
 }
 
+// Perspective lights: the distance to the light over far, linear in the
+// distance as Chebyshev's bound wants.
 @vertex
-fn vs_moments(v: VertexIn) -> MomentVertex {
+fn vs_moments_distance(v: VertexIn) -> MomentVertex {
     var out: MomentVertex;
     out.world = caster_position(object, v, light.caster);
     out.clip = light.world_to_clip * vec4(out.world, 1.0);
@@ -29,12 +31,20 @@ fn vs_moments(v: VertexIn) -> MomentVertex {
 }
 
 @fragment
-fn fs_moments(v: MomentVertex) -> @location(0) vec4<f32> {
-    // Directional lights: the map's depth. Perspective lights: distance to
-    // the light over far, linear in the distance as Chebyshev's bound wants.
-    var depth = v.clip.z;
-    if light.light.w > 0.0 {
-        depth = distance(v.world, light.light.xyz) * light.light.w;
-    }
+fn fs_moments_distance(v: MomentVertex) -> @location(0) vec4<f32> {
+    let depth = distance(v.world, light.light.xyz) * light.light.w;
     return filter_moments(depth, moment.filter_params);
+}
+
+// Directional lights and projective maps: the map's own depth, with no
+// world position to interpolate (on lavapipe that took about a quarter
+// off `city`'s moment pass).
+@vertex
+fn vs_moments_depth(v: VertexIn) -> @builtin(position) vec4<f32> {
+    return light.world_to_clip * vec4(caster_position(object, v, light.caster), 1.0);
+}
+
+@fragment
+fn fs_moments_depth(@builtin(position) clip: vec4<f32>) -> @location(0) vec4<f32> {
+    return filter_moments(clip.z, moment.filter_params);
 }

@@ -490,7 +490,11 @@ impl ShadowPass {
             &filter,
             format,
             &map,
-            (layers, &draw_layer, cull_closed),
+            (layers, &draw_layer),
+            super::moments::MomentRaster {
+                cull_closed,
+                distance: stores_distance(&plan),
+            },
             between_moments,
         );
         info.caster_triangles = drawn.iter().map(std::cell::Cell::get).collect();
@@ -545,10 +549,9 @@ impl ShadowPass {
         u.resolution = settings.resolution as f32;
         // The moment pass stores distance / far for perspective lights.
         let p = perspective.0;
-        let inv_far = if perspective.2 == modes::LIGHT_DIRECTIONAL || plan.projective {
-            0.0
-        } else {
-            1.0 / perspective.1
+        let inv_far = match stores_distance(plan) {
+            true => 1.0 / perspective.1,
+            false => 0.0,
         };
         let mut view_bytes = vec![0u8; (VIEW_STRIDE * MAX_LAYERS as u64) as usize];
         for (i, f) in plan.frusta.iter().enumerate() {
@@ -645,7 +648,8 @@ impl ShadowPass {
         filter: &FilterSetup,
         format: wgpu::TextureFormat,
         map: &wgpu::Texture,
-        (layers, draw, cull_closed): (u32, &super::cull::DrawLayer<'_>, bool),
+        (layers, draw): (u32, &super::cull::DrawLayer<'_>),
+        raster: super::moments::MomentRaster,
         between: &mut dyn FnMut(&mut wgpu::CommandEncoder),
     ) -> wgpu::Texture {
         let res = settings.resolution;
@@ -692,7 +696,7 @@ impl ShadowPass {
             VIEW_STRIDE,
             filter.block,
             filter.blur / 2,
-            (draw, cull_closed),
+            (draw, raster),
             between,
         );
         targets.moments.clone()
@@ -747,6 +751,13 @@ impl FilterSetup {
             split,
         })
     }
+}
+
+/// Whether a moment pass stores each caster's distance to the light (over
+/// the light's far distance): a point or spot light's maps, unless a warp
+/// made them projective. Else it stores the map's own depth.
+fn stores_distance(plan: &MapPlan) -> bool {
+    plan.perspective.2 != modes::LIGHT_DIRECTIONAL && !plan.projective
 }
 
 /// Whether a depth or moment map may skip the back faces of closed meshes
