@@ -60,6 +60,25 @@ impl CasterSides {
     }
 }
 
+/// Draws one layer's casters into `pass`: with `one_sided`, the closed
+/// meshes with it and the rest with `two_sided`, else every mesh with
+/// `two_sided`.
+pub fn draw_layer_sides(
+    pass: &mut wgpu::RenderPass<'_>,
+    (two_sided, one_sided): (&wgpu::RenderPipeline, Option<&wgpu::RenderPipeline>),
+    layer: u32,
+    draw: &DrawLayer<'_>,
+) {
+    pass.set_pipeline(two_sided);
+    if let Some(one_sided) = one_sided {
+        draw(pass, layer, CasterSides::Open);
+        pass.set_pipeline(one_sided);
+        draw(pass, layer, CasterSides::Closed);
+    } else {
+        draw(pass, layer, CasterSides::All);
+    }
+}
+
 /// Texels of slack on the sweep's reach: the receiver's own texel and the
 /// rasteriser's half texel around a caster's edge, rounded up.
 const SWEEP_SLACK_TEXELS: f32 = 2.0;

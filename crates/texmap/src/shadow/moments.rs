@@ -392,7 +392,6 @@ impl MomentPipelines {
         (draw, raster): (&super::cull::DrawLayer<'_>, MomentRaster),
         between: &mut dyn FnMut(&mut wgpu::CommandEncoder),
     ) {
-        use super::cull::CasterSides;
         let two_sided = self.raster_pipeline(
             ctx,
             MomentRaster {
@@ -444,14 +443,8 @@ impl MomentPipelines {
             });
             pass.set_bind_group(0, view_bind_group, &[(layer as u64 * view_stride) as u32]);
             pass.set_bind_group(2, &self.params_bg, &[]);
-            pass.set_pipeline(&two_sided);
-            if let Some(one_sided) = &one_sided {
-                draw(&mut pass, layer, CasterSides::Open);
-                pass.set_pipeline(one_sided);
-                draw(&mut pass, layer, CasterSides::Closed);
-            } else {
-                draw(&mut pass, layer, CasterSides::All);
-            }
+            let pipelines = (&two_sided, one_sided.as_ref());
+            super::cull::draw_layer_sides(&mut pass, pipelines, layer, draw);
         }
         between(enc);
         if targets.raw.is_none() {
@@ -535,27 +528,15 @@ fn raster_pipeline(
     format: wgpu::TextureFormat,
     raster: MomentRaster,
 ) -> wgpu::RenderPipeline {
-    let (label, vs, fs) = match (raster.distance, raster.cull_closed) {
-        (false, false) => (
-            "moment pass pipeline (depth, two-sided)",
-            "vs_moments_depth",
-            "fs_moments_depth",
-        ),
-        (false, true) => (
-            "moment pass pipeline (depth, back faces culled)",
-            "vs_moments_depth",
-            "fs_moments_depth",
-        ),
-        (true, false) => (
-            "moment pass pipeline (distance, two-sided)",
-            "vs_moments_distance",
-            "fs_moments_distance",
-        ),
-        (true, true) => (
-            "moment pass pipeline (distance, back faces culled)",
-            "vs_moments_distance",
-            "fs_moments_distance",
-        ),
+    let (vs, fs) = match raster.distance {
+        true => ("vs_moments_distance", "fs_moments_distance"),
+        false => ("vs_moments_depth", "fs_moments_depth"),
+    };
+    let label = match (raster.distance, raster.cull_closed) {
+        (false, false) => "moment pass pipeline (depth, two-sided)",
+        (false, true) => "moment pass pipeline (depth, back faces culled)",
+        (true, false) => "moment pass pipeline (distance, two-sided)",
+        (true, true) => "moment pass pipeline (distance, back faces culled)",
     };
     ctx.device
         .create_render_pipeline(&wgpu::RenderPipelineDescriptor {

@@ -589,7 +589,6 @@ impl ShadowPass {
         writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
         draw: &super::cull::DrawLayer<'_>,
     ) {
-        use super::cull::CasterSides;
         let two_sided = self.pipeline(ctx, settings, false).clone();
         let one_sided = cull_closed.then(|| self.pipeline(ctx, settings, true).clone());
         for layer in 0..layers {
@@ -626,14 +625,8 @@ impl ShadowPass {
                 &self.view_bind_group,
                 &[(layer as u64 * VIEW_STRIDE) as u32],
             );
-            pass.set_pipeline(&two_sided);
-            if let Some(one_sided) = &one_sided {
-                draw(&mut pass, layer, CasterSides::Open);
-                pass.set_pipeline(one_sided);
-                draw(&mut pass, layer, CasterSides::Closed);
-            } else {
-                draw(&mut pass, layer, CasterSides::All);
-            }
+            let pipelines = (&two_sided, one_sided.as_ref());
+            super::cull::draw_layer_sides(&mut pass, pipelines, layer, draw);
         }
     }
 
