@@ -392,6 +392,25 @@ impl MomentPipelines {
         (draw, raster): (&super::cull::DrawLayer<'_>, MomentRaster),
         between: &mut dyn FnMut(&mut wgpu::CommandEncoder),
     ) {
+        let views = (view_bind_group, view_stride);
+        self.rasterise(ctx, enc, (targets, depth), views, block, (draw, raster));
+        between(enc);
+        if targets.raw.is_some() {
+            self.prefilter_and_mip(ctx, enc, targets, blur_radius.min(4));
+        }
+    }
+
+    /// The moment passes: every layer's casters, each fragment's moments
+    /// stored (into the raw map where the filter reads them prefiltered).
+    fn rasterise(
+        &mut self,
+        ctx: &GpuContext,
+        enc: &mut wgpu::CommandEncoder,
+        (targets, depth): (&MomentTargets, &wgpu::Texture),
+        (view_bind_group, view_stride): (&wgpu::BindGroup, u64),
+        block: FilterBlock,
+        (draw, raster): (&super::cull::DrawLayer<'_>, MomentRaster),
+    ) {
         let two_sided = self.raster_pipeline(
             ctx,
             MomentRaster {
@@ -407,18 +426,7 @@ impl MomentPipelines {
         };
         ctx.queue
             .write_buffer(&self.params, 0, bytemuck::bytes_of(&p));
-        // Empty texels hold the moments of the far plane (depth 1), so the
-        // blur does not pull phantom occluders in at silhouettes.
-        let far = self
-            .filter
-            .moments()
-            .map_or([1.0, 1.0, 0.0, 0.0], |m| (m.far)(&block));
-        let clear = wgpu::Color {
-            r: far[0] as f64,
-            g: far[1] as f64,
-            b: far[2] as f64,
-            a: far[3] as f64,
-        };
+        let clear = self.far_clear(&block);
         for layer in 0..targets.layers {
             let color = layer_view(targets.raw.as_ref().unwrap_or(&targets.moments), layer, 0);
             let depth_view = layer_view(depth, layer, 0);
@@ -446,17 +454,40 @@ impl MomentPipelines {
             let pipelines = (&two_sided, one_sided.as_ref());
             super::cull::draw_layer_sides(&mut pass, pipelines, layer, draw);
         }
-        between(enc);
-        if targets.raw.is_none() {
-            return;
+    }
+
+    /// What empty texels are cleared to: the moments of the far plane
+    /// (depth 1), so the blur does not pull phantom occluders in at
+    /// silhouettes.
+    fn far_clear(&self, block: &FilterBlock) -> wgpu::Color {
+        let far = self
+            .filter
+            .moments()
+            .map_or([1.0, 1.0, 0.0, 0.0], |m| (m.far)(block));
+        wgpu::Color {
+            r: far[0] as f64,
+            g: far[1] as f64,
+            b: far[2] as f64,
+            a: far[3] as f64,
         }
+    }
+
+    /// Blurs the raw moments into mip 0 of the moment map (in compute where
+    /// `targets` were made for it, else in fragment passes) and builds the
+    /// mips the compute prefilter did not.
+    fn prefilter_and_mip(
+        &mut self,
+        ctx: &GpuContext,
+        enc: &mut wgpu::CommandEncoder,
+        targets: &MomentTargets,
+        radius: u32,
+    ) {
         let raw = targets.raw.as_ref().expect("prefiltered");
         if let Some((p, t)) = self.prefilter.as_mut().zip(targets.prefilter.as_ref()) {
-            let (size, layers) = (targets.size, targets.layers);
-            p.record(ctx, enc, t, raw, blur_radius.min(4), size, layers);
+            p.record(ctx, enc, t, raw, radius, targets.size, targets.layers);
         }
         let blur = match targets.prefilter {
-            None => Some(self.blur_pipeline(ctx, blur_radius.min(4)).clone()),
+            None => Some(self.blur_pipeline(ctx, radius).clone()),
             Some(_) => None,
         };
         // Mips the compute prefilter made: 0, and 1 where the side is even.
@@ -464,49 +495,48 @@ impl MomentPipelines {
             Some(_) if targets.size.is_multiple_of(2) => 1,
             _ => 0,
         };
-        let run = |enc: &mut wgpu::CommandEncoder,
-                   pipeline: &wgpu::RenderPipeline,
-                   bind_group: &wgpu::BindGroup,
-                   target: wgpu::TextureView,
-                   label: &str| {
-            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some(label),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &target,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_pipeline(pipeline);
-            pass.set_bind_group(0, bind_group, &[]);
-            pass.draw(0..3, 0..1);
-        };
         for layer in 0..targets.layers {
             if let Some(blur) = &blur {
                 let target = layer_view(&targets.moments, layer, 0);
-                run(
-                    enc,
-                    blur,
-                    &targets.blur[layer as usize],
-                    target,
-                    "moment blur",
-                );
+                let bind_group = &targets.blur[layer as usize];
+                fullscreen_pass(enc, blur, bind_group, target, "moment blur");
             }
             let chain = targets.mips[layer as usize].iter().enumerate();
             for (i, bg) in chain.skip(made) {
                 let target = layer_view(&targets.moments, layer, i as u32 + 1);
-                run(enc, &self.downsample, bg, target, "moment mip");
+                fullscreen_pass(enc, &self.downsample, bg, target, "moment mip");
             }
         }
     }
+}
+
+/// One fullscreen triangle of `pipeline` into `target`.
+fn fullscreen_pass(
+    enc: &mut wgpu::CommandEncoder,
+    pipeline: &wgpu::RenderPipeline,
+    bind_group: &wgpu::BindGroup,
+    target: wgpu::TextureView,
+    label: &str,
+) {
+    let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view: &target,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: None,
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    });
+    pass.set_pipeline(pipeline);
+    pass.set_bind_group(0, bind_group, &[]);
+    pass.draw(0..3, 0..1);
 }
 
 /// Whether moment maps of `format` are prefiltered in compute
